@@ -1,0 +1,5 @@
+"""Entry point for ``python -m flapocp``."""
+
+from flapocp.cli import main
+
+raise SystemExit(main())

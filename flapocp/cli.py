@@ -1,0 +1,160 @@
+"""Command line (DESIGN.md §5): parse arguments, call the library, print. Nothing below prints.
+
+Exit codes: 0 done; 1 the solver did not reach an optimal/feasible point (results are still
+written, with their status); 2 bad input (one line ``error: FILE: key.path: ...`` on stderr).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any, Sequence
+
+from flapocp.spec import SpecError, load_problem, problem_names
+
+EXIT_OK, EXIT_SOLVER_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse whose usage errors are one line on stderr and exit code 2."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        sys.stderr.write(f"error: {self.prog}: {message}\n")
+        raise SystemExit(EXIT_BAD_INPUT)
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="flapocp", description="Optimal periodic flapping of a bird-scale wing.")
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    commands.add_parser("list", help="named problems with their description")
+
+    def problem_command(name: str, help_text: str) -> argparse.ArgumentParser:
+        sub = commands.add_parser(name, help=help_text)
+        sub.add_argument("problem", help="a name from problems/ or a path to a YAML file")
+        sub.add_argument(
+            "--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+            help="override a leaf: kinematics.frequency=5 fixes it, kinematics.frequency.max=8 changes a bound",
+        )
+        sub.add_argument("--json", action="store_true", help="print one JSON document on stdout")
+        return sub
+
+    problem_command("evaluate", "periodic orbit and metrics with every variable at its guess")
+    solve = problem_command("solve", "optimise the problem with IPOPT")
+    solve.add_argument("--out", type=Path, help="write solution.json, trajectories.csv, cycle.png here")
+    solve.add_argument("--warm-start", type=Path, help="start from a previous solution.json")
+    problem_command("modes", "natural frequencies and section properties")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit code."""
+    args = _parser().parse_args(argv)
+    try:
+        if args.command == "list":
+            return _list()
+        problem = load_problem(args.problem, args.overrides)
+        if args.command == "modes":
+            return _modes(problem, args.json)
+        if args.command == "evaluate":
+            return _evaluate(problem, args.json)
+        return _solve(problem, args)
+    except SpecError as error:
+        sys.stderr.write(f"error: {error}\n")
+        return EXIT_BAD_INPUT
+
+
+def _list() -> int:
+    names = problem_names()
+    width = max((len(name) for name, _ in names), default=0)
+    for name, description in names:
+        print(f"{name:<{width}}  {description}")
+    return EXIT_OK
+
+
+def _modes(problem: Any, as_json: bool) -> int:
+    from flapocp.model.modes import modal_summary
+
+    summary = modal_summary(problem)
+    if as_json:
+        print(json.dumps(summary))
+        return EXIT_OK
+    print(f"problem  {problem.name}  (E = {problem.value('structure.youngs_modulus'):.4g} Pa)")
+    for key, label in (("bending_hz", "bending (uncoupled)"), ("torsion_hz", "torsion (uncoupled)"), ("coupled_hz", "coupled")):
+        print(f"{label:<22}" + "  ".join(f"{value:9.3f}" for value in summary[key]) + "  Hz")
+    units = {"bending_stiffness": "N m^2", "torsional_stiffness": "N m^2", "mass_per_length": "kg/m",
+             "polar_inertia_per_length": "kg m", "mass_axis_offset": "m"}
+    for key, value in summary["section"].items():
+        print(f"  {key:<26}{value:12.5g} {units[key]}")
+    return EXIT_OK
+
+
+def _evaluate(problem: Any, as_json: bool) -> int:
+    from flapocp.ocp.pipeline import evaluate
+
+    solution = evaluate(problem)
+    if as_json:
+        print(json.dumps(solution.to_json()))
+    else:
+        _print_solution(solution.to_json())
+    return EXIT_OK if solution.success else EXIT_SOLVER_FAILED
+
+
+def _solve(problem: Any, args: argparse.Namespace) -> int:
+    from flapocp.ocp.pipeline import solve
+    from flapocp.plots import plot_cycle
+    from flapocp.results import read_solution, write_solution
+
+    warm = None
+    if args.warm_start is not None:
+        try:
+            warm = read_solution(args.warm_start).get("warm_start")
+        except (OSError, ValueError, AttributeError) as error:
+            raise SpecError(str(args.warm_start), "--warm-start", f"cannot read a solution.json ({error.__class__.__name__})") from None
+        if not isinstance(warm, dict):
+            raise SpecError(str(args.warm_start), "warm_start", "missing: not a flapocp solution.json")
+    if problem.objective is None:
+        raise SpecError(problem.source, "objective", "solve needs an objective (use evaluate otherwise)", "maximize: METRIC or minimize: METRIC")
+    solution = solve(problem, warm_start=warm)
+    if args.out is not None:
+        write_solution(solution, args.out)
+        plot_cycle(solution.trajectories, f"{problem.name}: {solution.status}", args.out / "cycle.png")
+    if args.json:
+        print(json.dumps(solution.to_json()))
+    else:
+        _print_solution(solution.to_json())
+        if args.out is not None:
+            print(f"written  {args.out}/solution.json, trajectories.csv, cycle.png")
+    return EXIT_OK if solution.success else EXIT_SOLVER_FAILED
+
+
+_UNITS = {"mean_lift": "N", "mean_thrust": "N", "mean_drag": "N", "net_thrust": "N", "mean_power": "W"}
+
+
+def _print_solution(doc: dict[str, Any]) -> None:
+    solver = doc["solver"]
+    print(f"problem   {doc['problem']}")
+    print(f"status    {doc['status']}  ({solver['return_status']}, {solver['iterations']} iterations, {solver['wall_time_s']:.2f} s)")
+    if "objective" in doc:
+        objective = doc["objective"]
+        print(f"objective {objective['sense']} {objective['metric']} = {objective['value']:.6g}")
+        print("variables")
+        for key, value in doc["variables"].items():
+            print(f"  {key:<28}{value:14.6g}")
+    print("metrics")
+    for key, value in doc["metrics"].items():
+        shown = "nan" if value is None else f"{value:14.6g}"
+        print(f"  {key:<28}{shown} {_UNITS.get(key, '')}")
+    if doc["stability"]:
+        stability = doc["stability"]
+        print(f"stability spectral radius {stability.get('spectral_radius')} (check {stability.get('spectral_radius_check')})")
+    print("verification")
+    for key, value in doc["verification"].items():
+        print(f"  {key:<28}{value:14.3g}")
+    for line in doc.get("violations", []):
+        print(f"  violated: {line}")
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

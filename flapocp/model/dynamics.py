@@ -1,0 +1,232 @@
+"""Wing dynamics as CasADi Functions: the boundary between the model and the transcription.
+
+``build_model(problem)`` returns a :class:`WingModel` holding
+
+- ``ode(x, p, tau) -> (xdot, quad)``: state derivative (per second) and the integrands of the
+  cycle averages (lift, thrust, drag, power and its smoothed positive part and modulus);
+- ``outputs(x, p, tau) -> (root_angles, root_loads, power, lift, thrust, drag, tip_deflection,
+  tip_twist)``: what a user plots over a cycle.
+
+``p`` is the full parameter vector (``PARAMETER_NAMES``): every scalar that may be a decision
+variable, so the same Functions serve evaluation, optimisation and sweeps.
+
+Equations (module ``structure`` for the coordinates): with root motion ``r_R(t)`` prescribed
+and elastic coordinates ``q``,
+``M_ee q_ddot + C q_dot + K q = Q_e - M_eR r_R_ddot`` and the root actuator loads
+``Q_act = M_RR r_R_ddot + M_Re q_ddot - Q_R`` (the elastic forces act on elastic coordinates
+only, so they reach the root through the inertia coupling and the aerodynamic loads). The input
+power is ``P = Q_act . r_R_dot`` (DESIGN.md §2). Generalised aerodynamic forces follow from
+virtual work: ``Q = sum_s w_s (-f_n,s d xi_s/dr + M_s d theta_s/dr)`` (``f_n`` is positive up,
+``xi`` positive down).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from flapocp.model.aero import AeroCoefficients, quasi_steady_loads
+from flapocp.model.kinematics import harmonic_root_motion
+from flapocp.model.section import SectionProperties, section_properties
+from flapocp.model.structure import (
+    StructuralMatrices,
+    gauss_points,
+    shape_functions,
+    structural_matrices,
+)
+from flapocp.spec import Problem
+
+#: Every scalar that may be an NLP decision variable or parameter, in the order of ``p``.
+PARAMETER_NAMES: tuple[str, ...] = (
+    "kinematics.frequency",
+    "kinematics.flap_amplitude",
+    "kinematics.heave_amplitude",
+    "kinematics.pitch_mean",
+    "kinematics.pitch_amplitude",
+    "kinematics.phase",
+    "structure.youngs_modulus",
+    "aero.airspeed",
+    "aero.air_density",
+    "aero.stall_angle",
+    "aero.lift_slope",
+    "aero.cd0",
+    "aero.cd_max",
+    "aero.cm_ac",
+)
+
+#: Names of the quadrature integrands; their integral over tau in [0, 1] is the cycle average.
+QUADRATURE_NAMES: tuple[str, ...] = (
+    "lift",
+    "thrust",
+    "drag",
+    "power",
+    "power_positive",
+    "power_absolute",
+)
+
+#: Smoothing of |P| and max(P, 0) in the NLP: sqrt(P^2 + eps^2) with eps this fraction of the
+#: dynamic-pressure power 1/2 rho V^3 c b (plus an absolute floor for rho = 0). The bias of
+#: the mean is below eps, i.e. < 1e-5 of the cycle power for the named problems.
+POWER_SMOOTHING = 1.0e-5
+_POWER_SMOOTHING_FLOOR_W = 1.0e-9
+
+
+@dataclass(frozen=True)
+class WingModel:
+    """CasADi Functions and numeric data of one wing configuration."""
+
+    ode: ca.Function
+    outputs: ca.Function
+    state_names: tuple[str, ...]
+    #: nominal magnitude of each state (m, rad, m/s, rad/s) for scaling
+    state_scale: np.ndarray
+    section: SectionProperties
+    matrices: StructuralMatrices
+    #: "flap" or "heave"
+    plunge_shape: str
+    semi_span: float
+    chord: float
+
+    @property
+    def state_count(self) -> int:
+        """Number of differential states."""
+        return len(self.state_names)
+
+    def parameter_values(self, problem: Problem) -> np.ndarray:
+        """``p`` with every leaf of ``problem`` at its value (a guess for a variable)."""
+        return np.array([problem.value(name) for name in PARAMETER_NAMES], dtype=float)
+
+
+def parameter_symbols() -> tuple[ca.SX, dict[str, ca.SX]]:
+    """The symbolic parameter vector and its entries by dotted name."""
+    p = ca.SX.sym("p", len(PARAMETER_NAMES))
+    return p, {name: p[i] for i, name in enumerate(PARAMETER_NAMES)}
+
+
+def elastic_state_names(bending_modes: int, torsion_modes: int) -> tuple[str, ...]:
+    """Physics names of the elastic states: amplitudes then rates."""
+    modes = [f"bending mode {i + 1}" for i in range(bending_modes)]
+    modes += [f"torsion mode {j + 1}" for j in range(torsion_modes)]
+    return tuple(modes) + tuple(f"{mode} rate" for mode in modes)
+
+
+def build_model(problem: Problem) -> WingModel:
+    """Build the CasADi dynamics of ``problem``'s wing (module docstring)."""
+    wing, structure, aero, kin = problem.wing, problem.structure, problem.aero, problem.kinematics
+    flexible = structure.model == "flexible"
+    plunge_shape = "heave" if kin.type == "heave" else "flap"
+    section = section_properties(wing, structure)
+    mats = structural_matrices(
+        section,
+        wing.semi_span,
+        structure.bending_modes,
+        structure.torsion_modes,
+        structure.damping_ratio,
+        plunge_shape=plunge_shape,
+        flexible=flexible,
+    )
+    n_e = mats.elastic_count
+    y_strip, w_strip = gauss_points(aero.strips, wing.semi_span)
+    shapes = shape_functions(y_strip, wing.semi_span, mats.bending_modes, mats.torsion_modes, plunge_shape)
+
+    p, par = parameter_symbols()
+    tau = ca.SX.sym("tau")
+    x = ca.SX.sym("x", 2 * n_e)
+    q, q_rate = x[:n_e], x[n_e:]
+
+    plunge_amplitude = par["kinematics.heave_amplitude" if plunge_shape == "heave" else "kinematics.flap_amplitude"]
+    root = harmonic_root_motion(
+        tau,
+        par["kinematics.frequency"],
+        plunge_amplitude,
+        par["kinematics.pitch_mean"],
+        par["kinematics.pitch_amplitude"],
+        par["kinematics.phase"],
+    )
+    coords = ca.vertcat(root.position, q)
+    rates = ca.vertcat(root.velocity, q_rate)
+    plunge_rate = ca.mtimes(shapes.plunge.T, rates)
+    pitch = ca.mtimes(shapes.pitch.T, coords)
+    coeffs = AeroCoefficients(
+        air_density=par["aero.air_density"],
+        airspeed=par["aero.airspeed"],
+        stall_angle=par["aero.stall_angle"],
+        lift_slope=par["aero.lift_slope"],
+        cd0=par["aero.cd0"],
+        cd_max=par["aero.cd_max"],
+        cm_ac=par["aero.cm_ac"],
+        quarter_chord_offset=(wing.pitch_axis - 0.25) * wing.chord,
+        chord=wing.chord,
+    )
+    loads = quasi_steady_loads(plunge_rate, pitch, coeffs)
+    generalised = ca.mtimes(shapes.plunge, -loads.normal * w_strip) + ca.mtimes(
+        shapes.pitch, loads.moment * w_strip
+    )
+
+    mass = mats.mass
+    youngs = par["structure.youngs_modulus"]
+    if n_e:
+        mass_ee_inv = np.linalg.inv(mass[2:, 2:])
+        elastic_force = (
+            generalised[2:]
+            - ca.sqrt(youngs) * ca.mtimes(mats.damping_per_sqrt_e, q_rate)
+            - youngs * ca.mtimes(mats.stiffness_per_e, q)
+            - ca.mtimes(mass[2:, :2], root.acceleration)
+        )
+        q_accel = ca.mtimes(mass_ee_inv, elastic_force)
+        xdot = ca.vertcat(q_rate, q_accel)
+        root_loads = (
+            ca.mtimes(mass[:2, :2], root.acceleration)
+            + ca.mtimes(mass[:2, 2:], q_accel)
+            - generalised[:2]
+        )
+    else:
+        xdot = ca.SX(0, 1)
+        root_loads = ca.mtimes(mass[:2, :2], root.acceleration) - generalised[:2]
+    power = ca.dot(root_loads, root.velocity)
+
+    projection = ca.cos(root.position[0]) if plunge_shape == "flap" else 1.0
+    lift = ca.sum1(loads.normal * w_strip) * projection
+    thrust = ca.sum1(loads.thrust * w_strip)
+    drag = ca.sum1(loads.drag_backward * w_strip)
+    eps = (
+        POWER_SMOOTHING * 0.5 * coeffs.air_density * coeffs.airspeed**3 * wing.chord * wing.semi_span
+        + _POWER_SMOOTHING_FLOOR_W
+    )
+    power_abs = ca.sqrt(power**2 + eps**2)
+    quad = ca.vertcat(lift, thrust, drag, power, 0.5 * (power + power_abs), power_abs)
+
+    ode = ca.Function("ode", [x, p, tau], [xdot, quad], ["x", "p", "tau"], ["xdot", "quad"])
+    tip = np.array([wing.semi_span])
+    tip_shapes = shape_functions(tip, wing.semi_span, mats.bending_modes, mats.torsion_modes, plunge_shape)
+    tip_deflection = ca.mtimes(tip_shapes.plunge[2:].T, q) if n_e else ca.SX(1, 1)
+    tip_twist = ca.mtimes(tip_shapes.pitch[2:].T, q) if n_e else ca.SX(1, 1)
+    outputs = ca.Function(
+        "outputs",
+        [x, p, tau],
+        [root.position, root_loads, power, lift, thrust, drag, tip_deflection, tip_twist],
+        ["x", "p", "tau"],
+        ["root_angles", "root_loads", "power", "lift", "thrust", "drag", "tip_deflection", "tip_twist"],
+    )
+    return WingModel(
+        ode=ode,
+        outputs=outputs,
+        state_names=elastic_state_names(mats.bending_modes, mats.torsion_modes),
+        state_scale=_state_scale(mats, problem),
+        section=section,
+        matrices=mats,
+        plunge_shape=plunge_shape,
+        semi_span=wing.semi_span,
+        chord=wing.chord,
+    )
+
+
+def _state_scale(mats: StructuralMatrices, problem: Problem) -> np.ndarray:
+    """Nominal state magnitudes: a percent of span (bending), 0.05 rad (torsion), times omega."""
+    omega = 2 * np.pi * problem.value("kinematics.frequency")
+    amplitude = np.concatenate(
+        [np.full(mats.bending_modes, 0.01 * problem.wing.semi_span), np.full(mats.torsion_modes, 0.05)]
+    )
+    return np.concatenate([amplitude, omega * amplitude])

@@ -1,0 +1,72 @@
+"""Section properties of the wing: geometry and material -> EI, GJ, mass and inertia per length.
+
+Section model (documented choice, README "Physics"): the wing is a uniform rectangular
+planform whose structural section is a solid flat plate of chord ``c`` and thickness ``t``
+made of one smeared material of density ``rho_s`` and Young's modulus ``E``
+(shear modulus ``G = E / (2 (1 + nu))``). The plate's stiffness is placed on the
+pitch (elastic) axis at ``pitch_axis * c`` from the leading edge — a spar idealisation —
+while its mass centre sits at ``mass_axis * c`` (0.5 for a homogeneous plate).
+
+- ``EI = E c t^3 / 12``              flapwise bending stiffness (N m^2)
+- ``GJ = G c t^3 (1/3 - 0.21 (t/c)(1 - (t/c)^4 / 12))``  St-Venant torsion of a thin
+  rectangle (Roark's formula; exact to < 0.5 % for c/t >= 1)
+- ``m = rho_s c t``                  mass per length (kg/m)
+- ``I_p = m (c^2 + t^2) / 12 + m x_ec^2``  polar mass inertia per length about the elastic axis (kg m)
+- ``x_ec = (mass_axis - pitch_axis) c``    mass-centre offset, **positive when the mass centre is aft**
+  of the elastic axis. (The seed's eq. 1 writes ``-m x_ec``; its x_ec is positive forward.)
+
+Every stiffness is proportional to ``E``, so the structure module keeps ``K = E * K_hat``;
+this lets Young's modulus be an optimisation variable without re-deriving the modes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from typing import TYPE_CHECKING
+if TYPE_CHECKING:
+    from flapocp.spec import Structure, Wing
+
+
+@dataclass(frozen=True)
+class SectionProperties:
+    """Uniform section properties of the wing (per unit span)."""
+
+    #: EI per unit Young's modulus, m^4 (second moment of area for flapwise bending)
+    bending_inertia: float
+    #: GJ per unit Young's modulus, m^4 (J / (2 (1 + nu)))
+    torsion_constant_per_e: float
+    #: m, kg/m
+    mass_per_length: float
+    #: I_p about the elastic axis, kg m
+    polar_inertia_per_length: float
+    #: x_ec, m, mass centre aft of the elastic axis
+    mass_axis_offset: float
+
+    def bending_stiffness(self, youngs_modulus: float) -> float:
+        """EI in N m^2 for a given Young's modulus (Pa)."""
+        return youngs_modulus * self.bending_inertia
+
+    def torsional_stiffness(self, youngs_modulus: float) -> float:
+        """GJ in N m^2 for a given Young's modulus (Pa)."""
+        return youngs_modulus * self.torsion_constant_per_e
+
+
+def section_properties(wing: Wing, structure: Structure) -> SectionProperties:
+    """Section properties of the flat-plate section model (see module docstring)."""
+    chord = wing.chord
+    thickness = wing.thickness
+    ratio = thickness / chord
+    second_moment = chord * thickness**3 / 12.0
+    torsion_constant = chord * thickness**3 * (1.0 / 3.0 - 0.21 * ratio * (1.0 - ratio**4 / 12.0))
+    shear_per_e = 1.0 / (2.0 * (1.0 + structure.poisson_ratio))
+    mass = wing.density * chord * thickness
+    offset = (wing.mass_axis - wing.pitch_axis) * chord
+    polar = mass * (chord**2 + thickness**2) / 12.0 + mass * offset**2
+    return SectionProperties(
+        bending_inertia=second_moment,
+        torsion_constant_per_e=torsion_constant * shear_per_e,
+        mass_per_length=mass,
+        polar_inertia_per_length=polar,
+        mass_axis_offset=offset,
+    )

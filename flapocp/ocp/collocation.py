@@ -1,0 +1,192 @@
+"""Periodic direct collocation of ``ode(x, p, tau)`` over one cycle, tau in [0, 1).
+
+Radau IIA or Gauss-Legendre collocation (``ca.collocation_points``) on ``N`` uniform intervals
+of degree ``d``. Time is scaled by the period ``T = 1 / f``, so ``dx/dtau = T xdot``.
+Periodicity is built in: the continuity condition of the last interval returns to ``X_0``.
+
+Cycle averages are *quadrature states*: ``Z_{k+1} = Z_k + h sum_j B_j g(x_kj)``, ``Z_0 = 0``,
+``average = Z_N``. Every equation then touches one interval only, so the KKT matrix stays
+banded (``../shared/PERFORMANCE.md``: a 30x difference against averages written as grid sums).
+
+All unknowns are scaled: ``x = state_scale * x_hat``, ``Z = quad_scale * Z_hat``; the
+collocation equations are divided by ``state_scale`` so their residuals are O(1).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+SCHEMES = ("radau", "legendre")
+
+
+@dataclass(frozen=True)
+class CollocationScheme:
+    """Coefficients of one collocation interval on [0, 1]."""
+
+    #: collocation points tau_1..tau_d (without the start 0)
+    points: np.ndarray
+    #: derivative matrix: dx/dtau at point j = sum_r derivative[r, j] x_r, r over (0, points)
+    derivative: np.ndarray
+    #: end value x(1) = sum_r continuity[r] x_r
+    continuity: np.ndarray
+    #: quadrature weights on the collocation points: int_0^1 g = sum_j quadrature[j] g_j
+    quadrature: np.ndarray
+
+
+def collocation_scheme(degree: int, scheme: str) -> CollocationScheme:
+    """Lagrange-basis coefficients for ``degree`` points of ``scheme``."""
+    points = np.array(ca.collocation_points(degree, scheme))
+    nodes = np.concatenate([[0.0], points])
+    derivative = np.zeros((degree + 1, degree + 1))
+    continuity = np.zeros(degree + 1)
+    for r in range(degree + 1):
+        basis = np.poly1d([1.0])
+        for s in range(degree + 1):
+            if s != r:
+                basis *= np.poly1d([1.0, -nodes[s]]) / (nodes[r] - nodes[s])
+        continuity[r] = basis(1.0)
+        slope = np.polyder(basis)
+        derivative[r] = slope(nodes)
+    quadrature = np.zeros(degree)
+    for j in range(degree):
+        # interpolatory weights on the collocation points alone: the Radau / Gauss rule
+        basis = np.poly1d([1.0])
+        for s in range(degree):
+            if s != j:
+                basis *= np.poly1d([1.0, -points[s]]) / (points[j] - points[s])
+        integral = np.polyint(basis)
+        quadrature[j] = integral(1.0) - integral(0.0)
+    return CollocationScheme(points, derivative[:, 1:], continuity, quadrature)
+
+
+@dataclass(frozen=True)
+class Layout:
+    """Where each unknown sits in the scaled vector ``w`` of a transcription."""
+
+    intervals: int
+    degree: int
+    state_count: int
+    quad_count: int
+
+    @property
+    def block(self) -> int:
+        """Unknowns per interval: X_k, the d collocation states, Z_{k+1}."""
+        return self.state_count * (self.degree + 1) + self.quad_count
+
+    @property
+    def size(self) -> int:
+        """Length of ``w``."""
+        return self.intervals * self.block
+
+    def split(self, w: np.ndarray | ca.SX) -> tuple[list, list, list]:
+        """``(X[k], Xc[k][j], Z[k+1])`` views of ``w`` (scaled values)."""
+        nx, nq, d = self.state_count, self.quad_count, self.degree
+        starts, colloc, quads = [], [], []
+        for k in range(self.intervals):
+            base = k * self.block
+            starts.append(w[base : base + nx])
+            colloc.append([w[base + nx * (j + 1) : base + nx * (j + 2)] for j in range(d)])
+            quads.append(w[base + nx * (d + 1) : base + self.block])
+        return starts, colloc, quads
+
+
+@dataclass(frozen=True)
+class Transcription:
+    """Symbolic periodic collocation: unknowns, equality residuals and cycle averages."""
+
+    layout: Layout
+    scheme: CollocationScheme
+    #: scaled unknowns
+    w: ca.SX
+    #: equality constraints (all = 0), interval by interval
+    residuals: ca.SX
+    #: cycle averages of the quadrature integrands (unscaled)
+    averages: ca.SX
+    state_scale: np.ndarray
+    quad_scale: np.ndarray
+
+    def collocation_times(self) -> np.ndarray:
+        """tau of every collocation point, interval by interval, shape (N, d)."""
+        n = self.layout.intervals
+        return (np.arange(n)[:, None] + self.scheme.points[None, :]) / n
+
+    def states(self, w_value: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Unscaled states at the interval starts (N, nx) and collocation points (N, d, nx)."""
+        starts, colloc, _ = self.layout.split(np.asarray(w_value).ravel())
+        n, d, nx = self.layout.intervals, self.layout.degree, self.layout.state_count
+        x0 = np.array(starts).reshape(n, nx) * self.state_scale
+        xc = np.array(colloc).reshape(n, d, nx) * self.state_scale
+        return x0, xc
+
+    def initial_w(self, x_start: np.ndarray, x_colloc: np.ndarray, quad_values: np.ndarray) -> np.ndarray:
+        """Scaled ``w`` from unscaled states (N, nx), (N, d, nx) and Z_{k+1} (N, nq)."""
+        parts = []
+        for k in range(self.layout.intervals):
+            parts.append(x_start[k] / self.state_scale)
+            for j in range(self.layout.degree):
+                parts.append(x_colloc[k, j] / self.state_scale)
+            parts.append(quad_values[k] / self.quad_scale)
+        return np.concatenate(parts) if parts else np.zeros(0)
+
+
+def transcribe(
+    ode: ca.Function,
+    p: ca.SX,
+    period: ca.SX,
+    intervals: int,
+    degree: int,
+    scheme: str,
+    state_scale: np.ndarray,
+    quad_scale: np.ndarray,
+) -> Transcription:
+    """Collocation equations of ``ode`` with parameters ``p`` (an SX expression).
+
+    ``period`` is ``T`` (s) as an expression of the same symbols as ``p``.
+    """
+    coeffs = collocation_scheme(degree, scheme)
+    nx = ode.size1_in(0)
+    nq = ode.size1_out(1)
+    layout = Layout(intervals, degree, nx, nq)
+    w = ca.SX.sym("w", layout.size)
+    starts, colloc, quads = layout.split(w)
+    h = 1.0 / intervals
+    times = (np.arange(intervals)[:, None] + coeffs.points[None, :]) * h
+    state_scale = np.asarray(state_scale, dtype=float)
+    quad_scale = np.asarray(quad_scale, dtype=float)
+
+    all_colloc = ca.horzcat(*[ca.horzcat(*colloc[k]) for k in range(intervals)]) if nx else ca.SX(0, intervals * degree)
+    point_count = intervals * degree
+    batched = ode.map(point_count)
+    xdot_all, quad_all = batched(
+        ca.diag(ca.DM(state_scale)) @ all_colloc if nx else ca.SX(0, point_count),
+        ca.repmat(p, 1, point_count),
+        ca.DM(times.reshape(1, -1)),
+    )
+    inv_scale = ca.DM(1.0 / state_scale) if nx else None
+    residuals = []
+    zero_quad = ca.SX.zeros(nq)
+    for k in range(intervals):
+        nodes = [starts[k]] + colloc[k]
+        for j in range(degree):
+            col = k * degree + j
+            if nx:
+                slope = sum(coeffs.derivative[r, j] * nodes[r] for r in range(degree + 1))
+                residuals.append(slope - h * period * xdot_all[:, col] * inv_scale)
+        if nx:
+            end = sum(coeffs.continuity[r] * nodes[r] for r in range(degree + 1))
+            residuals.append(starts[(k + 1) % intervals] - end)
+        previous = quads[k - 1] * quad_scale if k else zero_quad
+        increment = sum(coeffs.quadrature[j] * quad_all[:, k * degree + j] for j in range(degree))
+        residuals.append((quads[k] * quad_scale - previous - h * increment) / quad_scale)
+    return Transcription(
+        layout=layout,
+        scheme=coeffs,
+        w=w,
+        residuals=ca.vertcat(*residuals),
+        averages=quads[-1] * quad_scale,
+        state_scale=state_scale,
+        quad_scale=quad_scale,
+    )

@@ -1,0 +1,195 @@
+"""From a problem spec to a verified :class:`~flapocp.results.Solution`: evaluate and solve.
+
+``evaluate``: every decision variable at its guess; the periodic orbit is the root of the
+square collocation system (IPOPT with no objective), then re-simulated by CVODES.
+
+``solve``: the orbit at the guess starts IPOPT on the dynamics; its metrics give the
+reference magnitudes that scale objective and constraints. After the solve the optimum is
+verified: the evaluate path at the optimal variables (the same square system, warm-started)
+must give the same metrics, and CVODES must close the orbit.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from importlib.metadata import PackageNotFoundError, version
+
+import casadi as ca
+import numpy as np
+
+from flapocp import __version__
+from flapocp.model.dynamics import PARAMETER_NAMES, QUADRATURE_NAMES, WingModel, build_model
+from flapocp.ocp.metrics import POWER_QUADRATURE
+from flapocp.ocp.problem import PeriodicNLP, build_nlp, quadrature_scale
+from flapocp.ocp.solve import IpoptOutcome, resimulate, run_ipopt
+from flapocp.results import Solution
+from flapocp.spec import Problem
+
+#: Metrics that carry a physical scale for objective/constraint scaling: force or power.
+_FORCE_METRICS = ("mean_lift", "mean_thrust", "mean_drag", "net_thrust")
+
+
+#: The orbit system is square: its step is fixed by the constraint Jacobian alone, so a
+#: quasi-Newton Hessian costs nothing in iterations and saves building the exact one (~1 s).
+ORBIT_IPOPT_OPTIONS = {"hessian_approximation": "limited-memory"}
+
+
+@dataclass
+class Orbit:
+    """A periodic orbit at fixed parameters: the square system's solution."""
+
+    nlp: PeriodicNLP
+    p_full: np.ndarray
+    outcome: IpoptOutcome
+
+    @property
+    def w(self) -> np.ndarray:
+        """Scaled collocation unknowns."""
+        return self.outcome.v[: self.nlp.transcription.layout.size]
+
+
+def solve_orbit(orbit_nlp: PeriodicNLP, p_full: np.ndarray, w0: np.ndarray | None = None) -> Orbit:
+    """Periodic orbit of the square system at parameters ``p_full`` (from zero or ``w0``)."""
+    size = orbit_nlp.transcription.layout.size
+    start = np.zeros(size) if w0 is None else np.asarray(w0, dtype=float)
+    outcome = run_ipopt(orbit_nlp, start, p_full, overrides=ORBIT_IPOPT_OPTIONS)
+    return Orbit(nlp=orbit_nlp, p_full=p_full, outcome=outcome)
+
+
+def metric_scale(metrics: dict[str, float], problem: Problem) -> dict[str, float]:
+    """Reference magnitudes: the guess's value, floored by the physical scale."""
+    scales = quadrature_scale(problem)
+    force, power = float(scales[0]), float(scales[QUADRATURE_NAMES.index("power")])
+    out = {}
+    for name, value in metrics.items():
+        floor = force if name in _FORCE_METRICS else power if name == "mean_power" else 0.1
+        out[name] = max(abs(value), floor) if np.isfinite(value) else floor
+    return out
+
+
+def evaluate(problem: Problem) -> Solution:
+    """The periodic orbit and its metrics with every variable at its guess."""
+    start = time.perf_counter()
+    model = build_model(problem)
+    orbit_nlp = build_nlp(problem, model, free=False)
+    p_full = model.parameter_values(problem)
+    orbit = solve_orbit(orbit_nlp, p_full)
+    return _solution(problem, orbit_nlp, orbit.outcome, p_full, orbit.outcome, time.perf_counter() - start)
+
+
+def solve(problem: Problem, warm_start: dict | None = None) -> Solution:
+    """Optimise ``problem``; ``warm_start`` is a previous solution.json's ``warm_start`` block."""
+    start = time.perf_counter()
+    model = build_model(problem)
+    orbit_nlp = build_nlp(problem, model, free=False)
+    p_full = model.parameter_values(problem)
+    guess_orbit = solve_orbit(orbit_nlp, p_full)
+    guess_metrics = orbit_nlp.metrics(guess_orbit.outcome.v, p_full)
+    nlp = build_nlp(problem, model, free=True, metric_scale=metric_scale(guess_metrics, problem))
+    v0, lam_g0, lam_x0 = nlp.initial_v(guess_orbit.w), None, None
+    if warm_start and len(warm_start.get("v", [])) == nlp.v.numel():
+        v0 = np.array(warm_start["v"], dtype=float)
+        if len(warm_start.get("lam_g", [])) == nlp.constraints.numel():
+            lam_g0 = np.array(warm_start["lam_g"], dtype=float)
+            lam_x0 = np.array(warm_start["lam_x"], dtype=float)
+    outcome = run_ipopt(nlp, v0, p_full, lam_g0, lam_x0)
+    p_opt = nlp.full_parameters(outcome.v, p_full)
+    check = solve_orbit(orbit_nlp, p_opt, outcome.v[: nlp.transcription.layout.size])
+    return _solution(problem, nlp, outcome, p_full, check.outcome, time.perf_counter() - start, orbit_nlp)
+
+
+def _solution(
+    problem: Problem,
+    nlp: PeriodicNLP,
+    outcome: IpoptOutcome,
+    p_value: np.ndarray,
+    check: IpoptOutcome,
+    elapsed_s: float,
+    orbit_nlp: PeriodicNLP | None = None,
+) -> Solution:
+    """Assemble the Solution with its verification."""
+    p_full = nlp.full_parameters(outcome.v, p_value)
+    metrics = nlp.metrics(outcome.v, p_value)
+    transcription = nlp.transcription
+    w = outcome.v[: transcription.layout.size]
+    x_start, x_colloc = transcription.states(w)
+    amplitude = float(np.max(np.abs(x_colloc))) if x_colloc.size else 0.0
+    sim = resimulate(nlp, x_start[0] if x_start.size else np.zeros(0), p_full, amplitude)
+    verification = {"periodicity_defect": sim.periodicity_defect}
+    averages = np.array(ca.Function("avg", [nlp.v, nlp.p_nlp], [transcription.averages])(outcome.v, p_value)).ravel()
+    # the averages that enter the metrics: lift, thrust, drag and this power model's power
+    used = [0, 1, 2, QUADRATURE_NAMES.index(POWER_QUADRATURE[problem.power_model])]
+    floor = 1e-6 * quadrature_scale(problem)[used]
+    relative = np.abs(sim.averages[used] - averages[used]) / np.maximum(np.abs(averages[used]), floor)
+    verification["quadrature_defect"] = float(np.max(relative))
+    variables = nlp.unscale_decisions(outcome.v)
+    objective = None
+    if orbit_nlp is not None:
+        check_metrics = orbit_nlp.metrics(check.v, p_full)
+        verification["evaluate_mismatch"] = max(
+            abs(check_metrics[name] - metrics[name]) / max(abs(metrics[name]), 1e-12) for name in metrics
+        )
+        if problem.objective is not None:
+            metric = problem.objective.metric
+            objective = {"metric": metric, "sense": problem.objective.sense, "value": metrics[metric]}
+    return Solution(
+        problem=problem.name,
+        status=outcome.status,
+        success=outcome.success,
+        metrics=metrics,
+        variables=variables,
+        objective=objective,
+        stability={},
+        verification=verification,
+        solver={
+            "return_status": outcome.return_status,
+            "iterations": outcome.iterations,
+            "wall_time_s": elapsed_s,
+            "ipopt_time_s": outcome.wall_time_s,
+        },
+        meta=_meta(problem),
+        trajectories=trajectories(nlp.model, nlp, w, p_full),
+        violations=[f"{label} (violated by {amount:.3g})" for label, amount in outcome.violations],
+        warm_start={"v": outcome.v.tolist(), "lam_g": outcome.lam_g.tolist(), "lam_x": outcome.lam_x.tolist()},
+    )
+
+
+def _meta(problem: Problem) -> dict[str, str]:
+    try:
+        package_version = version("flapocp")
+    except PackageNotFoundError:
+        package_version = __version__
+    return {"flapocp_version": package_version, "casadi_version": ca.__version__, "spec_sha256": problem.sha256()}
+
+
+def trajectories(model: WingModel, nlp: PeriodicNLP, w: np.ndarray, p_full: np.ndarray) -> dict[str, list[float]]:
+    """Columns over one cycle at the interval starts and collocation points."""
+    transcription = nlp.transcription
+    x_start, x_colloc = transcription.states(w)
+    n, d = transcription.layout.intervals, transcription.layout.degree
+    nx = transcription.layout.state_count
+    taus = [np.arange(n) / n, transcription.collocation_times().ravel()]
+    states = [x_start.reshape(n, nx), x_colloc.reshape(n * d, nx)]
+    tau = np.concatenate(taus)
+    x_all = np.concatenate(states, axis=0)
+    keep = tau < 1.0 - 1e-12
+    # Radau's last point of interval k is the start of interval k+1: keep one copy
+    tau, unique_index = np.unique(np.round(tau[keep], 12), return_index=True)
+    x_all = x_all[keep][unique_index]
+    tau = np.append(tau, 1.0)
+    x_all = np.vstack([x_all, x_all[:1]])
+    out = model.outputs.map(tau.size)(x_all.T if nx else ca.DM(0, tau.size), ca.repmat(ca.DM(p_full), 1, tau.size), tau.reshape(1, -1))
+    columns: dict[str, list[float]] = {"tau": tau.tolist()}
+    for i, name in enumerate(model.state_names):
+        columns[name.replace(" mode ", "_").replace(" ", "_")] = x_all[:, i].tolist()
+    plunge = "heave" if model.plunge_shape == "heave" else "flap_angle"
+    names = dict(zip(model.outputs.name_out(), out))
+    angles, loads = np.array(names["root_angles"]), np.array(names["root_loads"])
+    columns[plunge] = angles[0].tolist()
+    columns["pitch_angle_root"] = angles[1].tolist()
+    columns["heave_force" if plunge == "heave" else "flap_moment"] = loads[0].tolist()
+    columns["feathering_moment"] = loads[1].tolist()
+    for key in ("power", "lift", "thrust", "drag", "tip_deflection", "tip_twist"):
+        columns[key] = np.array(names[key]).ravel().tolist()
+    return columns

@@ -1,0 +1,258 @@
+"""Assembly of the periodic optimal-control NLP from a problem spec and a wing model.
+
+Unknowns ``v = [w; u]``: ``w`` the scaled collocation unknowns (``collocation``), ``u`` the
+scaled free parameters (``p_i = scale_i u_i``, ``scale_i = max(|min|, |max|)``). The NLP
+parameter vector is the full model parameter vector ``p`` (``PARAMETER_NAMES``); entries
+that are decision variables are ignored there, so a sweep over any fixed scalar re-uses the
+same solver. With no free parameter and no objective the NLP is square: the periodic orbit
+for fixed kinematics (``flapocp evaluate``). Objective and metric constraints are divided
+by reference magnitudes so that IPOPT sees O(1) numbers.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+from flapocp.model.dynamics import PARAMETER_NAMES, QUADRATURE_NAMES, WingModel
+from flapocp.ocp.collocation import Transcription, transcribe
+from flapocp.ocp.metrics import orbit_metrics
+from flapocp.spec import Bound, Problem
+
+#: Units of the metrics, for messages and tables.
+METRIC_UNITS = {
+    "mean_lift": "N",
+    "mean_thrust": "N",
+    "mean_drag": "N",
+    "net_thrust": "N",
+    "mean_power": "W",
+    "efficiency": "",
+    "strouhal": "",
+    "reduced_frequency": "",
+}
+
+
+@dataclass(frozen=True)
+class DecisionParameter:
+    """A free scalar of the problem file, ``{min, max, guess}``."""
+
+    path: str
+    #: position in the model parameter vector p
+    index: int
+    lower: float
+    upper: float
+    guess: float
+    #: p = scale * u
+    scale: float
+
+
+@dataclass
+class PeriodicNLP:
+    """The NLP of one problem, built once and solved any number of times."""
+
+    problem: Problem
+    model: WingModel
+    transcription: Transcription
+    decisions: tuple[DecisionParameter, ...]
+    #: all unknowns (scaled)
+    v: ca.SX
+    #: NLP parameter: the full model parameter vector p
+    p_nlp: ca.SX
+    #: p as an expression of v and p_nlp
+    p_expr: ca.SX
+    objective: ca.SX
+    constraints: ca.SX
+    lbg: np.ndarray
+    ubg: np.ndarray
+    lbv: np.ndarray
+    ubv: np.ndarray
+    #: physics name of every constraint row
+    constraint_labels: list[str]
+    #: metrics(v, p_nlp) -> one output per metric name
+    metric_function: ca.Function
+    metric_names: tuple[str, ...]
+    _solver_cache: dict = field(default_factory=dict, repr=False)
+
+    @property
+    def decision_offset(self) -> int:
+        """Index of the first free parameter in v."""
+        return self.transcription.layout.size
+
+    def unscale_decisions(self, v_value: np.ndarray) -> dict[str, float]:
+        """Free parameters (physical units) by dotted path."""
+        u = np.asarray(v_value).ravel()[self.decision_offset :]
+        return {d.path: float(d.scale * u[i]) for i, d in enumerate(self.decisions)}
+
+    def full_parameters(self, v_value: np.ndarray, p_value: np.ndarray) -> np.ndarray:
+        """The model parameter vector at a solution (free entries from v)."""
+        p = np.array(p_value, dtype=float)
+        for path, value in self.unscale_decisions(v_value).items():
+            p[PARAMETER_NAMES.index(path)] = value
+        return p
+
+    def metrics(self, v_value: np.ndarray, p_value: np.ndarray) -> dict[str, float]:
+        """Metric values at a point."""
+        values = self.metric_function(v_value, p_value)
+        return {name: float(values[i]) for i, name in enumerate(self.metric_names)}
+
+    def initial_v(self, w_value: np.ndarray) -> np.ndarray:
+        """Unknowns from collocation values and the free parameters at their guesses."""
+        u = [d.guess / d.scale for d in self.decisions]
+        return np.concatenate([np.asarray(w_value).ravel(), u])
+
+
+def quadrature_scale(problem: Problem) -> np.ndarray:
+    """Reference magnitudes of the averaged quantities: 1/2 rho V^2 c b (N) and times V (W)."""
+    rho, speed = problem.value("aero.air_density"), problem.value("aero.airspeed")
+    force = max(0.5 * rho * speed**2 * problem.wing.chord * problem.wing.semi_span, 1e-3)
+    scales = {"lift": force, "thrust": force, "drag": force}
+    return np.array([scales.get(name, force * speed) for name in QUADRATURE_NAMES])
+
+
+def decision_parameters(problem: Problem) -> tuple[DecisionParameter, ...]:
+    """The problem's free scalars with their scaling."""
+    decisions = []
+    for path, bounded in problem.free_variables().items():
+        scale = max(abs(bounded.min), abs(bounded.max)) or 1.0
+        decisions.append(
+            DecisionParameter(
+                path=path,
+                index=PARAMETER_NAMES.index(path),
+                lower=bounded.min,
+                upper=bounded.max,
+                guess=bounded.guess,
+                scale=scale,
+            )
+        )
+    return tuple(decisions)
+
+
+def build_nlp(
+    problem: Problem,
+    model: WingModel,
+    free: bool = True,
+    metric_scale: dict[str, float] | None = None,
+) -> PeriodicNLP:
+    """The NLP of ``problem``; with ``free=False`` the square periodic-orbit system.
+
+    ``metric_scale`` gives reference magnitudes of the objective and constrained metrics
+    (for example their values at the guess); missing entries default to 1.
+    """
+    decisions = decision_parameters(problem) if free else ()
+    p_nlp = ca.SX.sym("p_model", len(PARAMETER_NAMES))
+    u = ca.SX.sym("u", len(decisions))
+    entries = [p_nlp[i] for i in range(len(PARAMETER_NAMES))]
+    for i, decision in enumerate(decisions):
+        entries[decision.index] = decision.scale * u[i]
+    p_expr = ca.vertcat(*entries)
+    period = 1.0 / p_expr[PARAMETER_NAMES.index("kinematics.frequency")]
+    disc = problem.discretization
+    transcription = transcribe(
+        model.ode,
+        p_expr,
+        period,
+        disc.intervals,
+        disc.degree,
+        disc.scheme,
+        model.state_scale,
+        quadrature_scale(problem),
+    )
+    metrics = orbit_metrics(
+        transcription.averages,
+        p_expr,
+        problem.power_model,
+        model.semi_span,
+        model.chord,
+        model.plunge_shape,
+    )
+    v = ca.vertcat(transcription.w, u)
+    scale = metric_scale or {}
+    if free and problem.objective is not None:
+        sign = -1.0 if problem.objective.sense == "maximize" else 1.0
+        metric = problem.objective.metric
+        objective = sign * metrics[metric] / _reference(scale, metric)
+    else:
+        objective = ca.SX(0)
+
+    rows = [transcription.residuals]
+    lbg = [np.zeros(transcription.residuals.numel())]
+    ubg = [np.zeros(transcription.residuals.numel())]
+    labels = residual_labels(model, transcription)
+    if free:
+        for metric, bound in problem.constraints:
+            ref = _reference(scale, metric)
+            lower, upper = _bound_interval(bound)
+            rows.append(metrics[metric] / ref)
+            lbg.append(np.array([lower / ref]))
+            ubg.append(np.array([upper / ref]))
+            labels.append(constraint_label(metric, bound))
+    n_w = transcription.layout.size
+    lbv = np.concatenate([np.full(n_w, -np.inf), [d.lower / d.scale for d in decisions]])
+    ubv = np.concatenate([np.full(n_w, np.inf), [d.upper / d.scale for d in decisions]])
+    names = tuple(metrics)
+    metric_function = ca.Function(
+        "metrics", [v, p_nlp], [metrics[name] for name in names], ["v", "p"], list(names)
+    )
+    return PeriodicNLP(
+        problem=problem,
+        model=model,
+        transcription=transcription,
+        decisions=decisions,
+        v=v,
+        p_nlp=p_nlp,
+        p_expr=p_expr,
+        objective=objective,
+        constraints=ca.vertcat(*rows),
+        lbg=np.concatenate(lbg),
+        ubg=np.concatenate(ubg),
+        lbv=lbv,
+        ubv=ubv,
+        constraint_labels=labels,
+        metric_function=metric_function,
+        metric_names=names,
+    )
+
+
+def _reference(scale: dict[str, float], metric: str) -> float:
+    value = abs(scale.get(metric, 1.0))
+    return value if value > 1e-8 else 1.0
+
+
+def _bound_interval(bound: Bound) -> tuple[float, float]:
+    if bound.equal is not None:
+        return bound.equal, bound.equal
+    lower = -np.inf if bound.min is None else bound.min
+    upper = np.inf if bound.max is None else bound.max
+    return lower, upper
+
+
+def constraint_label(metric: str, bound: Bound) -> str:
+    """``"mean_lift >= 0.5 N"`` and the like."""
+    unit = METRIC_UNITS.get(metric, "")
+    unit = f" {unit}" if unit else ""
+    if bound.equal is not None:
+        return f"{metric} = {bound.equal:g}{unit}"
+    parts = []
+    if bound.min is not None:
+        parts.append(f"{metric} >= {bound.min:g}{unit}")
+    if bound.max is not None:
+        parts.append(f"{metric} <= {bound.max:g}{unit}")
+    return " and ".join(parts)
+
+
+def residual_labels(model: WingModel, transcription: Transcription) -> list[str]:
+    """Physics names of the collocation residual rows, in their order."""
+    layout = transcription.layout
+    labels: list[str] = []
+    for k in range(layout.intervals):
+        for j in range(layout.degree):
+            labels += [f"collocation defect, interval {k + 1}, {name}" for name in model.state_names]
+        if layout.state_count:
+            if k == layout.intervals - 1:
+                labels += [f"periodicity of {name}" for name in model.state_names]
+            else:
+                labels += [f"continuity, interval {k + 1}, {name}" for name in model.state_names]
+        labels += [f"cycle average of {name}, interval {k + 1}" for name in QUADRATURE_NAMES]
+    return labels

@@ -1,0 +1,197 @@
+"""Running IPOPT on a :class:`PeriodicNLP` and verifying what it returns.
+
+- ``run_ipopt``: one solve (IPOPT's C-level output sent to stderr, so ``--json`` keeps stdout
+  clean), its status mapped to flapocp's ``status`` / ``success``, and the rows of the
+  constraints that are violated at the returned point named in physics terms.
+- ``resimulate``: an independent check of an orbit — CVODES integrates one period from
+  ``x(0)`` at tight tolerances; the periodicity defect and the quadrature averages it returns
+  are compared with the collocation's.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import sys
+import time
+from dataclasses import dataclass
+from typing import Iterator
+
+import casadi as ca
+import numpy as np
+
+from flapocp.model.dynamics import PARAMETER_NAMES
+from flapocp.ocp.problem import PeriodicNLP
+
+#: IPOPT return status -> flapocp status
+STATUS_NAMES = {
+    "Solve_Succeeded": "optimal",
+    "Solved_To_Acceptable_Level": "acceptable",
+    "Feasible_Point_Found": "feasible",
+    "Infeasible_Problem_Detected": "infeasible",
+    "Maximum_Iterations_Exceeded": "max_iter",
+    "Maximum_CpuTime_Exceeded": "max_time",
+    "Maximum_WallTime_Exceeded": "max_time",
+    "Restoration_Failed": "restoration_failed",
+    "Search_Direction_Becomes_Too_Small": "step_too_small",
+    "Diverging_Iterates": "diverging",
+    "Invalid_Number_Detected": "nan_in_evaluation",
+    "Error_In_Step_Computation": "step_failed",
+    "User_Requested_Stop": "stopped",
+}
+SUCCESS_STATUSES = ("optimal", "acceptable", "feasible")
+
+#: Defaults under the problem file's ``solver.ipopt`` options.
+DEFAULT_IPOPT_OPTIONS = {
+    "tol": 1e-8,
+    "max_iter": 500,
+    "print_level": 0,
+    "sb": "yes",
+}
+#: Relative/absolute tolerance of the CVODES re-simulation.
+RESIMULATION_TOLERANCE = 1e-11
+#: A constraint row counts as violated above this (scaled residual).
+VIOLATION_THRESHOLD = 1e-6
+
+
+@dataclass(frozen=True)
+class IpoptOutcome:
+    """What one IPOPT run returned."""
+
+    v: np.ndarray
+    lam_g: np.ndarray
+    lam_x: np.ndarray
+    return_status: str
+    status: str
+    success: bool
+    iterations: int
+    wall_time_s: float
+    objective: float
+    #: physics names and scaled residuals of the worst violated rows, worst first
+    violations: tuple[tuple[str, float], ...]
+
+
+@contextlib.contextmanager
+def stdout_to_stderr() -> Iterator[None]:
+    """Send file descriptor 1 to 2 for the duration (IPOPT and CVODES print from C)."""
+    sys.stdout.flush()
+    try:
+        saved = os.dup(1)
+    except OSError:  # no real stdout (e.g. captured by a test runner): nothing to protect
+        yield
+        return
+    try:
+        os.dup2(2, 1)
+        yield
+    finally:
+        sys.stdout.flush()
+        os.dup2(saved, 1)
+        os.close(saved)
+
+
+def solver_for(nlp: PeriodicNLP, options: dict) -> ca.Function:
+    """The IPOPT Function of ``nlp`` for ``options`` (built once, cached on the NLP)."""
+    key = tuple(sorted(options.items()))
+    if key not in nlp._solver_cache:
+        prob = {"x": nlp.v, "p": nlp.p_nlp, "f": nlp.objective, "g": nlp.constraints}
+        opts = {"print_time": False, "ipopt": dict(options)}
+        with stdout_to_stderr():
+            nlp._solver_cache[key] = ca.nlpsol("flapocp", "ipopt", prob, opts)
+    return nlp._solver_cache[key]
+
+
+def ipopt_options(nlp: PeriodicNLP, overrides: dict | None = None) -> dict:
+    """Default options, then the problem file's ``solver.ipopt``, then ``overrides``."""
+    options = dict(DEFAULT_IPOPT_OPTIONS)
+    options.update(dict(nlp.problem.solver.ipopt))
+    options.update(overrides or {})
+    return options
+
+
+def run_ipopt(
+    nlp: PeriodicNLP,
+    v0: np.ndarray,
+    p_value: np.ndarray,
+    lam_g0: np.ndarray | None = None,
+    lam_x0: np.ndarray | None = None,
+    overrides: dict | None = None,
+) -> IpoptOutcome:
+    """Solve ``nlp`` from ``v0`` with model parameters ``p_value``."""
+    options = ipopt_options(nlp, overrides)
+    if lam_g0 is not None:
+        options.setdefault("warm_start_init_point", "yes")
+    solver = solver_for(nlp, options)
+    args = dict(x0=v0, p=p_value, lbx=nlp.lbv, ubx=nlp.ubv, lbg=nlp.lbg, ubg=nlp.ubg)
+    if lam_g0 is not None:
+        args["lam_g0"] = lam_g0
+    if lam_x0 is not None:
+        args["lam_x0"] = lam_x0
+    start = time.perf_counter()
+    with stdout_to_stderr():
+        result = solver(**args)
+    wall = time.perf_counter() - start
+    stats = solver.stats()
+    return_status = str(stats.get("return_status", "unknown"))
+    status = STATUS_NAMES.get(return_status, "error")
+    v = np.array(result["x"]).ravel()
+    g = np.array(result["g"]).ravel()
+    return IpoptOutcome(
+        v=v,
+        lam_g=np.array(result["lam_g"]).ravel(),
+        lam_x=np.array(result["lam_x"]).ravel(),
+        return_status=return_status,
+        status=status,
+        success=status in SUCCESS_STATUSES,
+        iterations=int(stats.get("iter_count", 0)),
+        wall_time_s=wall,
+        objective=float(result["f"]),
+        violations=violated_rows(nlp, g),
+    )
+
+
+def violated_rows(nlp: PeriodicNLP, g: np.ndarray, most: int = 5) -> tuple[tuple[str, float], ...]:
+    """The ``most`` worst violated constraint rows with their (scaled) violation."""
+    with np.errstate(invalid="ignore"):
+        excess = np.maximum(nlp.lbg - g, g - nlp.ubg)
+    excess = np.where(np.isnan(excess), np.inf, excess)
+    order = np.argsort(-excess)
+    rows = [(nlp.constraint_labels[i], float(excess[i])) for i in order[:most] if excess[i] > VIOLATION_THRESHOLD]
+    return tuple(rows)
+
+
+@dataclass(frozen=True)
+class Resimulation:
+    """Independent CVODES re-simulation of an orbit over one period."""
+
+    #: max_i |x_i(1) - x_i(0)| / max_i max_tau |x_i|  (0 when the model has no states)
+    periodicity_defect: float
+    #: cycle averages of the quadrature integrands from CVODES
+    averages: np.ndarray
+
+
+def resimulate(nlp: PeriodicNLP, x0: np.ndarray, p_full: np.ndarray, amplitude: float) -> Resimulation:
+    """Integrate ``dx/dtau = T xdot`` over tau in [0, 1] from ``x0`` with CVODES.
+
+    ``amplitude`` normalises the defect (the largest state magnitude on the orbit).
+    """
+    ode = nlp.model.ode
+    nx = ode.size1_in(0)
+    tau = ca.SX.sym("tau")
+    p = ca.SX.sym("p", p_full.size)
+    period = 1.0 / p[PARAMETER_NAMES.index("kinematics.frequency")]
+    tol = RESIMULATION_TOLERANCE
+    opts = {"abstol": tol, "reltol": tol, "max_num_steps": 200000, "quad_err_con": True}
+    # CVODES needs a state; a rigid quasi-steady wing has none, so integrate a dummy zero state.
+    x = ca.SX.sym("x", max(nx, 1))
+    xdot, quad = ode(x[:nx] if nx else ca.SX(0, 1), p, tau)
+    dxdt = period * xdot if nx else ca.SX.zeros(1)
+    dae = {"x": x, "p": p, "t": tau, "ode": dxdt, "quad": quad}
+    with stdout_to_stderr():
+        integrator = ca.integrator("resimulate", "cvodes", dae, 0.0, 1.0, opts)
+        start = np.asarray(x0, dtype=float) if nx else np.zeros(1)
+        out = integrator(x0=start, p=p_full)
+    xf = np.array(out["xf"]).ravel()
+    defect = 0.0
+    if nx:
+        defect = float(np.max(np.abs(xf - start)) / max(amplitude, 1e-300))
+    return Resimulation(periodicity_defect=defect, averages=np.array(out["qf"]).ravel())

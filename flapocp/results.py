@@ -1,0 +1,119 @@
+"""Results: the :class:`Solution` record, its JSON/CSV forms and atomic file output.
+
+``Solution.to_json()`` is the document of DESIGN.md §5 (``solve --json`` / ``solution.json``;
+``evaluate`` omits ``objective`` and ``variables``). Files are written atomically: to a
+temporary file in the same folder, then renamed, so a killed run never leaves half a file.
+No CasADi here.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import csv
+import io
+import json
+import math
+import os
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+
+@dataclass
+class Solution:
+    """Everything one evaluate or solve produced."""
+
+    problem: str
+    #: flapocp status ("optimal", "infeasible", ...), see ``ocp.solve.STATUS_NAMES``
+    status: str
+    success: bool
+    metrics: dict[str, float]
+    #: decision variables at the solution (empty for evaluate)
+    variables: dict[str, float]
+    #: {"metric", "sense", "value"} or None (evaluate)
+    objective: dict[str, Any] | None
+    stability: dict[str, Any]
+    verification: dict[str, float]
+    #: {"return_status", "iterations", "wall_time_s"}
+    solver: dict[str, Any]
+    meta: dict[str, str]
+    #: column name -> values over one cycle (tau, states, root angles, loads, power, ...)
+    trajectories: dict[str, list[float]] = field(default_factory=dict)
+    #: physics names of violated constraints when the solve failed
+    violations: list[str] = field(default_factory=list)
+    #: primal and dual values for ``--warm-start`` (written to solution.json only)
+    warm_start: dict[str, Any] = field(default_factory=dict)
+
+    def to_json(self, include_warm_start: bool = False) -> dict[str, Any]:
+        """The DESIGN.md §5 document."""
+        doc: dict[str, Any] = {"problem": self.problem, "status": self.status, "success": self.success}
+        if self.objective is not None:
+            doc["objective"] = self.objective
+            doc["variables"] = self.variables
+        doc["metrics"] = self.metrics
+        doc["stability"] = self.stability
+        doc["verification"] = self.verification
+        doc["solver"] = self.solver
+        if self.violations:
+            doc["violations"] = self.violations
+        doc["meta"] = self.meta
+        if include_warm_start and self.warm_start:
+            doc["warm_start"] = self.warm_start
+        return _finite(doc)
+
+
+def _finite(value: Any) -> Any:
+    """JSON-safe copy: NaN and infinities become None (JSON has no such numbers)."""
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: _finite(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_finite(v) for v in value]
+    return value
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` through a temporary file and a rename."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    handle, temp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(handle, "w", encoding="utf-8", newline="") as stream:
+            stream.write(text)
+        os.replace(temp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(temp)
+        raise
+
+
+def csv_text(columns: dict[str, list[float]]) -> str:
+    """Columns of equal length as CSV text with a header row."""
+    names = list(columns)
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(names)
+    for row in zip(*(columns[name] for name in names)):
+        writer.writerow([f"{value:.12g}" if isinstance(value, float) else value for value in row])
+    return buffer.getvalue()
+
+
+def write_solution(solution: Solution, out_dir: Path) -> list[Path]:
+    """``solution.json`` and ``trajectories.csv`` in ``out_dir``; returns the paths."""
+    out_dir = Path(out_dir)
+    json_path = out_dir / "solution.json"
+    atomic_write_text(json_path, json.dumps(solution.to_json(include_warm_start=True), indent=2) + "\n")
+    paths = [json_path]
+    if solution.trajectories:
+        csv_path = out_dir / "trajectories.csv"
+        atomic_write_text(csv_path, csv_text(solution.trajectories))
+        paths.append(csv_path)
+    return paths
+
+
+def read_solution(path: Path) -> dict[str, Any]:
+    """A solution.json as a dict."""
+    with open(path, encoding="utf-8") as stream:
+        return json.load(stream)

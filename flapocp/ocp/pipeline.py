@@ -57,6 +57,14 @@ def solve_orbit(orbit_nlp: PeriodicNLP, p_full: np.ndarray, w0: np.ndarray | Non
     return Orbit(nlp=orbit_nlp, p_full=p_full, outcome=outcome)
 
 
+def orbit_state_scale(x_colloc: np.ndarray, nominal: np.ndarray) -> np.ndarray:
+    """Each state's largest magnitude on an orbit, floored at 1 % of the nominal scale."""
+    if not x_colloc.size:
+        return nominal
+    peak = np.max(np.abs(x_colloc.reshape(-1, x_colloc.shape[-1])), axis=0)
+    return np.maximum(peak, 0.01 * nominal)
+
+
 def metric_scale(metrics: dict[str, float], problem: Problem) -> dict[str, float]:
     """Reference magnitudes: the guess's value, floored by the physical scale."""
     scales = quadrature_scale(problem)
@@ -86,8 +94,17 @@ def solve(problem: Problem, warm_start: dict | None = None) -> Solution:
     p_full = model.parameter_values(problem)
     guess_orbit = solve_orbit(orbit_nlp, p_full)
     guess_metrics = orbit_nlp.metrics(guess_orbit.outcome.v, p_full)
-    nlp = build_nlp(problem, model, free=True, metric_scale=metric_scale(guess_metrics, problem))
-    v0, lam_g0, lam_x0 = nlp.initial_v(guess_orbit.w), None, None
+    x_start, x_colloc = orbit_nlp.transcription.states(guess_orbit.w)
+    nlp = build_nlp(
+        problem,
+        model,
+        free=True,
+        metric_scale=metric_scale(guess_metrics, problem),
+        state_scale=orbit_state_scale(x_colloc, model.state_scale),
+    )
+    quads = np.array(orbit_nlp.transcription.layout.split(guess_orbit.w)[2]) * orbit_nlp.transcription.quad_scale
+    w0 = nlp.transcription.initial_w(x_start, x_colloc, quads.reshape(len(x_start), -1))
+    v0, lam_g0, lam_x0 = nlp.initial_v(w0), None, None
     if warm_start and len(warm_start.get("v", [])) == nlp.v.numel():
         v0 = np.array(warm_start["v"], dtype=float)
         if len(warm_start.get("lam_g", [])) == nlp.constraints.numel():

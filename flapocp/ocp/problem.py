@@ -134,11 +134,13 @@ def build_nlp(
     model: WingModel,
     free: bool = True,
     metric_scale: dict[str, float] | None = None,
+    state_scale: np.ndarray | None = None,
 ) -> PeriodicNLP:
     """The NLP of ``problem``; with ``free=False`` the square periodic-orbit system.
 
     ``metric_scale`` gives reference magnitudes of the objective and constrained metrics
-    (for example their values at the guess); missing entries default to 1.
+    (for example their values at the guess); missing entries default to 1. ``state_scale``
+    replaces the model's nominal state magnitudes (for example the guess orbit's amplitudes).
     """
     decisions = decision_parameters(problem) if free else ()
     p_nlp = ca.SX.sym("p_model", len(PARAMETER_NAMES))
@@ -156,7 +158,7 @@ def build_nlp(
         disc.intervals,
         disc.degree,
         disc.scheme,
-        model.state_scale,
+        model.state_scale if state_scale is None else state_scale,
         quadrature_scale(problem),
     )
     metrics = orbit_metrics(

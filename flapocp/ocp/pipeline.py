@@ -57,6 +57,34 @@ def solve_orbit(orbit_nlp: PeriodicNLP, p_full: np.ndarray, w0: np.ndarray | Non
     return Orbit(nlp=orbit_nlp, p_full=p_full, outcome=outcome)
 
 
+class OrbitEvaluator:
+    """Periodic orbits and metrics of one problem at many parameter values, built once.
+
+    Used by sweeps and by checks that re-evaluate a solution with perturbed variables.
+    """
+
+    def __init__(self, problem: Problem) -> None:
+        self.problem = problem
+        self.model = build_model(problem)
+        self.nlp = build_nlp(problem, self.model, free=False)
+        self.base = self.model.parameter_values(problem)
+
+    def parameters(self, values: dict[str, float]) -> np.ndarray:
+        """The model parameter vector with ``values`` (dotted path -> number) substituted."""
+        p = self.base.copy()
+        for path, value in values.items():
+            p[PARAMETER_NAMES.index(path)] = value
+        return p
+
+    def __call__(self, values: dict[str, float], w0: np.ndarray | None = None) -> tuple[dict[str, float], Orbit]:
+        """Metrics and orbit at ``values``; raises RuntimeError if the orbit does not converge."""
+        p = self.parameters(values)
+        orbit = solve_orbit(self.nlp, p, w0)
+        if not orbit.outcome.success:
+            raise RuntimeError(f"periodic orbit did not converge: {orbit.outcome.return_status}")
+        return self.nlp.metrics(orbit.outcome.v, p), orbit
+
+
 def orbit_state_scale(x_colloc: np.ndarray, nominal: np.ndarray) -> np.ndarray:
     """Each state's largest magnitude on an orbit, floored at 1 % of the nominal scale."""
     if not x_colloc.size:

@@ -1,0 +1,293 @@
+"""Floquet stability of a periodic orbit: monodromy matrix, multipliers, mode labels.
+
+The orbit ``x(tau)``, ``tau = f t in [0, 1)``, of ``dx/dt = xdot(x, p, tau)`` is stable when the
+eigenvalues (Floquet multipliers) of its monodromy matrix ``Phi = dx(1)/dx(0)`` lie inside the
+unit circle; ``spectral_radius`` is their largest modulus (DESIGN.md §2 "Stability"). Two
+independent computations:
+
+``monodromy_from_collocation`` (method a, the reported value)
+    The derivative of the collocation's own one-period map. On interval ``k`` the collocation
+    equations ``G_k(X_k, Xc_k) = 0`` (``G_kj = sum_r C[r,j] x_kr - h T xdot(x_kj, p, tau_kj)``)
+    define ``Xc_k`` implicitly; by the implicit-function theorem
+    ``dXc_k/dX_k = -(dG/dXc)^{-1} dG/dX_k`` and, with the continuity map
+    ``X_{k+1} = sum_r D_r x_kr``, ``A_k = D_0 I + sum_j D_j dXc_kj/dX_k``;
+    ``Phi = A_{N-1} ... A_0``. This is exactly Radau IIA / Gauss collocation applied to the
+    variational equations (same order, ``2d - 1`` / ``2d``), it needs no integration and no
+    new unknowns, and it is the quantity the NLP constraint of phase 2 bounds. Only
+    ``dG/dXc`` carries model information (``dG/dX_k = C[0, :] (x) I`` is constant), so one
+    CasADi Function per *interval* returns the dense ``dG/dXc`` block; mapped over the ``N``
+    intervals it is called once per evaluation (arguments: unscaled states, ``p``, ``T``), the
+    ``N`` small solves and the product are numpy. Work is done in physical units, so
+    ``Phi`` is physical whatever ``state_scale`` the transcription used. Functions are cached
+    per (ode, grid), so calling this after every solve costs well under a millisecond per
+    interval.
+
+``monodromy_from_cvodes`` (method b, ``spectral_radius_check``)
+    CVODES (BDF, dense Newton) integrates the augmented state ``[x; vec(Phi)]`` with
+    ``dPhi/dtau = T J(x, tau) Phi``, ``Phi(0) = I``, from ``x0`` over one period at
+    ``rtol = atol = 1e-10``. Chosen over CasADi's forward sensitivities (the Jacobian of an
+    integrator Function) because the variational equations are then ordinary states under
+    CVODES' own error control (no ``fsens_err_con`` subtleties), the check shares no
+    derivative machinery with method (a), and nothing depends on how CasADi propagates
+    sensitivities through an integrator. ``Phi`` is integrated in scaled form
+    ``S^-1 Phi S`` (``S = diag(state_scale)``) so one absolute tolerance suits amplitudes and
+    rates whose physical magnitudes differ by ``omega``. Cost: ``nx + nx^2`` states.
+
+``floquet_summary`` turns both into the DESIGN.md §5 ``stability`` block. Each multiplier is
+labelled with the mode it mostly belongs to by *participation factors*
+``p_i = |v_i w_i|`` (``v`` right, ``w`` left eigenvector, ``w^T v = 1``) summed over the states
+of one mode (amplitude and rate: "bending 1", "torsion 2", every aerodynamic lag state
+"aero lag"). Unlike raw eigenvector entries they do not depend on the units of the states.
+A model with no states (rigid wing, quasi-steady air) has an empty monodromy matrix: there is
+nothing to perturb, the orbit is trivially stable, and the block reports
+``spectral_radius = spectral_radius_check = 0.0`` with empty lists.
+"""
+
+from __future__ import annotations
+
+import re
+from typing import Protocol, Sequence
+
+import casadi as ca
+import numpy as np
+
+from flapocp.ocp.collocation import CollocationScheme, Layout
+from flapocp.ocp.solve import stdout_to_stderr
+
+#: CVODES tolerance of the variational-equation integration (relative and absolute).
+CVODES_TOLERANCE = 1e-10
+
+_CACHE_SIZE = 16
+_interval_cache: dict[tuple, tuple[ca.Function, ca.Function]] = {}
+_cvodes_cache: dict[tuple, tuple[ca.Function, ca.Function]] = {}
+
+
+class CollocationGrid(Protocol):
+    """What method (a) needs of a transcription (a :class:`Transcription` has it all)."""
+
+    layout: Layout
+    scheme: CollocationScheme
+    state_scale: np.ndarray
+
+
+def _remember(cache: dict, key: tuple, value: tuple) -> tuple:
+    if len(cache) >= _CACHE_SIZE:
+        cache.pop(next(iter(cache)))
+    cache[key] = value
+    return value
+
+
+def interval_jacobian(ode: ca.Function, scheme: CollocationScheme, intervals: int) -> ca.Function:
+    """``dG/dXc`` of one interval's collocation equations, mapped over ``intervals``.
+
+    Parameters
+    ----------
+    ode : casadi.Function
+        ``(x, p, tau) -> (xdot, ...)`` with ``xdot`` per second.
+    scheme : CollocationScheme
+        Collocation coefficients (``derivative``, ``points``).
+    intervals : int
+        Number of uniform intervals ``N`` (step ``h = 1 / N``).
+
+    Returns
+    -------
+    casadi.Function
+        ``(Xc (nx, N d), p, T) -> dG/dXc (n d, N n d)``, physical units, the blocks of the
+        intervals side by side.
+    """
+    key = ("interval", id(ode), intervals, scheme.points.tobytes(), scheme.derivative.tobytes())
+    if key in _interval_cache:
+        return _interval_cache[key][1]
+    nx, d = ode.size1_in(0), scheme.points.size
+    h = 1.0 / intervals
+    xc = ca.SX.sym("xc", nx, d)
+    p = ca.SX.sym("p", ode.size1_in(1))
+    period, tau0 = ca.SX.sym("T"), ca.SX.sym("tau0")
+    rows = []
+    for j in range(d):
+        slope = sum(scheme.derivative[r + 1, j] * xc[:, r] for r in range(d))
+        rows.append(slope - h * period * ode(xc[:, j], p, tau0 + h * scheme.points[j])[0])
+    residual, unknowns = ca.vertcat(*rows), ca.vec(xc)
+    one = ca.Function("collocation_jacobian", [xc, p, period, tau0], [ca.densify(ca.jacobian(residual, unknowns))])
+    mapped = one.map(intervals)
+    xc_all = ca.SX.sym("xc", nx, intervals * d)
+    starts = ca.DM(np.arange(intervals) * h).T
+    out = mapped(xc_all, ca.repmat(p, 1, intervals), ca.repmat(period, 1, intervals), starts)
+    function = ca.Function("collocation_jacobians", [xc_all, p, period], [out], ["xc", "p", "T"], ["dG_dXc"])
+    return _remember(_interval_cache, key, (ode, function))[1]
+
+
+def monodromy_from_collocation(
+    ode: ca.Function,
+    grid: CollocationGrid,
+    w_value: np.ndarray,
+    p_value: np.ndarray,
+    period: float,
+) -> np.ndarray:
+    """Monodromy matrix of the collocation's one-period map (module docstring, method a).
+
+    Parameters
+    ----------
+    ode : casadi.Function
+        ``(x, p, tau) -> (xdot, ...)``, the Function the grid was transcribed from.
+    grid : Transcription
+        Any object with ``layout``, ``scheme`` and ``state_scale`` (``collocation.Transcription``).
+    w_value : numpy.ndarray
+        Scaled collocation unknowns at the orbit (extra trailing entries, e.g. free parameters
+        of an NLP's ``v``, are ignored).
+    p_value : numpy.ndarray
+        Full parameter vector of ``ode``.
+    period : float
+        Period ``T`` in seconds (``1 / p[frequency]`` for the wing).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``Phi`` (nx, nx), physical units: ``Phi[i, j] = d x_i(T) / d x_j(0)``.
+    """
+    layout, scheme = grid.layout, grid.scheme
+    n, d, nx = layout.intervals, layout.degree, layout.state_count
+    if nx == 0:
+        return np.zeros((0, 0))
+    w = np.asarray(w_value, dtype=float).ravel()[: layout.size]
+    xc = np.array(layout.split(w)[1], dtype=float).reshape(n * d, nx) * grid.state_scale
+    jacobians = interval_jacobian(ode, scheme, n)
+    m = nx * d
+    blocks = np.array(jacobians(xc.T, np.asarray(p_value, dtype=float), float(period)))
+    blocks = blocks.reshape(m, n, m).transpose(1, 0, 2)
+    # dG/dX_k: block j is C[0, j] I; the implicit-function theorem gives dXc_k/dX_k
+    d_start = np.kron(scheme.derivative[0][:, None], np.eye(nx))
+    sens = -np.linalg.solve(blocks, np.broadcast_to(d_start, (n, m, nx)))
+    steps = scheme.continuity[0] * np.eye(nx) + np.einsum("j,kjab->kab", scheme.continuity[1:], sens.reshape(n, d, nx, nx))
+    phi = np.eye(nx)
+    for step in steps:
+        phi = step @ phi
+    return phi
+
+
+def _cvodes_variational(ode: ca.Function) -> ca.Function:
+    """CVODES integrator of ``[x; vec(S^-1 Phi S)]`` over tau in [0, 1], parameters [p; S; T]."""
+    key = ("cvodes", id(ode))
+    if key in _cvodes_cache:
+        return _cvodes_cache[key][1]
+    nx, npar = ode.size1_in(0), ode.size1_in(1)
+    x, tau = ca.SX.sym("x", nx), ca.SX.sym("tau")
+    phi = ca.SX.sym("phi", nx, nx)
+    p, scale, period = ca.SX.sym("p", npar), ca.SX.sym("s", nx), ca.SX.sym("T")
+    xdot = ode(x, p, tau)[0]
+    jac = ca.jacobian(xdot, x)
+    scaled_jac = ca.diag(1.0 / scale) @ jac @ ca.diag(scale)
+    dae = {
+        "x": ca.vertcat(x, ca.vec(phi)),
+        "p": ca.vertcat(p, scale, period),
+        "t": tau,
+        "ode": period * ca.vertcat(xdot, ca.vec(scaled_jac @ phi)),
+    }
+    opts = {"abstol": CVODES_TOLERANCE, "reltol": CVODES_TOLERANCE, "max_num_steps": 500000}
+    with stdout_to_stderr():
+        integrator = ca.integrator("variational", "cvodes", dae, 0.0, 1.0, opts)
+    return _remember(_cvodes_cache, key, (ode, integrator))[1]
+
+
+def monodromy_from_cvodes(
+    ode: ca.Function,
+    x0: np.ndarray,
+    p_value: np.ndarray,
+    period: float,
+    state_scale: np.ndarray | None = None,
+) -> np.ndarray:
+    """Monodromy matrix by CVODES integration of the variational equations (method b).
+
+    Parameters
+    ----------
+    ode : casadi.Function
+        ``(x, p, tau) -> (xdot, ...)`` with ``xdot`` per second.
+    x0 : numpy.ndarray
+        Orbit state at ``tau = 0`` (physical units).
+    p_value : numpy.ndarray
+        Full parameter vector of ``ode``.
+    period : float
+        Period ``T`` in seconds.
+    state_scale : numpy.ndarray, optional
+        Nominal state magnitudes; ``Phi`` is integrated as ``S^-1 Phi S`` so that one absolute
+        tolerance fits every entry. Default: ones.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``Phi`` (nx, nx), physical units.
+    """
+    nx = ode.size1_in(0)
+    if nx == 0:
+        return np.zeros((0, 0))
+    scale = np.ones(nx) if state_scale is None else np.asarray(state_scale, dtype=float)
+    integrator = _cvodes_variational(ode)
+    start = np.concatenate([np.asarray(x0, dtype=float).ravel(), np.eye(nx).ravel(order="F")])
+    params = np.concatenate([np.asarray(p_value, dtype=float).ravel(), scale, [float(period)]])
+    with stdout_to_stderr():
+        out = integrator(x0=start, p=params)
+    phi_hat = np.array(out["xf"]).ravel()[nx:].reshape(nx, nx, order="F")
+    return scale[:, None] * phi_hat / scale[None, :]
+
+
+def mode_label(state_name: str) -> str:
+    """Mode a state belongs to: "bending mode 2 rate" -> "bending 2", "aero lag 1, strip 3" ->
+    "aero lag"; any other name without its " rate" suffix."""
+    base = state_name[: -len(" rate")] if state_name.endswith(" rate") else state_name
+    match = re.fullmatch(r"(bending|torsion) mode (\d+)", base)
+    if match:
+        return f"{match.group(1)} {match.group(2)}"
+    if base.startswith("aero lag"):
+        return "aero lag"
+    return base
+
+
+def floquet_multipliers(phi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Multipliers sorted by modulus (descending; +imag first in a pair) and participation
+    factors ``|v_i w_i|`` (nx, nx): column ``k`` belongs to multiplier ``k``."""
+    values, right = np.linalg.eig(phi)
+    order = sorted(range(values.size), key=lambda i: (-abs(values[i]), -values[i].imag, -values[i].real))
+    values, right = values[order], right[:, order]
+    left = np.linalg.inv(right)  # rows: left eigenvectors with w_k^T v_k = 1
+    return values, np.abs(right * left.T)
+
+
+def floquet_summary(
+    phi_coll: np.ndarray,
+    phi_cvodes: np.ndarray | None,
+    state_names: Sequence[str],
+) -> dict:
+    """The DESIGN.md §5 ``stability`` block.
+
+    Parameters
+    ----------
+    phi_coll : numpy.ndarray
+        Monodromy from the collocation (method a): spectral radius, multipliers and labels.
+    phi_cvodes : numpy.ndarray or None
+        Monodromy from CVODES (method b): ``spectral_radius_check`` (``None`` if not computed).
+    state_names : sequence of str
+        Names of the states (for the mode labels).
+
+    Returns
+    -------
+    dict
+        ``{"spectral_radius", "spectral_radius_check", "multipliers": [[re, im], ...],
+        "multiplier_modes": [label, ...]}``; 0.0 and empty lists for a model with no states.
+    """
+    phi_coll = np.asarray(phi_coll, dtype=float)
+    if phi_coll.size == 0:
+        return {"spectral_radius": 0.0, "spectral_radius_check": 0.0, "multipliers": [], "multiplier_modes": []}
+    values, participation = floquet_multipliers(phi_coll)
+    labels = [mode_label(name) for name in state_names]
+    modes = list(dict.fromkeys(labels))
+    member = np.array([[label == mode for label in labels] for mode in modes], dtype=float)
+    owner = np.argmax(member @ participation, axis=0)
+    check = None
+    if phi_cvodes is not None:
+        check = float(np.max(np.abs(np.linalg.eigvals(np.asarray(phi_cvodes, dtype=float)))))
+    return {
+        "spectral_radius": float(np.abs(values[0])),
+        "spectral_radius_check": check,
+        "multipliers": [[float(v.real), float(v.imag)] for v in values],
+        "multiplier_modes": [modes[i] for i in owner],
+    }

@@ -81,9 +81,15 @@ class PeriodicNLP:
         return self.transcription.layout.size
 
     def unscale_decisions(self, v_value: np.ndarray) -> dict[str, float]:
-        """Free parameters (physical units) by dotted path."""
+        """Free parameters (physical units) by dotted path, clipped to their bounds.
+
+        IPOPT may return a variable a hair (~1e-9) outside a bound; the clip keeps reported
+        values inside the problem file's range.
+        """
         u = np.asarray(v_value).ravel()[self.decision_offset :]
-        return {d.path: float(d.scale * u[i]) for i, d in enumerate(self.decisions)}
+        return {
+            d.path: float(np.clip(d.scale * u[i], d.lower, d.upper)) for i, d in enumerate(self.decisions)
+        }
 
     def full_parameters(self, v_value: np.ndarray, p_value: np.ndarray) -> np.ndarray:
         """The model parameter vector at a solution (free entries from v)."""

@@ -48,6 +48,14 @@ DEFAULT_IPOPT_OPTIONS = {
     "print_level": 0,
     "sb": "yes",
 }
+#: IPOPT options for a warm start from a previous primal-dual solution.
+WARM_START_OPTIONS = {
+    "warm_start_init_point": "yes",
+    "warm_start_bound_push": 1e-9,
+    "warm_start_slack_bound_push": 1e-9,
+    "warm_start_mult_bound_push": 1e-9,
+    "mu_init": 1e-8,
+}
 #: Relative/absolute tolerance of the CVODES re-simulation.
 RESIMULATION_TOLERANCE = 1e-11
 #: A constraint row counts as violated above this (scaled residual).
@@ -119,7 +127,9 @@ def run_ipopt(
     """Solve ``nlp`` from ``v0`` with model parameters ``p_value``."""
     options = ipopt_options(nlp, overrides)
     if lam_g0 is not None:
-        options.setdefault("warm_start_init_point", "yes")
+        # start at the given primal-dual point: no push off the bounds, a small barrier
+        for key, value in WARM_START_OPTIONS.items():
+            options.setdefault(key, value)
     solver = solver_for(nlp, options)
     args = dict(x0=v0, p=p_value, lbx=nlp.lbv, ubx=nlp.ubv, lbg=nlp.lbg, ubg=nlp.ubg)
     if lam_g0 is not None:

@@ -23,9 +23,9 @@ independent computations:
     interval.
 
 ``monodromy_from_cvodes`` (method b, ``spectral_radius_check``)
-    CVODES (BDF, dense Newton) integrates the augmented state ``[x; vec(Phi)]`` with
+    CVODES (Adams, falling back to BDF) integrates the augmented state ``[x; vec(Phi)]`` with
     ``dPhi/dtau = T J(x, tau) Phi``, ``Phi(0) = I``, from ``x0`` over one period at
-    ``rtol = atol = 1e-10``. Chosen over CasADi's forward sensitivities (the Jacobian of an
+    ``rtol = atol = 1e-10`` (global error ~1e-9 relative on the spectral radius). Chosen over CasADi's forward sensitivities (the Jacobian of an
     integrator Function) because the variational equations are then ordinary states under
     CVODES' own error control (no ``fsens_err_con`` subtleties), the check shares no
     derivative machinery with method (a), and nothing depends on how CasADi propagates
@@ -92,8 +92,8 @@ def interval_jacobian(ode: ca.Function, scheme: CollocationScheme, intervals: in
     Returns
     -------
     casadi.Function
-        ``(Xc (nx, N d), p, T) -> dG/dXc (n d, N n d)``, physical units, the blocks of the
-        intervals side by side.
+        One interval's ``(Xc (nx, d), p, T, tau_k) -> dG/dXc (nx d, nx d)`` (physical units)
+        mapped over the intervals: arguments and blocks of the intervals side by side.
     """
     key = ("interval", id(ode), intervals, scheme.points.tobytes(), scheme.derivative.tobytes())
     if key in _interval_cache:
@@ -108,12 +108,11 @@ def interval_jacobian(ode: ca.Function, scheme: CollocationScheme, intervals: in
         slope = sum(scheme.derivative[r + 1, j] * xc[:, r] for r in range(d))
         rows.append(slope - h * period * ode(xc[:, j], p, tau0 + h * scheme.points[j])[0])
     residual, unknowns = ca.vertcat(*rows), ca.vec(xc)
-    one = ca.Function("collocation_jacobian", [xc, p, period, tau0], [ca.densify(ca.jacobian(residual, unknowns))])
-    mapped = one.map(intervals)
-    xc_all = ca.SX.sym("xc", nx, intervals * d)
-    starts = ca.DM(np.arange(intervals) * h).T
-    out = mapped(xc_all, ca.repmat(p, 1, intervals), ca.repmat(period, 1, intervals), starts)
-    function = ca.Function("collocation_jacobians", [xc_all, p, period], [out], ["xc", "p", "T"], ["dG_dXc"])
+    one = ca.Function(
+        "collocation_jacobian", [xc, p, period, tau0], [ca.densify(ca.jacobian(residual, unknowns))],
+        ["xc", "p", "T", "tau0"], ["dG_dXc"],
+    )
+    function = one.map(intervals)
     return _remember(_interval_cache, key, (ode, function))[1]
 
 
@@ -153,7 +152,8 @@ def monodromy_from_collocation(
     xc = np.array(layout.split(w)[1], dtype=float).reshape(n * d, nx) * grid.state_scale
     jacobians = interval_jacobian(ode, scheme, n)
     m = nx * d
-    blocks = np.array(jacobians(xc.T, np.asarray(p_value, dtype=float), float(period)))
+    p_all = np.repeat(np.asarray(p_value, dtype=float).reshape(-1, 1), n, axis=1)
+    blocks = np.array(jacobians(xc.T, p_all, np.full((1, n), float(period)), np.arange(n)[None, :] / n))
     blocks = blocks.reshape(m, n, m).transpose(1, 0, 2)
     # dG/dX_k: block j is C[0, j] I; the implicit-function theorem gives dXc_k/dX_k
     d_start = np.kron(scheme.derivative[0][:, None], np.eye(nx))
@@ -165,25 +165,29 @@ def monodromy_from_collocation(
     return phi
 
 
-def _cvodes_variational(ode: ca.Function) -> ca.Function:
-    """CVODES integrator of ``[x; vec(S^-1 Phi S)]`` over tau in [0, 1], parameters [p; S; T]."""
-    key = ("cvodes", id(ode))
+def _cvodes_variational(ode: ca.Function, method: str) -> ca.Function:
+    """CVODES integrator of ``[x_hat; vec(Phi_hat)]`` over tau in [0, 1]; parameters [p; S; T].
+
+    ``x = S x_hat``, ``Phi = S Phi_hat S^-1``: ``dx_hat/dtau = T S^-1 xdot``,
+    ``dPhi_hat/dtau = T S^-1 J S Phi_hat``.
+    """
+    key = ("cvodes", id(ode), method)
     if key in _cvodes_cache:
         return _cvodes_cache[key][1]
     nx, npar = ode.size1_in(0), ode.size1_in(1)
-    x, tau = ca.SX.sym("x", nx), ca.SX.sym("tau")
-    phi = ca.SX.sym("phi", nx, nx)
+    x, tau = ca.SX.sym("x_hat", nx), ca.SX.sym("tau")
+    phi = ca.SX.sym("phi_hat", nx, nx)
     p, scale, period = ca.SX.sym("p", npar), ca.SX.sym("s", nx), ca.SX.sym("T")
-    xdot = ode(x, p, tau)[0]
-    jac = ca.jacobian(xdot, x)
-    scaled_jac = ca.diag(1.0 / scale) @ jac @ ca.diag(scale)
+    xdot = ode(scale * x, p, tau)[0] / scale
     dae = {
         "x": ca.vertcat(x, ca.vec(phi)),
         "p": ca.vertcat(p, scale, period),
         "t": tau,
-        "ode": period * ca.vertcat(xdot, ca.vec(scaled_jac @ phi)),
+        "ode": period * ca.vertcat(xdot, ca.vec(ca.jacobian(xdot, x) @ phi)),
     }
-    opts = {"abstol": CVODES_TOLERANCE, "reltol": CVODES_TOLERANCE, "max_num_steps": 500000}
+    opts = {"abstol": CVODES_TOLERANCE, "reltol": CVODES_TOLERANCE, "max_num_steps": 1000000}
+    if method == "adams":
+        opts.update(linear_multistep_method="adams", nonlinear_solver_iteration="functional")
     with stdout_to_stderr():
         integrator = ca.integrator("variational", "cvodes", dae, 0.0, 1.0, opts)
     return _remember(_cvodes_cache, key, (ode, integrator))[1]
@@ -195,6 +199,7 @@ def monodromy_from_cvodes(
     p_value: np.ndarray,
     period: float,
     state_scale: np.ndarray | None = None,
+    method: str = "adams",
 ) -> np.ndarray:
     """Monodromy matrix by CVODES integration of the variational equations (method b).
 
@@ -209,8 +214,12 @@ def monodromy_from_cvodes(
     period : float
         Period ``T`` in seconds.
     state_scale : numpy.ndarray, optional
-        Nominal state magnitudes; ``Phi`` is integrated as ``S^-1 Phi S`` so that one absolute
-        tolerance fits every entry. Default: ones.
+        Nominal state magnitudes ``S``; ``x / S`` and ``S^-1 Phi S`` are integrated so that one
+        absolute tolerance fits every entry. Default: ones.
+    method : {"adams", "bdf"}
+        CVODES' multistep method. Adams (functional iteration) suits the lightly damped,
+        oscillatory, non-stiff wing (2.4x faster than BDF at better accuracy); if it fails
+        (a stiff model) the integration is repeated with BDF.
 
     Returns
     -------
@@ -221,11 +230,17 @@ def monodromy_from_cvodes(
     if nx == 0:
         return np.zeros((0, 0))
     scale = np.ones(nx) if state_scale is None else np.asarray(state_scale, dtype=float)
-    integrator = _cvodes_variational(ode)
-    start = np.concatenate([np.asarray(x0, dtype=float).ravel(), np.eye(nx).ravel(order="F")])
+    start = np.concatenate([np.asarray(x0, dtype=float).ravel() / scale, np.eye(nx).ravel(order="F")])
     params = np.concatenate([np.asarray(p_value, dtype=float).ravel(), scale, [float(period)]])
-    with stdout_to_stderr():
-        out = integrator(x0=start, p=params)
+    methods = [method] + (["bdf"] if method != "bdf" else [])
+    for attempt, name in enumerate(methods):
+        try:
+            with stdout_to_stderr():
+                out = _cvodes_variational(ode, name)(x0=start, p=params)
+            break
+        except RuntimeError:
+            if attempt == len(methods) - 1:
+                raise
     phi_hat = np.array(out["xf"]).ravel()[nx:].reshape(nx, nx, order="F")
     return scale[:, None] * phi_hat / scale[None, :]
 

@@ -1,0 +1,23 @@
+# Bird-scale rigid wing (see bird_scale_rigid.yaml), steady cruise at V = 6 m/s: the cheapest
+# flapping that carries 0.8 N per wing (a 163 g bird, half its weight per wing) with zero net
+# thrust (the wing's profile drag balanced by its thrust; body drag not modelled).
+name: bird_scale_min_power_cruise
+description: "Rigid bird-scale wing: minimum mean power with lift = 0.8 N per wing and net thrust = 0"
+wing: {semi_span: 0.5, chord: 0.12, pitch_axis: 0.25, mass_axis: 0.5, thickness: 0.008, density: 100.0}
+structure: {model: rigid}
+aero: {model: quasi_steady, air_density: 1.225, airspeed: 6.0, stall_angle: 0.7,
+       lift_slope: 6.283185307179586, cd0: 0.02, cd_max: 1.0, strips: 10}
+kinematics:
+  type: harmonic
+  frequency: {min: 2.0, max: 8.0, guess: 4.0}
+  flap_amplitude: {min: 0.1, max: 0.8, guess: 0.6}
+  pitch_mean: {min: -0.2, max: 0.6, guess: 0.3}
+  pitch_amplitude: {min: 0.0, max: 0.6, guess: 0.1}
+  phase: {min: 0.0, max: 3.14159, guess: 1.5708}
+power_model: net
+objective: {minimize: mean_power}
+constraints:
+  mean_lift: {equal: 0.8}
+  net_thrust: {equal: 0.0}
+discretization: {intervals: 40, degree: 3, scheme: radau}
+solver: {ipopt: {tol: 1.0e-8, max_iter: 500}}

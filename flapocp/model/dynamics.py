@@ -30,6 +30,13 @@ import numpy as np
 from flapocp.model.aero import AeroCoefficients, quasi_steady_loads
 from flapocp.model.kinematics import harmonic_root_motion
 from flapocp.model.section import SectionProperties, section_properties
+from flapocp.model.unsteady import (
+    added_mass_matrix,
+    pitch_axis_position,
+    rational_approximation,
+    unsteady_loads,
+    with_added_mass,
+)
 from flapocp.model.structure import (
     StructuralMatrices,
     gauss_points,
@@ -114,6 +121,8 @@ def elastic_state_names(bending_modes: int, torsion_modes: int) -> tuple[str, ..
 
 def build_model(problem: Problem) -> WingModel:
     """Build the CasADi dynamics of ``problem``'s wing (module docstring)."""
+    if problem.aero.model == "theodorsen":
+        return _build_unsteady_model(problem)
     wing, structure, aero, kin = problem.wing, problem.structure, problem.aero, problem.kinematics
     flexible = structure.model == "flexible"
     plunge_shape = "heave" if kin.type == "heave" else "flap"
@@ -230,3 +239,165 @@ def _state_scale(mats: StructuralMatrices, problem: Problem) -> np.ndarray:
         [np.full(mats.bending_modes, 0.01 * problem.wing.semi_span), np.full(mats.torsion_modes, 0.05)]
     )
     return np.concatenate([amplitude, omega * amplitude])
+
+
+def lag_state_names(strips: int, lag_states: int) -> tuple[str, ...]:
+    """Physics names of the aerodynamic lag states, strip by strip (``aero.model: theodorsen``)."""
+    return tuple(f"strip {s + 1} aero lag {i + 1}" for s in range(strips) for i in range(lag_states))
+
+
+def _build_unsteady_model(problem: Problem) -> WingModel:
+    """``aero.model: theodorsen``: the same structure with the unsteady strip loads of
+    :mod:`flapocp.model.unsteady`.
+
+    States ``x = (q, q_dot, lag)``: the lag states follow the elastic ones, ``aero.lag_states``
+    per strip. The acceleration-proportional (added-mass) part of the aerodynamic loads is the
+    constant matrix ``rho A`` (``unsteady.added_mass_matrix``) and joins the structural mass:
+    ``(M_ee + rho A_ee) q_ddot = Q_e' - C q_dot - K q - (M_eR + rho A_eR) r_R_ddot`` with ``Q'``
+    the loads without it. ``(M_ee + rho A_ee)^-1 = G diag(1 / (1 + rho lambda)) G^T`` from the
+    eigenvalues ``lambda`` of ``L^-1 A_ee L^-T`` (``M_ee = L L^T``, ``G = L^-T V``), exact for
+    a symbolic density. The root loads and the power use the complete loads, as in the
+    quasi-steady model.
+    """
+    wing, structure, aero, kin = problem.wing, problem.structure, problem.aero, problem.kinematics
+    flexible = structure.model == "flexible"
+    plunge_shape = "heave" if kin.type == "heave" else "flap"
+    section = section_properties(wing, structure)
+    mats = structural_matrices(
+        section,
+        wing.semi_span,
+        structure.bending_modes,
+        structure.torsion_modes,
+        structure.damping_ratio,
+        plunge_shape=plunge_shape,
+        flexible=flexible,
+    )
+    n_e = mats.elastic_count
+    y_strip, w_strip = gauss_points(aero.strips, wing.semi_span)
+    shapes = shape_functions(y_strip, wing.semi_span, mats.bending_modes, mats.torsion_modes, plunge_shape)
+    approx = rational_approximation(aero.lag_states)
+    n_lag = approx.states * aero.strips
+    a = pitch_axis_position(wing.pitch_axis)
+
+    p, par = parameter_symbols()
+    tau = ca.SX.sym("tau")
+    x = ca.SX.sym("x", 2 * n_e + n_lag)
+    q, q_rate, lag = x[:n_e], x[n_e : 2 * n_e], x[2 * n_e :]
+
+    plunge_amplitude = par["kinematics.heave_amplitude" if plunge_shape == "heave" else "kinematics.flap_amplitude"]
+    root = harmonic_root_motion(
+        tau,
+        par["kinematics.frequency"],
+        plunge_amplitude,
+        par["kinematics.pitch_mean"],
+        par["kinematics.pitch_amplitude"],
+        par["kinematics.phase"],
+    )
+    coords = ca.vertcat(root.position, q)
+    rates = ca.vertcat(root.velocity, q_rate)
+    plunge_rate = ca.mtimes(shapes.plunge.T, rates)
+    pitch = ca.mtimes(shapes.pitch.T, coords)
+    pitch_rate = ca.mtimes(shapes.pitch.T, rates)
+    rho = par["aero.air_density"]
+    coeffs = AeroCoefficients(
+        air_density=rho,
+        airspeed=par["aero.airspeed"],
+        stall_angle=par["aero.stall_angle"],
+        lift_slope=par["aero.lift_slope"],
+        cd0=par["aero.cd0"],
+        cd_max=par["aero.cd_max"],
+        cm_ac=par["aero.cm_ac"],
+        quarter_chord_offset=(wing.pitch_axis - 0.25) * wing.chord,
+        chord=wing.chord,
+    )
+    partial = unsteady_loads(plunge_rate, pitch, pitch_rate, lag, coeffs, approx, a)
+    generalised_partial = ca.mtimes(shapes.plunge, -partial.normal * w_strip) + ca.mtimes(
+        shapes.pitch, partial.moment * w_strip
+    )
+    added = added_mass_matrix(shapes.plunge, shapes.pitch, w_strip, wing.chord, a)
+
+    mass = mats.mass
+    youngs = par["structure.youngs_modulus"]
+    if n_e:
+        chol_inv = np.linalg.inv(np.linalg.cholesky(mass[2:, 2:]))
+        lam, vectors = np.linalg.eigh(chol_inv @ added[2:, 2:] @ chol_inv.T)
+        g_matrix = chol_inv.T @ vectors
+        elastic_force = (
+            generalised_partial[2:]
+            - ca.sqrt(youngs) * ca.mtimes(mats.damping_per_sqrt_e, q_rate)
+            - youngs * ca.mtimes(mats.stiffness_per_e, q)
+            - ca.mtimes(mass[2:, :2] + rho * added[2:, :2], root.acceleration)
+        )
+        modal = ca.mtimes(g_matrix.T, elastic_force) / (1.0 + rho * ca.DM(lam))
+        q_accel = ca.mtimes(g_matrix, modal)
+        accel = ca.vertcat(root.acceleration, q_accel)
+        xdot = ca.vertcat(q_rate, q_accel, partial.lag_rate)
+    else:
+        accel = root.acceleration
+        xdot = partial.lag_rate
+    loads = with_added_mass(
+        partial,
+        ca.mtimes(shapes.plunge.T, accel),
+        ca.mtimes(shapes.pitch.T, accel),
+        pitch,
+        rho,
+        wing.chord,
+        a,
+    )
+    generalised = generalised_partial - rho * ca.mtimes(added, accel)
+    root_loads = ca.mtimes(mass[:2, :], accel) - generalised[:2]
+    power = ca.dot(root_loads, root.velocity)
+
+    projection = ca.cos(root.position[0]) if plunge_shape == "flap" else 1.0
+    lift = ca.sum1(loads.normal * w_strip) * projection
+    thrust = ca.sum1(loads.thrust * w_strip)
+    drag = ca.sum1(loads.drag_backward * w_strip)
+    eps = (
+        POWER_SMOOTHING * 0.5 * coeffs.air_density * coeffs.airspeed**3 * wing.chord * wing.semi_span
+        + _POWER_SMOOTHING_FLOOR_W
+    )
+    power_abs = ca.sqrt(power**2 + eps**2)
+    quad = ca.vertcat(lift, thrust, drag, power, 0.5 * (power + power_abs), power_abs)
+
+    ode = ca.Function("ode", [x, p, tau], [xdot, quad], ["x", "p", "tau"], ["xdot", "quad"])
+    tip = np.array([wing.semi_span])
+    tip_shapes = shape_functions(tip, wing.semi_span, mats.bending_modes, mats.torsion_modes, plunge_shape)
+    tip_deflection = ca.mtimes(tip_shapes.plunge[2:].T, q) if n_e else ca.SX(1, 1)
+    tip_twist = ca.mtimes(tip_shapes.pitch[2:].T, q) if n_e else ca.SX(1, 1)
+    outputs = ca.Function(
+        "outputs",
+        [x, p, tau],
+        [root.position, root_loads, power, lift, thrust, drag, tip_deflection, tip_twist],
+        ["x", "p", "tau"],
+        ["root_angles", "root_loads", "power", "lift", "thrust", "drag", "tip_deflection", "tip_twist"],
+    )
+    scale = np.concatenate([_state_scale(mats, problem), _lag_state_scale(problem, y_strip, approx.states)])
+    return WingModel(
+        ode=ode,
+        outputs=outputs,
+        state_names=elastic_state_names(mats.bending_modes, mats.torsion_modes)
+        + lag_state_names(aero.strips, approx.states),
+        state_scale=scale,
+        section=section,
+        matrices=mats,
+        plunge_shape=plunge_shape,
+        semi_span=wing.semi_span,
+        chord=wing.chord,
+    )
+
+
+def _lag_state_scale(problem: Problem, y_strip: np.ndarray, lag_states: int) -> np.ndarray:
+    """Nominal lag-state magnitude (rad): the strip's largest quasi-steady angle of attack,
+    ``|theta_0| + theta_A + atan(xi_dot_A / V)`` (floored at 1e-6 rad)."""
+    kin = problem.kinematics
+    omega = 2 * np.pi * problem.value("kinematics.frequency")
+    if kin.type == "heave":
+        plunge_rate = np.full(y_strip.size, problem.value("kinematics.heave_amplitude") * omega)
+    else:
+        plunge_rate = y_strip * problem.value("kinematics.flap_amplitude") * omega
+    angle = (
+        abs(problem.value("kinematics.pitch_mean"))
+        + problem.value("kinematics.pitch_amplitude")
+        + np.arctan(plunge_rate / problem.value("aero.airspeed"))
+    )
+    return np.repeat(np.maximum(angle, 1e-6), lag_states)

@@ -100,11 +100,11 @@ class Transcription:
     layout: Layout
     scheme: CollocationScheme
     #: scaled unknowns
-    w: ca.SX
+    w: ca.MX
     #: equality constraints (all = 0), interval by interval
-    residuals: ca.SX
+    residuals: ca.MX
     #: cycle averages of the quadrature integrands (unscaled)
-    averages: ca.SX
+    averages: ca.MX
     state_scale: np.ndarray
     quad_scale: np.ndarray
 
@@ -134,59 +134,98 @@ class Transcription:
 
 def transcribe(
     ode: ca.Function,
-    p: ca.SX,
-    period: ca.SX,
+    p: ca.MX,
+    period: ca.MX,
     intervals: int,
     degree: int,
     scheme: str,
     state_scale: np.ndarray,
     quad_scale: np.ndarray,
 ) -> Transcription:
-    """Collocation equations of ``ode`` with parameters ``p`` (an SX expression).
+    """Collocation equations of ``ode`` with parameters ``p`` (MX).
 
-    ``period`` is ``T`` (s) as an expression of the same symbols as ``p``.
+    ``p`` is one column (the same parameters in every interval) or one column per interval
+    (per-interval copies of the decision parameters, see ``ocp.problem``); ``period`` is
+    ``T`` (s) as a 1x1 or 1xN expression of the same symbols.
+
+    The equations of one interval are an SX Function mapped over the N intervals, so CasADi
+    differentiates one interval once instead of an N-times larger expression graph: building
+    the NLP's derivatives no longer grows with N (measured in benchmarks/).
     """
     coeffs = collocation_scheme(degree, scheme)
     nx = ode.size1_in(0)
     nq = ode.size1_out(1)
     layout = Layout(intervals, degree, nx, nq)
-    w = ca.SX.sym("w", layout.size)
-    starts, colloc, quads = layout.split(w)
-    h = 1.0 / intervals
-    times = (np.arange(intervals)[:, None] + coeffs.points[None, :]) * h
     state_scale = np.asarray(state_scale, dtype=float)
     quad_scale = np.asarray(quad_scale, dtype=float)
-
-    all_colloc = ca.horzcat(*[ca.horzcat(*colloc[k]) for k in range(intervals)]) if nx else ca.SX(0, intervals * degree)
-    point_count = intervals * degree
-    batched = ode.map(point_count)
-    xdot_all, quad_all = batched(
-        ca.diag(ca.DM(state_scale)) @ all_colloc if nx else ca.SX(0, point_count),
-        ca.repmat(p, 1, point_count),
-        ca.DM(times.reshape(1, -1)),
-    )
-    inv_scale = ca.DM(1.0 / state_scale) if nx else None
-    residuals = []
-    zero_quad = ca.SX.zeros(nq)
-    for k in range(intervals):
-        nodes = [starts[k]] + colloc[k]
-        for j in range(degree):
-            col = k * degree + j
-            if nx:
-                slope = sum(coeffs.derivative[r, j] * nodes[r] for r in range(degree + 1))
-                residuals.append(slope - h * period * xdot_all[:, col] * inv_scale)
-        if nx:
-            end = sum(coeffs.continuity[r] * nodes[r] for r in range(degree + 1))
-            residuals.append(starts[(k + 1) % intervals] - end)
-        previous = quads[k - 1] * quad_scale if k else zero_quad
-        increment = sum(coeffs.quadrature[j] * quad_all[:, k * degree + j] for j in range(degree))
-        residuals.append((quads[k] * quad_scale - previous - h * increment) / quad_scale)
+    p, period = _as_mx(p), _as_mx(period)
+    if p.size2() == 1:
+        p = ca.repmat(p, 1, intervals)
+    if period.size2() == 1:
+        period = ca.repmat(period, 1, intervals)
+    w = ca.MX.sym("w", layout.size)
+    blocks = ca.reshape(w, layout.block, intervals)  # column k: interval k's unknowns
+    starts = blocks[:nx, :]
+    colloc = blocks[nx : nx * (degree + 1), :]
+    quads = blocks[nx * (degree + 1) :, :]
+    next_starts = ca.horzcat(starts[:, 1:], starts[:, :1])  # periodic: after the last comes X_0
+    previous_quads = ca.horzcat(ca.MX.zeros(nq, 1), quads[:, :-1])
+    interval = _interval_equations(ode, coeffs, intervals, state_scale, quad_scale)
+    tau_starts = ca.DM(np.arange(intervals).reshape(1, -1) / intervals)
+    residuals = interval.map(intervals)(starts, colloc, next_starts, previous_quads, quads, p, period, tau_starts)
     return Transcription(
         layout=layout,
         scheme=coeffs,
         w=w,
-        residuals=ca.vertcat(*residuals),
-        averages=quads[-1] * quad_scale,
+        residuals=ca.vec(residuals),
+        averages=quads[:, -1] * quad_scale,
         state_scale=state_scale,
         quad_scale=quad_scale,
+    )
+
+
+def _as_mx(value: object) -> ca.MX:
+    """``value`` as MX: MX as is, numbers (or constant SX) as MX constants."""
+    if isinstance(value, ca.MX):
+        return value
+    if isinstance(value, ca.SX):
+        return ca.MX(ca.evalf(value))
+    return ca.MX(ca.DM(value))
+
+
+def _interval_equations(
+    ode: ca.Function,
+    coeffs: CollocationScheme,
+    intervals: int,
+    state_scale: np.ndarray,
+    quad_scale: np.ndarray,
+) -> ca.Function:
+    """Residuals of one interval: d collocation blocks, continuity, quadrature (all scaled)."""
+    nx, nq, degree = ode.size1_in(0), ode.size1_out(1), coeffs.points.size
+    h = 1.0 / intervals
+    start = ca.SX.sym("x", nx)
+    colloc = ca.SX.sym("xc", nx * degree)
+    next_start = ca.SX.sym("x_next", nx)
+    previous_quad = ca.SX.sym("z_prev", nq)
+    quad = ca.SX.sym("z", nq)
+    p = ca.SX.sym("p", ode.size1_in(1))
+    period = ca.SX.sym("T")
+    tau_start = ca.SX.sym("tau0")
+    nodes = [start] + [colloc[j * nx : (j + 1) * nx] for j in range(degree)]
+    scale = ca.DM(state_scale) if nx else ca.DM(0, 1)
+    rows = []
+    increment = ca.SX.zeros(nq)
+    for j in range(degree):
+        xdot, integrand = ode(scale * nodes[j + 1], p, tau_start + h * coeffs.points[j])
+        increment += coeffs.quadrature[j] * integrand
+        if nx:
+            slope = sum(coeffs.derivative[r, j] * nodes[r] for r in range(degree + 1))
+            rows.append(slope - h * period * xdot / scale)
+    if nx:
+        rows.append(next_start - sum(coeffs.continuity[r] * nodes[r] for r in range(degree + 1)))
+    rows.append(quad - previous_quad - h * increment / ca.DM(quad_scale))
+    return ca.Function(
+        "interval",
+        [start, colloc, next_start, previous_quad, quad, p, period, tau_start],
+        [ca.vertcat(*rows)],
     )

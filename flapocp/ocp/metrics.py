@@ -27,13 +27,13 @@ POWER_QUADRATURE = {"net": "power", "positive": "power_positive", "absolute": "p
 
 
 def orbit_metrics(
-    averages: ca.SX,
-    p: ca.SX,
+    averages: ca.MX,
+    p: ca.MX,
     power_model: str,
     semi_span: float,
     chord: float,
     plunge_shape: str,
-) -> dict[str, ca.SX]:
+) -> dict[str, ca.MX]:
     """Metric expressions by name.
 
     ``efficiency = V_inf (T - D) / <P>``; ``strouhal = f A b / V_inf`` with ``A`` the flap

@@ -1,7 +1,11 @@
 """Assembly of the periodic optimal-control NLP from a problem spec and a wing model.
 
-Unknowns ``v = [w; u]``: ``w`` the scaled collocation unknowns (``collocation``), ``u`` the
-scaled free parameters (``p_i = scale_i u_i``, ``scale_i = max(|min|, |max|)``). The NLP
+Unknowns ``v = [w; u_0; ...; u_{N-1}]``: ``w`` the scaled collocation unknowns
+(``collocation``), ``u_k`` interval k's copy of the scaled free parameters (``p_i = scale_i
+u_i``, ``scale_i = max(|min|, |max|)``), chained by ``u_{k+1} = u_k``. The copies keep every
+equation local to one interval: with a single ``u`` shared by all intervals, the Lagrangian
+Hessian has dense rows, its star colouring needs O(N) colours and building it grew as N^2
+(44 s at N = 160 on the flagship); with copies the KKT matrix is banded. The NLP
 parameter vector is the full model parameter vector ``p`` (``PARAMETER_NAMES``); entries
 that are decision variables are ignored there, so a sweep over any fixed scalar re-uses the
 same solver. With no free parameter and no objective the NLP is square: the periodic orbit
@@ -57,13 +61,13 @@ class PeriodicNLP:
     transcription: Transcription
     decisions: tuple[DecisionParameter, ...]
     #: all unknowns (scaled)
-    v: ca.SX
+    v: ca.MX
     #: NLP parameter: the full model parameter vector p
-    p_nlp: ca.SX
+    p_nlp: ca.MX
     #: p as an expression of v and p_nlp
-    p_expr: ca.SX
-    objective: ca.SX
-    constraints: ca.SX
+    p_expr: ca.MX
+    objective: ca.MX
+    constraints: ca.MX
     lbg: np.ndarray
     ubg: np.ndarray
     lbv: np.ndarray
@@ -80,13 +84,18 @@ class PeriodicNLP:
         """Index of the first free parameter in v."""
         return self.transcription.layout.size
 
+    @property
+    def copies(self) -> int:
+        """Number of per-interval copies of the free parameters (0 without free parameters)."""
+        return self.transcription.layout.intervals if self.decisions else 0
+
     def unscale_decisions(self, v_value: np.ndarray) -> dict[str, float]:
         """Free parameters (physical units) by dotted path, clipped to their bounds.
 
         IPOPT may return a variable a hair (~1e-9) outside a bound; the clip keeps reported
         values inside the problem file's range.
         """
-        u = np.asarray(v_value).ravel()[self.decision_offset :]
+        u = np.asarray(v_value).ravel()[self.decision_offset : self.decision_offset + len(self.decisions)]
         return {
             d.path: float(np.clip(d.scale * u[i], d.lower, d.upper)) for i, d in enumerate(self.decisions)
         }
@@ -106,7 +115,7 @@ class PeriodicNLP:
     def initial_v(self, w_value: np.ndarray) -> np.ndarray:
         """Unknowns from collocation values and the free parameters at their guesses."""
         u = [d.guess / d.scale for d in self.decisions]
-        return np.concatenate([np.asarray(w_value).ravel(), u])
+        return np.concatenate([np.asarray(w_value).ravel(), np.tile(u, self.copies)])
 
 
 def quadrature_scale(problem: Problem) -> np.ndarray:
@@ -149,17 +158,19 @@ def build_nlp(
     replaces the model's nominal state magnitudes (for example the guess orbit's amplitudes).
     """
     decisions = decision_parameters(problem) if free else ()
-    p_nlp = ca.SX.sym("p_model", len(PARAMETER_NAMES))
-    u = ca.SX.sym("u", len(decisions))
-    entries = [p_nlp[i] for i in range(len(PARAMETER_NAMES))]
-    for i, decision in enumerate(decisions):
-        entries[decision.index] = decision.scale * u[i]
-    p_expr = ca.vertcat(*entries)
-    period = 1.0 / p_expr[PARAMETER_NAMES.index("kinematics.frequency")]
+    p_nlp = ca.MX.sym("p_model", len(PARAMETER_NAMES))
     disc = problem.discretization
+    copies = disc.intervals if decisions else 0
+    u = ca.MX.sym("u", len(decisions), copies)
+    param_rows = [ca.repmat(p_nlp[i], 1, max(copies, 1)) for i in range(len(PARAMETER_NAMES))]
+    for i, decision in enumerate(decisions):
+        param_rows[decision.index] = decision.scale * u[i, :]
+    p_intervals = ca.vertcat(*param_rows)
+    p_expr = p_intervals[:, 0]
+    period = 1.0 / p_intervals[PARAMETER_NAMES.index("kinematics.frequency"), :]
     transcription = transcribe(
         model.ode,
-        p_expr,
+        p_intervals,
         period,
         disc.intervals,
         disc.degree,
@@ -175,19 +186,25 @@ def build_nlp(
         model.chord,
         model.plunge_shape,
     )
-    v = ca.vertcat(transcription.w, u)
+    v = ca.vertcat(transcription.w, ca.vec(u))
     scale = metric_scale or {}
     if free and problem.objective is not None:
         sign = -1.0 if problem.objective.sense == "maximize" else 1.0
         metric = problem.objective.metric
         objective = sign * metrics[metric] / _reference(scale, metric)
     else:
-        objective = ca.SX(0)
+        objective = ca.MX(0)
 
     rows = [transcription.residuals]
     lbg = [np.zeros(transcription.residuals.numel())]
     ubg = [np.zeros(transcription.residuals.numel())]
     labels = residual_labels(model, transcription)
+    if copies > 1:
+        chain = ca.vec(u[:, 1:] - u[:, :-1])
+        rows.append(chain)
+        lbg.append(np.zeros(chain.numel()))
+        ubg.append(np.zeros(chain.numel()))
+        labels += [f"copy of {d.path}, interval {k + 2}" for k in range(copies - 1) for d in decisions]
     if free:
         for metric, bound in problem.constraints:
             ref = _reference(scale, metric)
@@ -197,8 +214,8 @@ def build_nlp(
             ubg.append(np.array([upper / ref]))
             labels.append(constraint_label(metric, bound))
     n_w = transcription.layout.size
-    lbv = np.concatenate([np.full(n_w, -np.inf), [d.lower / d.scale for d in decisions]])
-    ubv = np.concatenate([np.full(n_w, np.inf), [d.upper / d.scale for d in decisions]])
+    lbv = np.concatenate([np.full(n_w, -np.inf), np.tile([d.lower / d.scale for d in decisions], copies)])
+    ubv = np.concatenate([np.full(n_w, np.inf), np.tile([d.upper / d.scale for d in decisions], copies)])
     names = tuple(metrics)
     metric_function = ca.Function(
         "metrics", [v, p_nlp], [metrics[name] for name in names], ["v", "p"], list(names)

@@ -41,12 +41,16 @@ STATUS_NAMES = {
 }
 SUCCESS_STATUSES = ("optimal", "acceptable", "feasible")
 
-#: Defaults under the problem file's ``solver.ipopt`` options.
+#: Defaults under the problem file's ``solver.ipopt`` options. METIS ordering: with a parameter
+#: vector shared by all intervals MUMPS' default (QAMD) left 3.8x the fill of METIS (1.55M vs
+#: 0.41M doubles on the flagship, 375 vs 41 ms per iteration); with per-interval copies
+#: (ocp.problem) the KKT matrix is banded and all orderings tie (1.7-1.8 s per flagship solve).
 DEFAULT_IPOPT_OPTIONS = {
     "tol": 1e-8,
     "max_iter": 500,
     "print_level": 0,
     "sb": "yes",
+    "mumps_pivot_order": 5,
 }
 #: IPOPT options for a warm start from a previous primal-dual solution.
 WARM_START_OPTIONS = {

@@ -46,12 +46,13 @@ nothing to perturb, the orbit is trivially stable, and the block reports
 from __future__ import annotations
 
 import re
+from dataclasses import dataclass
 from typing import Protocol, Sequence
 
 import casadi as ca
 import numpy as np
 
-from flapocp.ocp.collocation import CollocationScheme, Layout
+from flapocp.ocp.collocation import CollocationScheme, Layout, Transcription
 from flapocp.ocp.solve import stdout_to_stderr
 
 #: CVODES tolerance of the variational-equation integration (relative and absolute).
@@ -306,3 +307,135 @@ def floquet_summary(
         "multipliers": [[float(v.real), float(v.imag)] for v in values],
         "multiplier_modes": [modes[i] for i in owner],
     }
+
+
+# ---------------------------------------------------------------- phase 2: an NLP constraint
+@dataclass(frozen=True)
+class SpectralRadiusRows:
+    """Extra unknowns and constraint rows that bound the spectral radius inside the NLP.
+
+    ``v_new = [v; unknowns]`` (bounds -inf..inf, start from :meth:`initial_unknowns`),
+    ``g_new = [g; rows]`` with ``lower <= rows <= upper`` and physics ``labels``.
+    """
+
+    unknowns: ca.SX
+    rows: ca.SX
+    lower: np.ndarray
+    upper: np.ndarray
+    labels: list[str]
+    #: the scaled monodromy ``S^-1 Phi S`` and the bound ``||(Q^-1 Phi_hat Q)^m||_F^(1/m)``
+    phi_hat: ca.SX
+    bound: ca.SX
+
+    def initial_unknowns(self, symbols: Sequence[ca.SX], values: Sequence[np.ndarray]) -> np.ndarray:
+        """Unknowns consistent with the orbit: the rows are linear in them, one sparse solve.
+
+        ``symbols`` are the NLP's symbols the rows depend on besides the unknowns (e.g.
+        ``[nlp.v, nlp.p_nlp]``), ``values`` their numeric values.
+        """
+        from scipy.sparse.linalg import spsolve
+
+        variational = self.rows[:-1]
+        zero = ca.substitute(variational, self.unknowns, ca.SX.zeros(self.unknowns.numel()))
+        f = ca.Function("variational_start", list(symbols), [ca.jacobian(variational, self.unknowns), zero])
+        jac, r0 = f(*values)
+        return np.atleast_1d(spsolve(jac.sparse().tocsc(), -np.array(r0).ravel()))
+
+
+def modal_similarity(phi_hat: np.ndarray) -> np.ndarray:
+    """Real basis of ``phi_hat``'s eigenvectors (``[Re v, Im v]`` per complex pair), columns of
+    unit norm: ``Q^-1 Phi Q`` is nearly block-diagonal (nearly normal) near that orbit."""
+    values, vectors = np.linalg.eig(phi_hat)
+    columns = []
+    for value, vector in zip(values, vectors.T):
+        if value.imag > 0:
+            columns += [vector.real, vector.imag]
+        elif value.imag == 0:
+            columns.append(vector.real)
+    q = np.array(columns).T
+    return q / np.linalg.norm(q, axis=0)
+
+
+def spectral_radius_rows(
+    ode: ca.Function,
+    transcription: Transcription,
+    p_expr: ca.SX,
+    period: ca.SX,
+    max_radius: float,
+    squarings: int = 8,
+    similarity: np.ndarray | None = None,
+    state_names: Sequence[str] | None = None,
+) -> SpectralRadiusRows:
+    """``spectral_radius <= max_radius`` as smooth NLP rows (prototype, DESIGN.md §2).
+
+    ``p_expr`` and ``period`` follow :func:`~flapocp.ocp.collocation.transcribe`: one column, or
+    one column per interval (the per-interval parameter copies of ``build_nlp``).
+
+    Formulation: (1) the variational equations collocated on the transcription's grid, with
+    the scaled sensitivities ``Y_k`` (interval starts, ``Y_0 = I``) and ``Z_kj`` (collocation
+    points) as unknowns: ``sum_r C[r,j] Z_kr - h T S^-1 J(x_kj) S Z_kj = 0``,
+    ``Y_{k+1} = sum_r D_r Z_kr``; ``Phi_hat = Y_N`` is exactly method (a)'s monodromy, and
+    every row touches one interval, so the KKT matrix stays banded. Cost: ``nx^2 (N (d+1) - 1)``
+    unknowns and as many rows (wing: 144 x 159 = 22,896, ~10x the orbit NLP); their Jacobian
+    needs second derivatives of ``xdot``, the Hessian third. (2) One scalar row: with
+    ``B = Q^-1 Phi_hat Q / r`` and ``m = 2^squarings``, ``rho(Phi) <= r ||B^m||_F^(1/m)``, so
+    ``log ||B^m||_F / m <= 0`` guarantees the bound. It is evaluated by normalised repeated
+    squaring (``C = B_i^2``, ``B_{i+1} = C / ||C||_F``, ``s_{i+1} = 2 s_i + log ||C||_F``):
+    smooth, O(1), no overflow. Conservatism: ``(kappa(V) sqrt(n_dom))^(1/m)`` (eigenvector
+    condition number in the ``Q`` basis, ``n_dom`` multipliers at the top modulus), 0.14 %
+    for a normal complex pair at ``m = 256``; ``Q = modal_similarity(...)`` of the guess's
+    monodromy keeps ``kappa`` near 1. Rejected: a discrete Lyapunov inequality
+    ``r^2 P - Phi^T P Phi = R R^T`` with Cholesky-factor slacks: exact in the limit but its
+    slack becomes rank-deficient exactly when the bound is active (the map ``R -> R R^T`` is
+    then singular, LICQ fails), and ``P`` grows like ``1 / (r - rho)`` near the boundary.
+    """
+    layout, scheme = transcription.layout, transcription.scheme
+    n, d, nx = layout.intervals, layout.degree, layout.state_count
+    scale, h = transcription.state_scale, 1.0 / n
+    names = list(state_names) if state_names is not None else [f"state {i + 1}" for i in range(nx)]
+    x, tau, p = ca.SX.sym("x_hat", nx), ca.SX.sym("tau"), ca.SX.sym("p", ode.size1_in(1))
+    xdot = ode(ca.DM(scale) * x, p, tau)[0] / ca.DM(scale)
+    jac = ca.Function("scaled_jacobian", [x, p, tau], [ca.jacobian(xdot, x)]).map(n * d)
+    _, colloc, _ = layout.split(transcription.w)
+    points = ca.horzcat(*[c for cs in colloc for c in cs])
+    times = ((np.arange(n)[:, None] + scheme.points[None, :]) * h).reshape(1, -1)
+    p_cols = ca.repmat(p_expr, 1, n) if p_expr.size2() == 1 else p_expr
+    period = ca.repmat(period, 1, n) if ca.SX(period).size2() == 1 else ca.SX(period)
+    jac_all = jac(points, ca.horzcat(*[ca.repmat(p_cols[:, k], 1, d) for k in range(n)]), ca.DM(times))
+    unknowns, rows, labels = [], [], []
+    pairs = [f"d {a} / d {b}(0)" for b in names for a in names]  # column-major vec order
+    start = ca.SX.eye(nx)
+    for k in range(n):
+        z = [ca.SX.sym(f"Z_{k}_{j}", nx, nx) for j in range(d)]
+        unknowns += [ca.vec(m) for m in z]
+        nodes = [start] + z
+        for j in range(d):
+            slope = sum(scheme.derivative[r, j] * nodes[r] for r in range(d + 1))
+            block = jac_all[:, (k * d + j) * nx : (k * d + j + 1) * nx]
+            rows.append(ca.vec(slope - h * period[0, k] * ca.mtimes(block, z[j])))
+            labels += [f"variational collocation defect, interval {k + 1}, {s}" for s in pairs]
+        end = sum(scheme.continuity[r] * nodes[r] for r in range(d + 1))
+        if k < n - 1:
+            start = ca.SX.sym(f"Y_{k + 1}", nx, nx)
+            unknowns.append(ca.vec(start))
+            rows.append(ca.vec(start - end))
+            labels += [f"variational continuity, interval {k + 1}, {s}" for s in pairs]
+    q = np.eye(nx) if similarity is None else np.asarray(similarity, dtype=float)
+    b, log_norm = ca.mtimes([ca.DM(np.linalg.inv(q)), end, ca.DM(q)]) / max_radius, 0
+    for _ in range(squarings):
+        c = ca.mtimes(b, b)
+        size = ca.norm_fro(c)
+        b, log_norm = c / size, 2 * log_norm + ca.log(size)
+    exponent = log_norm / 2**squarings
+    rows.append(exponent)
+    labels.append(f"spectral_radius <= {max_radius:g} (matrix-power bound, m = {2**squarings})")
+    count = ca.vertcat(*rows).numel()
+    return SpectralRadiusRows(
+        unknowns=ca.vertcat(*unknowns),
+        rows=ca.vertcat(*rows),
+        lower=np.concatenate([np.zeros(count - 1), [-np.inf]]),
+        upper=np.zeros(count),
+        labels=labels,
+        phi_hat=end,
+        bound=max_radius * ca.exp(exponent),
+    )

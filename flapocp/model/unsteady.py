@@ -1,0 +1,315 @@
+"""Unsteady thin-aerofoil strip aerodynamics, ``aero.model: theodorsen`` (DESIGN.md §2).
+
+Every strip is a 2-D flat plate of semi-chord ``b = c / 2`` pitching about the pitch (elastic)
+axis at ``x = a b`` from mid-chord, ``a = 2 * wing.pitch_axis - 1`` (Theodorsen's ``a``), and
+plunging with ``xi`` (positive down, measured at the pitch axis); ``theta`` positive nose up;
+``U = V_inf`` lies in the wing plane. Functions work elementwise on CasADi expressions.
+
+Linear theory (Theodorsen 1935, Garrick 1936, NACA Reports 496 and 567), per unit span:
+
+- 3/4-chord downwash ``Q = U theta + xi_dot + b (1/2 - a) theta_dot``;
+- circulatory lift ``L_c = 2 pi rho U b C(k) Q`` at the quarter chord;
+- non-circulatory (added-mass) normal force and moment about the pitch axis
+  ``N_nc = pi rho b^2 (xi_ddot + U theta_dot - b a theta_ddot)``,
+  ``M_nc = pi rho b^2 (b a xi_ddot - U b (1/2 - a) theta_dot - b^2 (1/8 + a^2) theta_ddot)``;
+- moment ``M = M_nc + b (a + 1/2) L_c``;
+- leading-edge suction ``S = 2 pi rho b (C(k) Q - b theta_dot / 2)^2`` and the forward force
+  of the pressure distribution ``T = S - (L_c + N_nc) theta`` (Garrick: suction minus the
+  backward tilt of the normal force).
+
+Time domain. ``C(k)`` is realised by a rational approximation in ``s = i k`` (reduced time
+``t U / b``), ``C(k) ~ 1 - sum_i A_i s / (s + beta_i)`` with ``sum_i A_i = 1/2`` (so
+``C(inf) = 1/2`` exactly and ``C(0) = 1``), as lag states ``x_i`` (rad) per strip:
+``x_i_dot = beta_i (U / b) (alpha_qs - x_i)``,
+``alpha_e = (1 - sum A_i) alpha_qs + sum A_i x_i`` — a low-pass filter of the quasi-steady
+3/4-chord angle ``alpha_qs`` whose frequency response is exactly the rational function. With two
+states these are R. T. Jones' constants; 4, 6 and 8 states use :data:`RATIONAL_APPROXIMATIONS`
+fitted here (see there for the fit and its error).
+
+Nonlinear strip model (bird-scale flapping, large plunge velocities), chosen so that it is the
+seed's quasi-steady model at low frequency and exactly linear Theodorsen/Garrick at small
+amplitude (every change below is of higher order in the amplitude):
+
+- inflow at the 3/4 chord: ``w = xi_dot + b (1/2 - a) theta_dot``, ``gamma = atan2(w, U)``,
+  local speed ``V^2 = U^2 + w^2``, quasi-steady angle ``alpha_qs = theta + gamma``
+  (linear: ``Q / U``); the lag filter runs in the reduced time of the free stream ``U`` (the
+  shed wake convects along the chord at ``U`` relative to the section);
+- the sinusoidal stall law acts on the **effective (lagged) angle**:
+  ``c_l = (a0 / 2 pi) 4 alpha_s sin(pi alpha_e / (2 alpha_s))``, slope ``a0 = aero.lift_slope``
+  at 0 (``a0 = 2 pi`` gives thin-aerofoil theory), and the circulatory lift
+  ``l = 1/2 rho V^2 c c_l`` is normal to the *effective* inflow direction
+  ``delta = alpha_e - theta - b theta_dot / U`` (linear: ``delta = C Q / U - theta - b theta_dot / U``,
+  which reproduces Garrick's suction term ``- b theta_dot / 2``; quasi-steady: ``delta = gamma``);
+- profile drag ``d = 1/2 rho V^2 c (cd0 + cd_max sin^2 alpha_e)`` (the **effective** angle,
+  the one the stall law sees) along the local wind ``gamma``; ``mean_drag = <d cos gamma>``;
+- chord-frame forces: normal ``N = l cos(theta + delta) + N_nc``, leading-edge suction
+  ``S = l sin(theta + delta) + pi/2 rho b^3 theta_dot^2``; pressure forward force
+  ``f_x = S cos theta - N sin theta = l sin delta + pi/2 rho b^3 theta_dot^2 cos theta
+  - N_nc sin theta`` (``mean_thrust``); linear: Garrick's ``S - N theta``;
+- force normal to the wing plane (positive up) ``f_n = l cos delta + S_rot sin theta + N_nc
+  + d sin gamma``. The added-mass terms keep Theodorsen's linear form, acting normal to the
+  wing plane, so the added mass is a constant matrix (:func:`added_mass_matrix`) that joins the
+  structural mass matrix — accelerations stay explicit;
+- moment about the pitch axis ``M = x_e (l cos(theta + delta) + d sin(theta + gamma))
+  + 1/2 rho V^2 c^2 C_mac + M_nc`` with ``x_e = b (a + 1/2)`` (as the quasi-steady model).
+
+Input power follows from the same loads by virtual work (module ``dynamics``), so in the
+linear limit ``<P> - U <T> = pi rho U b (F - F^2 - G^2) |Q|^2 >= 0`` (the energy left in the
+wake, which depends on ``Q`` alone) plus the drag loss.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from flapocp.model.aero import AeroCoefficients, sinusoidal_lift_coefficient
+
+
+@dataclass(frozen=True)
+class RationalApproximation:
+    """``C(k) ~ 1 - sum_i A_i (i k) / (i k + beta_i)``: one lag state per pole."""
+
+    gains: tuple[float, ...]
+    poles: tuple[float, ...]
+    #: reduced-frequency range of the fit (and of the error bound)
+    k_range: tuple[float, float]
+    #: max over k_range of |C_approx - C| / |C|, rounded up
+    max_relative_error: float
+    source: str
+
+    @property
+    def states(self) -> int:
+        """Lag states per strip."""
+        return len(self.poles)
+
+
+#: Lag-state approximations of Theodorsen's ``C(k) = H1(2)(k) / (H1(2)(k) + i H0(2)(k))``.
+#:
+#: - 2 states: R. T. Jones (NACA Report 681, 1940), ``A = (0.165, 0.335)``,
+#:   ``beta = (0.0455, 0.3)``; its relative error peaks at 2.34 % (k ~ 0.2-0.3).
+#: - 4, 6, 8 states: fitted by flapocp (``tests/test_garrick.py``, ``fit_rational`` — offline,
+#:   scipy): nonlinear least squares (``scipy.optimize.least_squares``) of the complex relative
+#:   error ``(C_approx - C) / |C|`` at 400 log-spaced k over the range, parameters ``log beta_i``
+#:   and ``A_i`` with ``sum A_i = 1/2`` eliminated, followed by Lawson-type reweighting towards
+#:   the minimax error, best of 40 random starts; the exact ``C(k)`` from
+#:   ``scipy.special.hankel2``. Max relative error on the stated range, checked on 20001
+#:   log-spaced k: 4 states 9.9e-4 on [0.02, 5]; 6 states 1.0e-4 and 8 states 8.3e-6 on
+#:   [0.01, 10]. All poles are real and positive (stable lag states), so the filters are stable
+#:   and the periodic orbit of the lag states is unique. ``tests/test_garrick.py`` checks the
+#:   stored numbers against these bounds.
+RATIONAL_APPROXIMATIONS: dict[int, RationalApproximation] = {
+    2: RationalApproximation(
+        gains=(0.165, 0.335),
+        poles=(0.0455, 0.3),
+        k_range=(0.01, 10.0),
+        max_relative_error=0.0234,
+        source="R. T. Jones, NACA Report 681 (1940)",
+    ),
+    4: RationalApproximation(
+        gains=(0.03473062712966583, 0.1488902985590159, 0.24784217971790906, 0.06853689459340917),
+        poles=(0.012365868837563148, 0.07347907610217634, 0.2397871629292778, 0.7702749565704891),
+        k_range=(0.02, 5.0),
+        max_relative_error=1.0e-3,
+        source="flapocp fit, minimax relative error on k in [0.02, 5]",
+    ),
+    6: RationalApproximation(
+        gains=(
+            0.010365356260054262,
+            0.035034367385720994,
+            0.11104508233102794,
+            0.2036566832692522,
+            0.12041434059311822,
+            0.01948417016082632,
+        ),
+        poles=(
+            0.004002712990451806,
+            0.022034379316839475,
+            0.0719859376354791,
+            0.186547951230975,
+            0.45174493600589494,
+            1.2104254996821764,
+        ),
+        k_range=(0.01, 10.0),
+        max_relative_error=1.0e-4,
+        source="flapocp fit, minimax relative error on k in [0.01, 10]",
+    ),
+    8: RationalApproximation(
+        gains=(
+            0.006048396074783408,
+            0.015737166561768743,
+            0.04052845934413405,
+            0.09878821651415859,
+            0.1648659398459165,
+            0.1263525245666211,
+            0.04265412610535827,
+            0.0050251709872592976,
+        ),
+        poles=(
+            0.0023782415004990204,
+            0.011976393842081502,
+            0.033768689275853206,
+            0.08127647842498388,
+            0.17451559990640012,
+            0.35752396681039256,
+            0.7655740256933596,
+            1.7456208957405603,
+        ),
+        k_range=(0.01, 10.0),
+        max_relative_error=8.3e-6,
+        source="flapocp fit, minimax relative error on k in [0.01, 10]",
+    ),
+}
+
+
+def rational_approximation(lag_states: int) -> RationalApproximation:
+    """The stored approximation with ``lag_states`` states (2, 4, 6 or 8)."""
+    try:
+        return RATIONAL_APPROXIMATIONS[lag_states]
+    except KeyError:
+        raise ValueError(f"lag_states must be one of {sorted(RATIONAL_APPROXIMATIONS)}") from None
+
+
+def theodorsen_approximation(k: np.ndarray | float, lag_states: int) -> np.ndarray:
+    """The approximate ``C(k)`` (complex, numpy) realised by ``lag_states`` lag states."""
+    approx = rational_approximation(lag_states)
+    s = 1j * np.asarray(k, dtype=float)[..., None]
+    gains, poles = np.array(approx.gains), np.array(approx.poles)
+    return 1.0 - np.sum(gains * s / (s + poles), axis=-1)
+
+
+def pitch_axis_position(pitch_axis: float) -> float:
+    """Theodorsen's ``a``: pitch axis aft of mid-chord in semi-chords, ``2 x / c - 1``."""
+    return 2.0 * pitch_axis - 1.0
+
+
+def added_mass_matrix(plunge: np.ndarray, pitch: np.ndarray, weights: np.ndarray, chord: float, a: float) -> np.ndarray:
+    """Apparent mass over the generalised coordinates, per unit air density (m^3-based units).
+
+    From ``N_nc`` and ``M_nc`` (module docstring) by virtual work: the acceleration part of the
+    generalised aerodynamic force is ``-rho A r_ddot`` with
+    ``A = pi b^2 sum_s w_s [P P^T - b a (P T^T + T P^T) + b^2 (1/8 + a^2) T T^T]``, ``P = dxi/dr`` and
+    ``T = dtheta/dr`` at strip ``s`` (``plunge``, ``pitch``: shape (n_r, n_strips)).
+    Symmetric, positive semi-definite (``det`` of the 2x2 section block ``b^2 / 8 > 0``).
+    """
+    b = 0.5 * chord
+    pw, tw = plunge * weights, pitch * weights
+    matrix = pw @ plunge.T - b * a * (pw @ pitch.T + tw @ plunge.T) + b**2 * (0.125 + a**2) * (tw @ pitch.T)
+    return np.pi * b**2 * matrix
+
+
+@dataclass(frozen=True)
+class UnsteadyLoads:
+    """Loads per unit span at each strip (N/m, N m/m) and the lag-state derivatives."""
+
+    #: force normal to the wing plane, positive up
+    normal: ca.SX
+    #: forward force of the pressure distribution (suction minus tilt of the normal force)
+    thrust: ca.SX
+    #: backward component of the profile drag, d cos(gamma)
+    drag_backward: ca.SX
+    #: pitching moment about the pitch axis, positive nose up
+    moment: ca.SX
+    #: quasi-steady 3/4-chord angle and effective (lagged) angle, rad
+    alpha_quasi_steady: ca.SX
+    alpha_effective: ca.SX
+    #: d/dt of the lag states, (n_strips, n_lag) flattened strip by strip, rad/s
+    lag_rate: ca.SX
+
+
+def lag_filter(alpha_qs: ca.SX, lag: ca.SX, airspeed: ca.SX, semi_chord: float, approx: RationalApproximation):
+    """Effective angle and lag-state rates for one strip (``lag``: its n states).
+
+    ``x_i_dot = beta_i (U / b) (alpha_qs - x_i)``, ``alpha_e = (1 - sum A) alpha_qs + sum A_i x_i``.
+    """
+    gains = np.array(approx.gains)
+    poles = np.array(approx.poles)
+    alpha_e = (1.0 - float(gains.sum())) * alpha_qs + ca.dot(ca.DM(gains), lag)
+    rate = ca.DM(poles) * (airspeed / semi_chord) * (alpha_qs - lag)
+    return alpha_e, rate
+
+
+def unsteady_loads(
+    plunge_rate: ca.SX,
+    pitch: ca.SX,
+    pitch_rate: ca.SX,
+    lag: ca.SX,
+    coeffs: AeroCoefficients,
+    approx: RationalApproximation,
+    a: float,
+) -> UnsteadyLoads:
+    """Strip loads of the nonlinear Theodorsen model (module docstring) *without* the
+    acceleration (added-mass) part, which :func:`with_added_mass` adds.
+
+    ``plunge_rate``, ``pitch``, ``pitch_rate`` are column vectors over the strips; ``lag`` holds
+    the lag states strip by strip (``n_strips * n_lag``).
+    """
+    n_strips = plunge_rate.numel()
+    n_lag = approx.states
+    b = 0.5 * coeffs.chord
+    rho, u = coeffs.air_density, coeffs.airspeed
+    w34 = plunge_rate + b * (0.5 - a) * pitch_rate
+    gamma = ca.atan2(w34, u)
+    speed_sq = u**2 + w34**2
+    alpha_qs = pitch + gamma
+    alpha_e_list, rate_list = [], []
+    for s in range(n_strips):
+        alpha_e_s, rate_s = lag_filter(alpha_qs[s], lag[s * n_lag : (s + 1) * n_lag], u, b, approx)
+        alpha_e_list.append(alpha_e_s)
+        rate_list.append(rate_s)
+    alpha_e = ca.vertcat(*alpha_e_list)
+    cl = sinusoidal_lift_coefficient(alpha_e, coeffs)
+    cd = coeffs.cd0 + coeffs.cd_max * ca.sin(alpha_e) ** 2
+    dynamic = 0.5 * rho * speed_sq * coeffs.chord
+    lift = dynamic * cl
+    drag = dynamic * cd
+    delta = alpha_e - pitch - b * pitch_rate / u
+    speed = ca.sqrt(speed_sq)
+    cos_g, sin_g = u / speed, w34 / speed
+    # velocity part of the added-mass loads (the apparent-camber terms)
+    normal_nc = ca.pi * rho * b**2 * u * pitch_rate
+    moment_nc = -ca.pi * rho * b**3 * u * (0.5 - a) * pitch_rate
+    suction_rate = 0.5 * ca.pi * rho * b**3 * pitch_rate**2
+    sin_t, cos_t = ca.sin(pitch), ca.cos(pitch)
+    normal = lift * ca.cos(delta) + suction_rate * sin_t + normal_nc + drag * sin_g
+    thrust = lift * ca.sin(delta) + suction_rate * cos_t - normal_nc * sin_t
+    chord_normal = lift * ca.cos(pitch + delta) + drag * ca.sin(pitch + gamma)
+    moment = coeffs.quarter_chord_offset * chord_normal + dynamic * coeffs.chord * coeffs.cm_ac + moment_nc
+    return UnsteadyLoads(
+        normal=normal,
+        thrust=thrust,
+        drag_backward=drag * cos_g,
+        moment=moment,
+        alpha_quasi_steady=alpha_qs,
+        alpha_effective=alpha_e,
+        lag_rate=ca.vertcat(*rate_list),
+    )
+
+
+def added_mass_loads(plunge_accel: ca.SX, pitch_accel: ca.SX, air_density: ca.SX, chord: float, a: float):
+    """Acceleration part of ``(N_nc, M_nc)`` per strip: ``pi rho b^2 (xi_ddot - b a theta_ddot)``
+    and ``pi rho b^2 (b a xi_ddot - b^2 (1/8 + a^2) theta_ddot)``."""
+    b = 0.5 * chord
+    factor = ca.pi * air_density * b**2
+    normal = factor * (plunge_accel - b * a * pitch_accel)
+    moment = factor * (b * a * plunge_accel - b**2 * (0.125 + a**2) * pitch_accel)
+    return normal, moment
+
+
+def with_added_mass(
+    loads: UnsteadyLoads, plunge_accel: ca.SX, pitch_accel: ca.SX, pitch: ca.SX, air_density: ca.SX, chord: float, a: float
+) -> UnsteadyLoads:
+    """``loads`` plus the acceleration part of the added-mass loads (normal to the wing plane,
+    tilted back with the chord in the forward force)."""
+    normal, moment = added_mass_loads(plunge_accel, pitch_accel, air_density, chord, a)
+    return UnsteadyLoads(
+        normal=loads.normal + normal,
+        thrust=loads.thrust - normal * ca.sin(pitch),
+        drag_backward=loads.drag_backward,
+        moment=loads.moment + moment,
+        alpha_quasi_steady=loads.alpha_quasi_steady,
+        alpha_effective=loads.alpha_effective,
+        lag_rate=loads.lag_rate,
+    )

@@ -23,6 +23,7 @@ from flapocp.model.dynamics import PARAMETER_NAMES, QUADRATURE_NAMES, WingModel,
 from flapocp.ocp.metrics import POWER_QUADRATURE
 from flapocp.ocp.problem import PeriodicNLP, build_nlp, quadrature_scale
 from flapocp.ocp.solve import IpoptOutcome, resimulate, run_ipopt
+from flapocp.ocp.stability import floquet_summary, monodromy_from_collocation, monodromy_from_cvodes
 from flapocp.results import Solution
 from flapocp.spec import Problem
 
@@ -168,6 +169,12 @@ def _solution(
     floor = 1e-6 * quadrature_scale(problem)[used]
     relative = np.abs(sim.averages[used] - averages[used]) / np.maximum(np.abs(averages[used]), floor)
     verification["quadrature_defect"] = float(np.max(relative))
+    period = 1.0 / p_full[PARAMETER_NAMES.index("kinematics.frequency")]
+    phi_collocation = monodromy_from_collocation(nlp.model.ode, transcription, w, p_full, period)
+    phi_cvodes = monodromy_from_cvodes(
+        nlp.model.ode, x_start[0] if x_start.size else np.zeros(0), p_full, period, transcription.state_scale
+    )
+    stability = floquet_summary(phi_collocation, phi_cvodes, nlp.model.state_names)
     variables = nlp.unscale_decisions(outcome.v)
     objective = None
     if orbit_nlp is not None:
@@ -185,7 +192,7 @@ def _solution(
         metrics=metrics,
         variables=variables,
         objective=objective,
-        stability={},
+        stability=stability,
         verification=verification,
         solver={
             "return_status": outcome.return_status,

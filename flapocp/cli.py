@@ -45,6 +45,10 @@ def _parser() -> argparse.ArgumentParser:
     solve.add_argument("--out", type=Path, help="write solution.json, trajectories.csv, cycle.png here")
     solve.add_argument("--warm-start", type=Path, help="start from a previous solution.json")
     problem_command("modes", "natural frequencies and section properties")
+    check = commands.add_parser("check", help="re-solve named problems and compare with results/")
+    check.add_argument("problems", nargs="*", help="names (default: every named problem)")
+    check.add_argument("--update", action="store_true", help="rewrite the references deliberately")
+    check.add_argument("--references", type=Path, default=Path("results"), help="folder of references (default: results)")
     return parser
 
 
@@ -54,6 +58,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         if args.command == "list":
             return _list()
+        if args.command == "check":
+            return _check(args)
         problem = load_problem(args.problem, args.overrides)
         if args.command == "modes":
             return _modes(problem, args.json)
@@ -127,6 +133,29 @@ def _solve(problem: Any, args: argparse.Namespace) -> int:
         if args.out is not None:
             print(f"written  {args.out}/solution.json, trajectories.csv, cycle.png")
     return EXIT_OK if solution.success else EXIT_SOLVER_FAILED
+
+
+def _check(args: argparse.Namespace) -> int:
+    from flapocp.studies.check import check
+
+    for name in args.problems:
+        load_problem(name)  # bad names stop here with exit 2, before any solve
+    rows = check(args.problems or None, args.references, update=args.update)
+    print(f"{'problem':<38}{'status':<12}{'reference':>14}{'new':>14}{'worst rel':>11}  result")
+    for row in rows:
+        comparison = row.comparison
+        if comparison is None:
+            print(f"{row.problem:<38}{row.status:<12}{'-':>14}{'-':>14}{'-':>11}  FAIL ({row.note})")
+            continue
+        reference = "-" if comparison.reference_objective is None else f"{comparison.reference_objective:.8g}"
+        new = "-" if comparison.new_objective is None else f"{comparison.new_objective:.8g}"
+        verdict = row.note or ("pass" if comparison.passed else "FAIL")
+        if row.spec_changed:
+            verdict += " (problem file changed since the reference)"
+        print(f"{row.problem:<38}{row.status:<12}{reference:>14}{new:>14}{comparison.worst_relative:>11.2e}  {verdict}")
+        for failure in comparison.failures:
+            print(f"    {failure}")
+    return EXIT_OK if all(row.passed for row in rows) else EXIT_SOLVER_FAILED
 
 
 _UNITS = {"mean_lift": "N", "mean_thrust": "N", "mean_drag": "N", "net_thrust": "N", "mean_power": "W"}

@@ -117,3 +117,81 @@ def read_solution(path: Path) -> dict[str, Any]:
     """A solution.json as a dict."""
     with open(path, encoding="utf-8") as stream:
         return json.load(stream)
+
+
+@dataclass(frozen=True)
+class Tolerances:
+    """Named tolerances of a regression comparison (relative unless named absolute)."""
+
+    #: objective and every metric, relative
+    metric_rtol: float = 1e-5
+    #: floor under which a metric is compared absolutely (N, W or dimensionless)
+    metric_atol: float = 1e-9
+    #: decision variables, relative ...
+    variable_rtol: float = 1e-4
+    #: ... or absolute (angles near zero, rad)
+    variable_atol: float = 1e-6
+    #: spectral radius, absolute
+    spectral_radius_atol: float = 1e-6
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """Outcome of comparing a new solution document with its reference."""
+
+    problem: str
+    passed: bool
+    #: the worst relative difference over every compared number
+    worst_relative: float
+    #: the quantity where it occurred
+    worst_key: str
+    #: human-readable reasons for a failure
+    failures: tuple[str, ...]
+    reference_objective: float | None
+    new_objective: float | None
+
+
+def _relative(reference: float, new: float, atol: float) -> float:
+    return abs(new - reference) / max(abs(reference), atol)
+
+
+def compare_solutions(reference: dict[str, Any], new: dict[str, Any], tolerances: Tolerances = Tolerances()) -> Comparison:
+    """Compare two solution documents (DESIGN.md §5) with named tolerances."""
+    failures: list[str] = []
+    worst, worst_key = 0.0, ""
+
+    def check(key: str, ref: Any, value: Any, rtol: float, atol: float) -> None:
+        nonlocal worst, worst_key
+        if ref is None or value is None:
+            if ref != value:
+                failures.append(f"{key}: reference {ref}, new {value}")
+            return
+        relative = _relative(float(ref), float(value), atol)
+        if relative > worst:
+            worst, worst_key = relative, key
+        if abs(float(value) - float(ref)) > max(rtol * abs(float(ref)), atol):
+            failures.append(f"{key}: reference {float(ref):.9g}, new {float(value):.9g}")
+
+    if reference.get("status") != new.get("status"):
+        failures.append(f"status: reference {reference.get('status')}, new {new.get('status')}")
+    ref_objective = (reference.get("objective") or {}).get("value")
+    new_objective = (new.get("objective") or {}).get("value")
+    if "objective" in reference or "objective" in new:
+        check("objective", ref_objective, new_objective, tolerances.metric_rtol, tolerances.metric_atol)
+    for key, ref in reference.get("metrics", {}).items():
+        check(f"metrics.{key}", ref, new.get("metrics", {}).get(key), tolerances.metric_rtol, tolerances.metric_atol)
+    for key, ref in reference.get("variables", {}).items():
+        check(f"variables.{key}", ref, new.get("variables", {}).get(key), tolerances.variable_rtol, tolerances.variable_atol)
+    ref_radius = reference.get("stability", {}).get("spectral_radius")
+    if ref_radius is not None:
+        new_radius = new.get("stability", {}).get("spectral_radius")
+        check("stability.spectral_radius", ref_radius, new_radius, 0.0, tolerances.spectral_radius_atol)
+    return Comparison(
+        problem=str(new.get("problem", reference.get("problem", ""))),
+        passed=not failures,
+        worst_relative=worst,
+        worst_key=worst_key,
+        failures=tuple(failures),
+        reference_objective=ref_objective,
+        new_objective=new_objective,
+    )

@@ -1,0 +1,1 @@
+"""Studies built on single solves: regression checks, sweeps, Pareto fronts, executors."""

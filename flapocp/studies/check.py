@@ -1,0 +1,65 @@
+"""Regression check (``flapocp check``): re-solve named problems and compare with ``results/``.
+
+A problem with an objective is solved; one without is evaluated. The reference is
+``results/<name>/solution.json`` (written by ``flapocp check --update``, deliberately), compared
+with :func:`flapocp.results.compare_solutions` under :class:`flapocp.results.Tolerances`.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+from flapocp.ocp.pipeline import evaluate, solve
+from flapocp.results import Comparison, Solution, Tolerances, atomic_write_text, compare_solutions, read_solution
+from flapocp.spec import load_problem, problem_names
+
+
+@dataclass(frozen=True)
+class CheckRow:
+    """One line of the check table."""
+
+    problem: str
+    status: str
+    comparison: Comparison | None
+    #: why there is no comparison (no reference yet), or "" when compared
+    note: str = ""
+    #: the problem file changed since the reference was written
+    spec_changed: bool = False
+
+    @property
+    def passed(self) -> bool:
+        """Compared and within tolerance."""
+        return self.comparison is not None and self.comparison.passed
+
+
+def reference_path(references: Path, name: str) -> Path:
+    """Where the reference of problem ``name`` lives."""
+    return Path(references) / name / "solution.json"
+
+
+def run_problem(name: str) -> Solution:
+    """Solve ``name`` (or evaluate it when it has no objective)."""
+    problem = load_problem(name)
+    return solve(problem) if problem.objective is not None else evaluate(problem)
+
+
+def check(names: list[str] | None, references: Path, update: bool = False, tolerances: Tolerances = Tolerances()) -> list[CheckRow]:
+    """Re-run ``names`` (default: every named problem) and compare or, with ``update``, rewrite."""
+    rows = []
+    for name in names or [n for n, _ in problem_names()]:
+        solution = run_problem(name)
+        document = solution.to_json()
+        path = reference_path(references, name)
+        if update:
+            atomic_write_text(path, json.dumps(document, indent=2) + "\n")
+            rows.append(CheckRow(name, solution.status, compare_solutions(document, document, tolerances), note="reference written"))
+            continue
+        if not path.exists():
+            rows.append(CheckRow(name, solution.status, None, note=f"no reference at {path}"))
+            continue
+        reference = read_solution(path)
+        changed = reference.get("meta", {}).get("spec_sha256") != document["meta"]["spec_sha256"]
+        rows.append(CheckRow(name, solution.status, compare_solutions(reference, document, tolerances), spec_changed=changed))
+    return rows

@@ -1,0 +1,58 @@
+"""Regression on solver outputs: every named problem re-solved against results/ (issue #7)."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from flapocp.results import Tolerances, compare_solutions
+from flapocp.studies.check import check, reference_path
+
+REFERENCES = Path(__file__).resolve().parents[2] / "results"
+
+
+def _referenced_problems() -> list[str]:
+    return sorted(path.parent.name for path in REFERENCES.glob("*/solution.json"))
+
+
+def test_every_named_problem_has_a_reference() -> None:
+    from flapocp.spec import problem_names
+
+    names = {name for name, _ in problem_names()}
+    missing = sorted(name for name in names if not reference_path(REFERENCES, name).exists())
+    # problems still being validated may lack a reference; the verified core may not
+    core = {"rigid_seed_p2", "bird_scale_rigid", "bird_scale_flexible", "bird_scale_max_efficiency",
+            "bird_scale_flexible_max_efficiency", "rigid_seed_max_thrust", "bird_scale_min_power_cruise"}
+    assert not core & set(missing)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", _referenced_problems())
+def test_named_problem_matches_reference(name: str) -> None:
+    (row,) = check([name], REFERENCES)
+    assert row.comparison is not None
+    assert row.passed, row.comparison.failures
+
+
+def test_comparison_flags_a_changed_metric() -> None:
+    reference = json.loads(reference_path(REFERENCES, "bird_scale_max_efficiency").read_text())
+    changed = json.loads(json.dumps(reference))
+    changed["metrics"]["mean_power"] *= 1 + 10 * Tolerances().metric_rtol
+    result = compare_solutions(reference, changed)
+    assert not result.passed and result.worst_key == "metrics.mean_power"
+    assert compare_solutions(reference, reference).passed
+
+
+def test_check_cli_exit_1_on_mismatch(tmp_path: Path) -> None:
+    reference = json.loads(reference_path(REFERENCES, "rigid_seed_p2").read_text())
+    reference["metrics"]["mean_lift"] *= 1.01
+    (tmp_path / "rigid_seed_p2").mkdir()
+    (tmp_path / "rigid_seed_p2" / "solution.json").write_text(json.dumps(reference))
+    result = subprocess.run(
+        [sys.executable, "-m", "flapocp", "check", "rigid_seed_p2", "--references", str(tmp_path)],
+        capture_output=True, text=True, timeout=300,
+    )
+    assert result.returncode == 1
+    assert "FAIL" in result.stdout and "metrics.mean_lift" in result.stdout

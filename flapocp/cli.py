@@ -10,7 +10,7 @@ import argparse
 import json
 import sys
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 from flapocp.spec import SpecError, load_problem, problem_names
 
@@ -45,6 +45,18 @@ def _parser() -> argparse.ArgumentParser:
     solve.add_argument("--out", type=Path, help="write solution.json, trajectories.csv, cycle.png here")
     solve.add_argument("--warm-start", type=Path, help="start from a previous solution.json")
     problem_command("modes", "natural frequencies and section properties")
+    sweep = problem_command("sweep", "evaluate or solve along one parameter")
+    sweep.add_argument("--param", required=True, metavar="KEY", help="dotted key path, e.g. kinematics.frequency")
+    sweep.add_argument("--values", required=True, metavar="A:B:N", help="N values from A to B, or v1,v2,...")
+    sweep.add_argument("--workers", type=int, default=None, help="processes (default: the core count)")
+    sweep.add_argument("--dask", metavar="ADDRESS", help="run the points on a dask.distributed scheduler")
+    sweep.add_argument("--out", type=Path, help="folder for sweep.csv and sweep.png (default: sweep-PROBLEM)")
+    pareto = problem_command("pareto", "Pareto front of two metrics by the epsilon-constraint method")
+    pareto.add_argument("--objectives", required=True, metavar="M1,M2", help="e.g. efficiency,net_thrust (prefix max:/min: to choose a sense)")
+    pareto.add_argument("--points", type=int, default=20, help="points on the front (default 20)")
+    pareto.add_argument("--workers", type=int, default=None, help="processes (default: the core count)")
+    pareto.add_argument("--dask", metavar="ADDRESS", help="run the points on a dask.distributed scheduler")
+    pareto.add_argument("--out", type=Path, help="folder for front.csv and front.png (default: pareto-PROBLEM)")
     check = commands.add_parser("check", help="re-solve named problems and compare with results/")
     check.add_argument("problems", nargs="*", help="names (default: every named problem)")
     check.add_argument("--update", action="store_true", help="rewrite the references deliberately")
@@ -65,6 +77,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _modes(problem, args.json)
         if args.command == "evaluate":
             return _evaluate(problem, args.json)
+        if args.command == "sweep":
+            return _sweep(args)
+        if args.command == "pareto":
+            return _pareto(args)
         return _solve(problem, args)
     except SpecError as error:
         sys.stderr.write(f"error: {error}\n")
@@ -133,6 +149,73 @@ def _solve(problem: Any, args: argparse.Namespace) -> int:
         if args.out is not None:
             print(f"written  {args.out}/solution.json, trajectories.csv, cycle.png")
     return EXIT_OK if solution.success else EXIT_SOLVER_FAILED
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from flapocp.plots import plot_sweep
+    from flapocp.results import atomic_write_text, csv_text
+    from flapocp.studies.sweep import format_value, parse_values, rows_to_columns, sweep
+
+    try:
+        values = parse_values(args.values)
+    except ValueError as error:
+        raise SpecError("--values", args.values, str(error), "A:B:N or v1,v2,...") from None
+    for value in (values[0], values[-1]):  # a bad key or out-of-range value stops here, exit 2
+        load_problem(args.problem, [*args.overrides, f"{args.param}={format_value(value)}"])
+    workers = _workers(args.workers)
+    report = _progress(len(values), lambda row: f"{args.param}={row['value']:.6g}")
+    rows = sweep(args.problem, args.param, values, args.overrides, workers, args.dask, report)
+    out = args.out or Path(f"sweep-{Path(args.problem).stem}")
+    columns = rows_to_columns(rows, first=("index", "value", "status", "success"))
+    atomic_write_text(out / "sweep.csv", csv_text(columns))
+    plot_sweep(columns, args.param, f"{Path(args.problem).stem}: sweep of {args.param}", out / "sweep.png")
+    print(f"written  {out}/sweep.csv, sweep.png  ({sum(bool(r['success']) for r in rows)}/{len(rows)} points succeeded)")
+    return EXIT_OK if all(row["success"] for row in rows) else EXIT_SOLVER_FAILED
+
+
+def _progress(total: int, label: Callable[[dict], str]) -> Callable[[list[dict]], None]:
+    """A stderr line per finished point of a study."""
+    done = [0]
+
+    def report(rows: list[dict]) -> None:
+        for row in rows:
+            done[0] += 1
+            sys.stderr.write(f"[{done[0]}/{total}] {label(row)}: {row['status']} ({row['wall_time_s']:.2f} s)\n")
+
+    return report
+
+
+def _workers(requested: int | None) -> int:
+    from flapocp.studies.executors import default_workers
+
+    workers = requested or default_workers()
+    if workers < 1:
+        raise SpecError("--workers", str(workers), "must be >= 1")
+    return workers
+
+
+def _pareto(args: argparse.Namespace) -> int:
+    from flapocp.plots import plot_front
+    from flapocp.results import atomic_write_text, csv_text
+    from flapocp.studies.pareto import front, parse_objectives
+    from flapocp.studies.sweep import rows_to_columns
+
+    first, second = parse_objectives(args.objectives)
+    if args.points < 2:
+        raise SpecError("--points", str(args.points), "must be >= 2")
+    workers = _workers(args.workers)
+    report = _progress(args.points, lambda row: f"{second.metric} bound {row['value']:.6g}")
+    try:
+        rows = front(args.problem, first, second, args.points, tuple(args.overrides), workers, args.dask, report)
+    except RuntimeError as error:
+        sys.stderr.write(f"error: {error}\n")
+        return EXIT_SOLVER_FAILED
+    out = args.out or Path(f"pareto-{Path(args.problem).stem}")
+    columns = rows_to_columns(rows, first=("index", "eps", "status", "success", first.metric, second.metric, "price", "dominated", "knee"))
+    atomic_write_text(out / "front.csv", csv_text(columns))
+    plot_front(columns, first.metric, second.metric, f"{Path(args.problem).stem}: {first.metric} vs {second.metric}", out / "front.png")
+    print(f"written  {out}/front.csv, front.png  ({sum(bool(r['success']) for r in rows)}/{len(rows)} points optimal)")
+    return EXIT_OK if all(row["success"] for row in rows) else EXIT_SOLVER_FAILED
 
 
 def _check(args: argparse.Namespace) -> int:

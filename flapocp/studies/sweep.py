@@ -1,0 +1,135 @@
+"""Parameter sweeps (``flapocp sweep``): evaluate or solve one problem along one parameter.
+
+A problem without an objective is evaluated at each value; one with an objective is solved,
+each point warm-started from its neighbour (within a worker's chunk). Every point is a row of
+plain numbers: the value, status, every metric and variable, the spectral radius and the
+verification figures; failures are rows with their status.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from flapocp.ocp.pipeline import evaluate, solve
+from flapocp.results import Solution
+from flapocp.spec import SpecError, load_problem
+from flapocp.studies.executors import run_chunks, split_chunks
+
+
+@dataclass(frozen=True)
+class SweepChunk:
+    """A contiguous run of sweep points for one worker (picklable)."""
+
+    problem: str
+    overrides: tuple[str, ...]
+    key: str
+    values: tuple[float, ...]
+    #: index of the chunk's first point in the whole sweep
+    first_index: int
+
+
+def parse_values(text: str) -> list[float]:
+    """``A:B:N`` (N values from A to B inclusive) or ``v1,v2,...``; ValueError when malformed."""
+    if ":" in text:
+        parts = text.split(":")
+        if len(parts) != 3:
+            raise ValueError("expected A:B:N")
+        start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
+        if count < 1:
+            raise ValueError("N must be >= 1")
+        values = np.linspace(start, stop, count).tolist()
+    else:
+        values = [float(part) for part in text.split(",") if part.strip()]
+    if not values or not all(np.isfinite(values)):
+        raise ValueError("values must be finite numbers")
+    return values
+
+
+def format_value(value: float) -> str:
+    """A number as ``--set`` text (integral values without a decimal point)."""
+    return str(int(value)) if float(value).is_integer() and abs(value) < 1e15 else f"{value:.17g}"
+
+
+def point_overrides(chunk: SweepChunk, value: float) -> list[str]:
+    """The overrides of one point: the chunk's, then ``key=value``."""
+    return [*chunk.overrides, f"{chunk.key}={format_value(value)}"]
+
+
+def solution_row(solution: Solution) -> dict:
+    """A solution as a flat row of numbers (and its status)."""
+    row: dict = {"status": solution.status, "success": solution.success}
+    row.update(solution.metrics)
+    row.update({f"variables.{key}": value for key, value in solution.variables.items()})
+    row["spectral_radius"] = solution.stability.get("spectral_radius")
+    row["spectral_radius_check"] = solution.stability.get("spectral_radius_check")
+    row.update(solution.verification)
+    row["iterations"] = solution.solver.get("iterations")
+    row["wall_time_s"] = solution.solver.get("wall_time_s")
+    return row
+
+
+def run_chunk(chunk: SweepChunk) -> list[dict]:
+    """Evaluate or solve every point of ``chunk`` in order, warm-starting solves."""
+    rows, warm = [], None
+    for offset, value in enumerate(chunk.values):
+        start = time.perf_counter()
+        row: dict = {"index": chunk.first_index + offset, "value": value}
+        try:
+            problem = load_problem(chunk.problem, point_overrides(chunk, value))
+            if problem.objective is None:
+                solution = evaluate(problem)
+            else:
+                solution = solve(problem, warm_start=warm)
+                warm = solution.warm_start if solution.success else warm
+            row.update(solution_row(solution))
+        except (SpecError, RuntimeError) as error:
+            # a failed point is recorded, never fatal to the study
+            row.update({"status": f"error: {str(error).splitlines()[0]}", "success": False})
+        row.setdefault("wall_time_s", time.perf_counter() - start)
+        rows.append(row)
+    return rows
+
+
+def sweep(
+    problem: str,
+    key: str,
+    values: Sequence[float],
+    overrides: Sequence[str] = (),
+    workers: int = 1,
+    dask_address: str | None = None,
+    on_rows: Callable[[list[dict]], None] | None = None,
+) -> list[dict]:
+    """Rows of the sweep in value order; ``on_rows`` sees each chunk's rows as it finishes."""
+    chunks = [
+        SweepChunk(problem, tuple(overrides), key, tuple(part), first)
+        for part, first in _with_offsets(split_chunks(list(values), workers))
+    ]
+    rows: list[dict] = []
+    for _, chunk_rows in run_chunks(run_chunk, chunks, workers, dask_address):
+        rows.extend(chunk_rows)
+        if on_rows is not None:
+            on_rows(chunk_rows)
+    return sorted(rows, key=lambda row: row["index"])
+
+
+def _with_offsets(parts: list[list[float]]) -> Iterator[tuple[list[float], int]]:
+    first = 0
+    for part in parts:
+        yield part, first
+        first += len(part)
+
+
+def rows_to_columns(rows: list[dict], first: Sequence[str] = ()) -> dict[str, list]:
+    """Rows as CSV columns: ``first`` columns, then every key seen, in order of appearance."""
+    names: list[str] = list(first)
+    for row in rows:
+        names += [key for key in row if key not in names]
+    return {name: [_cell(row.get(name)) for row in rows] for name in names}
+
+
+def _cell(value: object) -> object:
+    return "" if value is None else value

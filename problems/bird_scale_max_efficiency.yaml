@@ -13,7 +13,7 @@ kinematics:
   flap_amplitude: {min: 0.1, max: 0.8, guess: 0.6}
   pitch_mean: {min: -0.2, max: 0.6, guess: 0.3}
   pitch_amplitude: {min: 0.0, max: 0.6, guess: 0.1}
-  phase: {min: 0.0, max: 3.14159, guess: 1.5708}
+  phase: {min: 0.0, max: 6.28318, guess: 1.5708}
 power_model: net
 objective: {maximize: efficiency}
 constraints:

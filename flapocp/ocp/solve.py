@@ -200,10 +200,14 @@ def resimulate(nlp: PeriodicNLP, x0: np.ndarray, p_full: np.ndarray, amplitude: 
     xdot, quad = ode(x[:nx] if nx else ca.SX(0, 1), p, tau)
     dxdt = period * xdot if nx else ca.SX.zeros(1)
     dae = {"x": x, "p": p, "t": tau, "ode": dxdt, "quad": quad}
-    with stdout_to_stderr():
-        integrator = ca.integrator("resimulate", "cvodes", dae, 0.0, 1.0, opts)
-        start = np.asarray(x0, dtype=float) if nx else np.zeros(1)
-        out = integrator(x0=start, p=p_full)
+    start = np.asarray(x0, dtype=float) if nx else np.zeros(1)
+    try:
+        with stdout_to_stderr():
+            integrator = ca.integrator("resimulate", "cvodes", dae, 0.0, 1.0, opts)
+            out = integrator(x0=start, p=p_full)
+    except RuntimeError:
+        # CVODES fails on NaN or on a diverging orbit: the check failed, report it as NaN
+        return Resimulation(periodicity_defect=float("nan"), averages=np.full(ode.size1_out(1), np.nan))
     xf = np.array(out["xf"]).ravel()
     defect = 0.0
     if nx:

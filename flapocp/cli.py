@@ -44,6 +44,9 @@ def _parser() -> argparse.ArgumentParser:
     solve = problem_command("solve", "optimise the problem with IPOPT")
     solve.add_argument("--out", type=Path, help="write solution.json, trajectories.csv, cycle.png here")
     solve.add_argument("--warm-start", type=Path, help="start from a previous solution.json")
+    solve.add_argument("--starts", type=int, help="multi-start: the guess plus K-1 space-filling starts (default: solver.starts)")
+    solve.add_argument("--workers", type=int, default=None, help="processes for the starts (default: the core count)")
+    solve.add_argument("--dask", metavar="ADDRESS", help="run the starts on a dask.distributed scheduler")
     problem_command("modes", "natural frequencies and section properties")
     sweep = problem_command("sweep", "evaluate or solve along one parameter")
     sweep.add_argument("--param", required=True, metavar="KEY", help="dotted key path, e.g. kinematics.frequency")
@@ -124,9 +127,9 @@ def _evaluate(problem: Any, as_json: bool) -> int:
 
 
 def _solve(problem: Any, args: argparse.Namespace) -> int:
-    from flapocp.ocp.pipeline import solve
     from flapocp.plots import plot_cycle
     from flapocp.results import read_solution, write_solution
+    from flapocp.studies.multistart import solve_problem
 
     warm = None
     if args.warm_start is not None:
@@ -138,7 +141,10 @@ def _solve(problem: Any, args: argparse.Namespace) -> int:
             raise SpecError(str(args.warm_start), "warm_start", "missing: not a flapocp solution.json")
     if problem.objective is None:
         raise SpecError(problem.source, "objective", "solve needs an objective (use evaluate otherwise)", "maximize: METRIC or minimize: METRIC")
-    solution = solve(problem, warm_start=warm)
+    if args.starts is not None and args.starts < 1:
+        raise SpecError("--starts", str(args.starts), "must be >= 1")
+    workers = _workers(args.workers)
+    solution = solve_problem(args.problem, args.overrides, args.starts, workers, args.dask, warm)
     if args.out is not None:
         write_solution(solution, args.out)
         plot_cycle(solution.trajectories, f"{problem.name}: {solution.status}", args.out / "cycle.png")
@@ -264,6 +270,11 @@ def _print_solution(doc: dict[str, Any]) -> None:
     print("verification")
     for key, value in doc["verification"].items():
         print(f"  {key:<28}{value:14.3g}")
+    if "starts" in doc:
+        starts = doc["starts"]
+        print(f"starts    {starts['converged']}/{starts['count']} converged, {len(starts['distinct_optima'])} distinct optima, spread {starts['spread']}")
+        for optimum in starts["distinct_optima"]:
+            print(f"  objective {optimum['objective']:.8g} reached by {optimum['starts']} start(s)")
     for line in doc.get("violations", []):
         print(f"  violated: {line}")
 

@@ -44,6 +44,8 @@ class Solution:
     violations: list[str] = field(default_factory=list)
     #: primal and dual values for ``--warm-start`` (written to solution.json only)
     warm_start: dict[str, Any] = field(default_factory=dict)
+    #: multi-start summary (``studies.multistart``), None for a single start
+    starts: dict[str, Any] | None = None
 
     def to_json(self, include_warm_start: bool = False) -> dict[str, Any]:
         """The DESIGN.md §5 document."""
@@ -55,6 +57,8 @@ class Solution:
         doc["stability"] = self.stability
         doc["verification"] = self.verification
         doc["solver"] = self.solver
+        if self.starts is not None:
+            doc["starts"] = self.starts
         if self.violations:
             doc["violations"] = self.violations
         doc["meta"] = self.meta

@@ -125,6 +125,11 @@ def _int(default: int, lo: int = 0, hi: int = 0, choices: tuple[int, ...] = ()) 
     return field(default=default, metadata={"kind": "int", "lo": lo, "hi": hi, "choices": choices})
 
 
+def _bool(default: bool) -> Any:
+    """A true/false field."""
+    return field(default=default, metadata={"kind": "bool"})
+
+
 def _enum(default: str, *choices: str) -> Any:
     """A string field taking one of ``choices``."""
     return field(default=default, metadata={"kind": "enum", "choices": choices})
@@ -287,6 +292,12 @@ class Discretization:
     degree: int = _int(3, 1, 9)
     #: Collocation points, ``"radau"`` (Radau IIA) or ``"legendre"``. Default ``"radau"``.
     scheme: str = _enum("radau", "radau", "legendre")
+    #: Re-solve at 2N after every solve and report ``verification.refinement_change``. Default true.
+    refinement_check: bool = _bool(True)
+    #: Double N until the refinement change is below ``refinement_tolerance``. Default false.
+    auto_refine: bool = _bool(False)
+    #: Relative change (objective and worst variable) that counts as grid-converged, (0, 1). Default 1e-4.
+    refinement_tolerance: float = _real(1e-4, "(0, 1)", 0.0, 1.0)
 
 
 @dataclass(frozen=True)
@@ -577,6 +588,10 @@ def _section(cls: type, raw: object, path: str) -> Any:
         kind = meta["kind"]
         if kind == "enum":
             kwargs[name] = _choice(v, kp, meta["choices"])
+        elif kind == "bool":
+            if not isinstance(v, bool):
+                raise _Invalid(kp, f"must be true or false, got {_show(v)}", "true, false")
+            kwargs[name] = v
         elif kind == "options":
             kwargs[name] = _ipopt(v, kp)
         elif isinstance(v, dict):
@@ -845,7 +860,7 @@ def apply_override(data: dict, assignment: str, source: str) -> dict:
             child(sec, 2)[parts[2]] = value
         elif kind in ("float", "int"):
             raise fail(2, "cannot be a decision variable", FREE_ALLOWED)
-        elif kind == "enum":
+        elif kind in ("enum", "bool"):
             raise fail(3, f"{path.rsplit('.', 1)[0]} is a single value, it has no sub-keys")
         elif kind == "value" and parts[2] not in VARIABLE_KEYS:
             raise fail(3, "unknown key", VARIABLE_KEYS)

@@ -155,16 +155,18 @@ def model_coefficients(motion, k, lag_states, intervals=60, degree=4):
 def errors(motion, k, c_t, c_p, c_of_k):
     """Relative errors (thrust, power, efficiency) against the phasor theory with ``c_of_k``.
 
-    The thrust error is relative to ``max(|C_T|, C_P)`` (pure pitch crosses zero thrust), the
-    efficiency error relative to ``max(|eta|, 0.1)``.
+    Pure pitch crosses zero thrust (near k = 0.9 about the quarter chord): there the thrust
+    error is relative to ``max(|C_T|, C_P)`` and the efficiency error to ``max(|eta|, 1)``
+    (the same number, as the power is exact). Heave and combined motion: plain relative errors.
     """
     h, theta_amp, psi, a = motion_parameters(motion, k)
     ref_t, ref_p = garrick_phasor(k, h, theta_amp, psi, a, c_of_k)
     ref_eta = ref_t / ref_p
+    pitch = motion == "pitch"
     return (
-        abs(c_t - ref_t) / max(abs(ref_t), ref_p),
+        abs(c_t - ref_t) / (max(abs(ref_t), ref_p) if pitch else abs(ref_t)),
         abs(c_p - ref_p) / ref_p,
-        abs(c_t / c_p - ref_eta) / max(abs(ref_eta), 0.1),
+        abs(c_t / c_p - ref_eta) / (max(abs(ref_eta), 1.0) if pitch else abs(ref_eta)),
     )
 
 
@@ -225,6 +227,11 @@ def test_stored_rational_approximations_within_their_stated_error(lag_states: in
     exact = theodorsen_exact(k)
     error = np.abs(theodorsen_approximation(k, lag_states) - exact) / np.abs(exact)
     assert error.max() <= approx.max_relative_error
+    if approx.max_wake_energy_error is not None:
+        energy = exact.real - np.abs(exact) ** 2
+        fitted = theodorsen_approximation(k, lag_states)
+        energy_error = np.abs(fitted.real - np.abs(fitted) ** 2 - energy) / energy
+        assert energy_error.max() <= approx.max_wake_energy_error
     # the ends: C(0) = 1, C(inf) = 1/2
     assert theodorsen_approximation(0.0, lag_states) == pytest.approx(1.0)
     assert theodorsen_approximation(1e12, lag_states) == pytest.approx(0.5)
@@ -322,12 +329,21 @@ def test_discretisation_converged() -> None:
 
 
 # ------------------------------------------------------------------- offline tools
-def fit_rational(states: int, k_min: float, k_max: float, starts: int = 40, points: int = 400, seed: int = 1):
+def fit_rational(
+    states: int,
+    k_min: float,
+    k_max: float,
+    starts: int = 40,
+    points: int = 400,
+    seed: int = 1,
+    wake_energy_target: bool = False,
+):
     """Minimax-ish fit of ``C(k) ~ 1 - sum A_i ik / (ik + beta_i)``, ``sum A_i = 1/2``.
 
-    Least squares of the complex relative error at ``points`` log-spaced k, parameters
-    ``log beta`` and all but one ``A``; Lawson-type reweighting (30 passes) towards the minimax
-    error; best of ``starts`` random starts. Returns (max error, gains, poles) sorted by pole.
+    Least squares of the complex relative error at ``points`` log-spaced k (and, with
+    ``wake_energy_target``, of the relative error of ``E = F - |C|^2``), parameters ``log beta``
+    and all but one ``A``; Lawson-type reweighting (30 passes) towards the minimax error; best
+    of ``starts`` random starts. Returns (max error, gains, poles) sorted by pole.
     """
     from scipy.optimize import least_squares
 
@@ -343,20 +359,28 @@ def fit_rational(states: int, k_min: float, k_max: float, starts: int = 40, poin
         s = 1j * k[:, None]
         return 1 - np.sum(gains * s / (s + poles), axis=-1)
 
+    energy = exact.real - np.abs(exact) ** 2
+
+    def relative_errors(x):
+        c = approx(x)
+        e_c = (c - exact) / np.abs(exact)
+        e_energy = (c.real - np.abs(c) ** 2 - energy) / energy if wake_energy_target else np.zeros(points)
+        return e_c, e_energy
+
     def residual(x, weight):
-        e = (approx(x) - exact) / np.abs(exact) * weight
-        return np.concatenate([e.real, e.imag])
+        e_c, e_energy = relative_errors(x)
+        return np.concatenate([e_c.real * weight[0], e_c.imag * weight[0], e_energy * weight[1]])
 
     best = None
     for _ in range(starts):
         x = np.concatenate([np.sort(rng.uniform(np.log(0.005), np.log(5.0), states)), np.full(states - 1, 0.5 / states)])
-        weight = np.ones(points)
+        weight = np.ones((2, points))
         for _ in range(30):
             x = least_squares(residual, x, args=(weight,), xtol=1e-14, ftol=1e-14, gtol=1e-14, max_nfev=4000).x
-            err = np.abs(approx(x) - exact) / np.abs(exact)
+            err = np.abs(np.vstack(relative_errors(x)))
             weight = np.maximum(weight * np.sqrt(err / err.max()), 1e-3)
             weight /= weight.max()
-        err = float(np.max(np.abs(approx(x) - exact) / np.abs(exact)))
+        err = float(np.abs(np.vstack(relative_errors(x))).max())
         if best is None or err < best[0]:
             best = (err, x)
     gains, poles = unpack(best[1])
@@ -380,8 +404,8 @@ def _table() -> None:
 
 if __name__ == "__main__":
     if sys.argv[1:] == ["fit"]:
-        for n, (lo, hi) in {4: (0.02, 5.0), 6: (0.01, 10.0), 8: (0.01, 10.0)}.items():
-            err, gains, poles = fit_rational(n, lo, hi)
+        for n, (lo, hi, starts, energy) in {4: (0.05, 3.0, 30, True), 6: (0.01, 10.0, 40, False), 8: (0.01, 10.0, 40, False)}.items():
+            err, gains, poles = fit_rational(n, lo, hi, starts=starts, wake_energy_target=energy)
             print(n, (lo, hi), err, gains.tolist(), poles.tolist())
     else:
         _table()

@@ -18,6 +18,12 @@ only, so they reach the root through the inertia coupling and the aerodynamic lo
 power is ``P = Q_act . r_R_dot`` (DESIGN.md §2). Generalised aerodynamic forces follow from
 virtual work: ``Q = sum_s w_s (-f_n,s d xi_s/dr + M_s d theta_s/dr)`` (``f_n`` is positive up,
 ``xi`` positive down).
+
+``aero.model: theodorsen`` (:mod:`flapocp.model.unsteady`, built by ``_build_unsteady_model``)
+appends ``aero.lag_states`` aerodynamic lag states per strip to ``x`` (named ``"strip s aero
+lag i"``, after the elastic states; a rigid wing then has states too) and adds the apparent
+(added) mass of the strips, ``rho A``, to the mass matrix; everything else — virtual work,
+root loads, power, quadratures — is the same. The quasi-steady path is untouched.
 """
 
 from __future__ import annotations
@@ -27,8 +33,8 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from flapocp.model.aero import AeroCoefficients, quasi_steady_loads
-from flapocp.model.kinematics import harmonic_root_motion
+from flapocp.model.aero import AeroCoefficients, StripLoads, quasi_steady_loads
+from flapocp.model.kinematics import RootMotion, harmonic_root_motion
 from flapocp.model.section import SectionProperties, section_properties
 from flapocp.model.unsteady import (
     added_mass_matrix,
@@ -43,7 +49,7 @@ from flapocp.model.structure import (
     shape_functions,
     structural_matrices,
 )
-from flapocp.spec import Problem
+from flapocp.spec import Problem, Wing
 
 #: Every scalar that may be an NLP decision variable or parameter, in the order of ``p``.
 PARAMETER_NAMES: tuple[str, ...] = (
@@ -74,9 +80,13 @@ QUADRATURE_NAMES: tuple[str, ...] = (
 )
 
 #: Smoothing of |P| and max(P, 0) in the NLP: sqrt(P^2 + eps^2) with eps this fraction of the
-#: dynamic-pressure power 1/2 rho V^3 c b (plus an absolute floor for rho = 0). The bias of
-#: the mean is below eps, i.e. < 1e-5 of the cycle power for the named problems.
-POWER_SMOOTHING = 1.0e-5
+#: dynamic-pressure power 1/2 rho V^3 c b (plus an absolute floor for rho = 0). Measured on the
+#: flagship (bird_scale_flexible_max_efficiency, --set power_model=...), optimum efficiency and
+#: IPOPT iterations for eps = 1e-6 / 1e-5 / 1e-4 / 1e-3:
+#:   positive: 0.73733515 / 0.73733513 / 0.73733485 / 0.73732827  (29 / 26 / 31 / 26 iterations)
+#:   absolute: max_iter / max_iter / 0.73584638 (82) / 0.73583183 (33)
+#: A sharper kink stalls IPOPT on |P|; 1e-3 moves the optimum by < 2e-5 relative.
+POWER_SMOOTHING = 1.0e-3
 _POWER_SMOOTHING_FLOOR_W = 1.0e-9
 
 
@@ -194,31 +204,7 @@ def build_model(problem: Problem) -> WingModel:
     else:
         xdot = ca.SX(0, 1)
         root_loads = ca.mtimes(mass[:2, :2], root.acceleration) - generalised[:2]
-    power = ca.dot(root_loads, root.velocity)
-
-    projection = ca.cos(root.position[0]) if plunge_shape == "flap" else 1.0
-    lift = ca.sum1(loads.normal * w_strip) * projection
-    thrust = ca.sum1(loads.thrust * w_strip)
-    drag = ca.sum1(loads.drag_backward * w_strip)
-    eps = (
-        POWER_SMOOTHING * 0.5 * coeffs.air_density * coeffs.airspeed**3 * wing.chord * wing.semi_span
-        + _POWER_SMOOTHING_FLOOR_W
-    )
-    power_abs = ca.sqrt(power**2 + eps**2)
-    quad = ca.vertcat(lift, thrust, drag, power, 0.5 * (power + power_abs), power_abs)
-
-    ode = ca.Function("ode", [x, p, tau], [xdot, quad], ["x", "p", "tau"], ["xdot", "quad"])
-    tip = np.array([wing.semi_span])
-    tip_shapes = shape_functions(tip, wing.semi_span, mats.bending_modes, mats.torsion_modes, plunge_shape)
-    tip_deflection = ca.mtimes(tip_shapes.plunge[2:].T, q) if n_e else ca.SX(1, 1)
-    tip_twist = ca.mtimes(tip_shapes.pitch[2:].T, q) if n_e else ca.SX(1, 1)
-    outputs = ca.Function(
-        "outputs",
-        [x, p, tau],
-        [root.position, root_loads, power, lift, thrust, drag, tip_deflection, tip_twist],
-        ["x", "p", "tau"],
-        ["root_angles", "root_loads", "power", "lift", "thrust", "drag", "tip_deflection", "tip_twist"],
-    )
+    ode, outputs = _functions(x, p, tau, xdot, root, root_loads, loads, w_strip, coeffs, wing, mats, q, plunge_shape)
     return WingModel(
         ode=ode,
         outputs=outputs,
@@ -230,6 +216,54 @@ def build_model(problem: Problem) -> WingModel:
         semi_span=wing.semi_span,
         chord=wing.chord,
     )
+
+
+def _functions(
+    x: ca.SX,
+    p: ca.SX,
+    tau: ca.SX,
+    xdot: ca.SX,
+    root: RootMotion,
+    root_loads: ca.SX,
+    loads: StripLoads,
+    w_strip: np.ndarray,
+    coeffs: AeroCoefficients,
+    wing: Wing,
+    mats: StructuralMatrices,
+    q: ca.SX,
+    plunge_shape: str,
+) -> tuple[ca.Function, ca.Function]:
+    """The ``ode`` and ``outputs`` Functions from the loads of either aerodynamic model.
+
+    Input power ``P = Q_act . r_root_dot``; the quadratures are the vertical force (the normal
+    force tilted by the flap angle), thrust, drag, power and its smoothed positive part and
+    modulus (``POWER_SMOOTHING``).
+    """
+    power = ca.dot(root_loads, root.velocity)
+    projection = ca.cos(root.position[0]) if plunge_shape == "flap" else 1.0
+    lift = ca.sum1(loads.normal * w_strip) * projection
+    thrust = ca.sum1(loads.thrust * w_strip)
+    drag = ca.sum1(loads.drag_backward * w_strip)
+    eps = (
+        POWER_SMOOTHING * 0.5 * coeffs.air_density * coeffs.airspeed**3 * wing.chord * wing.semi_span
+        + _POWER_SMOOTHING_FLOOR_W
+    )
+    power_abs = ca.sqrt(power**2 + eps**2)
+    quad = ca.vertcat(lift, thrust, drag, power, 0.5 * (power + power_abs), power_abs)
+    ode = ca.Function("ode", [x, p, tau], [xdot, quad], ["x", "p", "tau"], ["xdot", "quad"])
+    n_e = mats.elastic_count
+    tip = np.array([wing.semi_span])
+    tip_shapes = shape_functions(tip, wing.semi_span, mats.bending_modes, mats.torsion_modes, plunge_shape)
+    tip_deflection = ca.mtimes(tip_shapes.plunge[2:].T, q) if n_e else ca.SX(1, 1)
+    tip_twist = ca.mtimes(tip_shapes.pitch[2:].T, q) if n_e else ca.SX(1, 1)
+    outputs = ca.Function(
+        "outputs",
+        [x, p, tau],
+        [root.position, root_loads, power, lift, thrust, drag, tip_deflection, tip_twist],
+        ["x", "p", "tau"],
+        ["root_angles", "root_loads", "power", "lift", "thrust", "drag", "tip_deflection", "tip_twist"],
+    )
+    return ode, outputs
 
 
 def _state_scale(mats: StructuralMatrices, problem: Problem) -> np.ndarray:
@@ -346,31 +380,7 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
     )
     generalised = generalised_partial - rho * ca.mtimes(added, accel)
     root_loads = ca.mtimes(mass[:2, :], accel) - generalised[:2]
-    power = ca.dot(root_loads, root.velocity)
-
-    projection = ca.cos(root.position[0]) if plunge_shape == "flap" else 1.0
-    lift = ca.sum1(loads.normal * w_strip) * projection
-    thrust = ca.sum1(loads.thrust * w_strip)
-    drag = ca.sum1(loads.drag_backward * w_strip)
-    eps = (
-        POWER_SMOOTHING * 0.5 * coeffs.air_density * coeffs.airspeed**3 * wing.chord * wing.semi_span
-        + _POWER_SMOOTHING_FLOOR_W
-    )
-    power_abs = ca.sqrt(power**2 + eps**2)
-    quad = ca.vertcat(lift, thrust, drag, power, 0.5 * (power + power_abs), power_abs)
-
-    ode = ca.Function("ode", [x, p, tau], [xdot, quad], ["x", "p", "tau"], ["xdot", "quad"])
-    tip = np.array([wing.semi_span])
-    tip_shapes = shape_functions(tip, wing.semi_span, mats.bending_modes, mats.torsion_modes, plunge_shape)
-    tip_deflection = ca.mtimes(tip_shapes.plunge[2:].T, q) if n_e else ca.SX(1, 1)
-    tip_twist = ca.mtimes(tip_shapes.pitch[2:].T, q) if n_e else ca.SX(1, 1)
-    outputs = ca.Function(
-        "outputs",
-        [x, p, tau],
-        [root.position, root_loads, power, lift, thrust, drag, tip_deflection, tip_twist],
-        ["x", "p", "tau"],
-        ["root_angles", "root_loads", "power", "lift", "thrust", "drag", "tip_deflection", "tip_twist"],
-    )
+    ode, outputs = _functions(x, p, tau, xdot, root, root_loads, loads, w_strip, coeffs, wing, mats, q, plunge_shape)
     scale = np.concatenate([_state_scale(mats, problem), _lag_state_scale(problem, y_strip, approx.states)])
     return WingModel(
         ode=ode,

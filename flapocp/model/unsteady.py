@@ -39,11 +39,13 @@ amplitude (every change below is of higher order in the amplitude):
   at 0 (``a0 = 2 pi`` gives thin-aerofoil theory), and the circulatory lift
   ``l = 1/2 rho V^2 c c_l`` is normal to the *effective* inflow direction
   ``delta = alpha_e - theta - b theta_dot / U`` (linear: ``delta = C Q / U - theta - b theta_dot / U``,
-  which reproduces Garrick's suction term ``- b theta_dot / 2``; quasi-steady: ``delta = gamma``);
+  which reproduces Garrick's suction term ``- b theta_dot / 2``; at low frequency ``alpha_e ->
+  alpha_qs`` and ``theta_dot -> 0``, so ``delta -> gamma``: the seed's lift normal to the local
+  wind, with its nonlinear inflow, local dynamic pressure and stall);
 - profile drag ``d = 1/2 rho V^2 c (cd0 + cd_max sin^2 alpha_e)`` (the **effective** angle,
   the one the stall law sees) along the local wind ``gamma``; ``mean_drag = <d cos gamma>``;
 - chord-frame forces: normal ``N = l cos(theta + delta) + N_nc``, leading-edge suction
-  ``S = l sin(theta + delta) + pi/2 rho b^3 theta_dot^2``; pressure forward force
+  ``S = l sin(theta + delta) + S_rot``, ``S_rot = pi/2 rho b^3 theta_dot^2``; pressure forward force
   ``f_x = S cos theta - N sin theta = l sin delta + pi/2 rho b^3 theta_dot^2 cos theta
   - N_nc sin theta`` (``mean_thrust``); linear: Garrick's ``S - N theta``;
 - force normal to the wing plane (positive up) ``f_n = l cos delta + S_rot sin theta + N_nc
@@ -79,6 +81,8 @@ class RationalApproximation:
     #: max over k_range of |C_approx - C| / |C|, rounded up
     max_relative_error: float
     source: str
+    #: max over k_range of the relative error of E = F - F^2 - G^2 (None: not a fit target)
+    max_wake_energy_error: float | None = None
 
     @property
     def states(self) -> int:
@@ -90,16 +94,28 @@ class RationalApproximation:
 #:
 #: - 2 states: R. T. Jones (NACA Report 681, 1940), ``A = (0.165, 0.335)``,
 #:   ``beta = (0.0455, 0.3)``; its relative error peaks at 2.34 % (k ~ 0.2-0.3).
-#: - 4, 6, 8 states: fitted by flapocp (``tests/test_garrick.py``, ``fit_rational`` — offline,
-#:   scipy): nonlinear least squares (``scipy.optimize.least_squares``) of the complex relative
-#:   error ``(C_approx - C) / |C|`` at 400 log-spaced k over the range, parameters ``log beta_i``
-#:   and ``A_i`` with ``sum A_i = 1/2`` eliminated, followed by Lawson-type reweighting towards
-#:   the minimax error, best of 40 random starts; the exact ``C(k)`` from
-#:   ``scipy.special.hankel2``. Max relative error on the stated range, checked on 20001
-#:   log-spaced k: 4 states 9.9e-4 on [0.02, 5]; 6 states 1.0e-4 and 8 states 8.3e-6 on
-#:   [0.01, 10]. All poles are real and positive (stable lag states), so the filters are stable
-#:   and the periodic orbit of the lag states is unique. ``tests/test_garrick.py`` checks the
-#:   stored numbers against these bounds.
+#: - 4, 6, 8 states: fitted by flapocp offline (scipy; ``fit_rational`` in
+#:   ``tests/test_garrick.py``, run ``python tests/test_garrick.py fit``): nonlinear least squares
+#:   (``scipy.optimize.least_squares``) at 400 log-spaced k over the fit range, parameters
+#:   ``log beta_i`` and ``A_i`` with ``sum A_i = 1/2`` eliminated, followed by 30 passes of
+#:   Lawson-type reweighting towards the minimax error, best of 40 (4 states: 30) random starts;
+#:   the exact ``C(k)`` from ``scipy.special.hankel2``. Residuals: the complex relative error
+#:   ``(C_approx - C) / |C|``; for 4 states also the relative error of the wake-energy function
+#:   ``E(k) = F - F^2 - G^2`` (Garrick's loss, ``<P> - U <T> = pi rho U b E |Q|^2``: at low k the
+#:   pitch thrust and ``1 - eta`` are proportional to it, so a fit of ``C`` alone leaves them
+#:   ~1 % off with 4 states). Max errors, checked on 20001 log-spaced k:
+#:
+#:   ========  ==============  ============  ===============
+#:   states    range of k      max |dC|/|C|  max |dE|/E
+#:   ========  ==============  ============  ===============
+#:   4         [0.05, 3]       9.7e-4        2.0e-3
+#:   6         [0.01, 10]      1.0e-4        5.7e-3 (1.1e-3 on [0.05, 3])
+#:   8         [0.01, 10]      8.3e-6        3.3e-4
+#:   ========  ==============  ============  ===============
+#:
+#:   (4 states on [0.01, 10]: |dC|/|C| <= 4.5e-3.) All poles are real and positive, so the lag
+#:   states are stable filters and their periodic orbit is unique. ``tests/test_garrick.py``
+#:   checks the stored numbers against these bounds.
 RATIONAL_APPROXIMATIONS: dict[int, RationalApproximation] = {
     2: RationalApproximation(
         gains=(0.165, 0.335),
@@ -109,11 +125,12 @@ RATIONAL_APPROXIMATIONS: dict[int, RationalApproximation] = {
         source="R. T. Jones, NACA Report 681 (1940)",
     ),
     4: RationalApproximation(
-        gains=(0.03473062712966583, 0.1488902985590159, 0.24784217971790906, 0.06853689459340917),
-        poles=(0.012365868837563148, 0.07347907610217634, 0.2397871629292778, 0.7702749565704891),
-        k_range=(0.02, 5.0),
-        max_relative_error=1.0e-3,
-        source="flapocp fit, minimax relative error on k in [0.02, 5]",
+        gains=(0.04904046446193838, 0.15469053129656737, 0.23011844225451322, 0.066150561986981),
+        poles=(0.017708006968694526, 0.08682882249417687, 0.2511176971502214, 0.7792591658896817),
+        k_range=(0.05, 3.0),
+        max_relative_error=9.7e-4,
+        max_wake_energy_error=2.0e-3,
+        source="flapocp fit, minimax relative error of C and of F - |C|^2 on k in [0.05, 3]",
     ),
     6: RationalApproximation(
         gains=(
@@ -134,6 +151,7 @@ RATIONAL_APPROXIMATIONS: dict[int, RationalApproximation] = {
         ),
         k_range=(0.01, 10.0),
         max_relative_error=1.0e-4,
+        max_wake_energy_error=5.7e-3,
         source="flapocp fit, minimax relative error on k in [0.01, 10]",
     ),
     8: RationalApproximation(
@@ -159,6 +177,7 @@ RATIONAL_APPROXIMATIONS: dict[int, RationalApproximation] = {
         ),
         k_range=(0.01, 10.0),
         max_relative_error=8.3e-6,
+        max_wake_energy_error=3.3e-4,
         source="flapocp fit, minimax relative error on k in [0.01, 10]",
     ),
 }

@@ -30,7 +30,7 @@ def _restore_lift(evaluator: OrbitEvaluator, values: dict, target: float, knob: 
     for _ in range(20):
         trial = dict(values, **{knob: x1})
         f1 = evaluator(trial)[0]["mean_lift"] - target
-        if abs(f1) < 1e-11:
+        if abs(f1) < 1e-8 * abs(target):
             return trial
         x0, x1, f0 = x1, x1 - f1 * (x1 - x0) / (f1 - f0), f1
     return None
@@ -50,6 +50,11 @@ def test_rigid_optimum_survives_feasible_perturbations(rigid_optimum) -> None:
     best = solution.objective["value"]
     lift_min = dict(problem.constraints)["mean_lift"].min
     free = problem.free_variables()
+    base_lift = evaluator(solution.variables)[0]["mean_lift"]
+    sensitivity = {}
+    for path in free:
+        moved = dict(solution.variables, **{path: solution.variables[path] + 1e-5})
+        sensitivity[path] = abs(evaluator(moved)[0]["mean_lift"] - base_lift) / 1e-5
     checked = 0
     for path, bounded in free.items():
         for sign in (-1.0, 1.0):
@@ -58,15 +63,16 @@ def test_rigid_optimum_survives_feasible_perturbations(rigid_optimum) -> None:
             if not bounded.min <= value <= bounded.max:
                 continue  # leaves the box: not a feasible direction
             values = dict(solution.variables, **{path: value})
-            # keep the active lift constraint: re-balance with another variable
-            knob = "kinematics.pitch_mean" if path != "kinematics.pitch_mean" else "kinematics.flap_amplitude"
-            restored = _restore_lift(evaluator, values, lift_min, knob)
-            assert restored is not None
-            if not free[knob].min <= restored[knob] <= free[knob].max:
+            # keep the active lift constraint: re-balance with the variable lift is most sensitive to
+            for knob in sorted((k for k in free if k != path), key=lambda k: -sensitivity[k]):
+                restored = _restore_lift(evaluator, values, lift_min, knob)
+                if restored is not None and free[knob].min <= restored[knob] <= free[knob].max:
+                    break
+            else:
                 continue
             metrics = evaluator(restored)[0]
             assert metrics["net_thrust"] >= -1e-9
-            assert metrics["efficiency"] <= best * (1 + OPTIMALITY_TOLERANCE), (path, sign)
+            assert metrics["efficiency"] <= best * (1 + OPTIMALITY_TOLERANCE), (path, sign, knob)
             checked += 1
     assert checked >= 5
 

@@ -1,0 +1,181 @@
+"""Global optimum and grid check around single solves (``flapocp solve``).
+
+- **Multi-start** (``--starts K`` / ``solver.starts``): the problem's own guess plus K-1 starts
+  from a Latin hypercube over the box of the free variables (fixed seed), each with its own
+  periodic-orbit initial guess, run on the executors of ``studies.executors``. The best
+  successful optimum is the answer; its ``starts`` block says how many starts converged, which
+  distinct local optima were found (objective, variables, how many starts reached each) and
+  the spread of the objective.
+- **Discretisation check** (``discretization.refinement_check``, default on): the optimum is
+  re-solved at 2N, started at the optimal variables, and ``verification.refinement_change`` is
+  the larger of the relative objective change and the worst variable change (relative to the
+  variable's scale). With ``discretization.auto_refine`` N is doubled until the change is below
+  ``discretization.refinement_tolerance``; the answer is then the finest solve.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from flapocp.ocp.pipeline import solve
+from flapocp.results import Solution
+from flapocp.spec import Bounded, Problem, load_problem
+from flapocp.studies.executors import run_chunks, split_chunks
+
+#: Seed of the space-filling starts (results are reproducible run to run).
+START_SEED = 20261214
+#: Two optima are the same when objectives agree to this (relative) ...
+SAME_OBJECTIVE = 1e-6
+#: ... and every variable to this fraction of its bound range.
+SAME_VARIABLES = 1e-3
+#: Largest N auto_refine goes to.
+MAX_AUTO_INTERVALS = 1280
+
+
+def latin_hypercube(free: dict[str, Bounded], count: int, seed: int = START_SEED) -> list[dict[str, float]]:
+    """``count`` points of a Latin hypercube over the variables' boxes (one stratum each)."""
+    rng = np.random.default_rng(seed)
+    points = []
+    strata = np.array([rng.permutation(count) for _ in free]).T if free else np.zeros((count, 0))
+    for row in strata:
+        point = {}
+        for (path, box), stratum in zip(free.items(), row):
+            fraction = (stratum + rng.random()) / count
+            point[path] = box.min + fraction * (box.max - box.min)
+        points.append(point)
+    return points
+
+
+def start_guesses(problem: Problem, starts: int) -> list[dict[str, float]]:
+    """The problem's guess first, then ``starts - 1`` space-filling starts."""
+    free = problem.free_variables()
+    own = {path: box.guess for path, box in free.items()}
+    return [own] + latin_hypercube(free, starts - 1) if starts > 1 else [own]
+
+
+def guess_overrides(guesses: dict[str, float]) -> list[str]:
+    """``--set`` lines that move each variable's guess."""
+    return [f"{path}.guess={value:.17g}" for path, value in guesses.items()]
+
+
+@dataclass(frozen=True)
+class StartChunk:
+    """Starts for one worker (picklable)."""
+
+    problem: str
+    overrides: tuple[str, ...]
+    starts: tuple[tuple[int, tuple[tuple[str, float], ...]], ...]
+
+
+def _solve_starts(chunk: StartChunk) -> list[dict]:
+    rows = []
+    for index, guesses in chunk.starts:
+        problem = load_problem(chunk.problem, [*chunk.overrides, *guess_overrides(dict(guesses))])
+        try:
+            solution = solve(problem)
+        except RuntimeError as error:  # a failing start never fails the solve
+            rows.append({"index": index, "solution": None, "status": f"error: {str(error).splitlines()[0]}"})
+            continue
+        rows.append({"index": index, "solution": solution, "status": solution.status})
+    return rows
+
+
+def distinct_optima(solutions: Sequence[Solution], problem: Problem) -> list[dict]:
+    """Group successful solutions into distinct optima, best first."""
+    free = problem.free_variables()
+    sign = -1.0 if problem.objective.sense == "maximize" else 1.0
+    groups: list[dict] = []
+    for solution in sorted(solutions, key=lambda s: sign * s.objective["value"]):
+        value = solution.objective["value"]
+        for group in groups:
+            same_value = abs(value - group["objective"]) <= SAME_OBJECTIVE * max(abs(group["objective"]), 1e-12)
+            same_point = all(
+                abs(solution.variables[p] - group["variables"][p]) <= SAME_VARIABLES * (box.max - box.min or 1.0)
+                for p, box in free.items()
+            )
+            if same_value and same_point:
+                group["starts"] += 1
+                break
+        else:
+            groups.append({"objective": value, "variables": dict(solution.variables), "starts": 1})
+    return groups
+
+
+def refinement_change(coarse: Solution, fine: Solution, problem: Problem) -> float:
+    """Larger of the relative objective change and the worst scaled variable change."""
+    if not (coarse.success and fine.success):
+        return float("nan")
+    value = coarse.objective["value"]
+    change = abs(fine.objective["value"] - value) / max(abs(value), 1e-12)
+    for path, box in problem.free_variables().items():
+        scale = max(abs(box.min), abs(box.max)) or 1.0
+        change = max(change, abs(fine.variables[path] - coarse.variables[path]) / scale)
+    return change
+
+
+def _refined(name: str, overrides: Sequence[str], solution: Solution, intervals: int) -> tuple[Problem, Solution]:
+    extra = [f"discretization.intervals={intervals}", *guess_overrides(solution.variables)]
+    problem = load_problem(name, [*overrides, *extra])
+    return problem, solve(problem)
+
+
+def solve_problem(
+    name: str,
+    overrides: Sequence[str] = (),
+    starts: int | None = None,
+    workers: int = 1,
+    dask_address: str | None = None,
+    warm_start: dict | None = None,
+) -> Solution:
+    """Solve ``name`` with multi-start and the discretisation check as the problem asks."""
+    problem = load_problem(name, overrides)
+    count = starts or problem.solver.starts
+    if count > 1:
+        solution = _best_of_starts(name, tuple(overrides), problem, count, workers, dask_address)
+    else:
+        solution = solve(problem, warm_start=warm_start)
+    disc = problem.discretization
+    if not (disc.refinement_check or disc.auto_refine) or not solution.success or not problem.free_variables():
+        return solution
+    intervals = disc.intervals
+    while True:
+        fine_problem, fine = _refined(name, overrides, solution, 2 * intervals)
+        change = refinement_change(solution, fine, problem)
+        solution.verification["refinement_change"] = change
+        solution.verification["refinement_intervals"] = 2 * intervals
+        converged = change <= disc.refinement_tolerance
+        if not disc.auto_refine or converged or 4 * intervals > MAX_AUTO_INTERVALS or not fine.success:
+            return solution
+        fine.starts = getattr(solution, "starts", None)
+        solution, problem, intervals = fine, fine_problem, 2 * intervals
+
+
+def _best_of_starts(name: str, overrides: tuple[str, ...], problem: Problem, count: int, workers: int, dask: str | None) -> Solution:
+    guesses = start_guesses(problem, count)
+    items = [(i, tuple(g.items())) for i, g in enumerate(guesses)]
+    chunks = [StartChunk(name, overrides, tuple(part)) for part in split_chunks(items, workers)]
+    rows = [row for _, part in run_chunks(_solve_starts, chunks, workers, dask) for row in part]
+    rows.sort(key=lambda row: row["index"])
+    good = [row["solution"] for row in rows if row["solution"] is not None and row["solution"].success]
+    sign = -1.0 if problem.objective.sense == "maximize" else 1.0
+    if good:
+        best = min(good, key=lambda s: sign * s.objective["value"])
+    else:  # nothing converged: report the first start's failure honestly
+        best = next((row["solution"] for row in rows if row["solution"] is not None), None)
+        if best is None:
+            raise RuntimeError("every start failed: " + "; ".join(row["status"] for row in rows))
+    optima = distinct_optima(good, problem) if good else []
+    values = [s.objective["value"] for s in good]
+    best.starts = {
+        "count": count,
+        "converged": len(good),
+        "statuses": [row["status"] for row in rows],
+        "best_start": next(row["index"] for row in rows if row["solution"] is best),
+        "distinct_optima": optima,
+        "spread": float(max(values) - min(values)) if values else None,
+        "agree": len(optima) <= 1,
+    }
+    return best

@@ -44,6 +44,7 @@ from flapocp.model.unsteady import (
     with_added_mass,
 )
 from flapocp.model.structure import (
+    ShapeFunctions,
     StructuralMatrices,
     gauss_points,
     shape_functions,
@@ -129,12 +130,35 @@ def elastic_state_names(bending_modes: int, torsion_modes: int) -> tuple[str, ..
     return tuple(modes) + tuple(f"{mode} rate" for mode in modes)
 
 
-def build_model(problem: Problem) -> WingModel:
-    """Build the CasADi dynamics of ``problem``'s wing (module docstring)."""
-    if problem.aero.model == "theodorsen":
-        return _build_unsteady_model(problem)
+@dataclass(frozen=True)
+class _WingSetup:
+    """What both aerodynamic models share: structure, strips, symbols, root motion, section motion."""
+
+    wing: Wing
+    plunge_shape: str
+    section: SectionProperties
+    mats: StructuralMatrices
+    y_strip: np.ndarray
+    w_strip: np.ndarray
+    shapes: ShapeFunctions
+    p: ca.SX
+    par: dict
+    tau: ca.SX
+    #: states: elastic amplitudes, elastic rates, then ``extra_states`` more
+    x: ca.SX
+    q: ca.SX
+    q_rate: ca.SX
+    root: RootMotion
+    rates: ca.SX
+    #: xi_dot and theta at every strip
+    plunge_rate: ca.SX
+    pitch: ca.SX
+    coeffs: AeroCoefficients
+
+
+def _wing_setup(problem: Problem, extra_states: int) -> _WingSetup:
+    """Structure, strips, symbols and the section motion of ``problem``'s wing."""
     wing, structure, aero, kin = problem.wing, problem.structure, problem.aero, problem.kinematics
-    flexible = structure.model == "flexible"
     plunge_shape = "heave" if kin.type == "heave" else "flap"
     section = section_properties(wing, structure)
     mats = structural_matrices(
@@ -144,17 +168,15 @@ def build_model(problem: Problem) -> WingModel:
         structure.torsion_modes,
         structure.damping_ratio,
         plunge_shape=plunge_shape,
-        flexible=flexible,
+        flexible=structure.model == "flexible",
     )
     n_e = mats.elastic_count
     y_strip, w_strip = gauss_points(aero.strips, wing.semi_span)
     shapes = shape_functions(y_strip, wing.semi_span, mats.bending_modes, mats.torsion_modes, plunge_shape)
-
     p, par = parameter_symbols()
     tau = ca.SX.sym("tau")
-    x = ca.SX.sym("x", 2 * n_e)
-    q, q_rate = x[:n_e], x[n_e:]
-
+    x = ca.SX.sym("x", 2 * n_e + extra_states)
+    q, q_rate = x[:n_e], x[n_e : 2 * n_e]
     plunge_amplitude = par["kinematics.heave_amplitude" if plunge_shape == "heave" else "kinematics.flap_amplitude"]
     root = harmonic_root_motion(
         tau,
@@ -166,8 +188,6 @@ def build_model(problem: Problem) -> WingModel:
     )
     coords = ca.vertcat(root.position, q)
     rates = ca.vertcat(root.velocity, q_rate)
-    plunge_rate = ca.mtimes(shapes.plunge.T, rates)
-    pitch = ca.mtimes(shapes.pitch.T, coords)
     coeffs = AeroCoefficients(
         air_density=par["aero.air_density"],
         airspeed=par["aero.airspeed"],
@@ -179,10 +199,44 @@ def build_model(problem: Problem) -> WingModel:
         quarter_chord_offset=(wing.pitch_axis - 0.25) * wing.chord,
         chord=wing.chord,
     )
-    loads = quasi_steady_loads(plunge_rate, pitch, coeffs)
-    generalised = ca.mtimes(shapes.plunge, -loads.normal * w_strip) + ca.mtimes(
-        shapes.pitch, loads.moment * w_strip
+    return _WingSetup(
+        wing=wing,
+        plunge_shape=plunge_shape,
+        section=section,
+        mats=mats,
+        y_strip=y_strip,
+        w_strip=w_strip,
+        shapes=shapes,
+        p=p,
+        par=par,
+        tau=tau,
+        x=x,
+        q=q,
+        q_rate=q_rate,
+        root=root,
+        rates=rates,
+        plunge_rate=ca.mtimes(shapes.plunge.T, rates),
+        pitch=ca.mtimes(shapes.pitch.T, coords),
+        coeffs=coeffs,
     )
+
+
+def _generalised_forces(shapes: ShapeFunctions, normal: ca.SX, moment: ca.SX, w_strip: np.ndarray) -> ca.SX:
+    """Virtual work of the strip loads: ``Q = sum_s w_s (-f_n,s dxi_s/dr + M_s dtheta_s/dr)``."""
+    return ca.mtimes(shapes.plunge, -normal * w_strip) + ca.mtimes(shapes.pitch, moment * w_strip)
+
+
+def build_model(problem: Problem) -> WingModel:
+    """Build the CasADi dynamics of ``problem``'s wing (module docstring)."""
+    if problem.aero.model == "theodorsen":
+        return _build_unsteady_model(problem)
+    setup = _wing_setup(problem, extra_states=0)
+    wing, mats, shapes, w_strip, par = setup.wing, setup.mats, setup.shapes, setup.w_strip, setup.par
+    x, p, tau, q, q_rate, root, coeffs = setup.x, setup.p, setup.tau, setup.q, setup.q_rate, setup.root, setup.coeffs
+    plunge_shape, n_e = setup.plunge_shape, mats.elastic_count
+    plunge_rate, pitch = setup.plunge_rate, setup.pitch
+    loads = quasi_steady_loads(plunge_rate, pitch, coeffs)
+    generalised = _generalised_forces(shapes, loads.normal, loads.moment, w_strip)
 
     mass = mats.mass
     youngs = par["structure.youngs_modulus"]
@@ -210,7 +264,7 @@ def build_model(problem: Problem) -> WingModel:
         outputs=outputs,
         state_names=elastic_state_names(mats.bending_modes, mats.torsion_modes),
         state_scale=_state_scale(mats, problem),
-        section=section,
+        section=setup.section,
         matrices=mats,
         plunge_shape=plunge_shape,
         semi_span=wing.semi_span,
@@ -293,61 +347,20 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
     a symbolic density. The root loads and the power use the complete loads, as in the
     quasi-steady model.
     """
-    wing, structure, aero, kin = problem.wing, problem.structure, problem.aero, problem.kinematics
-    flexible = structure.model == "flexible"
-    plunge_shape = "heave" if kin.type == "heave" else "flap"
-    section = section_properties(wing, structure)
-    mats = structural_matrices(
-        section,
-        wing.semi_span,
-        structure.bending_modes,
-        structure.torsion_modes,
-        structure.damping_ratio,
-        plunge_shape=plunge_shape,
-        flexible=flexible,
-    )
-    n_e = mats.elastic_count
-    y_strip, w_strip = gauss_points(aero.strips, wing.semi_span)
-    shapes = shape_functions(y_strip, wing.semi_span, mats.bending_modes, mats.torsion_modes, plunge_shape)
+    aero = problem.aero
     approx = rational_approximation(aero.lag_states)
     n_lag = approx.states * aero.strips
+    setup = _wing_setup(problem, extra_states=n_lag)
+    wing, mats, shapes, w_strip, par = setup.wing, setup.mats, setup.shapes, setup.w_strip, setup.par
+    x, p, tau, q, q_rate, root, coeffs = setup.x, setup.p, setup.tau, setup.q, setup.q_rate, setup.root, setup.coeffs
+    plunge_shape, n_e, y_strip = setup.plunge_shape, mats.elastic_count, setup.y_strip
+    plunge_rate, pitch = setup.plunge_rate, setup.pitch
+    lag = x[2 * n_e :]
+    pitch_rate = ca.mtimes(shapes.pitch.T, setup.rates)
+    rho = coeffs.air_density
     a = pitch_axis_position(wing.pitch_axis)
-
-    p, par = parameter_symbols()
-    tau = ca.SX.sym("tau")
-    x = ca.SX.sym("x", 2 * n_e + n_lag)
-    q, q_rate, lag = x[:n_e], x[n_e : 2 * n_e], x[2 * n_e :]
-
-    plunge_amplitude = par["kinematics.heave_amplitude" if plunge_shape == "heave" else "kinematics.flap_amplitude"]
-    root = harmonic_root_motion(
-        tau,
-        par["kinematics.frequency"],
-        plunge_amplitude,
-        par["kinematics.pitch_mean"],
-        par["kinematics.pitch_amplitude"],
-        par["kinematics.phase"],
-    )
-    coords = ca.vertcat(root.position, q)
-    rates = ca.vertcat(root.velocity, q_rate)
-    plunge_rate = ca.mtimes(shapes.plunge.T, rates)
-    pitch = ca.mtimes(shapes.pitch.T, coords)
-    pitch_rate = ca.mtimes(shapes.pitch.T, rates)
-    rho = par["aero.air_density"]
-    coeffs = AeroCoefficients(
-        air_density=rho,
-        airspeed=par["aero.airspeed"],
-        stall_angle=par["aero.stall_angle"],
-        lift_slope=par["aero.lift_slope"],
-        cd0=par["aero.cd0"],
-        cd_max=par["aero.cd_max"],
-        cm_ac=par["aero.cm_ac"],
-        quarter_chord_offset=(wing.pitch_axis - 0.25) * wing.chord,
-        chord=wing.chord,
-    )
     partial = unsteady_loads(plunge_rate, pitch, pitch_rate, lag, coeffs, approx, a)
-    generalised_partial = ca.mtimes(shapes.plunge, -partial.normal * w_strip) + ca.mtimes(
-        shapes.pitch, partial.moment * w_strip
-    )
+    generalised_partial = _generalised_forces(shapes, partial.normal, partial.moment, w_strip)
     added = added_mass_matrix(shapes.plunge, shapes.pitch, w_strip, wing.chord, a)
 
     mass = mats.mass
@@ -388,7 +401,7 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
         state_names=elastic_state_names(mats.bending_modes, mats.torsion_modes)
         + lag_state_names(aero.strips, approx.states),
         state_scale=scale,
-        section=section,
+        section=setup.section,
         matrices=mats,
         plunge_shape=plunge_shape,
         semi_span=wing.semi_span,

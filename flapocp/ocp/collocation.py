@@ -81,9 +81,9 @@ class Layout:
         """Length of ``w``."""
         return self.intervals * self.block
 
-    def split(self, w: np.ndarray | ca.SX) -> tuple[list, list, list]:
+    def split(self, w: np.ndarray) -> tuple[list, list, list]:
         """``(X[k], Xc[k][j], Z[k+1])`` views of ``w`` (scaled values)."""
-        nx, nq, d = self.state_count, self.quad_count, self.degree
+        nx, d = self.state_count, self.degree
         starts, colloc, quads = [], [], []
         for k in range(self.intervals):
             base = k * self.block

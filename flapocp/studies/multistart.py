@@ -104,16 +104,17 @@ def distinct_optima(solutions: Sequence[Solution], problem: Problem) -> list[dic
     return groups
 
 
-def refinement_change(coarse: Solution, fine: Solution, problem: Problem) -> float:
-    """Larger of the relative objective change and the worst scaled variable change."""
+def refinement_changes(coarse: Solution, fine: Solution, problem: Problem) -> tuple[float, float]:
+    """Relative objective change and worst variable change (relative to the variable's scale)."""
     if not (coarse.success and fine.success):
-        return float("nan")
+        return float("nan"), float("nan")
     value = coarse.objective["value"]
-    change = abs(fine.objective["value"] - value) / max(abs(value), 1e-12)
+    objective = abs(fine.objective["value"] - value) / max(abs(value), 1e-12)
+    variable = 0.0
     for path, box in problem.free_variables().items():
         scale = max(abs(box.min), abs(box.max)) or 1.0
-        change = max(change, abs(fine.variables[path] - coarse.variables[path]) / scale)
-    return change
+        variable = max(variable, abs(fine.variables[path] - coarse.variables[path]) / scale)
+    return objective, variable
 
 
 def _refined(name: str, overrides: Sequence[str], solution: Solution, intervals: int) -> tuple[Problem, Solution]:
@@ -143,8 +144,11 @@ def solve_problem(
     intervals = disc.intervals
     while True:
         fine_problem, fine = _refined(name, overrides, solution, 2 * intervals)
-        change = refinement_change(solution, fine, problem)
+        objective_change, variable_change = refinement_changes(solution, fine, problem)
+        change = max(objective_change, variable_change)
         solution.verification["refinement_change"] = change
+        solution.verification["refinement_objective_change"] = objective_change
+        solution.verification["refinement_variable_change"] = variable_change
         solution.verification["refinement_intervals"] = 2 * intervals
         converged = change <= disc.refinement_tolerance
         if not disc.auto_refine or converged or 4 * intervals > MAX_AUTO_INTERVALS or not fine.success:

@@ -23,6 +23,7 @@ def save_figure(figure: "plt.Figure", path: Path) -> None:
     os.close(handle)
     try:
         figure.savefig(temp, dpi=120)
+        os.chmod(temp, 0o644)  # mkstemp creates 0600; figures are meant to be shared
         os.replace(temp, path)
     finally:
         plt.close(figure)

@@ -1,0 +1,81 @@
+"""Optimum of the bird-scale wing under quasi-steady and unsteady aerodynamics (issue #5).
+
+    python -m flapocp.studies.aero_comparison [--out results] [--problems NAME,...]
+
+For each problem (default: the rigid ``bird_scale_max_efficiency`` and the flexible flagship) the
+optimum is solved with ``aero.model: quasi_steady`` and with ``theodorsen`` at 2 (Jones) and 4
+(fitted) lag states, all else equal; ``aero_model_comparison.csv`` lists efficiency, Strouhal
+number, reduced frequency and the optimal variables, and ``aero_model_comparison.png`` plots them.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from flapocp.ocp.pipeline import solve
+from flapocp.plots import plt, save_figure
+from flapocp.results import atomic_write_text, csv_text
+from flapocp.spec import load_problem
+from flapocp.studies.sweep import rows_to_columns, solution_row
+
+#: (label, overrides) of the aerodynamic models compared.
+MODELS = (
+    ("quasi_steady", ["aero.model=quasi_steady"]),
+    ("theodorsen_2", ["aero.model=theodorsen", "aero.lag_states=2"]),
+    ("theodorsen_4", ["aero.model=theodorsen", "aero.lag_states=4"]),
+)
+DEFAULT_PROBLEMS = ("bird_scale_max_efficiency", "bird_scale_flexible_max_efficiency")
+
+
+def compare(problems: tuple[str, ...] = DEFAULT_PROBLEMS) -> list[dict]:
+    """One row per (problem, aerodynamic model) optimum."""
+    rows = []
+    for name in problems:
+        for label, overrides in MODELS:
+            solution = solve(load_problem(name, overrides))
+            row = {"problem": name, "aero_model": label, **solution_row(solution)}
+            rows.append(row)
+    return rows
+
+
+def plot(rows: list[dict], path: Path) -> None:
+    """Efficiency, Strouhal number and reduced frequency of each optimum."""
+    figure, axes = plt.subplots(1, 3, figsize=(13, 4))
+    problems = sorted({row["problem"] for row in rows}, key=[r["problem"] for r in rows].index)
+    width = 0.8 / len(MODELS)
+    for j, (label, _) in enumerate(MODELS):
+        picked = [next(r for r in rows if r["problem"] == p and r["aero_model"] == label) for p in problems]
+        positions = [i + (j - (len(MODELS) - 1) / 2) * width for i in range(len(problems))]
+        for ax, key in zip(axes, ("efficiency", "strouhal", "reduced_frequency")):
+            ax.bar(positions, [r[key] if r["success"] else float("nan") for r in picked], width, label=label)
+    for ax, title in zip(axes, ("optimal efficiency", "Strouhal number at the optimum", "reduced frequency k")):
+        ax.set_xticks(range(len(problems)))
+        ax.set_xticklabels([p.replace("_max_efficiency", "") for p in problems], fontsize=8)
+        ax.set_title(title)
+        ax.grid(True, axis="y", alpha=0.3)
+    axes[1].axhspan(0.2, 0.4, color="green", alpha=0.1, label="animals cruise (St 0.2-0.4)")
+    axes[0].legend(fontsize=8)
+    axes[1].legend(fontsize=8)
+    figure.tight_layout()
+    save_figure(figure, path)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Solve, write the CSV and the figure, print one line per optimum."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=Path("results"))
+    parser.add_argument("--problems", default=",".join(DEFAULT_PROBLEMS))
+    args = parser.parse_args(argv)
+    rows = compare(tuple(name.strip() for name in args.problems.split(",") if name.strip()))
+    first = ("problem", "aero_model", "status", "efficiency", "strouhal", "reduced_frequency")
+    atomic_write_text(args.out / "aero_model_comparison.csv", csv_text(rows_to_columns(rows, first=first)))
+    plot(rows, args.out / "aero_model_comparison.png")
+    for row in rows:
+        print(f"{row['problem']:<38} {row['aero_model']:<13} {row['status']:<10} "
+              f"eta {row['efficiency']:.4f}  St {row['strouhal']:.3f}  k {row['reduced_frequency']:.3f}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -6,6 +6,10 @@
   successful optimum is the answer; its ``starts`` block says how many starts converged, which
   distinct local optima were found (objective, variables, how many starts reached each) and
   the spread of the objective.
+- **Fallbacks**: a single solve that fails is retried from the optimum of an easier problem —
+  continuation from the stiff wing, from quasi-steady aerodynamics, from the problem without
+  its metric constraints — and then from ``FALLBACK_STARTS`` starts; ``solver.fallback`` records
+  which path rescued it (``solver.first_attempt_status`` the first failure).
 - **Discretisation check** (``discretization.refinement_check``, default on): the optimum is
   re-solved at 2N, started at the optimal variables, and ``verification.refinement_change`` is
   the larger of the relative objective change and the worst variable change (relative to the
@@ -31,6 +35,8 @@ START_SEED = 20261214
 SAME_OBJECTIVE = 1e-6
 #: ... and every variable to this fraction of its bound range.
 SAME_VARIABLES = 1e-3
+#: Starts tried when a single solve and every continuation path fail.
+FALLBACK_STARTS = 4
 #: Largest N auto_refine goes to.
 MAX_AUTO_INTERVALS = 1280
 
@@ -138,6 +144,8 @@ def solve_problem(
         solution = _best_of_starts(name, tuple(overrides), problem, count, workers, dask_address)
     else:
         solution = solve(problem, warm_start=warm_start)
+        if not solution.success and problem.free_variables():
+            solution = _rescue(name, tuple(overrides), problem, solution, workers, dask_address)
     disc = problem.discretization
     if not (disc.refinement_check or disc.auto_refine) or not solution.success or not problem.free_variables():
         return solution
@@ -155,6 +163,45 @@ def solve_problem(
             return solution
         fine.starts = getattr(solution, "starts", None)
         solution, problem, intervals = fine, fine_problem, 2 * intervals
+
+
+def fallback_paths(problem: Problem) -> list[tuple[str, list[str]]]:
+    """Easier problems whose optimum can start a failed one: (label, extra overrides).
+
+    Continuation from a stiff wing (Young's modulus fixed at its upper bound), from
+    quasi-steady aerodynamics, and from the problem without its metric constraints.
+    """
+    paths = []
+    free = problem.free_variables()
+    if problem.structure.model == "flexible" and "structure.youngs_modulus" in free:
+        paths.append(("continuation from the stiff wing", [f"structure.youngs_modulus={free['structure.youngs_modulus'].max:.17g}"]))
+    if problem.aero.model == "theodorsen":
+        paths.append(("continuation from quasi-steady aerodynamics", ["aero.model=quasi_steady"]))
+    if problem.constraints:
+        paths.append(("continuation from the unconstrained problem", [f"constraints.{metric}=null" for metric, _ in problem.constraints]))
+    return paths
+
+
+def _rescue(name: str, overrides: tuple[str, ...], problem: Problem, failed: Solution, workers: int, dask: str | None) -> Solution:
+    """Try the fallback paths, then FALLBACK_STARTS starts; record what rescued the solve."""
+    tried = []
+    for label, extra in fallback_paths(problem):
+        easier = solve(load_problem(name, [*overrides, *extra]))
+        tried.append(label)
+        if not easier.success:
+            continue
+        free = problem.free_variables()
+        guesses = {path: min(max(easier.variables.get(path, box.guess), box.min), box.max) for path, box in free.items()}
+        rescued = solve(load_problem(name, [*overrides, *guess_overrides(guesses)]))
+        if rescued.success:
+            rescued.solver["fallback"] = label
+            rescued.solver["first_attempt_status"] = failed.status
+            return rescued
+    tried.append(f"{FALLBACK_STARTS} starts")
+    best = _best_of_starts(name, overrides, problem, FALLBACK_STARTS, workers, dask)
+    best.solver["first_attempt_status"] = failed.status
+    best.solver["fallback"] = f"{FALLBACK_STARTS} starts" if best.success else "none succeeded: " + ", ".join(tried)
+    return best
 
 
 def _best_of_starts(name: str, overrides: tuple[str, ...], problem: Problem, count: int, workers: int, dask: str | None) -> Solution:

@@ -80,3 +80,42 @@ def test_flagship_multistart_is_grid_independent() -> None:
         assert solution.success
         values.append(solution.objective["value"])
     assert abs(values[1] - values[0]) <= GRID_AGREEMENT * abs(values[0])
+
+
+# A perturbed instance (flapocp.studies.robustness, seed 7, index 86) on which IPOPT reports local
+# infeasibility from the problem's own guess, although the problem is feasible.
+HARD_INSTANCE = [
+    "wing.semi_span=0.425638", "wing.chord=0.134456", "aero.airspeed=7.01377",
+    "kinematics.frequency={min: 1.7135, max: 6.44244, guess: 4}",
+    "kinematics.flap_amplitude={min: 0.0905453, max: 0.68302, guess: 0.6}",
+    "kinematics.pitch_mean={min: -0.17509, max: 0.619998, guess: 0.3}",
+    "kinematics.pitch_amplitude={min: 0, max: 0.583015, guess: 0.1}",
+    *NO_REFINE,
+]
+
+
+def test_a_failed_solve_is_rescued_and_the_path_recorded() -> None:
+    from flapocp.ocp.pipeline import solve
+
+    first = solve(load_problem("bird_scale_max_efficiency", HARD_INSTANCE))
+    assert not first.success
+    rescued = solve_problem("bird_scale_max_efficiency", HARD_INSTANCE)
+    assert rescued.success
+    assert rescued.solver["fallback"] == "continuation from the unconstrained problem"
+    assert rescued.solver["first_attempt_status"] == first.status
+    assert rescued.metrics["mean_lift"] >= 0.8 - 1e-7
+
+
+def test_an_infeasible_problem_stays_infeasible() -> None:
+    solution = solve_problem("bird_scale_max_efficiency", ["constraints.mean_lift.min=1000", *NO_REFINE])
+    assert not solution.success and solution.status == "infeasible"
+    assert solution.solver["fallback"].startswith("none succeeded")
+
+
+@pytest.mark.slow
+def test_perturbed_instances_solve_at_least_97_percent() -> None:
+    from flapocp.studies.robustness import run
+
+    rows = run(count=100, seed=7, workers=2)
+    solved = sum(row["success"] for row in rows)
+    assert solved >= 97, [(row["problem"], row["status"]) for row in rows if not row["success"]]

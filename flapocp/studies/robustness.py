@@ -1,0 +1,118 @@
+"""Randomly perturbed instances of the named problems (issue #7): how often do they solve?
+
+    python -m flapocp.studies.robustness [--count 100] [--seed 7] [--workers 2] [--out results]
+
+Each instance takes a named optimisation problem and scales, by independent factors drawn
+uniformly from [0.8, 1.2] (fixed seed), the semi-span, the chord, the airspeed and both bounds
+of every free variable (guesses are kept inside the new bounds, bounds inside their allowed
+ranges). Every instance is solved as ``flapocp solve`` does (refinement check off: it does not
+change success). Writes ``robustness.csv`` (problem, overrides, status, objective, time).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from flapocp.results import atomic_write_text, csv_text
+from flapocp.spec import Problem, load_problem
+from flapocp.studies.executors import run_chunks, split_chunks
+from flapocp.studies.multistart import solve_problem
+from flapocp.studies.sweep import rows_to_columns
+
+#: The named problems with an objective that the instances are drawn from.
+PROBLEMS = (
+    "rigid_seed_max_thrust",
+    "bird_scale_max_efficiency",
+    "bird_scale_min_power_cruise",
+    "bird_scale_flexible_max_efficiency",
+    "bird_scale_max_efficiency_unsteady",
+)
+#: Perturbation: factors uniform in [1 - SPREAD, 1 + SPREAD].
+SPREAD = 0.2
+#: Upper limits of the ranges the spec allows for perturbed bounds.
+_RANGE_MAX = {"kinematics.phase": 2 * math.pi - 1e-6, "kinematics.flap_amplitude": math.pi / 2,
+              "kinematics.pitch_amplitude": math.pi / 2, "kinematics.pitch_mean": math.pi / 2}
+
+
+def perturbed_overrides(problem: Problem, rng: np.random.Generator) -> list[str]:
+    """``--set`` lines of one perturbed instance of ``problem``."""
+    factor = lambda: float(rng.uniform(1 - SPREAD, 1 + SPREAD))  # noqa: E731
+    lines = [
+        f"wing.semi_span={problem.wing.semi_span * factor():.6g}",
+        f"wing.chord={problem.wing.chord * factor():.6g}",
+        f"aero.airspeed={problem.value('aero.airspeed') * factor():.6g}",
+    ]
+    for path, box in problem.free_variables().items():
+        low, high = box.min * factor(), box.max * factor()
+        low, high = min(low, high), max(low, high)
+        high = min(high, _RANGE_MAX.get(path, high))
+        guess = min(max(box.guess, low), high)
+        lines.append(f"{path}={{min: {low:.6g}, max: {high:.6g}, guess: {guess:.6g}}}")
+    return lines
+
+
+@dataclass(frozen=True)
+class Instance:
+    """One perturbed problem (picklable)."""
+
+    index: int
+    problem: str
+    overrides: tuple[str, ...]
+
+
+def instances(count: int, seed: int) -> list[Instance]:
+    """``count`` instances cycling through ``PROBLEMS``."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for index in range(count):
+        name = PROBLEMS[index % len(PROBLEMS)]
+        out.append(Instance(index, name, tuple(perturbed_overrides(load_problem(name), rng))))
+    return out
+
+
+def _solve_instances(chunk: list[Instance]) -> list[dict]:
+    rows = []
+    for instance in chunk:
+        overrides = [*instance.overrides, "discretization.refinement_check=false"]
+        try:
+            solution = solve_problem(instance.problem, overrides)
+            status, success = solution.status, solution.success
+            objective, wall = solution.objective["value"], solution.solver["wall_time_s"]
+        except RuntimeError as error:
+            status, success, objective, wall = f"error: {str(error).splitlines()[0]}", False, None, None
+        rows.append({"index": instance.index, "problem": instance.problem, "status": status, "success": success,
+                     "objective": objective, "wall_time_s": wall, "overrides": "; ".join(instance.overrides)})
+    return rows
+
+
+def run(count: int = 100, seed: int = 7, workers: int = 1) -> list[dict]:
+    """Solve ``count`` instances; rows in instance order."""
+    chunks = split_chunks(instances(count, seed), workers)
+    rows = [row for _, part in run_chunks(_solve_instances, chunks, workers) for row in part]
+    return sorted(rows, key=lambda row: row["index"])
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run, write robustness.csv, print the success rate per problem."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--count", type=int, default=100)
+    parser.add_argument("--seed", type=int, default=7)
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--out", type=Path, default=Path("results"))
+    args = parser.parse_args(argv)
+    rows = run(args.count, args.seed, args.workers)
+    atomic_write_text(args.out / "robustness.csv", csv_text(rows_to_columns(rows)))
+    for name in PROBLEMS:
+        mine = [row for row in rows if row["problem"] == name]
+        print(f"{name:<38} {sum(r['success'] for r in mine)}/{len(mine)} solved")
+    print(f"all {sum(r['success'] for r in rows)}/{len(rows)} solved")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -46,6 +46,8 @@ class Solution:
     warm_start: dict[str, Any] = field(default_factory=dict)
     #: multi-start summary (``studies.multistart``), None for a single start
     starts: dict[str, Any] | None = None
+    #: d(objective)/d(bound) of each metric constraint (label -> price), from the multipliers
+    constraint_prices: dict[str, float] = field(default_factory=dict)
 
     def to_json(self, include_warm_start: bool = False) -> dict[str, Any]:
         """The DESIGN.md §5 document."""
@@ -57,6 +59,8 @@ class Solution:
         doc["stability"] = self.stability
         doc["verification"] = self.verification
         doc["solver"] = self.solver
+        if self.constraint_prices:
+            doc["constraint_prices"] = self.constraint_prices
         if self.starts is not None:
             doc["starts"] = self.starts
         if self.violations:

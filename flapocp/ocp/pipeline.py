@@ -23,7 +23,14 @@ from flapocp.model.dynamics import PARAMETER_NAMES, QUADRATURE_NAMES, WingModel,
 from flapocp.ocp.metrics import POWER_QUADRATURE
 from flapocp.ocp.problem import PeriodicNLP, build_nlp, quadrature_scale
 from flapocp.ocp.solve import IpoptOutcome, resimulate, run_ipopt
-from flapocp.ocp.stability import floquet_summary, monodromy_from_collocation, monodromy_from_cvodes
+from flapocp.ocp.stability import (
+    DEFAULT_MODES,
+    dominant_modes,
+    floquet_summary,
+    modal_similarity,
+    monodromy_from_collocation,
+    monodromy_from_cvodes,
+)
 from flapocp.results import Solution
 from flapocp.spec import Problem
 
@@ -34,6 +41,18 @@ _FORCE_METRICS = ("mean_lift", "mean_thrust", "mean_drag", "net_thrust")
 #: The orbit system is square: its step is fixed by the constraint Jacobian alone, so a
 #: quasi-Newton Hessian costs nothing in iterations and saves building the exact one (~1 s).
 ORBIT_IPOPT_OPTIONS = {"hessian_approximation": "limited-memory"}
+
+#: Relative slack allowed between the CVODES spectral radius (method b) and a
+#: ``spectral_radius: {max: r}`` bound before the solve is reported as failed
+#: (``status = "stability_check_failed"``). Methods (a) and (b) differ by the collocation's
+#: discretisation error (~2e-5 relative at N = 40, Radau 3 on the wing); the NLP's bound is
+#: conservative by ~0.1 %, which normally absorbs it.
+STABILITY_CHECK_RTOL = 1e-6
+#: Floquet modes propagated inside the NLP for a spectral-radius constraint (the start orbit's
+#: dominant ones, complex pairs whole; ``stability.spectral_radius_rows``), and how many solves
+#: with ``Q`` refreshed from the last optimum at most.
+SPECTRAL_MODES = DEFAULT_MODES
+SPECTRAL_ROUNDS = 3
 
 
 @dataclass
@@ -124,22 +143,53 @@ def solve(problem: Problem, warm_start: dict | None = None) -> Solution:
     guess_orbit = solve_orbit(orbit_nlp, p_full)
     guess_metrics = orbit_nlp.metrics(guess_orbit.outcome.v, p_full)
     x_start, x_colloc = orbit_nlp.transcription.states(guess_orbit.w)
+    scale = orbit_state_scale(x_colloc, model.state_scale)
+    period = 1.0 / p_full[PARAMETER_NAMES.index("kinematics.frequency")]
+    constrained = any(metric == "spectral_radius" for metric, _ in problem.constraints)
+    similarity, modes = None, None
+    if constrained:
+        # Q of the spectral-radius bound: modal basis of the guess orbit's scaled monodromy
+        phi = monodromy_from_collocation(model.ode, orbit_nlp.transcription, guess_orbit.w, p_full, period)
+        phi_hat = phi / scale[:, None] * scale[None, :]
+        similarity, modes = modal_similarity(phi_hat), dominant_modes(phi_hat, SPECTRAL_MODES)
+    references = metric_scale(guess_metrics, problem)
     nlp = build_nlp(
-        problem,
-        model,
-        free=True,
-        metric_scale=metric_scale(guess_metrics, problem),
-        state_scale=orbit_state_scale(x_colloc, model.state_scale),
+        problem, model, free=True, metric_scale=references, state_scale=scale, similarity=similarity, modes=modes
     )
     quads = np.array(orbit_nlp.transcription.layout.split(guess_orbit.w)[2]) * orbit_nlp.transcription.quad_scale
     w0 = nlp.transcription.initial_w(x_start, x_colloc, quads.reshape(len(x_start), -1))
-    v0, lam_g0, lam_x0 = nlp.initial_v(w0), None, None
+    # the variational unknowns of the spectral-radius constraint, consistent with the guess orbit
+    variational = None
+    if constrained:
+        variational = nlp.stability_rows.initial_unknowns(model.ode, nlp.transcription, w0, p_full, period)
+    v0, lam_g0, lam_x0 = nlp.initial_v(w0, variational), None, None
     if warm_start and len(warm_start.get("v", [])) == nlp.v.numel():
         v0 = np.array(warm_start["v"], dtype=float)
         if len(warm_start.get("lam_g", [])) == nlp.constraints.numel():
             lam_g0 = np.array(warm_start["lam_g"], dtype=float)
             lam_x0 = np.array(warm_start["lam_x"], dtype=float)
     outcome = run_ipopt(nlp, v0, p_full, lam_g0, lam_x0)
+    rounds = 1
+    while constrained and outcome.success and rounds < SPECTRAL_ROUNDS:
+        # m < nx propagated modes bound the multipliers only to first order in the change of
+        # Phi since the start orbit: re-solve with Q from the optimum until the collocation's
+        # own spectral radius satisfies the bound
+        p_opt = nlp.full_parameters(outcome.v, p_full)
+        w_opt = outcome.v[: nlp.transcription.layout.size]
+        period_opt = 1.0 / p_opt[PARAMETER_NAMES.index("kinematics.frequency")]
+        phi = monodromy_from_collocation(model.ode, nlp.transcription, w_opt, p_opt, period_opt)
+        limit = nlp.stability_rows.max_radius
+        if np.max(np.abs(np.linalg.eigvals(phi))) <= limit * (1 + STABILITY_CHECK_RTOL):
+            break
+        phi_hat = phi / scale[:, None] * scale[None, :]
+        nlp = build_nlp(
+            problem, model, free=True, metric_scale=references, state_scale=scale,
+            similarity=modal_similarity(phi_hat), modes=dominant_modes(phi_hat, SPECTRAL_MODES),
+        )
+        variational = nlp.stability_rows.initial_unknowns(model.ode, nlp.transcription, w_opt, p_opt, period_opt)
+        v0 = np.concatenate([outcome.v[: nlp.variational_offset], variational])
+        outcome = run_ipopt(nlp, v0, p_full)
+        rounds += 1
     p_opt = nlp.full_parameters(outcome.v, p_full)
     check = solve_orbit(orbit_nlp, p_opt, outcome.v[: nlp.transcription.layout.size])
     return _solution(problem, nlp, outcome, p_full, check.outcome, time.perf_counter() - start, orbit_nlp)
@@ -155,6 +205,7 @@ def _solution(
     orbit_nlp: PeriodicNLP | None = None,
 ) -> Solution:
     """Assemble the Solution with its verification."""
+    verify_start = time.perf_counter()
     p_full = nlp.full_parameters(outcome.v, p_value)
     metrics = nlp.metrics(outcome.v, p_value)
     transcription = nlp.transcription
@@ -170,11 +221,23 @@ def _solution(
     relative = np.abs(sim.averages[used] - averages[used]) / np.maximum(np.abs(averages[used]), floor)
     verification["quadrature_defect"] = float(np.max(relative))
     period = 1.0 / p_full[PARAMETER_NAMES.index("kinematics.frequency")]
-    phi_collocation = monodromy_from_collocation(nlp.model.ode, transcription, w, p_full, period)
-    phi_cvodes = monodromy_from_cvodes(
-        nlp.model.ode, x_start[0] if x_start.size else np.zeros(0), p_full, period, transcription.state_scale
-    )
-    stability = floquet_summary(phi_collocation, phi_cvodes, nlp.model.state_names)
+    stability = _stability(nlp, w, x_start, p_full, period)
+    status, success = outcome.status, outcome.success
+    violations = [f"{label} (violated by {amount:.3g})" for label, amount in outcome.violations]
+    rows = nlp.stability_rows
+    if rows is not None:
+        bound = ca.Function("bound", [nlp.v, nlp.p_nlp], [rows.bound])(outcome.v, p_value)
+        verification["spectral_radius_bound"] = float(bound)
+        limit = rows.max_radius
+        checked = stability["spectral_radius_check"]
+        verification["spectral_radius_check_margin"] = float(limit - checked)
+        if checked > limit * (1 + STABILITY_CHECK_RTOL):
+            violations.append(
+                f"spectral_radius <= {limit:g}: CVODES check {checked:.6g} (collocation "
+                f"{stability['spectral_radius']:.6g}, NLP bound {float(bound):.6g})"
+            )
+            if success:
+                status, success = "stability_check_failed", False
     variables = nlp.unscale_decisions(outcome.v)
     objective = None
     if orbit_nlp is not None:
@@ -185,10 +248,12 @@ def _solution(
         if problem.objective is not None:
             metric = problem.objective.metric
             objective = {"metric": metric, "sense": problem.objective.sense, "value": metrics[metric]}
+    columns = trajectories(nlp.model, nlp, w, p_full)
+    verification_s = time.perf_counter() - verify_start
     return Solution(
         problem=problem.name,
-        status=outcome.status,
-        success=outcome.success,
+        status=status,
+        success=success,
         metrics=metrics,
         variables=variables,
         objective=objective,
@@ -197,14 +262,33 @@ def _solution(
         solver={
             "return_status": outcome.return_status,
             "iterations": outcome.iterations,
-            "wall_time_s": elapsed_s,
+            "wall_time_s": elapsed_s + verification_s,
             "ipopt_time_s": outcome.wall_time_s,
+            # of ipopt_time_s, CasADi's evaluation of the NLP functions; the rest is IPOPT itself
+            "function_evaluation_s": outcome.function_time_s,
+            # everything before the IPOPT call: model, guess orbit, NLP and solver construction
+            "construction_s": max(elapsed_s - outcome.wall_time_s, 0.0),
+            "verification_s": verification_s,
         },
         meta=_meta(problem),
-        trajectories=trajectories(nlp.model, nlp, w, p_full),
-        violations=[f"{label} (violated by {amount:.3g})" for label, amount in outcome.violations],
+        trajectories=columns,
+        violations=violations,
+        constraint_prices=nlp.constraint_prices(outcome.lam_g) if outcome.lam_g.size else {},
         warm_start={"v": outcome.v.tolist(), "lam_g": outcome.lam_g.tolist(), "lam_x": outcome.lam_x.tolist()},
     )
+
+
+def _stability(nlp: PeriodicNLP, w: np.ndarray, x_start: np.ndarray, p_full: np.ndarray, period: float) -> dict:
+    """The Floquet block; on a point where the model fails (NaN, diverging CVODES) the reason."""
+    try:
+        phi_collocation = monodromy_from_collocation(nlp.model.ode, nlp.transcription, w, p_full, period)
+        phi_cvodes = monodromy_from_cvodes(
+            nlp.model.ode, x_start[0] if x_start.size else np.zeros(0), p_full, period, nlp.transcription.state_scale
+        )
+        return floquet_summary(phi_collocation, phi_cvodes, nlp.model.state_names)
+    except (RuntimeError, np.linalg.LinAlgError, ValueError) as error:
+        reason = str(error).splitlines()[0] if str(error) else error.__class__.__name__
+        return {"spectral_radius": float("nan"), "spectral_radius_check": float("nan"), "multipliers": [], "error": reason}
 
 
 def _meta(problem: Problem) -> dict[str, str]:

@@ -16,6 +16,7 @@ by reference magnitudes so that IPOPT sees O(1) numbers.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import casadi as ca
 import numpy as np
@@ -24,6 +25,9 @@ from flapocp.model.dynamics import PARAMETER_NAMES, QUADRATURE_NAMES, WingModel
 from flapocp.ocp.collocation import Transcription, transcribe
 from flapocp.ocp.metrics import orbit_metrics
 from flapocp.spec import Bound, Problem
+
+if TYPE_CHECKING:  # stability imports ocp.solve, which imports this module
+    from flapocp.ocp.stability import SpectralRadiusRows
 
 #: Units of the metrics, for messages and tables.
 METRIC_UNITS = {
@@ -77,7 +81,21 @@ class PeriodicNLP:
     #: metrics(v, p_nlp) -> one output per metric name
     metric_function: ca.Function
     metric_names: tuple[str, ...]
+    #: the spectral-radius constraint's unknowns and rows (None without that constraint)
+    stability_rows: "SpectralRadiusRows | None" = None
+    #: custom ``jac_g`` / ``hess_lag`` Functions for ``nlpsol`` (only with a spectral-radius
+    #: constraint, see :func:`_stability_derivatives`); empty: CasADi's own
+    derivatives: dict = field(default_factory=dict, repr=False)
+    #: (label, row, reference) of every metric-constraint row: its multiplier is a price
+    metric_rows: tuple[tuple[str, int, float], ...] = ()
+    #: the objective is ``objective_sign * metric / objective_reference``
+    objective_sign: float = 1.0
+    objective_reference: float = 1.0
     _solver_cache: dict = field(default_factory=dict, repr=False)
+
+    def __post_init__(self) -> None:
+        if self.derivatives and not isinstance(self._solver_cache, _CustomDerivativeSolvers):
+            self._solver_cache = _CustomDerivativeSolvers(self)
 
     @property
     def decision_offset(self) -> int:
@@ -88,6 +106,19 @@ class PeriodicNLP:
     def copies(self) -> int:
         """Number of per-interval copies of the free parameters (0 without free parameters)."""
         return self.transcription.layout.intervals if self.decisions else 0
+
+    def constraint_prices(self, lam_g: np.ndarray) -> dict[str, float]:
+        """d(objective metric)/d(bound) of every metric constraint, from IPOPT's multipliers.
+
+        IPOPT minimises ``f = s M / r_f`` subject to ``g = M_i / r_i``; the sensitivity of the
+        optimum to an active bound ``b`` of ``g`` is ``-lambda``, so
+        ``dM/dM_i = -s lambda r_f / r_i`` (zero for an inactive constraint).
+        """
+        lam = np.asarray(lam_g).ravel()
+        return {
+            label: float(-self.objective_sign * lam[row] * self.objective_reference / ref)
+            for label, row, ref in self.metric_rows
+        }
 
     def unscale_decisions(self, v_value: np.ndarray) -> dict[str, float]:
         """Free parameters (physical units) by dotted path, clipped to their bounds.
@@ -112,10 +143,20 @@ class PeriodicNLP:
         values = self.metric_function(v_value, p_value)
         return {name: float(values[i]) for i, name in enumerate(self.metric_names)}
 
-    def initial_v(self, w_value: np.ndarray) -> np.ndarray:
-        """Unknowns from collocation values and the free parameters at their guesses."""
+    @property
+    def variational_offset(self) -> int:
+        """Index of the first unknown of the spectral-radius constraint in v."""
+        return self.decision_offset + len(self.decisions) * self.copies
+
+    def initial_v(self, w_value: np.ndarray, variational: np.ndarray | None = None) -> np.ndarray:
+        """Unknowns from collocation values, the free parameters at their guesses and (with a
+        spectral-radius constraint) the variational unknowns (``stability.variational_start``)."""
         u = [d.guess / d.scale for d in self.decisions]
-        return np.concatenate([np.asarray(w_value).ravel(), np.tile(u, self.copies)])
+        parts = [np.asarray(w_value).ravel(), np.tile(u, self.copies)]
+        if self.stability_rows is not None:
+            count = self.stability_rows.unknowns.numel()
+            parts.append(np.zeros(count) if variational is None else np.asarray(variational, dtype=float).ravel())
+        return np.concatenate(parts)
 
 
 def quadrature_scale(problem: Problem) -> np.ndarray:
@@ -150,12 +191,19 @@ def build_nlp(
     free: bool = True,
     metric_scale: dict[str, float] | None = None,
     state_scale: np.ndarray | None = None,
+    similarity: np.ndarray | None = None,
+    modes: int | None = None,
 ) -> PeriodicNLP:
     """The NLP of ``problem``; with ``free=False`` the square periodic-orbit system.
 
     ``metric_scale`` gives reference magnitudes of the objective and constrained metrics
     (for example their values at the guess); missing entries default to 1. ``state_scale``
     replaces the model's nominal state magnitudes (for example the guess orbit's amplitudes).
+    ``similarity`` is the basis ``Q`` of the spectral-radius bound (``stability.modal_similarity``
+    of the start orbit's scaled monodromy); identity if omitted; ``modes`` how many of its
+    leading columns the variational equations propagate (default all: a guaranteed bound).
+    Both only matter with a ``spectral_radius`` constraint; without one the NLP has no extra
+    unknown or row.
     """
     decisions = decision_parameters(problem) if free else ()
     p_nlp = ca.MX.sym("p_model", len(PARAMETER_NAMES))
@@ -188,12 +236,15 @@ def build_nlp(
     )
     v = ca.vertcat(transcription.w, ca.vec(u))
     scale = metric_scale or {}
+    sign, objective_reference = 1.0, 1.0
     if free and problem.objective is not None:
         sign = -1.0 if problem.objective.sense == "maximize" else 1.0
         metric = problem.objective.metric
-        objective = sign * metrics[metric] / _reference(scale, metric)
+        objective_reference = _reference(scale, metric)
+        objective = sign * metrics[metric] / objective_reference
     else:
         objective = ca.MX(0)
+    priced: list[tuple[str, int, float]] = []
 
     rows = [transcription.residuals]
     lbg = [np.zeros(transcription.residuals.numel())]
@@ -205,17 +256,34 @@ def build_nlp(
         lbg.append(np.zeros(chain.numel()))
         ubg.append(np.zeros(chain.numel()))
         labels += [f"copy of {d.path}, interval {k + 2}" for k in range(copies - 1) for d in decisions]
+    stability = None
     if free:
         for metric, bound in problem.constraints:
+            if metric == "spectral_radius":
+                stability = _spectral_radius_rows(model, transcription, p_intervals, period, bound, similarity, modes)
+                continue
             ref = _reference(scale, metric)
             lower, upper = _bound_interval(bound)
             rows.append(metrics[metric] / ref)
             lbg.append(np.array([lower / ref]))
             ubg.append(np.array([upper / ref]))
+            priced.append((constraint_label(metric, bound), len(labels), ref))
             labels.append(constraint_label(metric, bound))
     n_w = transcription.layout.size
     lbv = np.concatenate([np.full(n_w, -np.inf), np.tile([d.lower / d.scale for d in decisions], copies)])
     ubv = np.concatenate([np.full(n_w, np.inf), np.tile([d.upper / d.scale for d in decisions], copies)])
+    derivatives: dict[str, ca.Function] = {}
+    if stability is not None:
+        # appended last: v = [w; u_0..u_{N-1}; variational unknowns], g = [...; rows]
+        derivatives = _stability_derivatives(
+            model, transcription, decisions, stability, v, ca.vertcat(*rows), objective, p_nlp
+        )
+        v = ca.vertcat(v, stability.unknowns)
+        rows.append(stability.rows)
+        lbg.append(stability.lower)
+        ubg.append(stability.upper)
+        labels += stability.labels
+        lbv, ubv = np.concatenate([lbv, stability.lower_unknowns]), np.concatenate([ubv, stability.upper_unknowns])
     names = tuple(metrics)
     metric_function = ca.Function(
         "metrics", [v, p_nlp], [metrics[name] for name in names], ["v", "p"], list(names)
@@ -237,7 +305,190 @@ def build_nlp(
         constraint_labels=labels,
         metric_function=metric_function,
         metric_names=names,
+        stability_rows=stability,
+        derivatives=derivatives,
+        metric_rows=tuple(priced),
+        objective_sign=sign,
+        objective_reference=objective_reference,
     )
+
+
+def _spectral_radius_rows(
+    model: WingModel,
+    transcription: Transcription,
+    p_intervals: ca.MX,
+    period: ca.MX,
+    bound: Bound,
+    similarity: np.ndarray | None,
+    modes: int | None,
+) -> "SpectralRadiusRows":
+    """The rows of ``spectral_radius: {max: r}`` (``stability.spectral_radius_rows``)."""
+    from flapocp.ocp.stability import spectral_radius_rows
+
+    if bound.max is None or bound.min is not None or bound.equal is not None:
+        raise ValueError(
+            "constraints.spectral_radius: only an upper bound {max: r} is supported "
+            "(a stability constraint bounds the multipliers from above)"
+        )
+    if not bound.max > 0:
+        raise ValueError("constraints.spectral_radius.max must be positive")
+    return spectral_radius_rows(
+        model.ode, transcription, p_intervals, period, bound.max, similarity, model.state_names, modes
+    )
+
+
+class _CustomDerivativeSolvers(dict):
+    """Solver cache that builds ``nlpsol`` with the NLP's custom derivative Functions.
+
+    ``ocp.solve.solver_for`` builds a solver on a cache miss with CasADi's own derivatives; for
+    an NLP with a spectral-radius constraint those cost ~13 s to generate and ~0.5 s per
+    Hessian at N = 10 (colouring over 576-row interval blocks), so this cache answers the miss
+    itself. (A ``solver_for`` hook taking ``nlp.derivatives`` would be cleaner.)
+    """
+
+    def __init__(self, nlp: "PeriodicNLP") -> None:
+        super().__init__()
+        self._nlp = nlp
+
+    def __contains__(self, key: object) -> bool:
+        if not dict.__contains__(self, key):
+            from flapocp.ocp.solve import stdout_to_stderr
+
+            nlp = self._nlp
+            prob = {"x": nlp.v, "p": nlp.p_nlp, "f": nlp.objective, "g": nlp.constraints}
+            opts = {"print_time": False, "ipopt": dict(key), **nlp.derivatives}
+            with stdout_to_stderr():
+                dict.__setitem__(self, key, ca.nlpsol("flapocp", "ipopt", prob, opts))
+        return True
+
+
+def _stability_derivatives(
+    model: WingModel,
+    transcription: Transcription,
+    decisions: tuple[DecisionParameter, ...],
+    stability: "SpectralRadiusRows",
+    v_orbit: ca.MX,
+    g_orbit: ca.MX,
+    objective: ca.MX,
+    p_nlp: ca.MX,
+) -> dict[str, ca.Function]:
+    """``jac_g`` and ``hess_lag`` of the NLP with the spectral-radius rows, assembled by hand.
+
+    The orbit part (objective, collocation, copies, metric rows) keeps CasADi's MX derivatives.
+    The variational rows' Jacobian and Lagrangian Hessian come from one SX Function of one
+    interval's *NLP unknowns* ``[Xc_k, u_k, Z_k, Y_{k+1}]`` (and ``Y_k``, which enters linearly)
+    with dense-by-structure SX derivatives, mapped over the N intervals; their nonzeros are
+    placed into the global sparse matrices by a constant permutation. The bound row's gradient
+    and Hessian are an SX Function of ``Y_N``. Measured on the flagship at N = 10: CasADi's
+    own derivatives of the same rows took 12.9 s to generate and 0.52 s per Hessian; these
+    take well under a second and about a millisecond per interval.
+    """
+    from flapocp.ocp.stability import variational_interval
+
+    layout = transcription.layout
+    n, d, nx = layout.intervals, layout.degree, layout.state_count
+    size, n_dec = nx * stability.modes, len(decisions)
+    n_orbit, n_extra = v_orbit.numel(), stability.unknowns.numel()
+    n_v, rows_orbit = n_orbit + n_extra, g_orbit.numel()
+    block = (d + 1) * size  # variational rows and unknowns per interval
+    # --- one interval, in the NLP's own unknowns
+    interval = variational_interval(model.ode, transcription.scheme, n, transcription.state_scale, stability.modes)
+    xc, u = ca.SX.sym("xc", nx * d), ca.SX.sym("u", n_dec)
+    z, y_next, y = ca.SX.sym("z", d * size), ca.SX.sym("y_next", size), ca.SX.sym("y", size)
+    p_sym, tau0, lam = ca.SX.sym("p", len(PARAMETER_NAMES)), ca.SX.sym("tau0"), ca.SX.sym("lam", block)
+    p_parts = [p_sym[i] for i in range(len(PARAMETER_NAMES))]
+    for i, decision in enumerate(decisions):
+        p_parts[decision.index] = decision.scale * u[i]
+    p_local = ca.vertcat(*p_parts)
+    period = 1.0 / p_local[PARAMETER_NAMES.index("kinematics.frequency")]
+    residual = interval(xc, p_local, period, tau0, y, z, y_next)
+    local = ca.vertcat(xc, u, z, y_next)
+    jac_local = ca.jacobian(residual, ca.vertcat(local, y))
+    hess_local = ca.hessian(ca.dot(lam, residual), local)[0]
+    jac_fn = ca.Function("variational_jacobian", [local, y, p_sym, tau0], [jac_local])
+    hess_fn = ca.Function("variational_hessian", [local, p_sym, tau0, lam], [hess_local])
+    # global indices of each interval's local unknowns
+    var_offset = n_orbit
+    index = []
+    for k in range(n):
+        base = k * layout.block
+        cols = list(range(base + nx, base + nx * (d + 1)))
+        cols += [layout.size + k * n_dec + i for i in range(n_dec)]
+        cols += list(range(var_offset + k * block, var_offset + (k + 1) * block))
+        y_cols = list(range(var_offset + (k - 1) * block + d * size, var_offset + k * block)) if k else [None] * size
+        index.append(cols + y_cols)
+
+    def scatter(sparsity: ca.Sparsity, nrow: int, rows_of) -> tuple[ca.Sparsity, list[int]]:
+        """Triplets and permutation that place the N local blocks' nonzeros globally."""
+        local_rows, local_cols = sparsity.get_triplet()
+        rows, cols, source = [], [], []
+        for k in range(n):
+            for t, (i, j) in enumerate(zip(local_rows, local_cols)):
+                col = index[k][j]
+                row = rows_of(k, i)
+                if col is None or row is None:
+                    continue
+                rows.append(row)
+                cols.append(col)
+                source.append(k * sparsity.nnz() + t)
+        global_sp, mapping = ca.Sparsity.triplet(nrow, n_v, rows, cols, False)
+        # mapping[nz] = the triplet stored at global nonzero nz (no duplicates: every local
+        # unknown and row belongs to one interval)
+        return global_sp, np.array(source, dtype=int)[np.array(mapping, dtype=int)].tolist()
+
+    jac_sp, jac_perm = scatter(jac_local.sparsity(), n * block, lambda k, i: k * block + i)
+    hess_sp, hess_perm = scatter(hess_local.sparsity(), n_v, lambda k, i: index[k][i])
+    # --- the bound row: SX derivatives in Y_N (the last nx m variational unknowns), row last
+    bound_fn = stability.bound_derivatives
+    first_col = n_v - size
+    y_cols = list(range(first_col, n_v))
+    grad_sp = ca.Sparsity.triplet(1, n_v, [0] * size, y_cols)
+    hb_rows, hb_cols = np.meshgrid(y_cols, y_cols, indexing="ij")
+    hb_sp = ca.Sparsity.triplet(n_v, n_v, hb_rows.ravel(order="F").tolist(), hb_cols.ravel(order="F").tolist())
+
+    # --- the MX Functions
+    v = ca.MX.sym("x", n_v)
+    lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", rows_orbit + stability.rows.numel())
+    v_orb = ca.MX.sym("v_orbit", n_orbit)
+    orbit_fn = ca.Function("orbit_part", [v_orb, p_nlp], [ca.substitute(g_orbit, v_orbit, v_orb), ca.substitute(objective, v_orbit, v_orb)])
+    g_orb_expr, f_orb_expr = orbit_fn(v_orb, p_nlp)
+    lam_orb = ca.MX.sym("lam_orbit", rows_orbit)
+    orbit_jac = ca.Function("orbit_jac", [v_orb, p_nlp], [ca.jacobian(g_orb_expr, v_orb)])
+    orbit_hess = ca.Function(
+        "orbit_hess", [v_orb, p_nlp, lam_f, lam_orb],
+        [ca.hessian(lam_f * f_orb_expr + ca.dot(lam_orb, g_orb_expr), v_orb)[0]],
+    )
+    blocks = ca.reshape(v[n_orbit : n_orbit + n * block], block, n)
+    local_in = ca.vertcat(
+        ca.reshape(v[:layout.size], layout.block, n)[nx : nx * (d + 1), :],
+        ca.reshape(v[layout.size : n_orbit], n_dec, n) if n_dec else ca.MX(0, n),
+        blocks,
+    )
+    y_in = ca.horzcat(ca.DM(stability.similarity[:, : stability.modes].ravel(order="F")), blocks[d * size :, :-1])
+    tau_starts = ca.DM(np.arange(n).reshape(1, -1) / n)
+    lam_var = ca.reshape(lam_g[rows_orbit : rows_orbit + n * block], block, n)
+    p_all = ca.repmat(p_nlp, 1, n)
+    jac_all = jac_fn.map(n)(local_in, y_in, p_all, tau_starts)
+    hess_all = hess_fn.map(n)(local_in, p_all, tau_starts, lam_var)
+    grad_bound = bound_fn(v[first_col:], 0)[0]
+    hess_bound = bound_fn(v[first_col:], lam_g[-1])[1]
+    g_expr = ca.substitute(ca.vertcat(g_orbit, stability.rows), ca.vertcat(v_orbit, stability.unknowns), v)
+    jac = ca.vertcat(
+        ca.horzcat(orbit_jac(v[:n_orbit], p_nlp), ca.MX(rows_orbit, n_extra)),
+        ca.MX(jac_sp, jac_all.nz[jac_perm]),
+        ca.MX(grad_sp, ca.vec(ca.densify(grad_bound))),
+    )
+    hess = (
+        ca.diagcat(orbit_hess(v[:n_orbit], p_nlp, lam_f, lam_g[:rows_orbit]), ca.MX(n_extra, n_extra))
+        + ca.MX(hess_sp, hess_all.nz[hess_perm])
+        + ca.MX(hb_sp, ca.vec(ca.densify(hess_bound)))
+    )
+    return {
+        "jac_g": ca.Function("nlp_jac_g", [v, p_nlp], [g_expr, jac], ["x", "p"], ["g", "jac_g_x"]),
+        "hess_lag": ca.Function(
+            "nlp_hess_l", [v, p_nlp, lam_f, lam_g], [ca.triu(hess)], ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"]
+        ),
+    }
 
 
 def _reference(scale: dict[str, float], metric: str) -> float:

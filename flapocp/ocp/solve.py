@@ -79,6 +79,8 @@ class IpoptOutcome:
     iterations: int
     wall_time_s: float
     objective: float
+    #: of ``wall_time_s``: time in CasADi's evaluation of the NLP functions (IPOPT's callbacks)
+    function_time_s: float
     #: physics names and scaled residuals of the worst violated rows, worst first
     violations: tuple[tuple[str, float], ...]
 
@@ -159,6 +161,7 @@ def run_ipopt(
         iterations=int(stats.get("iter_count", 0)),
         wall_time_s=wall,
         objective=float(result["f"]),
+        function_time_s=float(sum(value for key, value in stats.items() if key.startswith("t_wall_nlp"))),
         violations=violated_rows(nlp, g),
     )
 

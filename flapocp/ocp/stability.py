@@ -145,10 +145,26 @@ def monodromy_from_collocation(
     numpy.ndarray
         ``Phi`` (nx, nx), physical units: ``Phi[i, j] = d x_i(T) / d x_j(0)``.
     """
+    if grid.layout.state_count == 0:
+        return np.zeros((0, 0))
+    _, steps = interval_sensitivities(ode, grid, w_value, p_value, period)
+    phi = np.eye(grid.layout.state_count)
+    for step in steps:
+        phi = step @ phi
+    return phi
+
+
+def interval_sensitivities(
+    ode: ca.Function,
+    grid: CollocationGrid,
+    w_value: np.ndarray,
+    p_value: np.ndarray,
+    period: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Method (a)'s pieces, physical units: ``dXc_kj/dX_k`` (N, d, nx, nx) and the interval
+    transition matrices ``A_k`` (N, nx, nx), ``Phi = A_{N-1} ... A_0``."""
     layout, scheme = grid.layout, grid.scheme
     n, d, nx = layout.intervals, layout.degree, layout.state_count
-    if nx == 0:
-        return np.zeros((0, 0))
     w = np.asarray(w_value, dtype=float).ravel()[: layout.size]
     xc = np.array(layout.split(w)[1], dtype=float).reshape(n * d, nx) * grid.state_scale
     jacobians = interval_jacobian(ode, scheme, n)
@@ -159,11 +175,9 @@ def monodromy_from_collocation(
     # dG/dX_k: block j is C[0, j] I; the implicit-function theorem gives dXc_k/dX_k
     d_start = np.kron(scheme.derivative[0][:, None], np.eye(nx))
     sens = -np.linalg.solve(blocks, np.broadcast_to(d_start, (n, m, nx)))
-    steps = scheme.continuity[0] * np.eye(nx) + np.einsum("j,kjab->kab", scheme.continuity[1:], sens.reshape(n, d, nx, nx))
-    phi = np.eye(nx)
-    for step in steps:
-        phi = step @ phi
-    return phi
+    sens = sens.reshape(n, d, nx, nx)
+    steps = scheme.continuity[0] * np.eye(nx) + np.einsum("j,kjab->kab", scheme.continuity[1:], sens)
+    return sens, steps
 
 
 def _cvodes_variational(ode: ca.Function, method: str) -> ca.Function:
@@ -309,133 +323,311 @@ def floquet_summary(
     }
 
 
-# ---------------------------------------------------------------- phase 2: an NLP constraint
+# ------------------------------------------------------ the spectral-radius constraint of the NLP
+#: Repeated squarings of the matrix-power bound: m = 2^8 = 256 (conservatism <= 0.14 % for a
+#: normal complex pair, see :func:`spectral_radius_rows`).
+SQUARINGS = 8
+#: Floquet modes propagated by default inside the NLP (the dominant ones of the start orbit,
+#: complex pairs kept whole): see :func:`spectral_radius_rows` for the measured trade-off.
+DEFAULT_MODES = 4
+
+
 @dataclass(frozen=True)
 class SpectralRadiusRows:
     """Extra unknowns and constraint rows that bound the spectral radius inside the NLP.
 
-    ``v_new = [v; unknowns]`` (bounds -inf..inf, start from :meth:`initial_unknowns`),
-    ``g_new = [g; rows]`` with ``lower <= rows <= upper`` and physics ``labels``.
+    ``v_new = [v; unknowns]`` (bounds ``lower_unknowns..upper_unknowns``, start from
+    :meth:`initial_unknowns`), ``g_new = [g; rows]`` with ``lower <= rows <= upper`` and physics
+    ``labels``; the last row is the bound, every other row an equation.
     """
 
-    unknowns: ca.SX
-    rows: ca.SX
+    unknowns: ca.MX
+    #: bounds of the unknowns (none)
+    lower_unknowns: np.ndarray
+    upper_unknowns: np.ndarray
+    rows: ca.MX
     lower: np.ndarray
     upper: np.ndarray
     labels: list[str]
-    #: the scaled monodromy ``S^-1 Phi S`` and the bound ``||(Q^-1 Phi_hat Q)^m||_F^(1/m)``
-    phi_hat: ca.SX
-    bound: ca.SX
+    #: number of variational unknowns (N (d + 1) nx m)
+    variational_count: int
+    #: ``(Y_N, lam) -> (jac, lam * hess)`` of the bound row (SX, for hand-assembled derivatives)
+    bound_derivatives: ca.Function
+    #: ``S^-1 Phi S Q_m`` (nx, m): the propagated columns after one period
+    phi_columns: ca.MX
+    #: the smooth bound ``r ||(P_m Phi_hat Q_m / r)^256||_F^(1/256)`` (>= the spectral radius of
+    #: the projected monodromy; of the whole monodromy when m = nx)
+    bound: ca.MX
+    max_radius: float
+    #: Q (nx, nx): real modal basis of the start orbit's scaled monodromy
+    similarity: np.ndarray
+    #: m: the first m columns of Q are propagated
+    modes: int
+    squarings: int = SQUARINGS
 
-    def initial_unknowns(self, symbols: Sequence[ca.SX], values: Sequence[np.ndarray]) -> np.ndarray:
-        """Unknowns consistent with the orbit: the rows are linear in them, one sparse solve.
-
-        ``symbols`` are the NLP's symbols the rows depend on besides the unknowns (e.g.
-        ``[nlp.v, nlp.p_nlp]``), ``values`` their numeric values.
-        """
-        from scipy.sparse.linalg import spsolve
-
-        variational = self.rows[:-1]
-        zero = ca.substitute(variational, self.unknowns, ca.SX.zeros(self.unknowns.numel()))
-        f = ca.Function("variational_start", list(symbols), [ca.jacobian(variational, self.unknowns), zero])
-        jac, r0 = f(*values)
-        return np.atleast_1d(spsolve(jac.sparse().tocsc(), -np.array(r0).ravel()))
+    def initial_unknowns(
+        self, ode: ca.Function, grid: "CollocationGrid", w_value: np.ndarray, p_value: np.ndarray, period: float
+    ) -> np.ndarray:
+        """Unknowns that solve every equality row at an orbit (no solve, round-off exact)."""
+        q_m = self.similarity[:, : self.modes]
+        return variational_start(ode, grid, w_value, p_value, period, q_m)
 
 
 def modal_similarity(phi_hat: np.ndarray) -> np.ndarray:
-    """Real basis of ``phi_hat``'s eigenvectors (``[Re v, Im v]`` per complex pair), columns of
-    unit norm: ``Q^-1 Phi Q`` is nearly block-diagonal (nearly normal) near that orbit."""
+    """Real basis ``Q`` of ``phi_hat``'s eigenvectors, dominant multipliers first (``[Re v, Im v]``
+    per complex pair), columns of unit norm: ``Q^-1 Phi Q`` is nearly block-diagonal."""
     values, vectors = np.linalg.eig(phi_hat)
+    order = sorted(range(values.size), key=lambda i: (-abs(values[i]), -values[i].imag))
     columns = []
-    for value, vector in zip(values, vectors.T):
+    for i in order:
+        value, vector = values[i], vectors[:, i]
         if value.imag > 0:
             columns += [vector.real, vector.imag]
         elif value.imag == 0:
             columns.append(vector.real)
     q = np.array(columns).T
+    if q.shape != phi_hat.shape or np.linalg.cond(q) > 1e8:  # defective: no useful modal basis
+        return np.eye(phi_hat.shape[0])
     return q / np.linalg.norm(q, axis=0)
+
+
+def dominant_modes(phi_hat: np.ndarray, count: int) -> int:
+    """How many leading columns of ``modal_similarity(phi_hat)`` hold the ``count`` dominant
+    multipliers with complex pairs kept whole (``count`` or ``count + 1``, at most nx)."""
+    values = np.linalg.eigvals(phi_hat)
+    values = values[np.argsort(-np.abs(values), kind="stable")]
+    taken, i = 0, 0
+    while i < values.size and taken < count:
+        step = 2 if abs(values[i].imag) > 0 else 1
+        taken, i = taken + step, i + step
+    return min(taken, values.size)
+
+
+def variational_interval(
+    ode: ca.Function, scheme: CollocationScheme, intervals: int, state_scale: np.ndarray, columns: int | None = None
+) -> ca.Function:
+    """Residuals of the collocated variational equations on one interval (scaled, SX).
+
+    ``(xc (nx d), p, T, tau0, y (nx m), z (d nx m), y_next (nx m)) -> (d + 1) nx m rows``:
+    ``sum_r C[r,j] Z_kr - h T J_hat(x_kj) Z_kj`` (``Z_k0 = Y_k``) and
+    ``Y_{k+1} - sum_r D_r Z_kr``, ``J_hat = S^-1 J S``; ``m = columns`` (default nx) propagated
+    columns, all matrices column-major ``vec``. The same pattern as
+    ``collocation._interval_equations``: one SX Function, mapped over the intervals.
+    """
+    nx, d = ode.size1_in(0), scheme.points.size
+    m = nx if columns is None else columns
+    h = 1.0 / intervals
+    scale = ca.DM(np.asarray(state_scale, dtype=float))
+    x, tau = ca.SX.sym("x_hat", nx), ca.SX.sym("tau")
+    p = ca.SX.sym("p", ode.size1_in(1))
+    xdot = ode(scale * x, p, tau)[0] / scale
+    jacobian = ca.Function("scaled_jacobian", [x, p, tau], [ca.jacobian(xdot, x)])
+    xc, period, tau0 = ca.SX.sym("xc", nx * d), ca.SX.sym("T"), ca.SX.sym("tau0")
+    size = nx * m
+    y, z, y_next = ca.SX.sym("y", size), ca.SX.sym("z", d * size), ca.SX.sym("y_next", size)
+    nodes = [ca.reshape(y, nx, m)] + [ca.reshape(z[j * size : (j + 1) * size], nx, m) for j in range(d)]
+    rows = []
+    for j in range(d):
+        slope = sum(scheme.derivative[r, j] * nodes[r] for r in range(d + 1))
+        jac = jacobian(xc[j * nx : (j + 1) * nx], p, tau0 + h * scheme.points[j])
+        rows.append(ca.vec(slope - h * period * ca.mtimes(jac, nodes[j + 1])))
+    rows.append(y_next - ca.vec(sum(scheme.continuity[r] * nodes[r] for r in range(d + 1))))
+    return ca.Function(
+        "variational_interval", [xc, p, period, tau0, y, z, y_next], [ca.vertcat(*rows)],
+        ["xc", "p", "T", "tau0", "y", "z", "y_next"], ["residual"],
+    )
+
+
+def matrix_power_bound(size: int, max_radius: float, squarings: int = SQUARINGS) -> ca.Function:
+    """``vec(B0) -> log(||(B0 / r)^m||_F) / m``, ``m = 2^squarings`` (explicit; for checks).
+
+    ``rho(B0) <= r ||(B0/r)^m||_F^(1/m)``: the output ``<= 0`` guarantees ``rho(B0) <= r``.
+    """
+    phi = ca.SX.sym("b0", size * size)
+    b = ca.reshape(phi, size, size) / max_radius
+    log_norm = 0
+    for _ in range(squarings):
+        c = ca.mtimes(b, b)
+        norm = ca.norm_fro(c)
+        b, log_norm = c / norm, 2 * log_norm + ca.log(norm)
+    return ca.Function("matrix_power_bound", [phi], [log_norm / 2**squarings], ["b0"], ["exponent"])
+
+
+def projected_bound(
+    nx: int, modes: int, max_radius: float, similarity: np.ndarray, squarings: int = SQUARINGS
+) -> tuple[ca.Function, ca.Function]:
+    """The bound row of the NLP and its derivatives, as SX Functions of ``Y_N`` (nx x m).
+
+    ``B0 = P_m Y_N`` (m x m, ``P_m`` the first m rows of ``Q^-1``; ``Y_N = S^-1 Phi S Q_m``), the
+    row ``log ||(B0/r)^(2^s)||_F / 2^s`` (:func:`matrix_power_bound`). Returns
+    ``(Y_N) -> row`` and ``(Y_N, lam) -> (d row / d Y_N (1 x nx m), lam * Hessian)``: the
+    Hessian is formed in the m^2 entries of ``B0`` and mapped by the constant ``I (x) P_m``.
+    """
+    p_m = np.linalg.inv(np.asarray(similarity, dtype=float))[:modes]
+    explicit = matrix_power_bound(modes, max_radius, squarings)
+    y_last, lam = ca.SX.sym("y_last", nx * modes), ca.SX.sym("lam")
+    b0 = ca.SX.sym("b0", modes * modes)
+    kron = ca.DM(np.kron(np.eye(modes), p_m))  # vec(P_m Y) = (I (x) P_m) vec(Y)
+    row = explicit(ca.mtimes(kron, y_last))
+    grad_b = ca.Function("g", [b0], [ca.gradient(explicit(b0), b0)])
+    hess_b = ca.Function("h", [b0], [ca.hessian(explicit(b0), b0)[0]])
+    b_of_y = ca.mtimes(kron, y_last)
+    value = ca.Function("spectral_radius_bound", [y_last], [row], ["y_last"], ["exponent"])
+    derivatives = ca.Function(
+        "spectral_radius_bound_derivatives", [y_last, lam],
+        [ca.mtimes(grad_b(b_of_y).T, kron), lam * ca.mtimes([kron.T, hess_b(b_of_y), kron])],
+        ["y_last", "lam"], ["jac", "hess"],
+    )
+    return value, derivatives
 
 
 def spectral_radius_rows(
     ode: ca.Function,
     transcription: Transcription,
-    p_expr: ca.SX,
-    period: ca.SX,
+    p_intervals: ca.MX,
+    period: ca.MX,
     max_radius: float,
-    squarings: int = 8,
     similarity: np.ndarray | None = None,
     state_names: Sequence[str] | None = None,
+    modes: int | None = None,
+    squarings: int = SQUARINGS,
 ) -> SpectralRadiusRows:
-    """``spectral_radius <= max_radius`` as smooth NLP rows (prototype, DESIGN.md §2).
+    """``spectral_radius <= max_radius`` as smooth NLP rows (DESIGN.md §2 "Stability").
 
-    ``p_expr`` and ``period`` follow :func:`~flapocp.ocp.collocation.transcribe`: one column, or
-    one column per interval (the per-interval parameter copies of ``build_nlp``).
+    ``p_intervals`` and ``period`` are what :func:`~flapocp.ocp.collocation.transcribe` got (MX:
+    one column, or one per interval: the per-interval parameter copies of ``build_nlp``).
+    ``similarity`` is ``Q = modal_similarity(S^-1 Phi S)`` of the start orbit (identity if
+    omitted); ``modes`` = m, how many of its leading columns are propagated (default all).
 
-    Formulation: (1) the variational equations collocated on the transcription's grid, with
-    the scaled sensitivities ``Y_k`` (interval starts, ``Y_0 = I``) and ``Z_kj`` (collocation
-    points) as unknowns: ``sum_r C[r,j] Z_kr - h T S^-1 J(x_kj) S Z_kj = 0``,
-    ``Y_{k+1} = sum_r D_r Z_kr``; ``Phi_hat = Y_N`` is exactly method (a)'s monodromy, and
-    every row touches one interval, so the KKT matrix stays banded. Cost: ``nx^2 (N (d+1) - 1)``
-    unknowns and as many rows (wing: 144 x 159 = 22,896, ~10x the orbit NLP); their Jacobian
-    needs second derivatives of ``xdot``, the Hessian third. (2) One scalar row: with
-    ``B = Q^-1 Phi_hat Q / r`` and ``m = 2^squarings``, ``rho(Phi) <= r ||B^m||_F^(1/m)``, so
-    ``log ||B^m||_F / m <= 0`` guarantees the bound. It is evaluated by normalised repeated
-    squaring (``C = B_i^2``, ``B_{i+1} = C / ||C||_F``, ``s_{i+1} = 2 s_i + log ||C||_F``):
-    smooth, O(1), no overflow. Conservatism: ``(kappa(V) sqrt(n_dom))^(1/m)`` (eigenvector
-    condition number in the ``Q`` basis, ``n_dom`` multipliers at the top modulus), 0.14 %
-    for a normal complex pair at ``m = 256``; ``Q = modal_similarity(...)`` of the guess's
-    monodromy keeps ``kappa`` near 1. Rejected: a discrete Lyapunov inequality
-    ``r^2 P - Phi^T P Phi = R R^T`` with Cholesky-factor slacks: exact in the limit but its
-    slack becomes rank-deficient exactly when the bound is active (the map ``R -> R R^T`` is
-    then singular, LICQ fails), and ``P`` grows like ``1 / (r - rho)`` near the boundary.
+    Formulation
+    -----------
+    (1) The variational equations collocated on the transcription's grid for the m columns
+    ``Q_m`` (scaled states), with the sensitivities as unknowns: per interval ``k`` the block
+    ``[Z_k1 .. Z_kd, Y_{k+1}]`` (each nx x m; ``Y_0 = Q_m``),
+    ``sum_r C[r,j] Z_kr - h T J_hat(x_kj) Z_kj = 0``, ``Y_{k+1} = sum_r D_r Z_kr``. The rows of
+    one interval are an SX Function (:func:`variational_interval`) mapped over the N intervals,
+    as the orbit's collocation; ``Y_N = S^-1 Phi S Q_m`` with method (a)'s ``Phi`` to round-off;
+    every row touches one interval (banded KKT).
+    (2) The projected monodromy ``B0 = P_m Y_N`` (m x m, ``P_m`` the first m rows of ``Q^-1``)
+    and one scalar row, the matrix-power bound ``r ||(B0 / r)^256||_F^(1/256) <= r``
+    (:func:`projected_bound`, normalised repeated squaring, derivatives in the m^2 entries).
+    ``rho(B) <= ||B^k||^(1/k)``: with m = nx (``B0 = Q^-1 Phi_hat Q``) the row *guarantees*
+    ``rho(Phi) <= r``, conservative by at most ``(kappa sqrt(n_dom))^(1/256)`` (0.14 % for a
+    normal complex pair; ``kappa`` the eigenvector condition number in the ``Q`` basis, near 1
+    near the start orbit). With m < nx, ``B0``'s eigenvalues are the dominant multipliers to
+    first order in the change of ``Phi`` since the start orbit (``P_m (Phi_0 + E) Q_m =
+    Lambda_m + P_m E Q_m``, the first-order eigenvalue perturbation): exact at the start, not a
+    guarantee elsewhere; ``pipeline.solve`` therefore re-solves with ``Q`` from the optimum
+    until the collocation's spectral radius agrees, and the CVODES check decides success.
+
+    Cost (bird-scale flexible wing, nx = 12, N = 40, Radau 3, measured): m = nx gives
+    N (d + 1) nx^2 = 23,040 variational unknowns on top of the orbit NLP's 2,400 and 2.8 s per
+    IPOPT iteration, nearly all in MUMPS (each interval's 576 sensitivities couple to 144 at
+    each interval boundary: dense fronts of ~1,000); m = 4 gives 7,680 unknowns and
+    ~0.1 s per iteration (numbers in ``flapocp.ocp.problem``'s docstring).
+
+    Alternatives measured and rejected
+    ----------------------------------
+    * Only the interval transition matrices ``A_k`` (``Y_{k+1} = A_k(Xc_k) Y_k``, 4x fewer
+      unknowns) with ``A_k`` explicit through a symbolic solve of the ``nx d`` collocation
+      Jacobian: the solve's second derivatives give an 8.7M-node SX Hessian per interval
+      (5.8 s to build, 35 ms per interval per evaluation, 1.4 s per Hessian at N = 40)
+      against 0.4M nodes, 0.33 s and 1.1 ms for (1).
+    * ``Phi`` as an explicit expression of the orbit unknowns (no new unknowns): one row and
+      the Lagrangian Hessian then couple every interval (dense, PERFORMANCE.md).
+    * The squarings lifted into unknowns (``s_i M_i = M_{i-1}^2``, ``||M_i|| = 1``: quadratic
+      rows, cheap Hessian): IPOPT stalled (steps of 1e-4) - for a complex dominant pair ``M_i``
+      rotates by ``2^i`` times its angle, so the lifted chain is violently nonlinear although
+      the bound itself is smooth. The explicit bound on the m x m projection costs nothing; on
+      the full 12 x 12 monodromy its dense Hessian costs 0.1 s per evaluation.
+    * A discrete Lyapunov inequality ``r^2 P - Phi^T P Phi = R R^T`` with Cholesky-factor
+      slacks: its slack is rank-deficient exactly when the bound is active (LICQ fails) and
+      ``P`` grows like ``1 / (r - rho)`` near the boundary.
     """
     layout, scheme = transcription.layout, transcription.scheme
     n, d, nx = layout.intervals, layout.degree, layout.state_count
-    scale, h = transcription.state_scale, 1.0 / n
+    if nx == 0:
+        raise ValueError("spectral_radius constraint: the model has no states (nothing to bound)")
+    m = nx if modes is None else int(modes)
     names = list(state_names) if state_names is not None else [f"state {i + 1}" for i in range(nx)]
-    x, tau, p = ca.SX.sym("x_hat", nx), ca.SX.sym("tau"), ca.SX.sym("p", ode.size1_in(1))
-    xdot = ode(ca.DM(scale) * x, p, tau)[0] / ca.DM(scale)
-    jac = ca.Function("scaled_jacobian", [x, p, tau], [ca.jacobian(xdot, x)]).map(n * d)
-    _, colloc, _ = layout.split(transcription.w)
-    points = ca.horzcat(*[c for cs in colloc for c in cs])
-    times = ((np.arange(n)[:, None] + scheme.points[None, :]) * h).reshape(1, -1)
-    p_cols = ca.repmat(p_expr, 1, n) if p_expr.size2() == 1 else p_expr
-    period = ca.repmat(period, 1, n) if ca.SX(period).size2() == 1 else ca.SX(period)
-    jac_all = jac(points, ca.horzcat(*[ca.repmat(p_cols[:, k], 1, d) for k in range(n)]), ca.DM(times))
-    unknowns, rows, labels = [], [], []
-    pairs = [f"d {a} / d {b}(0)" for b in names for a in names]  # column-major vec order
-    start = ca.SX.eye(nx)
-    for k in range(n):
-        z = [ca.SX.sym(f"Z_{k}_{j}", nx, nx) for j in range(d)]
-        unknowns += [ca.vec(m) for m in z]
-        nodes = [start] + z
-        for j in range(d):
-            slope = sum(scheme.derivative[r, j] * nodes[r] for r in range(d + 1))
-            block = jac_all[:, (k * d + j) * nx : (k * d + j + 1) * nx]
-            rows.append(ca.vec(slope - h * period[0, k] * ca.mtimes(block, z[j])))
-            labels += [f"variational collocation defect, interval {k + 1}, {s}" for s in pairs]
-        end = sum(scheme.continuity[r] * nodes[r] for r in range(d + 1))
-        if k < n - 1:
-            start = ca.SX.sym(f"Y_{k + 1}", nx, nx)
-            unknowns.append(ca.vec(start))
-            rows.append(ca.vec(start - end))
-            labels += [f"variational continuity, interval {k + 1}, {s}" for s in pairs]
+    p_intervals, period = _as_mx(p_intervals), _as_mx(period)
+    if p_intervals.size2() == 1:
+        p_intervals = ca.repmat(p_intervals, 1, n)
+    if period.size2() == 1:
+        period = ca.repmat(period, 1, n)
     q = np.eye(nx) if similarity is None else np.asarray(similarity, dtype=float)
-    b, log_norm = ca.mtimes([ca.DM(np.linalg.inv(q)), end, ca.DM(q)]) / max_radius, 0
-    for _ in range(squarings):
-        c = ca.mtimes(b, b)
-        size = ca.norm_fro(c)
-        b, log_norm = c / size, 2 * log_norm + ca.log(size)
-    exponent = log_norm / 2**squarings
-    rows.append(exponent)
-    labels.append(f"spectral_radius <= {max_radius:g} (matrix-power bound, m = {2**squarings})")
-    count = ca.vertcat(*rows).numel()
+    xc = ca.reshape(transcription.w, layout.block, n)[nx : nx * (d + 1), :]
+    size = nx * m
+    unknowns = ca.MX.sym("variational", (d + 1) * size * n)
+    blocks = ca.reshape(unknowns, (d + 1) * size, n)
+    z, y_next = blocks[: d * size, :], blocks[d * size :, :]
+    y_prev = ca.horzcat(ca.DM(q[:, :m].ravel(order="F")), y_next[:, :-1])
+    interval = variational_interval(ode, scheme, n, transcription.state_scale, m)
+    tau_starts = ca.DM(np.arange(n).reshape(1, -1) / n)
+    residuals = interval.map(n)(xc, p_intervals, period, tau_starts, y_prev, z, y_next)
+    y_last = y_next[:, -1]
+    value, derivatives = projected_bound(nx, m, max_radius, q, squarings)
+    exponent = value(y_last)
+    pairs = [f"d {a} / d mode column {c + 1}(0)" for c in range(m) for a in names]  # column-major vec order
+    labels = []
+    for k in range(n):
+        for j in range(d):
+            labels += [f"variational collocation defect, interval {k + 1}, {s}" for s in pairs]
+        where = "monodromy" if k == n - 1 else f"variational continuity, interval {k + 1}"
+        labels += [f"{where}, {s}" for s in pairs]
+    labels.append(f"spectral_radius <= {max_radius:g}")
+    count = residuals.numel()
     return SpectralRadiusRows(
-        unknowns=ca.vertcat(*unknowns),
-        rows=ca.vertcat(*rows),
-        lower=np.concatenate([np.zeros(count - 1), [-np.inf]]),
-        upper=np.zeros(count),
+        unknowns=unknowns,
+        lower_unknowns=np.full(unknowns.numel(), -np.inf),
+        upper_unknowns=np.full(unknowns.numel(), np.inf),
+        rows=ca.vertcat(ca.vec(residuals), exponent),
+        lower=np.concatenate([np.zeros(count), [-np.inf]]),
+        upper=np.zeros(count + 1),
         labels=labels,
-        phi_hat=end,
+        variational_count=unknowns.numel(),
+        bound_derivatives=derivatives,
+        phi_columns=ca.reshape(y_last, nx, m),
         bound=max_radius * ca.exp(exponent),
+        max_radius=float(max_radius),
+        similarity=q,
+        modes=m,
+        squarings=squarings,
     )
+
+
+def variational_start(
+    ode: ca.Function,
+    grid: CollocationGrid,
+    w_value: np.ndarray,
+    p_value: np.ndarray,
+    period: float,
+    columns: np.ndarray | None = None,
+) -> np.ndarray:
+    """Values of :func:`spectral_radius_rows`' variational unknowns that solve its equations.
+
+    ``Z_kj = S^-1 (dXc_kj/dX_k) Y_k S Q_m``, ``Y_{k+1} = S^-1 A_k ... A_0 S Q_m`` from method
+    (a)'s interval sensitivities (``columns = Q_m``, default identity): exact to round-off.
+    """
+    sens, steps = interval_sensitivities(ode, grid, w_value, p_value, period)
+    scale = np.asarray(grid.state_scale, dtype=float)
+    nx = scale.size
+    q_m = np.eye(nx) if columns is None else np.asarray(columns, dtype=float)
+
+    def hat(m: np.ndarray) -> np.ndarray:
+        return ((m / scale[:, None] * scale[None, :]) @ q_m).ravel(order="F")
+
+    y, parts = np.eye(nx), []
+    for k in range(steps.shape[0]):
+        parts += [hat(s @ y) for s in sens[k]]
+        y = steps[k] @ y
+        parts.append(hat(y))
+    return np.concatenate(parts)
+
+
+def _as_mx(value: object) -> ca.MX:
+    if isinstance(value, ca.MX):
+        return value
+    if isinstance(value, ca.SX):
+        return ca.MX(ca.evalf(value))
+    return ca.MX(ca.DM(value))

@@ -64,6 +64,7 @@ def solution_row(solution: Solution) -> dict:
     row: dict = {"status": solution.status, "success": solution.success}
     row.update(solution.metrics)
     row.update({f"variables.{key}": value for key, value in solution.variables.items()})
+    row.update({f"price.{label}": value for label, value in solution.constraint_prices.items()})
     row["spectral_radius"] = solution.stability.get("spectral_radius")
     row["spectral_radius_check"] = solution.stability.get("spectral_radius_check")
     row.update(solution.verification)

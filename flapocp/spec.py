@@ -38,14 +38,16 @@ import yaml
 
 __all__ = [
     "SpecError", "Bounded", "Value", "Wing", "Structure", "Aero", "Kinematics", "Objective",
-    "Bound", "Discretization", "Solver", "Problem", "METRICS", "FREE_ALLOWED", "problems_dir",
+    "Bound", "Discretization", "Solver", "Problem", "METRICS", "OBJECTIVE_METRICS", "FREE_ALLOWED", "problems_dir",
     "problem_names", "resolve_problem", "load_problem", "parse_problem", "apply_override",
 ]
 
 METRICS: tuple[str, ...] = (
     "mean_lift", "mean_thrust", "mean_drag", "net_thrust", "mean_power",
-    "efficiency", "strouhal", "reduced_frequency", "spectral_radius", "peak_root_stress",
+    "efficiency", "strouhal", "reduced_frequency", "spectral_radius",
 )
+#: Metrics an objective may name: the cycle averages (the spectral radius only as a constraint).
+OBJECTIVE_METRICS: tuple[str, ...] = METRICS[:-1]
 FREE_ALLOWED: tuple[str, ...] = (
     "kinematics.frequency", "kinematics.flap_amplitude", "kinematics.heave_amplitude",
     "kinematics.pitch_mean", "kinematics.pitch_amplitude", "kinematics.phase",
@@ -613,7 +615,7 @@ def _objective(v: object) -> Objective | None:
     if len(v) != 1:
         raise _Invalid("objective", "must have exactly one key, maximize or minimize", ", ".join(SENSES))
     sense, metric = next(iter(v.items()))
-    return Objective(metric=_choice(metric, f"objective.{sense}", METRICS), sense=sense)
+    return Objective(metric=_choice(metric, f"objective.{sense}", OBJECTIVE_METRICS), sense=sense)
 
 
 def _constraints(v: object) -> tuple[tuple[str, Bound], ...]:

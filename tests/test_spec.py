@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 
 from flapocp import spec
 from flapocp.spec import (
-    FREE_ALLOWED, METRICS, Bound, Bounded, Objective, Problem, SpecError, apply_override,
+    FREE_ALLOWED, METRICS, OBJECTIVE_METRICS, Bound, Bounded, Objective, Problem, SpecError, apply_override,
     load_problem, parse_problem, problem_names, problems_dir, resolve_problem,
 )
 
@@ -232,7 +232,7 @@ BAD = [
     (mutate("kinematics.frequency.min", "low"), "kinematics.frequency.min", "must be a number", ""),
     (mutate("wing.chord", {"min": 0.1, "max": 0.2}), "wing.chord", "cannot be a decision variable", FREE_LIST),
     (mutate("aero.strips", {"min": 1, "max": 20}), "aero.strips", "cannot be a decision variable", FREE_LIST),
-    (mutate("objective", {"maximize": "speed"}), "objective.maximize", "unknown value 'speed'", ", ".join(METRICS)),
+    (mutate("objective", {"maximize": "speed"}), "objective.maximize", "unknown value 'speed'", ", ".join(OBJECTIVE_METRICS)),
     (mutate("objective", {"maximise": "efficiency"}), "objective.maximise", "unknown key", "maximize, minimize"),
     (mutate("objective", {"maximize": "efficiency", "minimize": "mean_power"}), "objective",
      "exactly one key", "maximize, minimize"),

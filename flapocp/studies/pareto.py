@@ -18,15 +18,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from flapocp.ocp.pipeline import solve
-from flapocp.spec import METRICS, SpecError, load_problem
+from flapocp.spec import OBJECTIVE_METRICS, SpecError, load_problem
 from flapocp.studies.sweep import sweep
 
 #: The sense an objective has when ``--objectives`` does not say ``max:`` or ``min:``.
 DEFAULT_SENSE = {
     "mean_power": "minimize",
     "mean_drag": "minimize",
-    "spectral_radius": "minimize",
-    "peak_root_stress": "minimize",
 }
 #: Relative margin for "another point is at least as good".
 DOMINANCE_TOLERANCE = 1e-7
@@ -49,7 +47,7 @@ def parse_objectives(text: str) -> tuple[Objective, Objective]:
     """``M1,M2`` with optional ``max:``/``min:`` prefixes; SpecError when malformed."""
     parts = [part.strip() for part in text.split(",")]
     if len(parts) != 2:
-        raise SpecError("--objectives", text, "expected two metrics M1,M2", ", ".join(METRICS))
+        raise SpecError("--objectives", text, "expected two metrics M1,M2", ", ".join(OBJECTIVE_METRICS))
     objectives = []
     for part in parts:
         sense = None
@@ -58,8 +56,8 @@ def parse_objectives(text: str) -> tuple[Objective, Objective]:
             sense = {"max": "maximize", "min": "minimize"}.get(prefix)
             if sense is None:
                 raise SpecError("--objectives", text, f"unknown prefix '{prefix}'", "max:, min:")
-        if part not in METRICS or part in ("spectral_radius", "peak_root_stress"):
-            raise SpecError("--objectives", text, f"unknown metric '{part}'", ", ".join(METRICS[:8]))
+        if part not in OBJECTIVE_METRICS:
+            raise SpecError("--objectives", text, f"unknown metric '{part}'", ", ".join(OBJECTIVE_METRICS))
         objectives.append(Objective(part, sense or DEFAULT_SENSE.get(part, "maximize")))
     if objectives[0].metric == objectives[1].metric:
         raise SpecError("--objectives", text, "the two metrics must differ")

@@ -1,0 +1,174 @@
+"""Speed benchmarks of flapocp, each against a baseline measured in the same run.
+
+    python benchmarks/run.py [--repeats 3] [--quick] [--out results]
+
+Writes ``results/benchmarks.csv`` (one row per measurement: section, case, median wall time,
+IPOPT iterations, objective, ...) and ``results/benchmarks.png``. Sections:
+
+- ``problems``: median wall time and iterations of every named problem with an objective.
+- ``split``: where the flagship's time goes: NLP construction (model, NLP, IPOPT Function),
+  CasADi function evaluation (IPOPT's callbacks) and IPOPT itself (linear algebra and the rest).
+- ``intervals``: the flagship at N = 20 ... 320; the fitted exponent of solve time in N.
+- ``modes``: the flagship with 1 ... 8 bending modes.
+- ``baseline``: the same flagship optimum found by scipy's SLSQP over the evaluate path
+  (the periodic orbit at each trial point, finite-difference gradients), started from the same
+  guess: the time ratio and the objective difference.
+
+Medians over ``--repeats`` runs; all numbers of one run come from the same machine state.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from flapocp.ocp.pipeline import OrbitEvaluator, solve
+from flapocp.plots import plt, save_figure
+from flapocp.results import atomic_write_text, csv_text
+from flapocp.spec import load_problem, problem_names
+
+FLAGSHIP = "bird_scale_flexible_max_efficiency"
+
+
+def median_solve(name: str, overrides: list[str], repeats: int) -> dict:
+    """Median wall time of ``pipeline.solve`` and the last run's figures."""
+    times, last = [], None
+    for _ in range(repeats):
+        start = time.perf_counter()
+        last = solve(load_problem(name, overrides))
+        times.append(time.perf_counter() - start)
+    return {
+        "median_s": statistics.median(times),
+        "iterations": last.solver["iterations"],
+        "objective": last.objective["value"] if last.objective else None,
+        "status": last.status,
+    }
+
+
+def split(repeats: int) -> list[dict]:
+    """NLP construction / function evaluation / IPOPT time of the flagship (medians)."""
+    samples: dict[str, list[float]] = {"construction": [], "function_evaluation": [], "ipopt_other": [], "verification": []}
+    for _ in range(repeats):
+        solver = solve(load_problem(FLAGSHIP)).solver
+        samples["construction"].append(solver["construction_s"])
+        samples["function_evaluation"].append(solver["function_evaluation_s"])
+        samples["ipopt_other"].append(solver["ipopt_time_s"] - solver["function_evaluation_s"])
+        samples["verification"].append(solver["verification_s"])
+    return [{"section": "split", "case": key, "median_s": statistics.median(values)} for key, values in samples.items()]
+
+
+def slsqp_baseline(repeats: int) -> list[dict]:
+    """The flagship by SLSQP over the evaluate path, against flapocp's solve."""
+    from scipy.optimize import minimize
+
+    problem = load_problem(FLAGSHIP)
+    free = problem.free_variables()
+    paths = list(free)
+    scale = np.array([max(abs(free[p].min), abs(free[p].max)) for p in paths])
+    bounds = [(free[p].min / s, free[p].max / s) for p, s in zip(paths, scale)]
+    lift_min = dict(problem.constraints)["mean_lift"].min
+    times, objective, evaluations = [], None, 0
+    for _ in range(repeats):
+        evaluator = OrbitEvaluator(problem)
+        cache: dict[tuple, dict] = {}
+        last_w = [None]
+
+        def metrics(u: np.ndarray) -> dict:
+            key = tuple(np.round(u, 15))
+            if key not in cache:
+                values = dict(zip(paths, u * scale))
+                result, orbit = evaluator(values, last_w[0])
+                last_w[0] = orbit.w
+                cache[key] = result
+            return cache[key]
+
+        start = time.perf_counter()
+        result = minimize(
+            lambda u: -metrics(u)["efficiency"],
+            np.array([free[p].guess for p in paths]) / scale,
+            method="SLSQP",
+            bounds=bounds,
+            constraints=[
+                {"type": "ineq", "fun": lambda u: metrics(u)["mean_lift"] - lift_min},
+                {"type": "ineq", "fun": lambda u: metrics(u)["net_thrust"]},
+            ],
+            options={"maxiter": 300, "ftol": 1e-10},
+        )
+        times.append(time.perf_counter() - start)
+        objective = -result.fun
+        evaluations = len(cache)
+    ours = median_solve(FLAGSHIP, [], repeats)
+    base = statistics.median(times)
+    return [
+        {"section": "baseline", "case": "slsqp_evaluate_fd", "median_s": base, "objective": objective, "evaluations": evaluations},
+        {"section": "baseline", "case": "flapocp_solve", "median_s": ours["median_s"], "objective": ours["objective"],
+         "iterations": ours["iterations"]},
+        {"section": "baseline", "case": "ratio", "median_s": base / ours["median_s"],
+         "objective": (ours["objective"] - objective) / abs(ours["objective"])},
+    ]
+
+
+def fit_exponent(x: list[float], y: list[float]) -> float:
+    """Slope of log y against log x (least squares)."""
+    return float(np.polyfit(np.log(x), np.log(y), 1)[0])
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--quick", action="store_true", help="fewer grid sizes and modes")
+    parser.add_argument("--out", type=Path, default=Path("results"))
+    args = parser.parse_args(argv)
+    rows: list[dict] = []
+    for name, _ in problem_names():
+        # the verified named problems: those with a regression reference in results/
+        if load_problem(name).objective is None or not (args.out / name / "solution.json").exists():
+            continue
+        row = median_solve(name, [], args.repeats)
+        rows.append({"section": "problems", "case": name, **row})
+        print(f"problems  {name:<44} {row['median_s']:7.2f} s  {row['iterations']} it", file=sys.stderr)
+    rows += split(args.repeats)
+    intervals = [20, 40, 80] if args.quick else [20, 40, 80, 160, 320]
+    n_rows = []
+    for n in intervals:
+        row = median_solve(FLAGSHIP, [f"discretization.intervals={n}"], args.repeats)
+        n_rows.append({"section": "intervals", "case": n, **row})
+        print(f"intervals N={n:<4} {row['median_s']:7.2f} s  {row['iterations']} it", file=sys.stderr)
+    exponent = fit_exponent([r["case"] for r in n_rows], [r["median_s"] for r in n_rows])
+    rows += n_rows + [{"section": "intervals", "case": "exponent", "median_s": exponent}]
+    modes = [1, 2, 4] if args.quick else [1, 2, 3, 4, 5, 6, 7, 8]
+    m_rows = []
+    for m in modes:
+        row = median_solve(FLAGSHIP, [f"structure.bending_modes={m}"], args.repeats)
+        m_rows.append({"section": "modes", "case": m, **row})
+        print(f"modes     {m}      {row['median_s']:7.2f} s  {row['iterations']} it", file=sys.stderr)
+    rows += m_rows
+    rows += slsqp_baseline(max(1, args.repeats // 3))
+    names = ["section", "case", "median_s", "iterations", "objective", "status", "evaluations"]
+    columns = {key: [row.get(key, "") for row in rows] for key in names}
+    atomic_write_text(args.out / "benchmarks.csv", csv_text(columns))
+    figure, axes = plt.subplots(1, 2, figsize=(10, 4))
+    axes[0].loglog([r["case"] for r in n_rows], [r["median_s"] for r in n_rows], "o-")
+    axes[0].set_xlabel("intervals N")
+    axes[0].set_ylabel("median solve time (s)")
+    axes[0].set_title(f"flagship: time ~ N^{exponent:.2f}")
+    axes[1].plot([r["case"] for r in m_rows], [r["median_s"] for r in m_rows], "o-")
+    axes[1].set_xlabel("bending modes")
+    axes[1].set_title("flagship: solve time vs bending modes")
+    for ax in axes:
+        ax.grid(True, which="both", alpha=0.3)
+    figure.tight_layout()
+    save_figure(figure, args.out / "benchmarks.png")
+    ratio = rows[-1]
+    print(f"baseline  SLSQP / flapocp time ratio {ratio['median_s']:.1f}, objective difference {ratio['objective']:.2e}; "
+          f"N-exponent {exponent:.2f}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

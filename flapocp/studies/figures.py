@@ -344,7 +344,7 @@ def _orbit_row(evaluator: OrbitEvaluator, values: dict[str, float],
 
 
 def figure6(out: Path, frequencies: Sequence[float] | None = None,
-            youngs_moduli: Sequence[float] = YOUNGS_MODULI) -> str:
+            youngs_moduli: Sequence[float] = YOUNGS_MODULI, name: str = "fig6") -> str:
     """Lift, drag, thrust and spectral radius of the flexible wing against St, per E.
 
     Parameters
@@ -355,6 +355,8 @@ def figure6(out: Path, frequencies: Sequence[float] | None = None,
         Flapping frequencies (Hz), default 2-8 Hz (swept downwards, each orbit from the last).
     youngs_moduli : sequence of float
         Young's moduli (Pa), one curve each; a rigid-wing reference curve is added (E = inf).
+    name : str
+        File stem of the outputs (``flapocp.studies.stability_map`` writes ``stability_map``).
 
     Returns
     -------
@@ -410,7 +412,7 @@ def figure6(out: Path, frequencies: Sequence[float] | None = None,
                     "solid: stable orbit; hollow circles: dynamically unstable (ρ > 1), curve broken; "
                     "a lone dot: another periodic orbit, found from rest (CSV start = cold)", fontsize=10)
     figure.tight_layout()
-    _write(out, "fig6", figure, rows)
+    _write(out, name, figure, rows)
     parts = []
     for modulus, curve in curves.items():
         bad = [r["st"] for r in curve if r["converged"] and not r["stable"]]

@@ -1,0 +1,34 @@
+"""Stability map of the bird-scale flexible wing (issue #4), in the seed's Fig. 6 set-up.
+
+    python -m flapocp.studies.stability_map [--out results]
+
+Floquet spectral radius (with lift, drag and thrust) against the Strouhal number for
+E = 0.01, 0.05, 0.1 and 0.5 GPa: ``bird_scale_flexible`` (V = 6 m/s, alpha_s = 0.7, phi_A = 0.6,
+theta0 = 0.3, thetaA = 0.1, 2 % modal damping) at f = 1-8 Hz, i.e. St = 0.05-0.4. Writes
+``stability_map.csv`` and ``stability_map.png`` (the machinery of ``studies.figures.figure6``).
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+
+from flapocp.studies.figures import figure6
+
+#: f = 1-8 Hz: St = f phi_A b / V = 0.05-0.4 for the reference wing.
+FREQUENCIES_HZ = np.linspace(1.0, 8.0, 36)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Write the map and print its one-line summary."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=Path("results"))
+    args = parser.parse_args(argv)
+    print(figure6(args.out, frequencies=FREQUENCIES_HZ, name="stability_map"))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -306,8 +306,9 @@ class Discretization:
 class Solver:
     """NLP solver settings."""
 
-    #: IPOPT options passed through (names ``[a-z_0-9]+``, scalar values); read-only. Default {}.
-    ipopt: Mapping[str, str | int | float | bool] = field(
+    #: IPOPT options passed through (names ``[a-z_0-9]+``, scalar values; YAML booleans become
+    #: IPOPT's "yes"/"no"); read-only. Default {}.
+    ipopt: Mapping[str, str | int | float] = field(
         default_factory=FrozenMap, metadata={"kind": "options"})
     #: Number of multi-start solves, integer 1..1000. Default 1.
     starts: int = _int(1, 1, 1000)
@@ -558,7 +559,7 @@ def _ipopt(v: object, path: str) -> FrozenMap:
         return FrozenMap()
     if not isinstance(v, dict):
         raise _Invalid(path, f"must be a mapping of IPOPT option names to values, got {_show(v)}")
-    out: dict[str, str | int | float | bool] = {}
+    out: dict[str, str | int | float] = {}
     for k, x in v.items():
         kp = f"{path}.{_key(k)}"
         if not isinstance(k, str) or not _OPTION_RE.fullmatch(k):
@@ -574,9 +575,18 @@ def _ipopt(v: object, path: str) -> FrozenMap:
                 raise _Invalid(kp, "integer out of range for IPOPT", "|n| < 2**31")
         elif isinstance(x, numbers.Real) and not isinstance(x, bool):
             x = _number(x, kp)
-        elif not isinstance(x, (str, bool)):
+        elif isinstance(x, bool):
+            # YAML reads IPOPT's yes/no values as booleans; IPOPT has no boolean options
+            x = "yes" if x else "no"
+        elif not isinstance(x, str):
             raise _Invalid(kp, f"must be a string, number or boolean, got {_show(x)}")
         out[k] = x
+    from flapocp.ipopt_check import check_ipopt_options
+
+    rejected = check_ipopt_options(out)
+    if rejected is not None:
+        name, reason, allowed = rejected
+        raise _Invalid(f"{path}.{name}", reason, allowed)
     return FrozenMap(out)
 
 
@@ -631,6 +641,14 @@ def _constraints(v: object) -> tuple[tuple[str, Bound], ...]:
             raise _Invalid(f"{path}.equal", "equal excludes min and max")
         if "min" in vals and "max" in vals and vals["min"] > vals["max"]:
             raise _Invalid(f"{path}.max", f"min ({_fmt(vals['min'])}) > max ({_fmt(vals['max'])})")
+        if metric == "spectral_radius":
+            # the NLP rows bound the multipliers from above only (flapocp/ocp/stability.py):
+            # a lower bound on a spectral radius would ask for instability and is not smooth
+            if set(vals) != {"max"}:
+                key = next(k for k in vals if k != "max")
+                raise _Invalid(f"{path}.{key}", "only an upper bound is supported", "max: a number > 0")
+            if not vals["max"] > 0:
+                raise _Invalid(f"{path}.max", f"must be > 0, got {_fmt(vals['max'])}", "(0, inf)")
         out.append((metric, Bound(**vals)))
     return tuple(out)
 

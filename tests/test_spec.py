@@ -248,6 +248,16 @@ BAD = [
     (mutate("solver.ipopt.Tol", 1e-6), "solver.ipopt.Tol", "option names", "[a-z_0-9]+"),
     (mutate("solver.ipopt.tol", [1]), "solver.ipopt.tol", "must be a string, number or boolean", ""),
     (mutate("solver.ipopt.tol", float("inf")), "solver.ipopt.tol", "must be finite", ""),
+    (mutate("solver.ipopt.foo_bar", 1), "solver.ipopt.foo_bar", "not an IPOPT option", "see IPOPT's option list"),
+    (mutate("solver.ipopt.tol", -1.0), "solver.ipopt.tol", "IPOPT rejects -1.0", "0 < (1e-08) <= +inf"),
+    (mutate("solver.ipopt.tol", "abc"), "solver.ipopt.tol", "wrong type for this option (str)", "see IPOPT's option list"),
+    (mutate("solver.ipopt.max_iter", 1.5), "solver.ipopt.max_iter", "must be an integer, got 1.5", "an integer"),
+    (mutate("solver.ipopt.mu_strategy", "fast"), "solver.ipopt.mu_strategy", "IPOPT rejects 'fast'", "monotone, adaptive"),
+    (mutate("constraints.spectral_radius", {"min": 0.5}), "constraints.spectral_radius.min",
+     "only an upper bound", "max: a number > 0"),
+    (mutate("constraints.spectral_radius", {"equal": 0.5}), "constraints.spectral_radius.equal",
+     "only an upper bound", "max: a number > 0"),
+    (mutate("constraints.spectral_radius", {"max": 0}), "constraints.spectral_radius.max", "must be > 0", "(0, inf)"),
     (mutate("solver.starts", 0), "solver.starts", "must be an integer in 1..1000", "1..1000"),
     (mutate("wing.thickness", 0.2), "wing.thickness", "must be <= wing.chord (0.12)", "(0, 0.12]"),
     (mutate("wing.density", 0), "wing.density", "must be > 0 for a flexible wing", "(0, 1e5]"),
@@ -255,6 +265,14 @@ BAD = [
     ({1: "x", "name": "n"}, "1", "unknown key", ", ".join(spec._TOP_KEYS)),
     ([1, 2], "(file)", "top level must be a mapping", ""),
 ]
+
+
+def test_ipopt_yes_no_from_yaml_booleans(tmp_path: Path) -> None:
+    """YAML reads ``yes`` as True; IPOPT's yes/no options need the string."""
+    path = tmp_path / "p.yaml"
+    path.write_text("name: p\nstructure: {model: rigid}\nsolver: {ipopt: {print_timing_statistics: yes, "
+                    "warm_start_init_point: no}}\n")
+    assert dict(load_problem(str(path)).solver.ipopt) == {"print_timing_statistics": "yes", "warm_start_init_point": "no"}
 
 
 @pytest.mark.parametrize("data, key_path, fragment, allowed", BAD)

@@ -1,0 +1,101 @@
+"""Validate a problem file's ``solver.ipopt`` options by asking IPOPT itself.
+
+IPOPT knows several hundred options, their types and their ranges; copying that table would go
+stale with every IPOPT release. Instead each option is offered to IPOPT on a one-variable NLP
+(``casadi.nlpsol`` construction parses and range-checks every option, ~2 ms), and IPOPT's own
+complaint (printed on the C-level stdout) becomes the one-line reason of the spec error.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import ctypes
+import io
+import os
+import re
+import sys
+import tempfile
+from typing import Mapping
+
+#: IPOPT's range line in its option documentation, e.g. ``0 < (1e-08) <= +inf``
+_RANGE_RE = re.compile(r"^\s*(\S+\s*<=?\s*\([^)]*\)\s*<=?\s*\S+)\s*$", re.MULTILINE)
+#: the header of a string option's list of valid settings
+_VALID_RE = re.compile(r"Valid Settings:\s*(.*)", re.DOTALL)
+
+
+def ipopt_option_error(name: str, value: str | int | float) -> tuple[str, str] | None:
+    """``(reason, allowed)`` if IPOPT rejects ``name: value``, else None."""
+    import casadi as ca
+
+    x = ca.SX.sym("x")
+    options = {"print_time": False, "ipopt": {"print_level": 0, "sb": "yes", name: value}}
+    text, error = _capture_stdout(lambda: ca.nlpsol("option_check", "ipopt", {"x": x, "f": x**2}, options))
+    if error is None:
+        if isinstance(value, float) and not value.is_integer():
+            # CasADi truncates a float given to an integer option (max_iter: 1.5 -> 1); a
+            # string probe tells the option's type by CasADi's "is_int()" assertion
+            _, probe = _capture_stdout(
+                lambda: ca.nlpsol("option_check", "ipopt", {"x": x, "f": x**2},
+                                  {**options, "ipopt": {**options["ipopt"], name: "?"}})
+            )
+            if probe is not None and "is_int()" in str(probe):
+                return f"must be an integer, got {value!r}", "an integer"
+        return None
+    message = str(error)
+    if "No such IPOPT option" in message:
+        return "not an IPOPT option", "see IPOPT's option list"
+    if "type mismatch" in message:
+        return f"has the wrong type for this option ({type(value).__name__})", _allowed(text) or "see IPOPT's option list"
+    return f"IPOPT rejects {value!r}", _allowed(text) or "see IPOPT's option list"
+
+
+def check_ipopt_options(options: Mapping[str, str | int | float]) -> tuple[str, str, str] | None:
+    """The first rejected option as ``(name, reason, allowed)``, or None if IPOPT takes them all."""
+    for name, value in options.items():
+        problem = ipopt_option_error(name, value)
+        if problem is not None:
+            return (name, *problem)
+    return None
+
+
+def _allowed(text: str) -> str:
+    """IPOPT's range or list of valid settings from its printed documentation, one line."""
+    found = _RANGE_RE.search(text)
+    if found:
+        return found.group(1)
+    found = _VALID_RE.search(text)
+    if found:
+        settings = [line.split("(")[0].strip() for line in found.group(1).splitlines()]
+        return ", ".join(s for s in settings if s and not s.startswith("Default"))
+    return ""
+
+
+def _capture_stdout(call) -> tuple[str, Exception | None]:
+    """Run ``call`` with stdout captured (CasADi prints through Python's ``sys.stdout``, C code
+    through file descriptor 1); the captured text and the call's error."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    python_level = io.StringIO()
+    with tempfile.TemporaryFile(mode="w+b") as sink:
+        os.dup2(sink.fileno(), 1)
+        error = None
+        try:
+            with contextlib.redirect_stdout(python_level):
+                call()
+        except RuntimeError as exc:
+            error = exc
+        finally:
+            # C stdio buffers when stdout is not a terminal
+            _flush_c_stdio()
+            os.dup2(saved, 1)
+            os.close(saved)
+        sink.seek(0)
+        return python_level.getvalue() + sink.read().decode(errors="replace"), error
+
+
+def _flush_c_stdio() -> None:
+    """``fflush(NULL)``: push C-level buffered output to its file descriptor."""
+    try:
+        ctypes.CDLL(None).fflush(None)
+    except (OSError, AttributeError):  # no C library handle (not on the platforms we support)
+        pass

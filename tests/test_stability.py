@@ -5,7 +5,9 @@ scipy's solve_ivp, and each other (DESIGN.md §7)."""
 
 from __future__ import annotations
 
+import json
 import math
+from pathlib import Path
 
 import casadi as ca
 import numpy as np
@@ -14,6 +16,10 @@ from scipy.integrate import solve_ivp
 
 from flapocp.ocp import stability as st
 from flapocp.ocp.collocation import Transcription, transcribe
+
+RESULTS = Path(__file__).resolve().parents[1] / "results"
+#: the stability-constrained flagship with an inactive bound vs the flagship's reference optimum
+FLAGSHIP_TOL = 1e-6
 
 
 # ------------------------------------------------------------------ tiny models and orbits
@@ -293,27 +299,29 @@ def test_wing_in_air_convergence(intervals: int, degree: int, bound: float) -> N
     assert relative(summary["spectral_radius"], summary["spectral_radius_check"]) < bound
 
 
-# ------------------------------------------------------------------ phase 2 prototype
-@pytest.mark.xfail(strict=True, reason="prototype written for the SX transcription; being ported to the MX one")
+# ------------------------------------------------------------------ the NLP constraint
 def test_spectral_radius_rows_in_an_nlp() -> None:
-    """The NLP prototype on the oscillator with free damping: minimise zeta subject to
-    spectral_radius <= 0.9. The variational unknowns reproduce method (a) exactly, the bound
-    is sound (radius <= r at the optimum) and tight to within 1 % with Q from the guess."""
+    """The NLP rows on the oscillator with free damping: minimise zeta subject to
+    spectral_radius <= 0.9. The variational unknowns reproduce method (a) exactly, and the
+    optimum sits on the bound: exp(-zeta w T) = r, i.e. zeta = -ln(r) / (w T)."""
     from flapocp.ocp.solve import stdout_to_stderr
 
     ode, w0, r, n, d = oscillator(), 2 * np.pi * 1.3, 0.9, 20, 4
-    u = ca.SX.sym("u")
+    u = ca.MX.sym("u")
     p_expr = ca.vertcat(w0, u, 1.0)
     tr = transcribe(ode, p_expr, 1.0, n, d, "radau", np.ones(2), np.ones(1))
     guess = np.array([w0, 0.05, 1.0])
     tr_g, w_g = periodic_orbit(ode, guess, 1.0, n, d, "radau")
     phi_g = st.monodromy_from_collocation(ode, tr_g, w_g, guess, 1.0)
     extra = st.spectral_radius_rows(ode, tr, p_expr, 1.0, r, similarity=st.modal_similarity(phi_g),
-                                    state_names=["x", "x rate"])
-    assert extra.unknowns.numel() == 4 * (n * (d + 1) - 1) == extra.rows.numel() - 1 == len(extra.labels) - 1
-    y0 = extra.initial_unknowns([tr.w, u], [w_g, 0.05])
-    phi_y = np.array(ca.Function("phi", [tr.w, u, extra.unknowns], [extra.phi_hat])(w_g, 0.05, y0))
-    assert np.max(np.abs(phi_y - phi_g)) < 1e-12
+                                    state_names=["x", "x rate"], leading=st.dominant_modes(phi_g, 1))
+    assert extra.unknowns.numel() == 4 * n * (d + 1) == extra.rows.numel() - 1 == len(extra.labels) - 1
+    assert extra.labels[-1] == "spectral_radius <= 0.9"
+    y0 = extra.initial_unknowns(ode, tr, w_g, guess, 1.0)
+    phi_y = np.array(ca.Function("phi", [tr.w, u, extra.unknowns], [extra.phi_columns])(w_g, 0.05, y0))
+    assert np.max(np.abs(phi_y - phi_g @ extra.similarity)) < 1e-12
+    residual = ca.Function("rows", [tr.w, u, extra.unknowns], [extra.rows[:-1]])(w_g, 0.05, y0)
+    assert np.max(np.abs(np.array(residual))) < 1e-12
     v = ca.vertcat(tr.w, u, extra.unknowns)
     g = ca.vertcat(tr.residuals, extra.rows)
     n_eq = tr.residuals.numel()
@@ -329,4 +337,88 @@ def test_spectral_radius_rows_in_an_nlp() -> None:
     zeta = x[tr.w.numel()]
     p_opt = np.array([w0, zeta, 1.0])
     rho = radius(st.monodromy_from_collocation(ode, tr, x[: tr.w.numel()], p_opt, 1.0))
-    assert 0.99 * r < rho <= r * (1 + 1e-9)
+    assert 0.999 * r < rho <= r * (1 + 1e-8)
+    assert zeta == pytest.approx(-math.log(r) / w0, rel=2e-3)
+
+
+def test_matrix_power_bound() -> None:
+    """rho <= bound; exact for a normal complex pair with leading = 2."""
+    rotation = 0.5 * np.array([[math.cos(0.7), -math.sin(0.7)], [math.sin(0.7), math.cos(0.7)]])
+    exact = st.matrix_power_bound(2, 1.0, leading=2)(rotation.ravel(order="F"))
+    assert math.exp(float(exact)) == pytest.approx(0.5, rel=1e-12)
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        b = rng.normal(size=(4, 4))
+        bound = math.exp(float(st.matrix_power_bound(4, 1.0)(b.ravel(order="F"))))
+        assert radius(b) <= bound * (1 + 1e-12)
+
+
+def test_no_constraint_leaves_the_nlp_unchanged() -> None:
+    """Without a spectral_radius constraint (or with stability=False) no unknown or row is added."""
+    from flapocp.model.dynamics import build_model
+    from flapocp.ocp.problem import build_nlp
+    from flapocp.spec import load_problem
+
+    plain = load_problem("bird_scale_flexible_max_efficiency", overrides=["discretization.intervals=8"])
+    stable = load_problem("bird_scale_flexible_stable_max_efficiency", overrides=["discretization.intervals=8"])
+    model = build_model(plain)
+    reference = build_nlp(plain, model)
+    assert reference.stability_rows is None and reference.v.numel() == reference.variational_offset
+    dropped = build_nlp(stable, model, stability=False)
+    assert dropped.v.numel() == reference.v.numel() and dropped.constraint_labels == reference.constraint_labels
+    with_rows = build_nlp(stable, model, modes=4)
+    assert with_rows.constraint_labels[-1] == "spectral_radius <= 0.98"
+    assert with_rows.v.numel() == reference.v.numel() + 8 * 4 * 12 * 4
+
+
+def test_custom_derivatives_match_casadi() -> None:
+    """The hand-assembled jac_g / hess_lag of the NLP with the constraint equal CasADi's AD."""
+    from flapocp.model.dynamics import build_model
+    from flapocp.ocp.problem import build_nlp
+    from flapocp.spec import load_problem
+
+    problem = load_problem("bird_scale_flexible_stable_max_efficiency", overrides=["discretization.intervals=3"])
+    model = build_model(problem)
+    rng = np.random.default_rng(0)
+    nlp = build_nlp(problem, model, modes=4, similarity=np.linalg.qr(rng.normal(size=(12, 12)))[0], leading=2)
+    v = 0.1 * rng.normal(size=nlp.v.numel())
+    v[nlp.decision_offset : nlp.variational_offset] = 0.5
+    p, lam = model.parameter_values(problem), rng.normal(size=nlp.constraints.numel())
+    g, jac = nlp.derivatives["jac_g"](v, p)
+    hess = nlp.derivatives["hess_lag"](v, p, 0.7, lam)
+    lam_f, lam_g = ca.MX.sym("lf"), ca.MX.sym("lg", nlp.constraints.numel())
+    ref = ca.Function("ref", [nlp.v, nlp.p_nlp, lam_f, lam_g], [
+        ca.jacobian(nlp.constraints, nlp.v),
+        ca.triu(ca.hessian(lam_f * nlp.objective + ca.dot(lam_g, nlp.constraints), nlp.v)[0])])
+    jac_ref, hess_ref = ref(v, p, 0.7, lam)
+    assert float(ca.mmax(ca.fabs(jac - jac_ref))) < 1e-9 * float(ca.mmax(ca.fabs(jac_ref)))
+    assert float(ca.mmax(ca.fabs(hess - hess_ref))) < 1e-9 * float(ca.mmax(ca.fabs(hess_ref)))
+
+
+def test_flagship_with_inactive_bound() -> None:
+    """The flagship plus spectral_radius <= 0.98: the optimum is the flagship's (radius 0.019),
+    found without the variational rows, confirmed by CVODES."""
+    from flapocp.ocp.pipeline import solve
+    from flapocp.spec import load_problem
+
+    solution = solve(load_problem("bird_scale_flexible_stable_max_efficiency"))
+    assert solution.success
+    assert solution.stability["spectral_radius_check"] < 0.05
+    assert solution.verification["spectral_radius_check_margin"] > 0.9
+    reference = json.loads((RESULTS / "bird_scale_flexible_max_efficiency" / "solution.json").read_text())
+    assert solution.metrics["efficiency"] == pytest.approx(reference["metrics"]["efficiency"], abs=FLAGSHIP_TOL)
+
+
+@pytest.mark.slow
+def test_soft_wing_bound_is_active() -> None:
+    """bird_scale_soft_stable_max_efficiency: the unconstrained optimum is unstable (radius 1.26,
+    torsion 1); the constrained one ends on the bound and CVODES confirms it."""
+    from flapocp.ocp.pipeline import solve
+    from flapocp.spec import load_problem
+
+    solution = solve(load_problem("bird_scale_soft_stable_max_efficiency"))
+    assert solution.success, solution.status
+    check = solution.stability["spectral_radius_check"]
+    assert 0.95 < check <= 0.98 * (1 + 1e-6)
+    assert solution.verification["spectral_radius_bound"] == pytest.approx(0.98, abs=1e-6)
+    assert solution.stability["multiplier_modes"][0] == "torsion 1"

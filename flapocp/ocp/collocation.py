@@ -107,6 +107,9 @@ class Transcription:
     averages: ca.MX
     state_scale: np.ndarray
     quad_scale: np.ndarray
+    #: the SX Function of one interval's residuals, ``(X_k, Xc_k, X_{k+1}, Z_{k-1}, Z_k, p, T,
+    #: tau_k) -> r_k`` (mapped over the intervals in ``residuals``; ``ocp.derivatives`` uses it)
+    interval: ca.Function | None = None
 
     def collocation_times(self) -> np.ndarray:
         """tau of every collocation point, interval by interval, shape (N, d)."""
@@ -158,7 +161,7 @@ def transcribe(
     layout = Layout(intervals, degree, nx, nq)
     state_scale = np.asarray(state_scale, dtype=float)
     quad_scale = np.asarray(quad_scale, dtype=float)
-    p, period = _as_mx(p), _as_mx(period)
+    p, period = as_mx(p), as_mx(period)
     if p.size2() == 1:
         p = ca.repmat(p, 1, intervals)
     if period.size2() == 1:
@@ -181,10 +184,11 @@ def transcribe(
         averages=quads[:, -1] * quad_scale,
         state_scale=state_scale,
         quad_scale=quad_scale,
+        interval=interval,
     )
 
 
-def _as_mx(value: object) -> ca.MX:
+def as_mx(value: object) -> ca.MX:
     """``value`` as MX: MX as is, numbers (or constant SX) as MX constants."""
     if isinstance(value, ca.MX):
         return value

@@ -7,6 +7,15 @@ square collocation system (IPOPT with no objective), then re-simulated by CVODES
 reference magnitudes that scale objective and constraints. After the solve the optimum is
 verified: the evaluate path at the optimal variables (the same square system, warm-started)
 must give the same metrics, and CVODES must close the orbit.
+
+With ``constraints.spectral_radius: {max: r}`` the NLP is first solved *without* the
+spectral-radius rows: if that optimum's spectral radius is <= r the constraint is inactive and
+the point is a local optimum of the constrained problem too (the flagship: radius 0.010, no
+extra cost). Otherwise the rows (``stability.spectral_radius_rows``) are added with ``Q`` and
+the dominant modes of that optimum, warm-started there, and re-solved with ``Q`` refreshed up
+to ``SPECTRAL_ROUNDS`` times while the collocation's radius exceeds r. Finally CVODES (method
+b) must confirm ``spectral_radius_check <= r (1 + STABILITY_CHECK_RTOL)``; if it does not,
+``status = "stability_check_failed"``, ``success = false`` and a violation names the bound.
 """
 
 from __future__ import annotations
@@ -52,7 +61,7 @@ STABILITY_CHECK_RTOL = 1e-6
 #: dominant ones, complex pairs whole; ``stability.spectral_radius_rows``), and how many solves
 #: with ``Q`` refreshed from the last optimum at most.
 SPECTRAL_MODES = DEFAULT_MODES
-SPECTRAL_ROUNDS = 3
+SPECTRAL_ROUNDS = 4
 
 
 @dataclass
@@ -144,55 +153,55 @@ def solve(problem: Problem, warm_start: dict | None = None) -> Solution:
     guess_metrics = orbit_nlp.metrics(guess_orbit.outcome.v, p_full)
     x_start, x_colloc = orbit_nlp.transcription.states(guess_orbit.w)
     scale = orbit_state_scale(x_colloc, model.state_scale)
-    period = 1.0 / p_full[PARAMETER_NAMES.index("kinematics.frequency")]
-    constrained = any(metric == "spectral_radius" for metric, _ in problem.constraints)
-    similarity, modes = None, None
-    if constrained:
-        # Q of the spectral-radius bound: modal basis of the guess orbit's scaled monodromy
-        phi = monodromy_from_collocation(model.ode, orbit_nlp.transcription, guess_orbit.w, p_full, period)
-        phi_hat = phi / scale[:, None] * scale[None, :]
-        similarity, modes = modal_similarity(phi_hat), dominant_modes(phi_hat, SPECTRAL_MODES)
+    limit = spectral_radius_limit(problem)
     references = metric_scale(guess_metrics, problem)
-    nlp = build_nlp(
-        problem, model, free=True, metric_scale=references, state_scale=scale, similarity=similarity, modes=modes
-    )
+    # without the spectral-radius rows first: if that optimum satisfies the bound it is a local
+    # optimum of the constrained problem too (the constraint is inactive there)
+    nlp = build_nlp(problem, model, free=True, metric_scale=references, state_scale=scale, stability=False)
     quads = np.array(orbit_nlp.transcription.layout.split(guess_orbit.w)[2]) * orbit_nlp.transcription.quad_scale
     w0 = nlp.transcription.initial_w(x_start, x_colloc, quads.reshape(len(x_start), -1))
-    # the variational unknowns of the spectral-radius constraint, consistent with the guess orbit
-    variational = None
-    if constrained:
-        variational = nlp.stability_rows.initial_unknowns(model.ode, nlp.transcription, w0, p_full, period)
-    v0, lam_g0, lam_x0 = nlp.initial_v(w0, variational), None, None
+    v0, lam_g0, lam_x0 = nlp.initial_v(w0), None, None
     if warm_start and len(warm_start.get("v", [])) == nlp.v.numel():
         v0 = np.array(warm_start["v"], dtype=float)
         if len(warm_start.get("lam_g", [])) == nlp.constraints.numel():
             lam_g0 = np.array(warm_start["lam_g"], dtype=float)
             lam_x0 = np.array(warm_start["lam_x"], dtype=float)
     outcome = run_ipopt(nlp, v0, p_full, lam_g0, lam_x0)
-    rounds = 1
-    while constrained and outcome.success and rounds < SPECTRAL_ROUNDS:
-        # m < nx propagated modes bound the multipliers only to first order in the change of
-        # Phi since the start orbit: re-solve with Q from the optimum until the collocation's
-        # own spectral radius satisfies the bound
+    rounds = 0
+    while limit is not None and outcome.success and rounds < SPECTRAL_ROUNDS:
+        # the collocation's spectral radius at the last optimum; above the bound: (re)solve with
+        # the spectral-radius rows, Q and the propagated modes from that optimum (m < nx modes
+        # bound the multipliers to first order in the change of Phi since the start: repeat)
         p_opt = nlp.full_parameters(outcome.v, p_full)
         w_opt = outcome.v[: nlp.transcription.layout.size]
-        period_opt = 1.0 / p_opt[PARAMETER_NAMES.index("kinematics.frequency")]
-        phi = monodromy_from_collocation(model.ode, nlp.transcription, w_opt, p_opt, period_opt)
-        limit = nlp.stability_rows.max_radius
-        if np.max(np.abs(np.linalg.eigvals(phi))) <= limit * (1 + STABILITY_CHECK_RTOL):
+        period = 1.0 / p_opt[PARAMETER_NAMES.index("kinematics.frequency")]
+        phi = monodromy_from_collocation(model.ode, nlp.transcription, w_opt, p_opt, period)
+        radius = float(np.max(np.abs(np.linalg.eigvals(phi)), initial=0.0))
+        if radius <= limit * (1 + STABILITY_CHECK_RTOL):
+            # (a stale Q leaves the true radius up to ~1 % below an active bound: measured 0.9738
+            # for r = 0.98 on bird_scale_soft_stable_max_efficiency. A further round with Q from
+            # that optimum stalled in IPOPT (500 iterations), so none is attempted.)
             break
         phi_hat = phi / scale[:, None] * scale[None, :]
         nlp = build_nlp(
             problem, model, free=True, metric_scale=references, state_scale=scale,
             similarity=modal_similarity(phi_hat), modes=dominant_modes(phi_hat, SPECTRAL_MODES),
+            leading=dominant_modes(phi_hat, 1),
         )
-        variational = nlp.stability_rows.initial_unknowns(model.ode, nlp.transcription, w_opt, p_opt, period_opt)
-        v0 = np.concatenate([outcome.v[: nlp.variational_offset], variational])
-        outcome = run_ipopt(nlp, v0, p_full)
+        variational = nlp.stability_rows.initial_unknowns(model.ode, nlp.transcription, w_opt, p_opt, period)
+        outcome = run_ipopt(nlp, np.concatenate([outcome.v[: nlp.variational_offset], variational]), p_full)
         rounds += 1
     p_opt = nlp.full_parameters(outcome.v, p_full)
     check = solve_orbit(orbit_nlp, p_opt, outcome.v[: nlp.transcription.layout.size])
     return _solution(problem, nlp, outcome, p_full, check.outcome, time.perf_counter() - start, orbit_nlp)
+
+
+def spectral_radius_limit(problem: Problem) -> float | None:
+    """``r`` of the problem's ``spectral_radius: {max: r}`` constraint, or None."""
+    for metric, bound in problem.constraints:
+        if metric == "spectral_radius":
+            return bound.max
+    return None
 
 
 def _solution(
@@ -224,17 +233,19 @@ def _solution(
     stability = _stability(nlp, w, x_start, p_full, period)
     status, success = outcome.status, outcome.success
     violations = [f"{label} (violated by {amount:.3g})" for label, amount in outcome.violations]
-    rows = nlp.stability_rows
-    if rows is not None:
-        bound = ca.Function("bound", [nlp.v, nlp.p_nlp], [rows.bound])(outcome.v, p_value)
-        verification["spectral_radius_bound"] = float(bound)
-        limit = rows.max_radius
+    rows, limit = nlp.stability_rows, spectral_radius_limit(problem)
+    if limit is not None and orbit_nlp is not None:
+        bound = None
+        if rows is not None:
+            bound = float(ca.Function("bound", [nlp.v, nlp.p_nlp], [rows.bound])(outcome.v, p_value))
+            verification["spectral_radius_bound"] = bound
         checked = stability["spectral_radius_check"]
         verification["spectral_radius_check_margin"] = float(limit - checked)
         if checked > limit * (1 + STABILITY_CHECK_RTOL):
+            in_nlp = f", NLP bound {bound:.6g}" if bound is not None else ""
             violations.append(
                 f"spectral_radius <= {limit:g}: CVODES check {checked:.6g} (collocation "
-                f"{stability['spectral_radius']:.6g}, NLP bound {float(bound):.6g})"
+                f"{stability['spectral_radius']:.6g}{in_nlp})"
             )
             if success:
                 status, success = "stability_check_failed", False

@@ -11,6 +11,13 @@ that are decision variables are ignored there, so a sweep over any fixed scalar 
 same solver. With no free parameter and no objective the NLP is square: the periodic orbit
 for fixed kinematics (``flapocp evaluate``). Objective and metric constraints are divided
 by reference magnitudes so that IPOPT sees O(1) numbers.
+
+A ``spectral_radius: {max: r}`` constraint appends ``stability.spectral_radius_rows``' unknowns
+and rows last (``v = [w; u; variational]``) and hands ``nlpsol`` hand-assembled ``jac_g`` /
+``hess_lag`` (:func:`_stability_derivatives`): CasADi's own derivatives of the 576-row interval
+blocks took 13 s to generate and 0.5 s per Hessian at N = 10; the per-interval SX derivatives
+placed by a constant permutation take ~1 s to build and ~1 ms per interval. Without that
+constraint (or with ``stability=False``) nothing is added.
 """
 
 from __future__ import annotations
@@ -23,6 +30,7 @@ import numpy as np
 
 from flapocp.model.dynamics import PARAMETER_NAMES, QUADRATURE_NAMES, WingModel
 from flapocp.ocp.collocation import Transcription, transcribe
+from flapocp.ocp.derivatives import IntervalRows, assembled_derivatives, local_index
 from flapocp.ocp.metrics import orbit_metrics
 from flapocp.spec import Bound, Problem
 
@@ -92,10 +100,6 @@ class PeriodicNLP:
     objective_sign: float = 1.0
     objective_reference: float = 1.0
     _solver_cache: dict = field(default_factory=dict, repr=False)
-
-    def __post_init__(self) -> None:
-        if self.derivatives and not isinstance(self._solver_cache, _CustomDerivativeSolvers):
-            self._solver_cache = _CustomDerivativeSolvers(self)
 
     @property
     def decision_offset(self) -> int:
@@ -193,6 +197,8 @@ def build_nlp(
     state_scale: np.ndarray | None = None,
     similarity: np.ndarray | None = None,
     modes: int | None = None,
+    stability: bool = True,
+    leading: int = 1,
 ) -> PeriodicNLP:
     """The NLP of ``problem``; with ``free=False`` the square periodic-orbit system.
 
@@ -201,9 +207,10 @@ def build_nlp(
     replaces the model's nominal state magnitudes (for example the guess orbit's amplitudes).
     ``similarity`` is the basis ``Q`` of the spectral-radius bound (``stability.modal_similarity``
     of the start orbit's scaled monodromy); identity if omitted; ``modes`` how many of its
-    leading columns the variational equations propagate (default all: a guaranteed bound).
-    Both only matter with a ``spectral_radius`` constraint; without one the NLP has no extra
-    unknown or row.
+    leading columns the variational equations propagate (default all: a guaranteed bound);
+    ``leading`` the number of multipliers of top modulus there (``stability.matrix_power_bound``).
+    Both only matter with a ``spectral_radius`` constraint; without one (or with
+    ``stability=False``, which drops it) the NLP has no extra unknown or row.
     """
     decisions = decision_parameters(problem) if free else ()
     p_nlp = ca.MX.sym("p_model", len(PARAMETER_NAMES))
@@ -237,6 +244,10 @@ def build_nlp(
     v = ca.vertcat(transcription.w, ca.vec(u))
     scale = metric_scale or {}
     sign, objective_reference = 1.0, 1.0
+    rows = [transcription.residuals]
+    lbg = [np.zeros(transcription.residuals.numel())]
+    ubg = [np.zeros(transcription.residuals.numel())]
+    labels = residual_labels(model, transcription)
     if free and problem.objective is not None:
         sign = -1.0 if problem.objective.sense == "maximize" else 1.0
         metric = problem.objective.metric
@@ -245,22 +256,21 @@ def build_nlp(
     else:
         objective = ca.MX(0)
     priced: list[tuple[str, int, float]] = []
-
-    rows = [transcription.residuals]
-    lbg = [np.zeros(transcription.residuals.numel())]
-    ubg = [np.zeros(transcription.residuals.numel())]
-    labels = residual_labels(model, transcription)
     if copies > 1:
         chain = ca.vec(u[:, 1:] - u[:, :-1])
         rows.append(chain)
         lbg.append(np.zeros(chain.numel()))
         ubg.append(np.zeros(chain.numel()))
         labels += [f"copy of {d.path}, interval {k + 2}" for k in range(copies - 1) for d in decisions]
-    stability = None
+    with_stability, stability = stability, None
     if free:
         for metric, bound in problem.constraints:
             if metric == "spectral_radius":
-                stability = _spectral_radius_rows(model, transcription, p_intervals, period, bound, similarity, modes)
+                if not with_stability:
+                    continue
+                stability = _spectral_radius_rows(
+                    model, transcription, p_intervals, period, bound, similarity, modes, leading
+                )
                 continue
             ref = _reference(scale, metric)
             lower, upper = _bound_interval(bound)
@@ -272,11 +282,14 @@ def build_nlp(
     n_w = transcription.layout.size
     lbv = np.concatenate([np.full(n_w, -np.inf), np.tile([d.lower / d.scale for d in decisions], copies)])
     ubv = np.concatenate([np.full(n_w, np.inf), np.tile([d.upper / d.scale for d in decisions], copies)])
-    derivatives: dict[str, ca.Function] = {}
+    # the collocation blocks' derivatives from one interval's SX derivatives (ocp.derivatives)
+    derivatives = assembled_derivatives(
+        orbit_interval_rows(transcription, decisions), v, p_nlp, rows[0], ca.vertcat(*rows[1:]), objective
+    )
     if stability is not None:
         # appended last: v = [w; u_0..u_{N-1}; variational unknowns], g = [...; rows]
         derivatives = _stability_derivatives(
-            model, transcription, decisions, stability, v, ca.vertcat(*rows), objective, p_nlp
+            model, transcription, decisions, stability, v, ca.vertcat(*rows), p_nlp, derivatives
         )
         v = ca.vertcat(v, stability.unknowns)
         rows.append(stability.rows)
@@ -321,6 +334,7 @@ def _spectral_radius_rows(
     bound: Bound,
     similarity: np.ndarray | None,
     modes: int | None,
+    leading: int = 1,
 ) -> "SpectralRadiusRows":
     """The rows of ``spectral_radius: {max: r}`` (``stability.spectral_radius_rows``)."""
     from flapocp.ocp.stability import spectral_radius_rows
@@ -333,33 +347,9 @@ def _spectral_radius_rows(
     if not bound.max > 0:
         raise ValueError("constraints.spectral_radius.max must be positive")
     return spectral_radius_rows(
-        model.ode, transcription, p_intervals, period, bound.max, similarity, model.state_names, modes
+        model.ode, transcription, p_intervals, period, bound.max, similarity, model.state_names, modes,
+        leading=leading,
     )
-
-
-class _CustomDerivativeSolvers(dict):
-    """Solver cache that builds ``nlpsol`` with the NLP's custom derivative Functions.
-
-    ``ocp.solve.solver_for`` builds a solver on a cache miss with CasADi's own derivatives; for
-    an NLP with a spectral-radius constraint those cost ~13 s to generate and ~0.5 s per
-    Hessian at N = 10 (colouring over 576-row interval blocks), so this cache answers the miss
-    itself. (A ``solver_for`` hook taking ``nlp.derivatives`` would be cleaner.)
-    """
-
-    def __init__(self, nlp: "PeriodicNLP") -> None:
-        super().__init__()
-        self._nlp = nlp
-
-    def __contains__(self, key: object) -> bool:
-        if not dict.__contains__(self, key):
-            from flapocp.ocp.solve import stdout_to_stderr
-
-            nlp = self._nlp
-            prob = {"x": nlp.v, "p": nlp.p_nlp, "f": nlp.objective, "g": nlp.constraints}
-            opts = {"print_time": False, "ipopt": dict(key), **nlp.derivatives}
-            with stdout_to_stderr():
-                dict.__setitem__(self, key, ca.nlpsol("flapocp", "ipopt", prob, opts))
-        return True
 
 
 def _stability_derivatives(
@@ -369,12 +359,13 @@ def _stability_derivatives(
     stability: "SpectralRadiusRows",
     v_orbit: ca.MX,
     g_orbit: ca.MX,
-    objective: ca.MX,
     p_nlp: ca.MX,
+    orbit_derivatives: dict[str, ca.Function],
 ) -> dict[str, ca.Function]:
     """``jac_g`` and ``hess_lag`` of the NLP with the spectral-radius rows, assembled by hand.
 
-    The orbit part (objective, collocation, copies, metric rows) keeps CasADi's MX derivatives.
+    The orbit part (objective, collocation, copies, metric rows) comes from ``orbit_derivatives``
+    (``ocp.derivatives.assembled_derivatives`` of the NLP without these rows).
     The variational rows' Jacobian and Lagrangian Hessian come from one SX Function of one
     interval's *NLP unknowns* ``[Xc_k, u_k, Z_k, Y_{k+1}]`` (and ``Y_k``, which enters linearly)
     with dense-by-structure SX derivatives, mapped over the N intervals; their nonzeros are
@@ -449,15 +440,6 @@ def _stability_derivatives(
     # --- the MX Functions
     v = ca.MX.sym("x", n_v)
     lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", rows_orbit + stability.rows.numel())
-    v_orb = ca.MX.sym("v_orbit", n_orbit)
-    orbit_fn = ca.Function("orbit_part", [v_orb, p_nlp], [ca.substitute(g_orbit, v_orbit, v_orb), ca.substitute(objective, v_orbit, v_orb)])
-    g_orb_expr, f_orb_expr = orbit_fn(v_orb, p_nlp)
-    lam_orb = ca.MX.sym("lam_orbit", rows_orbit)
-    orbit_jac = ca.Function("orbit_jac", [v_orb, p_nlp], [ca.jacobian(g_orb_expr, v_orb)])
-    orbit_hess = ca.Function(
-        "orbit_hess", [v_orb, p_nlp, lam_f, lam_orb],
-        [ca.hessian(lam_f * f_orb_expr + ca.dot(lam_orb, g_orb_expr), v_orb)[0]],
-    )
     blocks = ca.reshape(v[n_orbit : n_orbit + n * block], block, n)
     local_in = ca.vertcat(
         ca.reshape(v[:layout.size], layout.block, n)[nx : nx * (d + 1), :],
@@ -474,12 +456,12 @@ def _stability_derivatives(
     hess_bound = bound_fn(v[first_col:], lam_g[-1])[1]
     g_expr = ca.substitute(ca.vertcat(g_orbit, stability.rows), ca.vertcat(v_orbit, stability.unknowns), v)
     jac = ca.vertcat(
-        ca.horzcat(orbit_jac(v[:n_orbit], p_nlp), ca.MX(rows_orbit, n_extra)),
+        ca.horzcat(orbit_derivatives["jac_g"](v[:n_orbit], p_nlp)[1], ca.MX(rows_orbit, n_extra)),
         ca.MX(jac_sp, jac_all.nz[jac_perm]),
         ca.MX(grad_sp, ca.vec(ca.densify(grad_bound))),
     )
     hess = (
-        ca.diagcat(orbit_hess(v[:n_orbit], p_nlp, lam_f, lam_g[:rows_orbit]), ca.MX(n_extra, n_extra))
+        ca.diagcat(orbit_derivatives["hess_lag"](v[:n_orbit], p_nlp, lam_f, lam_g[:rows_orbit]), ca.MX(n_extra, n_extra))
         + ca.MX(hess_sp, hess_all.nz[hess_perm])
         + ca.MX(hb_sp, ca.vec(ca.densify(hess_bound)))
     )
@@ -489,6 +471,33 @@ def _stability_derivatives(
             "nlp_hess_l", [v, p_nlp, lam_f, lam_g], [ca.triu(hess)], ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"]
         ),
     }
+
+
+def orbit_interval_rows(transcription: Transcription, decisions: tuple[DecisionParameter, ...]) -> IntervalRows:
+    """The collocation residuals as interval blocks in the NLP's own unknowns.
+
+    Local unknowns of interval k: ``[X_k, Xc_k, X_{k+1}, Z_{k-1}, Z_k, u_k]`` (scaled, as in
+    ``v``); the model parameters are ``p_nlp`` with the free ones replaced by
+    ``scale * u_k`` and ``T = 1 / f`` - exactly how :func:`build_nlp` feeds the transcription.
+    """
+    layout = transcription.layout
+    n, d, nx, nq, n_dec = layout.intervals, layout.degree, layout.state_count, layout.quad_count, len(decisions)
+    z = ca.SX.sym("z", nx * (d + 2) + 2 * nq + n_dec)
+    cuts = np.cumsum([0, nx, nx * d, nx, nq, nq, n_dec])
+    x_start, x_colloc, x_next, z_prev, z_here, u = (z[cuts[i] : cuts[i + 1]] for i in range(6))
+    p_sx, tau_start = ca.SX.sym("p", len(PARAMETER_NAMES)), ca.SX.sym("tau0")
+    parts = [p_sx[i] for i in range(len(PARAMETER_NAMES))]
+    for i, decision in enumerate(decisions):
+        parts[decision.index] = decision.scale * u[i]
+    p_local = ca.vertcat(*parts)
+    period = 1.0 / p_local[PARAMETER_NAMES.index("kinematics.frequency")]
+    residual = transcription.interval(x_start, x_colloc, x_next, z_prev, z_here, p_local, period, tau_start)
+    function = ca.Function("orbit_interval", [z, p_sx, tau_start], [residual], ["z", "p", "tau0"], ["r"])
+    index = tuple(
+        local_index(k, n, layout.block, nx, d, nq, [layout.size + k * n_dec + i for i in range(n_dec)])
+        for k in range(n)
+    )
+    return IntervalRows(function, index, np.arange(n).reshape(1, -1) / n)
 
 
 def _reference(scale: dict[str, float], metric: str) -> float:

@@ -108,7 +108,9 @@ def solver_for(nlp: PeriodicNLP, options: dict) -> ca.Function:
     key = tuple(sorted(options.items()))
     if key not in nlp._solver_cache:
         prob = {"x": nlp.v, "p": nlp.p_nlp, "f": nlp.objective, "g": nlp.constraints}
-        opts = {"print_time": False, "ipopt": dict(options)}
+        # nlp.derivatives: hand-assembled jac_g / hess_lag where CasADi's own would be slow to
+        # generate (the spectral-radius rows); empty otherwise
+        opts = {"print_time": False, "ipopt": dict(options), **nlp.derivatives}
         with stdout_to_stderr():
             nlp._solver_cache[key] = ca.nlpsol("flapocp", "ipopt", prob, opts)
     return nlp._solver_cache[key]

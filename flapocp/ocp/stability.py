@@ -13,7 +13,7 @@ independent computations:
     ``X_{k+1} = sum_r D_r x_kr``, ``A_k = D_0 I + sum_j D_j dXc_kj/dX_k``;
     ``Phi = A_{N-1} ... A_0``. This is exactly Radau IIA / Gauss collocation applied to the
     variational equations (same order, ``2d - 1`` / ``2d``), it needs no integration and no
-    new unknowns, and it is the quantity the NLP constraint of phase 2 bounds. Only
+    new unknowns, and it is the quantity the NLP constraint bounds. Only
     ``dG/dXc`` carries model information (``dG/dX_k = C[0, :] (x) I`` is constant), so one
     CasADi Function per *interval* returns the dense ``dG/dXc`` block; mapped over the ``N``
     intervals it is called once per evaluation (arguments: unscaled states, ``p``, ``T``), the
@@ -32,6 +32,18 @@ independent computations:
     sensitivities through an integrator. ``Phi`` is integrated in scaled form
     ``S^-1 Phi S`` (``S = diag(state_scale)``) so one absolute tolerance suits amplitudes and
     rates whose physical magnitudes differ by ``omega``. Cost: ``nx + nx^2`` states.
+
+``spectral_radius_rows`` (the NLP constraint ``spectral_radius: {max: r}``)
+    The collocated variational equations of the ``m`` dominant Floquet modes of a start orbit
+    (``Y_0 = Q_m``, ``Q = modal_similarity``) as extra unknowns, one SX Function per interval
+    mapped over the intervals (banded KKT), and one scalar row: the matrix-power bound
+    ``||(P_m Phi Q_m / r)^16||_F^(1/16) / 2^(1/32) <= 1`` on the projected monodromy. With
+    ``m = nx`` a guarantee; with the default ``m = 4`` (``DEFAULT_MODES``) a first-order
+    estimate that ``pipeline.solve`` refreshes from each optimum and CVODES confirms. Choice,
+    cost and the measured alternatives: that function's docstring. Bird-scale flexible wing,
+    N = 40, Radau 3: 9,600 extra unknowns (m = 5), 54 IPOPT iterations, ~21 s per constrained
+    solve (``problems/bird_scale_soft_stable_max_efficiency.yaml``); ``m = nx`` is 2.8 s per
+    iteration in MUMPS.
 
 ``floquet_summary`` turns both into the DESIGN.md §5 ``stability`` block. Each multiplier is
 labelled with the mode it mostly belongs to by *participation factors*
@@ -52,7 +64,7 @@ from typing import Protocol, Sequence
 import casadi as ca
 import numpy as np
 
-from flapocp.ocp.collocation import CollocationScheme, Layout, Transcription
+from flapocp.ocp.collocation import CollocationScheme, Layout, Transcription, as_mx
 from flapocp.ocp.solve import stdout_to_stderr
 
 #: CVODES tolerance of the variational-equation integration (relative and absolute).
@@ -324,9 +336,12 @@ def floquet_summary(
 
 
 # ------------------------------------------------------ the spectral-radius constraint of the NLP
-#: Repeated squarings of the matrix-power bound: m = 2^8 = 256 (conservatism <= 0.14 % for a
-#: normal complex pair, see :func:`spectral_radius_rows`).
-SQUARINGS = 8
+#: Repeated squarings of the matrix-power bound: k = 2^4 = 16. The bound ``||B^k||^(1/k)`` has
+#: ripples of relative size ``log(kappa) / k`` and curvature ``~ k log(kappa)`` along the
+#: rotation of a complex pair (``kappa`` the non-normality of ``B``): at k = 256 IPOPT stalled
+#: on the wing (Hessian regularisation 1e10, dual infeasibility stuck at 1e-3); k = 16 with
+#: ``Q`` refreshed from the last optimum (kappa -> 1) converges.
+SQUARINGS = 4
 #: Floquet modes propagated by default inside the NLP (the dominant ones of the start orbit,
 #: complex pairs kept whole): see :func:`spectral_radius_rows` for the measured trade-off.
 DEFAULT_MODES = 4
@@ -374,21 +389,25 @@ class SpectralRadiusRows:
 
 
 def modal_similarity(phi_hat: np.ndarray) -> np.ndarray:
-    """Real basis ``Q`` of ``phi_hat``'s eigenvectors, dominant multipliers first (``[Re v, Im v]``
-    per complex pair), columns of unit norm: ``Q^-1 Phi Q`` is nearly block-diagonal."""
+    """Real basis ``Q`` of ``phi_hat``'s eigenvectors, dominant multipliers first: ``[Re v, Im v]``
+    per complex pair, both scaled by the *same* factor (``||v|| = 1``), real vectors of unit
+    norm. Then ``Q^-1 Phi Q`` is block-diagonal with each pair's block exactly the scaled
+    rotation ``[[Re mu, Im mu], [-Im mu, Re mu]]`` (normal), so the matrix-power bound of
+    ``spectral_radius_rows`` is tight at that orbit. (Scaling ``Re v`` and ``Im v`` separately
+    makes the block ``D^-1 R D``, non-normal: 11 % conservative on the oscillator at k = 16.)"""
     values, vectors = np.linalg.eig(phi_hat)
     order = sorted(range(values.size), key=lambda i: (-abs(values[i]), -values[i].imag))
     columns = []
     for i in order:
-        value, vector = values[i], vectors[:, i]
+        value, vector = values[i], vectors[:, i] / np.linalg.norm(vectors[:, i])
         if value.imag > 0:
             columns += [vector.real, vector.imag]
         elif value.imag == 0:
-            columns.append(vector.real)
+            columns.append(vector.real / np.linalg.norm(vector.real))
     q = np.array(columns).T
     if q.shape != phi_hat.shape or np.linalg.cond(q) > 1e8:  # defective: no useful modal basis
         return np.eye(phi_hat.shape[0])
-    return q / np.linalg.norm(q, axis=0)
+    return q
 
 
 def dominant_modes(phi_hat: np.ndarray, count: int) -> int:
@@ -438,10 +457,14 @@ def variational_interval(
     )
 
 
-def matrix_power_bound(size: int, max_radius: float, squarings: int = SQUARINGS) -> ca.Function:
-    """``vec(B0) -> log(||(B0 / r)^m||_F) / m``, ``m = 2^squarings`` (explicit; for checks).
+def matrix_power_bound(size: int, max_radius: float, squarings: int = SQUARINGS, leading: int = 1) -> ca.Function:
+    """``vec(B0) -> log(||(B0 / r)^k||_F / sqrt(leading)) / k``, ``k = 2^squarings``.
 
-    ``rho(B0) <= r ||(B0/r)^m||_F^(1/m)``: the output ``<= 0`` guarantees ``rho(B0) <= r``.
+    ``rho(B0) <= r ||(B0/r)^k||_F^(1/k)``: with ``leading = 1`` the output ``<= 0`` guarantees
+    ``rho(B0) <= r``. ``leading`` = the number of multipliers of top modulus (2 for a complex
+    pair) makes the bound exact for a normal ``B0`` (``||B^k||_F = sqrt(2) rho^k`` for a scaled
+    rotation) instead of 2^(1/2k) = 2.2 % conservative at k = 16; it is then a guarantee only
+    while that many multipliers share the top modulus (the CVODES check decides).
     """
     phi = ca.SX.sym("b0", size * size)
     b = ca.reshape(phi, size, size) / max_radius
@@ -450,11 +473,12 @@ def matrix_power_bound(size: int, max_radius: float, squarings: int = SQUARINGS)
         c = ca.mtimes(b, b)
         norm = ca.norm_fro(c)
         b, log_norm = c / norm, 2 * log_norm + ca.log(norm)
-    return ca.Function("matrix_power_bound", [phi], [log_norm / 2**squarings], ["b0"], ["exponent"])
+    exponent = (log_norm - 0.5 * np.log(leading)) / 2**squarings
+    return ca.Function("matrix_power_bound", [phi], [exponent], ["b0"], ["exponent"])
 
 
 def projected_bound(
-    nx: int, modes: int, max_radius: float, similarity: np.ndarray, squarings: int = SQUARINGS
+    nx: int, modes: int, max_radius: float, similarity: np.ndarray, squarings: int = SQUARINGS, leading: int = 1
 ) -> tuple[ca.Function, ca.Function]:
     """The bound row of the NLP and its derivatives, as SX Functions of ``Y_N`` (nx x m).
 
@@ -464,7 +488,7 @@ def projected_bound(
     Hessian is formed in the m^2 entries of ``B0`` and mapped by the constant ``I (x) P_m``.
     """
     p_m = np.linalg.inv(np.asarray(similarity, dtype=float))[:modes]
-    explicit = matrix_power_bound(modes, max_radius, squarings)
+    explicit = matrix_power_bound(modes, max_radius, squarings, leading)
     y_last, lam = ca.SX.sym("y_last", nx * modes), ca.SX.sym("lam")
     b0 = ca.SX.sym("b0", modes * modes)
     kron = ca.DM(np.kron(np.eye(modes), p_m))  # vec(P_m Y) = (I (x) P_m) vec(Y)
@@ -491,6 +515,7 @@ def spectral_radius_rows(
     state_names: Sequence[str] | None = None,
     modes: int | None = None,
     squarings: int = SQUARINGS,
+    leading: int = 1,
 ) -> SpectralRadiusRows:
     """``spectral_radius <= max_radius`` as smooth NLP rows (DESIGN.md §2 "Stability").
 
@@ -550,7 +575,7 @@ def spectral_radius_rows(
         raise ValueError("spectral_radius constraint: the model has no states (nothing to bound)")
     m = nx if modes is None else int(modes)
     names = list(state_names) if state_names is not None else [f"state {i + 1}" for i in range(nx)]
-    p_intervals, period = _as_mx(p_intervals), _as_mx(period)
+    p_intervals, period = as_mx(p_intervals), as_mx(period)
     if p_intervals.size2() == 1:
         p_intervals = ca.repmat(p_intervals, 1, n)
     if period.size2() == 1:
@@ -566,7 +591,7 @@ def spectral_radius_rows(
     tau_starts = ca.DM(np.arange(n).reshape(1, -1) / n)
     residuals = interval.map(n)(xc, p_intervals, period, tau_starts, y_prev, z, y_next)
     y_last = y_next[:, -1]
-    value, derivatives = projected_bound(nx, m, max_radius, q, squarings)
+    value, derivatives = projected_bound(nx, m, max_radius, q, squarings, leading)
     exponent = value(y_last)
     pairs = [f"d {a} / d mode column {c + 1}(0)" for c in range(m) for a in names]  # column-major vec order
     labels = []
@@ -623,11 +648,3 @@ def variational_start(
         y = steps[k] @ y
         parts.append(hat(y))
     return np.concatenate(parts)
-
-
-def _as_mx(value: object) -> ca.MX:
-    if isinstance(value, ca.MX):
-        return value
-    if isinstance(value, ca.SX):
-        return ca.MX(ca.evalf(value))
-    return ca.MX(ca.DM(value))

@@ -1,0 +1,171 @@
+"""Sparse NLP derivatives assembled from one interval's SX derivatives.
+
+CasADi differentiates ``interval.map(N)`` inside an MX graph by seeding the whole map: the
+Jacobian needs as many directional sweeps over all N intervals as the colouring of the global
+banded pattern has colours (~100 on the flagship), so it cost 18 ms and the Lagrangian Hessian
+19 ms per call at N = 40 - two thirds of IPOPT's time. Differentiating the interval's SX
+Function once, symbolically, and mapping its Jacobian and Hessian (each a few times one
+interval's cost) gives the same matrices at a fraction of the cost; a constant 0/1 matrix
+places (and, where two local unknowns are one global unknown, sums) their nonzeros into the
+global sparse matrices. Rows outside the interval blocks (parameter-copy chain, metric rows,
+the objective) are few and touch few unknowns: they keep CasADi's MX derivatives.
+
+The result is a pair of Functions for ``nlpsol``'s ``jac_g`` and ``hess_lag`` options; a test
+compares both with CasADi's own derivatives of the same NLP.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Sequence
+
+import casadi as ca
+import numpy as np
+
+
+@dataclass(frozen=True)
+class IntervalRows:
+    """``N`` row blocks ``r_k = F(v[index[k]], p, c_k)``: the first rows of an NLP's g, in k order.
+
+    ``index[k][j]`` is the position in ``v`` of the interval's local unknown ``j``, or ``None``
+    for an input that is a constant zero (for example ``Z_{-1}``).
+    """
+
+    #: SX Function ``(z, p, c) -> r``: local unknowns, NLP parameters, per-interval constants
+    function: ca.Function
+    index: tuple[tuple[int | None, ...], ...]
+    #: per-interval constants, one column per interval
+    constants: np.ndarray
+
+    @property
+    def intervals(self) -> int:
+        """Number of blocks."""
+        return len(self.index)
+
+    @property
+    def rows_per_interval(self) -> int:
+        """Rows of one block."""
+        return self.function.size1_out(0)
+
+
+def interval_inputs(blocks: IntervalRows, v: ca.MX) -> ca.MX:
+    """The local unknowns of every interval as columns (``None`` entries are zeros)."""
+    padded = ca.vertcat(v, ca.MX.zeros(1))
+    zero = v.numel()
+    flat = [zero if i is None else i for cols in blocks.index for i in cols]
+    local = blocks.function.size1_in(0)
+    return ca.reshape(padded[flat], local, blocks.intervals)
+
+
+def _placement(
+    local: ca.Sparsity, blocks: IntervalRows, shape: tuple[int, int], row_of, col_of
+) -> tuple[ca.Sparsity, ca.DM]:
+    """Global sparsity and the 0/1 matrix from the mapped local nonzeros to its nonzeros.
+
+    ``row_of(k, i)`` / ``col_of(k, j)`` give the global row / column of interval k's local
+    row i / column j as integer arrays over all local nonzeros (-1: a constant, dropped).
+    """
+    local_rows, local_cols = (np.array(a, dtype=int) for a in local.get_triplet())
+    nnz, n = local.nnz(), blocks.intervals
+    rows = np.concatenate([row_of(k, local_rows) for k in range(n)]) if nnz else np.zeros(0, int)
+    cols = np.concatenate([col_of(k, local_cols) for k in range(n)]) if nnz else np.zeros(0, int)
+    source = np.arange(n * nnz)
+    keep = (rows >= 0) & (cols >= 0)
+    rows, cols, source = rows[keep], cols[keep], source[keep]
+    pattern, mapping = ca.Sparsity.triplet(shape[0], shape[1], rows.tolist(), cols.tolist(), True)
+    # mapping[t]: the global nonzero of triplet t (duplicates share one and are summed)
+    target = np.array(mapping, dtype=int).ravel()
+    gather = ca.DM(ca.Sparsity.triplet(pattern.nnz(), n * nnz, target.tolist(), source.tolist()), 1.0)
+    return pattern, gather
+
+
+def _place(values: ca.MX, pattern: ca.Sparsity, gather: ca.DM) -> ca.MX:
+    """The MX matrix of ``pattern`` whose nonzeros are ``gather @ nonzeros(values)``."""
+    if pattern.nnz() == 0:
+        return ca.MX(pattern)
+    return ca.MX(pattern, ca.mtimes(gather, values.nz[:]))
+
+
+def assembled_derivatives(
+    blocks: IntervalRows,
+    v: ca.MX,
+    p: ca.MX,
+    g_blocks: ca.MX,
+    g_other: ca.MX,
+    objective: ca.MX,
+) -> dict[str, ca.Function]:
+    """``jac_g`` and ``hess_lag`` Functions for ``nlpsol`` of ``g = [g_blocks; g_other]``.
+
+    ``g_blocks`` are the interval blocks' rows (the mapped ``blocks.function``; their
+    derivatives come from that function), ``g_other`` the remaining rows, which with the
+    objective keep CasADi's MX derivatives. They must be separate expressions: MX reverse mode
+    through a row selection of ``g`` would still sweep the whole map (16 ms per Hessian).
+    """
+    n_v = v.numel()
+    count = blocks.intervals * blocks.rows_per_interval
+    n_other = g_other.numel()
+    n_g = count + n_other
+    if g_blocks.numel() != count:
+        raise ValueError(f"g_blocks has {g_blocks.numel()} rows, the interval blocks {count}")
+    z = ca.SX.sym("z", blocks.function.size1_in(0))
+    p_sx = ca.SX.sym("p", blocks.function.size1_in(1))
+    c = ca.SX.sym("c", blocks.function.size1_in(2))
+    lam = ca.SX.sym("lam", blocks.rows_per_interval)
+    residual = blocks.function(z, p_sx, c)
+    jac_local = ca.jacobian(residual, z)
+    hess_local = ca.hessian(ca.dot(lam, residual), z)[0]
+    jac_fn = ca.Function("interval_jacobian", [z, p_sx, c], [jac_local])
+    hess_fn = ca.Function("interval_hessian", [z, p_sx, c, lam], [hess_local])
+    rows_per = blocks.rows_per_interval
+    index = np.array([[-1 if i is None else i for i in cols] for cols in blocks.index], dtype=int)
+    jac_pattern, jac_gather = _placement(
+        jac_local.sparsity(), blocks, (count, n_v), lambda k, i: k * rows_per + i, lambda k, j: index[k][j]
+    )
+    hess_pattern, hess_gather = _placement(
+        hess_local.sparsity(), blocks, (n_v, n_v), lambda k, i: index[k][i], lambda k, j: index[k][j]
+    )
+
+    x = ca.MX.sym("x", n_v)
+    lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", n_g)
+    g_blocks_x, g_other_x, f_x = ca.substitute([g_blocks, g_other, objective], [v], [x])
+    local_in = interval_inputs(blocks, x)
+    p_all = ca.repmat(p, 1, blocks.intervals)
+    constants = ca.DM(blocks.constants)
+    jac_all = jac_fn.map(blocks.intervals)(local_in, p_all, constants)
+    lam_blocks = ca.reshape(lam_g[:count], rows_per, blocks.intervals)
+    hess_all = hess_fn.map(blocks.intervals)(local_in, p_all, constants, lam_blocks)
+    jac = ca.vertcat(_place(jac_all, jac_pattern, jac_gather), ca.jacobian(g_other_x, x))
+    lagrangian_other = lam_f * f_x + ca.dot(lam_g[count:], g_other_x)
+    hess = _place(hess_all, hess_pattern, hess_gather) + ca.hessian(lagrangian_other, x)[0]
+    return {
+        "jac_g": ca.Function(
+            "nlp_jac_g", [x, p], [ca.vertcat(g_blocks_x, g_other_x), jac], ["x", "p"], ["g", "jac_g_x"]
+        ),
+        "hess_lag": ca.Function(
+            "nlp_hess_l", [x, p, lam_f, lam_g], [ca.triu(hess)], ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"]
+        ),
+    }
+
+
+def local_index(
+    block: int,
+    intervals: int,
+    layout_block: int,
+    state_count: int,
+    degree: int,
+    quad_count: int,
+    parameter_columns: Sequence[int | None],
+) -> tuple[int | None, ...]:
+    """Global positions of interval ``block``'s local unknowns ``[X_k, Xc_k, X_{k+1}, Z_{k-1},
+    Z_k, parameters]`` in a collocation ``w`` followed by per-interval parameter copies."""
+    nx, nq = state_count, quad_count
+    base = block * layout_block
+    nxt = ((block + 1) % intervals) * layout_block
+    prev = (block - 1) * layout_block if block else None
+    cols: list[int | None] = list(range(base, base + nx * (degree + 1)))  # X_k and Xc_k
+    cols += list(range(nxt, nxt + nx))
+    z_off = nx * (degree + 1)
+    cols += [None] * nq if prev is None else list(range(prev + z_off, prev + z_off + nq))
+    cols += list(range(base + z_off, base + z_off + nq))
+    cols += list(parameter_columns)
+    return tuple(cols)

@@ -1,0 +1,58 @@
+"""The hand-assembled NLP derivatives (flapocp.ocp.derivatives) equal CasADi's own AD.
+
+At a random point with random multipliers, for every kind of NLP the pipeline builds: the
+free flexible flagship (per-interval parameter copies, metric rows), the rigid wing (no
+states, quadratures only), the unsteady model (aero-lag states), the square orbit system of
+``evaluate`` and Legendre collocation.
+"""
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from flapocp.model.dynamics import build_model
+from flapocp.ocp.problem import build_nlp
+from flapocp.spec import load_problem
+
+#: relative to the largest entry: round-off of two evaluation orders of the same expressions
+DERIVATIVE_TOLERANCE = 1e-9
+
+CASES = [
+    ("bird_scale_flexible_max_efficiency", ["discretization.intervals=4"], True),
+    ("bird_scale_flexible_max_efficiency", ["discretization.intervals=3", "discretization.scheme=legendre"], True),
+    ("bird_scale_flexible", ["discretization.intervals=3"], False),
+    ("bird_scale_max_efficiency", ["discretization.intervals=5"], True),
+    ("bird_scale_max_efficiency_unsteady", ["discretization.intervals=3"], True),
+]
+
+
+def _largest(matrix: ca.DM) -> float:
+    return float(ca.mmax(ca.fabs(matrix))) if matrix.nnz() else 0.0
+
+
+@pytest.mark.parametrize("name, overrides, free", CASES)
+def test_assembled_derivatives_match_casadi(name: str, overrides: list[str], free: bool) -> None:
+    problem = load_problem(name, overrides)
+    model = build_model(problem)
+    nlp = build_nlp(problem, model, free=free)
+    assert set(nlp.derivatives) == {"jac_g", "hess_lag"}
+    rng = np.random.default_rng(1)
+    v = 0.3 * rng.normal(size=nlp.v.numel())
+    v[nlp.decision_offset :] = rng.uniform(0.3, 0.9, size=nlp.v.numel() - nlp.decision_offset)
+    p = model.parameter_values(problem)
+    lam = rng.normal(size=nlp.constraints.numel())
+    g, jac = nlp.derivatives["jac_g"](v, p)
+    hess = nlp.derivatives["hess_lag"](v, p, 0.7, lam)
+    lam_f, lam_g = ca.MX.sym("lf"), ca.MX.sym("lg", nlp.constraints.numel())
+    reference = ca.Function("reference", [nlp.v, nlp.p_nlp, lam_f, lam_g], [
+        nlp.constraints,
+        ca.jacobian(nlp.constraints, nlp.v),
+        ca.triu(ca.hessian(lam_f * nlp.objective + ca.dot(lam_g, nlp.constraints), nlp.v)[0]),
+    ])
+    g_ref, jac_ref, hess_ref = reference(v, p, 0.7, lam)
+    assert _largest(g - g_ref) == 0.0
+    assert jac.shape == jac_ref.shape and hess.shape == hess_ref.shape
+    assert _largest(jac - jac_ref) <= DERIVATIVE_TOLERANCE * _largest(jac_ref)
+    assert _largest(hess - hess_ref) <= DERIVATIVE_TOLERANCE * max(_largest(hess_ref), 1.0)
+    # the assembled pattern has no structural entry that CasADi's lacks beyond round-off zeros
+    assert jac.sparsity().nnz() <= jac_ref.sparsity().nnz() + jac.size1()

@@ -50,7 +50,7 @@ FIGURES = ("fig3", "fig4", "fig5", "fig6")
 THETA_A_FIG3 = tuple(np.round(np.arange(0.0, 0.601, 0.05), 3))
 STALL_ANGLES = (0.4, 0.5, 0.6, 0.7, 0.8)
 YOUNGS_MODULI = (1.0e7, 5.0e7, 1.0e8, 5.0e8)
-_E_COLOURS = {1.0e7: "tab:blue", 5.0e7: "tab:red", 1.0e8: "black", 5.0e8: "tab:green"}
+_E_COLOURS = {1.0e7: "tab:blue", 2.0e7: "tab:purple", 5.0e7: "tab:red", 1.0e8: "black", 5.0e8: "tab:green"}
 _ST_LABEL = "St = f φA b / V  (seed's Sr)"
 
 

@@ -230,18 +230,19 @@ def _check(args: argparse.Namespace) -> int:
     for name in args.problems:
         load_problem(name)  # bad names stop here with exit 2, before any solve
     rows = check(args.problems or None, args.references, update=args.update)
-    print(f"{'problem':<38}{'status':<12}{'reference':>14}{'new':>14}{'worst rel':>11}  result")
+    width = max([len("problem")] + [len(row.problem) for row in rows]) + 2
+    print(f"{'problem':<{width}}{'status':<12}{'reference':>14}{'new':>14}{'worst rel':>11}  result")
     for row in rows:
         comparison = row.comparison
         if comparison is None:
-            print(f"{row.problem:<38}{row.status:<12}{'-':>14}{'-':>14}{'-':>11}  FAIL ({row.note})")
+            print(f"{row.problem:<{width}}{row.status:<12}{'-':>14}{'-':>14}{'-':>11}  FAIL ({row.note})")
             continue
         reference = "-" if comparison.reference_objective is None else f"{comparison.reference_objective:.8g}"
         new = "-" if comparison.new_objective is None else f"{comparison.new_objective:.8g}"
         verdict = row.note or ("pass" if comparison.passed else "FAIL")
         if row.spec_changed:
             verdict += " (problem file changed since the reference)"
-        print(f"{row.problem:<38}{row.status:<12}{reference:>14}{new:>14}{comparison.worst_relative:>11.2e}  {verdict}")
+        print(f"{row.problem:<{width}}{row.status:<12}{reference:>14}{new:>14}{comparison.worst_relative:>11.2e}  {verdict}")
         for failure in comparison.failures:
             print(f"    {failure}")
     return EXIT_OK if all(row.passed for row in rows) else EXIT_SOLVER_FAILED

@@ -642,7 +642,7 @@ def _constraints(v: object) -> tuple[tuple[str, Bound], ...]:
         if "min" in vals and "max" in vals and vals["min"] > vals["max"]:
             raise _Invalid(f"{path}.max", f"min ({_fmt(vals['min'])}) > max ({_fmt(vals['max'])})")
         if metric == "spectral_radius":
-            # the NLP rows bound the multipliers from above only (flapocp/ocp/stability.py):
+            # the NLP rows bound the multipliers from above only (flapocp/ocp/stability_constraint.py):
             # a lower bound on a spectral radius would ask for instability and is not smooth
             if set(vals) != {"max"}:
                 key = next(k for k in vals if k != "max")

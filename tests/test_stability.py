@@ -15,6 +15,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from flapocp.ocp import stability as st
+from flapocp.ocp import stability_constraint as sc
 from flapocp.ocp.collocation import Transcription, transcribe
 
 RESULTS = Path(__file__).resolve().parents[1] / "results"
@@ -313,8 +314,8 @@ def test_spectral_radius_rows_in_an_nlp() -> None:
     guess = np.array([w0, 0.05, 1.0])
     tr_g, w_g = periodic_orbit(ode, guess, 1.0, n, d, "radau")
     phi_g = st.monodromy_from_collocation(ode, tr_g, w_g, guess, 1.0)
-    extra = st.spectral_radius_rows(ode, tr, p_expr, 1.0, r, similarity=st.modal_similarity(phi_g),
-                                    state_names=["x", "x rate"], leading=st.dominant_modes(phi_g, 1))
+    extra = sc.spectral_radius_rows(ode, tr, p_expr, 1.0, r, similarity=sc.modal_similarity(phi_g),
+                                    state_names=["x", "x rate"], leading=sc.dominant_modes(phi_g, 1))
     assert extra.unknowns.numel() == 4 * n * (d + 1) == extra.rows.numel() - 1 == len(extra.labels) - 1
     assert extra.labels[-1] == "spectral_radius <= 0.9"
     y0 = extra.initial_unknowns(ode, tr, w_g, guess, 1.0)
@@ -344,12 +345,12 @@ def test_spectral_radius_rows_in_an_nlp() -> None:
 def test_matrix_power_bound() -> None:
     """rho <= bound; exact for a normal complex pair with leading = 2."""
     rotation = 0.5 * np.array([[math.cos(0.7), -math.sin(0.7)], [math.sin(0.7), math.cos(0.7)]])
-    exact = st.matrix_power_bound(2, 1.0, leading=2)(rotation.ravel(order="F"))
+    exact = sc.matrix_power_bound(2, 1.0, leading=2)(rotation.ravel(order="F"))
     assert math.exp(float(exact)) == pytest.approx(0.5, rel=1e-12)
     rng = np.random.default_rng(3)
     for _ in range(5):
         b = rng.normal(size=(4, 4))
-        bound = math.exp(float(st.matrix_power_bound(4, 1.0)(b.ravel(order="F"))))
+        bound = math.exp(float(sc.matrix_power_bound(4, 1.0)(b.ravel(order="F"))))
         assert radius(b) <= bound * (1 + 1e-12)
 
 

@@ -11,7 +11,7 @@ must give the same metrics, and CVODES must close the orbit.
 With ``constraints.spectral_radius: {max: r}`` the NLP is first solved *without* the
 spectral-radius rows: if that optimum's spectral radius is <= r the constraint is inactive and
 the point is a local optimum of the constrained problem too (the flagship: radius 0.010, no
-extra cost). Otherwise the rows (``stability.spectral_radius_rows``) are added with ``Q`` and
+extra cost). Otherwise the rows (``stability_constraint.spectral_radius_rows``) are added with ``Q`` and
 the dominant modes of that optimum, warm-started there, and re-solved with ``Q`` refreshed up
 to ``SPECTRAL_ROUNDS`` times while the collocation's radius exceeds r. Finally CVODES (method
 b) must confirm ``spectral_radius_check <= r (1 + STABILITY_CHECK_RTOL)``; if it does not,
@@ -32,14 +32,8 @@ from flapocp.model.dynamics import PARAMETER_NAMES, QUADRATURE_NAMES, WingModel,
 from flapocp.ocp.metrics import POWER_QUADRATURE
 from flapocp.ocp.problem import PeriodicNLP, build_nlp, quadrature_scale
 from flapocp.ocp.solve import IpoptOutcome, resimulate, run_ipopt
-from flapocp.ocp.stability import (
-    DEFAULT_MODES,
-    dominant_modes,
-    floquet_summary,
-    modal_similarity,
-    monodromy_from_collocation,
-    monodromy_from_cvodes,
-)
+from flapocp.ocp.stability import floquet_summary, monodromy_from_collocation, monodromy_from_cvodes
+from flapocp.ocp.stability_constraint import DEFAULT_MODES, dominant_modes, modal_similarity
 from flapocp.results import Solution
 from flapocp.spec import Problem
 
@@ -58,7 +52,7 @@ ORBIT_IPOPT_OPTIONS = {"hessian_approximation": "limited-memory"}
 #: conservative by ~0.1 %, which normally absorbs it.
 STABILITY_CHECK_RTOL = 1e-6
 #: Floquet modes propagated inside the NLP for a spectral-radius constraint (the start orbit's
-#: dominant ones, complex pairs whole; ``stability.spectral_radius_rows``), and how many solves
+#: dominant ones, complex pairs whole; ``stability_constraint.spectral_radius_rows``), and how many solves
 #: with ``Q`` refreshed from the last optimum at most.
 SPECTRAL_MODES = DEFAULT_MODES
 SPECTRAL_ROUNDS = 4

@@ -12,12 +12,11 @@ same solver. With no free parameter and no objective the NLP is square: the peri
 for fixed kinematics (``flapocp evaluate``). Objective and metric constraints are divided
 by reference magnitudes so that IPOPT sees O(1) numbers.
 
-A ``spectral_radius: {max: r}`` constraint appends ``stability.spectral_radius_rows``' unknowns
-and rows last (``v = [w; u; variational]``) and hands ``nlpsol`` hand-assembled ``jac_g`` /
-``hess_lag`` (:func:`_stability_derivatives`): CasADi's own derivatives of the 576-row interval
-blocks took 13 s to generate and 0.5 s per Hessian at N = 10; the per-interval SX derivatives
-placed by a constant permutation take ~1 s to build and ~1 ms per interval. Without that
-constraint (or with ``stability=False``) nothing is added.
+Every NLP hands ``nlpsol`` its ``jac_g`` / ``hess_lag`` assembled from one interval's SX
+derivatives (``ocp.derivatives``). A ``spectral_radius: {max: r}`` constraint appends
+``stability_constraint.spectral_radius_rows``' unknowns and rows last (``v = [w; u; variational]``)
+with their derivatives assembled the same way (``stability_constraint.stability_derivatives``).
+Without that constraint (or with ``stability=False``) nothing is added.
 """
 
 from __future__ import annotations
@@ -35,7 +34,7 @@ from flapocp.ocp.metrics import orbit_metrics
 from flapocp.spec import Bound, Problem
 
 if TYPE_CHECKING:  # stability imports ocp.solve, which imports this module
-    from flapocp.ocp.stability import SpectralRadiusRows
+    from flapocp.ocp.stability_constraint import SpectralRadiusRows
 
 #: Units of the metrics, for messages and tables.
 METRIC_UNITS = {
@@ -91,8 +90,8 @@ class PeriodicNLP:
     metric_names: tuple[str, ...]
     #: the spectral-radius constraint's unknowns and rows (None without that constraint)
     stability_rows: "SpectralRadiusRows | None" = None
-    #: custom ``jac_g`` / ``hess_lag`` Functions for ``nlpsol`` (only with a spectral-radius
-    #: constraint, see :func:`_stability_derivatives`); empty: CasADi's own
+    #: ``jac_g`` / ``hess_lag`` Functions for ``nlpsol`` (``ocp.derivatives``; with a
+    #: spectral-radius constraint ``stability_constraint.stability_derivatives``)
     derivatives: dict = field(default_factory=dict, repr=False)
     #: (label, row, reference) of every metric-constraint row: its multiplier is a price
     metric_rows: tuple[tuple[str, int, float], ...] = ()
@@ -154,7 +153,7 @@ class PeriodicNLP:
 
     def initial_v(self, w_value: np.ndarray, variational: np.ndarray | None = None) -> np.ndarray:
         """Unknowns from collocation values, the free parameters at their guesses and (with a
-        spectral-radius constraint) the variational unknowns (``stability.variational_start``)."""
+        spectral-radius constraint) the variational unknowns (``stability_constraint.variational_start``)."""
         u = [d.guess / d.scale for d in self.decisions]
         parts = [np.asarray(w_value).ravel(), np.tile(u, self.copies)]
         if self.stability_rows is not None:
@@ -205,10 +204,10 @@ def build_nlp(
     ``metric_scale`` gives reference magnitudes of the objective and constrained metrics
     (for example their values at the guess); missing entries default to 1. ``state_scale``
     replaces the model's nominal state magnitudes (for example the guess orbit's amplitudes).
-    ``similarity`` is the basis ``Q`` of the spectral-radius bound (``stability.modal_similarity``
+    ``similarity`` is the basis ``Q`` of the spectral-radius bound (``stability_constraint.modal_similarity``
     of the start orbit's scaled monodromy); identity if omitted; ``modes`` how many of its
     leading columns the variational equations propagate (default all: a guaranteed bound);
-    ``leading`` the number of multipliers of top modulus there (``stability.matrix_power_bound``).
+    ``leading`` the number of multipliers of top modulus there (``stability_constraint.matrix_power_bound``).
     Both only matter with a ``spectral_radius`` constraint; without one (or with
     ``stability=False``, which drops it) the NLP has no extra unknown or row.
     """
@@ -288,7 +287,9 @@ def build_nlp(
     )
     if stability is not None:
         # appended last: v = [w; u_0..u_{N-1}; variational unknowns], g = [...; rows]
-        derivatives = _stability_derivatives(
+        from flapocp.ocp.stability_constraint import stability_derivatives
+
+        derivatives = stability_derivatives(
             model, transcription, decisions, stability, v, ca.vertcat(*rows), p_nlp, derivatives
         )
         v = ca.vertcat(v, stability.unknowns)
@@ -336,8 +337,8 @@ def _spectral_radius_rows(
     modes: int | None,
     leading: int = 1,
 ) -> "SpectralRadiusRows":
-    """The rows of ``spectral_radius: {max: r}`` (``stability.spectral_radius_rows``)."""
-    from flapocp.ocp.stability import spectral_radius_rows
+    """The rows of ``spectral_radius: {max: r}`` (``stability_constraint.spectral_radius_rows``)."""
+    from flapocp.ocp.stability_constraint import spectral_radius_rows
 
     if bound.max is None or bound.min is not None or bound.equal is not None:
         raise ValueError(
@@ -350,127 +351,6 @@ def _spectral_radius_rows(
         model.ode, transcription, p_intervals, period, bound.max, similarity, model.state_names, modes,
         leading=leading,
     )
-
-
-def _stability_derivatives(
-    model: WingModel,
-    transcription: Transcription,
-    decisions: tuple[DecisionParameter, ...],
-    stability: "SpectralRadiusRows",
-    v_orbit: ca.MX,
-    g_orbit: ca.MX,
-    p_nlp: ca.MX,
-    orbit_derivatives: dict[str, ca.Function],
-) -> dict[str, ca.Function]:
-    """``jac_g`` and ``hess_lag`` of the NLP with the spectral-radius rows, assembled by hand.
-
-    The orbit part (objective, collocation, copies, metric rows) comes from ``orbit_derivatives``
-    (``ocp.derivatives.assembled_derivatives`` of the NLP without these rows).
-    The variational rows' Jacobian and Lagrangian Hessian come from one SX Function of one
-    interval's *NLP unknowns* ``[Xc_k, u_k, Z_k, Y_{k+1}]`` (and ``Y_k``, which enters linearly)
-    with dense-by-structure SX derivatives, mapped over the N intervals; their nonzeros are
-    placed into the global sparse matrices by a constant permutation. The bound row's gradient
-    and Hessian are an SX Function of ``Y_N``. Measured on the flagship at N = 10: CasADi's
-    own derivatives of the same rows took 12.9 s to generate and 0.52 s per Hessian; these
-    take well under a second and about a millisecond per interval.
-    """
-    from flapocp.ocp.stability import variational_interval
-
-    layout = transcription.layout
-    n, d, nx = layout.intervals, layout.degree, layout.state_count
-    size, n_dec = nx * stability.modes, len(decisions)
-    n_orbit, n_extra = v_orbit.numel(), stability.unknowns.numel()
-    n_v, rows_orbit = n_orbit + n_extra, g_orbit.numel()
-    block = (d + 1) * size  # variational rows and unknowns per interval
-    # --- one interval, in the NLP's own unknowns
-    interval = variational_interval(model.ode, transcription.scheme, n, transcription.state_scale, stability.modes)
-    xc, u = ca.SX.sym("xc", nx * d), ca.SX.sym("u", n_dec)
-    z, y_next, y = ca.SX.sym("z", d * size), ca.SX.sym("y_next", size), ca.SX.sym("y", size)
-    p_sym, tau0, lam = ca.SX.sym("p", len(PARAMETER_NAMES)), ca.SX.sym("tau0"), ca.SX.sym("lam", block)
-    p_parts = [p_sym[i] for i in range(len(PARAMETER_NAMES))]
-    for i, decision in enumerate(decisions):
-        p_parts[decision.index] = decision.scale * u[i]
-    p_local = ca.vertcat(*p_parts)
-    period = 1.0 / p_local[PARAMETER_NAMES.index("kinematics.frequency")]
-    residual = interval(xc, p_local, period, tau0, y, z, y_next)
-    local = ca.vertcat(xc, u, z, y_next)
-    jac_local = ca.jacobian(residual, ca.vertcat(local, y))
-    hess_local = ca.hessian(ca.dot(lam, residual), local)[0]
-    jac_fn = ca.Function("variational_jacobian", [local, y, p_sym, tau0], [jac_local])
-    hess_fn = ca.Function("variational_hessian", [local, p_sym, tau0, lam], [hess_local])
-    # global indices of each interval's local unknowns
-    var_offset = n_orbit
-    index = []
-    for k in range(n):
-        base = k * layout.block
-        cols = list(range(base + nx, base + nx * (d + 1)))
-        cols += [layout.size + k * n_dec + i for i in range(n_dec)]
-        cols += list(range(var_offset + k * block, var_offset + (k + 1) * block))
-        y_cols = list(range(var_offset + (k - 1) * block + d * size, var_offset + k * block)) if k else [None] * size
-        index.append(cols + y_cols)
-
-    def scatter(sparsity: ca.Sparsity, nrow: int, rows_of) -> tuple[ca.Sparsity, list[int]]:
-        """Triplets and permutation that place the N local blocks' nonzeros globally."""
-        local_rows, local_cols = sparsity.get_triplet()
-        rows, cols, source = [], [], []
-        for k in range(n):
-            for t, (i, j) in enumerate(zip(local_rows, local_cols)):
-                col = index[k][j]
-                row = rows_of(k, i)
-                if col is None or row is None:
-                    continue
-                rows.append(row)
-                cols.append(col)
-                source.append(k * sparsity.nnz() + t)
-        global_sp, mapping = ca.Sparsity.triplet(nrow, n_v, rows, cols, False)
-        # mapping[nz] = the triplet stored at global nonzero nz (no duplicates: every local
-        # unknown and row belongs to one interval)
-        return global_sp, np.array(source, dtype=int)[np.array(mapping, dtype=int)].tolist()
-
-    jac_sp, jac_perm = scatter(jac_local.sparsity(), n * block, lambda k, i: k * block + i)
-    hess_sp, hess_perm = scatter(hess_local.sparsity(), n_v, lambda k, i: index[k][i])
-    # --- the bound row: SX derivatives in Y_N (the last nx m variational unknowns), row last
-    bound_fn = stability.bound_derivatives
-    first_col = n_v - size
-    y_cols = list(range(first_col, n_v))
-    grad_sp = ca.Sparsity.triplet(1, n_v, [0] * size, y_cols)
-    hb_rows, hb_cols = np.meshgrid(y_cols, y_cols, indexing="ij")
-    hb_sp = ca.Sparsity.triplet(n_v, n_v, hb_rows.ravel(order="F").tolist(), hb_cols.ravel(order="F").tolist())
-
-    # --- the MX Functions
-    v = ca.MX.sym("x", n_v)
-    lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", rows_orbit + stability.rows.numel())
-    blocks = ca.reshape(v[n_orbit : n_orbit + n * block], block, n)
-    local_in = ca.vertcat(
-        ca.reshape(v[:layout.size], layout.block, n)[nx : nx * (d + 1), :],
-        ca.reshape(v[layout.size : n_orbit], n_dec, n) if n_dec else ca.MX(0, n),
-        blocks,
-    )
-    y_in = ca.horzcat(ca.DM(stability.similarity[:, : stability.modes].ravel(order="F")), blocks[d * size :, :-1])
-    tau_starts = ca.DM(np.arange(n).reshape(1, -1) / n)
-    lam_var = ca.reshape(lam_g[rows_orbit : rows_orbit + n * block], block, n)
-    p_all = ca.repmat(p_nlp, 1, n)
-    jac_all = jac_fn.map(n)(local_in, y_in, p_all, tau_starts)
-    hess_all = hess_fn.map(n)(local_in, p_all, tau_starts, lam_var)
-    grad_bound = bound_fn(v[first_col:], 0)[0]
-    hess_bound = bound_fn(v[first_col:], lam_g[-1])[1]
-    g_expr = ca.substitute(ca.vertcat(g_orbit, stability.rows), ca.vertcat(v_orbit, stability.unknowns), v)
-    jac = ca.vertcat(
-        ca.horzcat(orbit_derivatives["jac_g"](v[:n_orbit], p_nlp)[1], ca.MX(rows_orbit, n_extra)),
-        ca.MX(jac_sp, jac_all.nz[jac_perm]),
-        ca.MX(grad_sp, ca.vec(ca.densify(grad_bound))),
-    )
-    hess = (
-        ca.diagcat(orbit_derivatives["hess_lag"](v[:n_orbit], p_nlp, lam_f, lam_g[:rows_orbit]), ca.MX(n_extra, n_extra))
-        + ca.MX(hess_sp, hess_all.nz[hess_perm])
-        + ca.MX(hb_sp, ca.vec(ca.densify(hess_bound)))
-    )
-    return {
-        "jac_g": ca.Function("nlp_jac_g", [v, p_nlp], [g_expr, jac], ["x", "p"], ["g", "jac_g_x"]),
-        "hess_lag": ca.Function(
-            "nlp_hess_l", [v, p_nlp, lam_f, lam_g], [ca.triu(hess)], ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"]
-        ),
-    }
 
 
 def orbit_interval_rows(transcription: Transcription, decisions: tuple[DecisionParameter, ...]) -> IntervalRows:

@@ -44,7 +44,11 @@ SUCCESS_STATUSES = ("optimal", "acceptable", "feasible")
 #: Defaults under the problem file's ``solver.ipopt`` options. METIS ordering: with a parameter
 #: vector shared by all intervals MUMPS' default (QAMD) left 3.8x the fill of METIS (1.55M vs
 #: 0.41M doubles on the flagship, 375 vs 41 ms per iteration); with per-interval copies
-#: (ocp.problem) the KKT matrix is banded and all orderings tie (1.7-1.8 s per flagship solve).
+#: (ocp.problem) and the assembled derivatives (ocp.derivatives) METIS still wins: flagship
+#: 2.0 s / 48 iterations vs AMD 4.2 s / 87, AMF 3.4 s / 45, PORD 3.5 s / 45, QAMD 4.2 s / 87.
+#: (``alpha_for_y: min-dual-infeas`` cut the flagship to 41 iterations but on the 100 perturbed
+#: instances of studies.robustness it ended one rigid instance in a local optimum at eta 0.136
+#: instead of 0.814, so it is not a default.)
 DEFAULT_IPOPT_OPTIONS = {
     "tol": 1e-8,
     "max_iter": 500,

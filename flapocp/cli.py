@@ -248,7 +248,7 @@ def _check(args: argparse.Namespace) -> int:
     return EXIT_OK if all(row.passed for row in rows) else EXIT_SOLVER_FAILED
 
 
-_UNITS = {"mean_lift": "N", "mean_thrust": "N", "mean_drag": "N", "net_thrust": "N", "mean_power": "W"}
+_UNITS = {"mean_lift": "N", "mean_thrust": "N", "mean_drag": "N", "net_thrust": "N", "mean_power": "W", "peak_root_stress": "Pa"}
 
 
 def _print_solution(doc: dict[str, Any]) -> None:

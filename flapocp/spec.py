@@ -44,10 +44,13 @@ __all__ = [
 
 METRICS: tuple[str, ...] = (
     "mean_lift", "mean_thrust", "mean_drag", "net_thrust", "mean_power",
-    "efficiency", "strouhal", "reduced_frequency", "spectral_radius",
+    "efficiency", "strouhal", "reduced_frequency", "peak_root_stress", "spectral_radius",
 )
-#: Metrics an objective may name: the cycle averages (the spectral radius only as a constraint).
-OBJECTIVE_METRICS: tuple[str, ...] = METRICS[:-1]
+#: Metrics an objective may name: the cycle averages (peak root stress and spectral radius are
+#: maxima over the cycle / the multipliers, bounded from above by constraints only).
+OBJECTIVE_METRICS: tuple[str, ...] = METRICS[:-2]
+#: Metrics that accept only an upper bound ``{max: r}`` with ``r > 0``.
+UPPER_BOUND_METRICS: tuple[str, ...] = ("peak_root_stress", "spectral_radius")
 FREE_ALLOWED: tuple[str, ...] = (
     "kinematics.frequency", "kinematics.flap_amplitude", "kinematics.heave_amplitude",
     "kinematics.pitch_mean", "kinematics.pitch_amplitude", "kinematics.phase",
@@ -641,9 +644,10 @@ def _constraints(v: object) -> tuple[tuple[str, Bound], ...]:
             raise _Invalid(f"{path}.equal", "equal excludes min and max")
         if "min" in vals and "max" in vals and vals["min"] > vals["max"]:
             raise _Invalid(f"{path}.max", f"min ({_fmt(vals['min'])}) > max ({_fmt(vals['max'])})")
-        if metric == "spectral_radius":
-            # the NLP rows bound the multipliers from above only (flapocp/ocp/stability_constraint.py):
-            # a lower bound on a spectral radius would ask for instability and is not smooth
+        if metric in UPPER_BOUND_METRICS:
+            # a maximum over the cycle (pointwise rows, flapocp/ocp/interval_rows.py) or over the
+            # Floquet multipliers (flapocp/ocp/stability_constraint.py) is bounded from above only:
+            # a lower bound would ask for a peak somewhere, which is neither smooth nor sensible
             if set(vals) != {"max"}:
                 key = next(k for k in vals if k != "max")
                 raise _Invalid(f"{path}.{key}", "only an upper bound is supported", "max: a number > 0")
@@ -680,11 +684,15 @@ def _parse(data: object) -> Problem:
     if structure.model == "flexible" and sec["kinematics"].type == "heave":
         raise _Invalid("kinematics.type", "'heave' is the 2-D rigid validation case and needs "
                        "structure.model: rigid", "harmonic")
+    constraints = _constraints(data.get("constraints"))
+    if sec["kinematics"].type == "heave" and "peak_root_stress" in dict(constraints):
+        raise _Invalid("constraints.peak_root_stress", "needs a wing flapping about its root "
+                       "(the 2-D heave case has no root bending moment)", "kinematics.type: harmonic")
     return Problem(
         name=name, description=description.strip(),
         power_model=_choice(data.get("power_model", "net"), "power_model", POWER_MODELS),
         objective=_objective(data.get("objective")),
-        constraints=_constraints(data.get("constraints")), **sec)
+        constraints=constraints, **sec)
 
 
 # ---------------------------------------------------------------- public functions

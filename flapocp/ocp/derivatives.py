@@ -86,27 +86,8 @@ def _place(values: ca.MX, pattern: ca.Sparsity, gather: ca.DM) -> ca.MX:
     return ca.MX(pattern, ca.mtimes(gather, values.nz[:]))
 
 
-def assembled_derivatives(
-    blocks: IntervalRows,
-    v: ca.MX,
-    p: ca.MX,
-    g_blocks: ca.MX,
-    g_other: ca.MX,
-    objective: ca.MX,
-) -> dict[str, ca.Function]:
-    """``jac_g`` and ``hess_lag`` Functions for ``nlpsol`` of ``g = [g_blocks; g_other]``.
-
-    ``g_blocks`` are the interval blocks' rows (the mapped ``blocks.function``; their
-    derivatives come from that function), ``g_other`` the remaining rows, which with the
-    objective keep CasADi's MX derivatives. They must be separate expressions: MX reverse mode
-    through a row selection of ``g`` would still sweep the whole map (16 ms per Hessian).
-    """
-    n_v = v.numel()
-    count = blocks.intervals * blocks.rows_per_interval
-    n_other = g_other.numel()
-    n_g = count + n_other
-    if g_blocks.numel() != count:
-        raise ValueError(f"g_blocks has {g_blocks.numel()} rows, the interval blocks {count}")
+def _family_derivatives(blocks: IntervalRows, n_v: int) -> tuple[ca.Function, ca.Function, tuple, tuple]:
+    """One family's interval Jacobian and Hessian Functions and their global placements."""
     z = ca.SX.sym("z", blocks.function.size1_in(0))
     p_sx = ca.SX.sym("p", blocks.function.size1_in(1))
     c = ca.SX.sym("c", blocks.function.size1_in(2))
@@ -117,29 +98,60 @@ def assembled_derivatives(
     jac_fn = ca.Function("interval_jacobian", [z, p_sx, c], [jac_local])
     hess_fn = ca.Function("interval_hessian", [z, p_sx, c, lam], [hess_local])
     rows_per = blocks.rows_per_interval
+    count = blocks.intervals * rows_per
     index = np.array([[-1 if i is None else i for i in cols] for cols in blocks.index], dtype=int)
-    jac_pattern, jac_gather = _placement(
+    jac_placement = _placement(
         jac_local.sparsity(), blocks, (count, n_v), lambda k, i: k * rows_per + i, lambda k, j: index[k][j]
     )
-    hess_pattern, hess_gather = _placement(
+    hess_placement = _placement(
         hess_local.sparsity(), blocks, (n_v, n_v), lambda k, i: index[k][i], lambda k, j: index[k][j]
     )
+    return jac_fn, hess_fn, jac_placement, hess_placement
 
+
+def assembled_derivatives(
+    families: Sequence[tuple[IntervalRows, ca.MX]],
+    v: ca.MX,
+    p: ca.MX,
+    g_other: ca.MX,
+    objective: ca.MX,
+) -> dict[str, ca.Function]:
+    """``jac_g`` and ``hess_lag`` Functions for ``nlpsol`` of ``g = [g_1; ...; g_F; g_other]``.
+
+    Each family ``(blocks, g_f)`` is a set of interval blocks and their rows (the mapped
+    ``blocks.function``; their derivatives come from that function); ``g_other`` are the
+    remaining rows, which with the objective keep CasADi's MX derivatives. They must be
+    separate expressions: MX reverse mode through a row selection of ``g`` would still sweep
+    the whole map (16 ms per Hessian on the flagship).
+    """
+    n_v = v.numel()
+    counts = [blocks.intervals * blocks.rows_per_interval for blocks, _ in families]
+    for (blocks, rows), count in zip(families, counts):
+        if rows.numel() != count:
+            raise ValueError(f"a family has {rows.numel()} rows, its interval blocks {count}")
+    n_g = sum(counts) + g_other.numel()
     x = ca.MX.sym("x", n_v)
     lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", n_g)
-    g_blocks_x, g_other_x, f_x = ca.substitute([g_blocks, g_other, objective], [v], [x])
-    local_in = interval_inputs(blocks, x)
-    p_all = ca.repmat(p, 1, blocks.intervals)
-    constants = ca.DM(blocks.constants)
-    jac_all = jac_fn.map(blocks.intervals)(local_in, p_all, constants)
-    lam_blocks = ca.reshape(lam_g[:count], rows_per, blocks.intervals)
-    hess_all = hess_fn.map(blocks.intervals)(local_in, p_all, constants, lam_blocks)
-    jac = ca.vertcat(_place(jac_all, jac_pattern, jac_gather), ca.jacobian(g_other_x, x))
-    lagrangian_other = lam_f * f_x + ca.dot(lam_g[count:], g_other_x)
-    hess = _place(hess_all, hess_pattern, hess_gather) + ca.hessian(lagrangian_other, x)[0]
+    substituted = ca.substitute([rows for _, rows in families] + [g_other, objective], [v], [x])
+    g_families, g_other_x, f_x = substituted[:-2], substituted[-2], substituted[-1]
+    jac_parts, hess = [], ca.MX(n_v, n_v)
+    first = 0
+    for (blocks, _), count in zip(families, counts):
+        jac_fn, hess_fn, (jac_pattern, jac_gather), (hess_pattern, hess_gather) = _family_derivatives(blocks, n_v)
+        local_in = interval_inputs(blocks, x)
+        p_all = ca.repmat(p, 1, blocks.intervals)
+        constants = ca.DM(blocks.constants)
+        jac_parts.append(_place(jac_fn.map(blocks.intervals)(local_in, p_all, constants), jac_pattern, jac_gather))
+        lam_blocks = ca.reshape(lam_g[first : first + count], blocks.rows_per_interval, blocks.intervals)
+        hess_all = hess_fn.map(blocks.intervals)(local_in, p_all, constants, lam_blocks)
+        hess = hess + _place(hess_all, hess_pattern, hess_gather)
+        first += count
+    jac = ca.vertcat(*jac_parts, ca.jacobian(g_other_x, x))
+    lagrangian_other = lam_f * f_x + ca.dot(lam_g[first:], g_other_x)
+    hess = hess + ca.hessian(lagrangian_other, x)[0]
     return {
         "jac_g": ca.Function(
-            "nlp_jac_g", [x, p], [ca.vertcat(g_blocks_x, g_other_x), jac], ["x", "p"], ["g", "jac_g_x"]
+            "nlp_jac_g", [x, p], [ca.vertcat(*g_families, g_other_x), jac], ["x", "p"], ["g", "jac_g_x"]
         ),
         "hess_lag": ca.Function(
             "nlp_hess_l", [x, p, lam_f, lam_g], [ca.triu(hess)], ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"]

@@ -29,7 +29,8 @@ import numpy as np
 
 from flapocp.model.dynamics import PARAMETER_NAMES, QUADRATURE_NAMES, WingModel
 from flapocp.ocp.collocation import Transcription, transcribe
-from flapocp.ocp.derivatives import IntervalRows, assembled_derivatives, local_index
+from flapocp.ocp.derivatives import assembled_derivatives
+from flapocp.ocp.interval_rows import mapped_rows, orbit_interval_rows, root_stress_rows
 from flapocp.ocp.metrics import orbit_metrics
 from flapocp.spec import Bound, Problem
 
@@ -46,6 +47,7 @@ METRIC_UNITS = {
     "efficiency": "",
     "strouhal": "",
     "reduced_frequency": "",
+    "peak_root_stress": "Pa",
 }
 
 
@@ -247,6 +249,25 @@ def build_nlp(
     lbg = [np.zeros(transcription.residuals.numel())]
     ubg = [np.zeros(transcription.residuals.numel())]
     labels = residual_labels(model, transcription)
+    families = [(orbit_interval_rows(transcription, decisions), transcription.residuals)]
+    if model.plunge_shape == "flap":
+        # root bending stress on the collocation grid (ocp.interval_rows): the metric, and the
+        # pointwise rows of a peak_root_stress constraint right after the collocation blocks
+        stress_reference = _reference(scale, "peak_root_stress")
+        section_modulus = problem.wing.chord * problem.wing.thickness**2 / 6.0
+        stress_blocks = root_stress_rows(model.outputs, transcription, decisions, section_modulus, stress_reference)
+        stress = mapped_rows(stress_blocks, v, p_nlp)
+        metrics["peak_root_stress"] = ca.mmax(ca.fabs(stress)) * stress_reference
+        limit = dict(problem.constraints).get("peak_root_stress") if free else None
+        if limit is not None:
+            rows.append(stress)
+            lbg.append(np.full(stress.numel(), -limit.max / stress_reference))
+            ubg.append(np.full(stress.numel(), limit.max / stress_reference))
+            labels += [
+                f"peak_root_stress <= {limit.max:g} Pa at tau = {(k + point) / disc.intervals:.4f}"
+                for k in range(disc.intervals) for point in transcription.scheme.points
+            ]
+            families.append((stress_blocks, stress))
     if free and problem.objective is not None:
         sign = -1.0 if problem.objective.sense == "maximize" else 1.0
         metric = problem.objective.metric
@@ -264,6 +285,8 @@ def build_nlp(
     with_stability, stability = stability, None
     if free:
         for metric, bound in problem.constraints:
+            if metric == "peak_root_stress":
+                continue  # pointwise rows above
             if metric == "spectral_radius":
                 if not with_stability:
                     continue
@@ -282,9 +305,7 @@ def build_nlp(
     lbv = np.concatenate([np.full(n_w, -np.inf), np.tile([d.lower / d.scale for d in decisions], copies)])
     ubv = np.concatenate([np.full(n_w, np.inf), np.tile([d.upper / d.scale for d in decisions], copies)])
     # the collocation blocks' derivatives from one interval's SX derivatives (ocp.derivatives)
-    derivatives = assembled_derivatives(
-        orbit_interval_rows(transcription, decisions), v, p_nlp, rows[0], ca.vertcat(*rows[1:]), objective
-    )
+    derivatives = assembled_derivatives(families, v, p_nlp, ca.vertcat(*rows[len(families):]), objective)
     if stability is not None:
         # appended last: v = [w; u_0..u_{N-1}; variational unknowns], g = [...; rows]
         from flapocp.ocp.stability_constraint import stability_derivatives
@@ -351,33 +372,6 @@ def _spectral_radius_rows(
         model.ode, transcription, p_intervals, period, bound.max, similarity, model.state_names, modes,
         leading=leading,
     )
-
-
-def orbit_interval_rows(transcription: Transcription, decisions: tuple[DecisionParameter, ...]) -> IntervalRows:
-    """The collocation residuals as interval blocks in the NLP's own unknowns.
-
-    Local unknowns of interval k: ``[X_k, Xc_k, X_{k+1}, Z_{k-1}, Z_k, u_k]`` (scaled, as in
-    ``v``); the model parameters are ``p_nlp`` with the free ones replaced by
-    ``scale * u_k`` and ``T = 1 / f`` - exactly how :func:`build_nlp` feeds the transcription.
-    """
-    layout = transcription.layout
-    n, d, nx, nq, n_dec = layout.intervals, layout.degree, layout.state_count, layout.quad_count, len(decisions)
-    z = ca.SX.sym("z", nx * (d + 2) + 2 * nq + n_dec)
-    cuts = np.cumsum([0, nx, nx * d, nx, nq, nq, n_dec])
-    x_start, x_colloc, x_next, z_prev, z_here, u = (z[cuts[i] : cuts[i + 1]] for i in range(6))
-    p_sx, tau_start = ca.SX.sym("p", len(PARAMETER_NAMES)), ca.SX.sym("tau0")
-    parts = [p_sx[i] for i in range(len(PARAMETER_NAMES))]
-    for i, decision in enumerate(decisions):
-        parts[decision.index] = decision.scale * u[i]
-    p_local = ca.vertcat(*parts)
-    period = 1.0 / p_local[PARAMETER_NAMES.index("kinematics.frequency")]
-    residual = transcription.interval(x_start, x_colloc, x_next, z_prev, z_here, p_local, period, tau_start)
-    function = ca.Function("orbit_interval", [z, p_sx, tau_start], [residual], ["z", "p", "tau0"], ["r"])
-    index = tuple(
-        local_index(k, n, layout.block, nx, d, nq, [layout.size + k * n_dec + i for i in range(n_dec)])
-        for k in range(n)
-    )
-    return IntervalRows(function, index, np.arange(n).reshape(1, -1) / n)
 
 
 def _reference(scale: dict[str, float], metric: str) -> float:

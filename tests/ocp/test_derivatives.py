@@ -3,7 +3,7 @@
 At a random point with random multipliers, for every kind of NLP the pipeline builds: the
 free flexible flagship (per-interval parameter copies, metric rows), the rigid wing (no
 states, quadratures only), the unsteady model (aero-lag states), the square orbit system of
-``evaluate`` and Legendre collocation.
+``evaluate``, Legendre collocation and the pointwise root-stress rows.
 """
 
 import casadi as ca
@@ -23,6 +23,7 @@ CASES = [
     ("bird_scale_flexible", ["discretization.intervals=3"], False),
     ("bird_scale_max_efficiency", ["discretization.intervals=5"], True),
     ("bird_scale_max_efficiency_unsteady", ["discretization.intervals=3"], True),
+    ("bird_scale_flexible_max_efficiency", ["discretization.intervals=3", "constraints.peak_root_stress.max=2e6"], True),
 ]
 
 

@@ -40,7 +40,7 @@ def local_parameters(p: ca.SX, u: ca.SX, decisions: Sequence["DecisionParameter"
     return p_local, 1.0 / p_local[PARAMETER_NAMES.index("kinematics.frequency")]
 
 
-def _decision_columns(transcription: Transcription, decisions: Sequence["DecisionParameter"], k: int) -> list[int]:
+def decision_columns(transcription: Transcription, decisions: Sequence["DecisionParameter"], k: int) -> list[int]:
     """Positions of interval k's parameter copies ``u_k`` in ``v = [w; vec(u)]``."""
     n_dec = len(decisions)
     return [transcription.layout.size + k * n_dec + i for i in range(n_dec)]
@@ -58,7 +58,7 @@ def orbit_interval_rows(transcription: Transcription, decisions: Sequence["Decis
     residual = transcription.interval(x_start, x_colloc, x_next, z_prev, z_here, p_local, period, tau_start)
     function = ca.Function("orbit_interval", [z, p_sx, tau_start], [residual], ["z", "p", "tau0"], ["r"])
     index = tuple(
-        local_index(k, n, layout.block, nx, d, nq, _decision_columns(transcription, decisions, k)) for k in range(n)
+        local_index(k, n, layout.block, nx, d, nq, decision_columns(transcription, decisions, k)) for k in range(n)
     )
     return IntervalRows(function, index, np.arange(n).reshape(1, -1) / n)
 
@@ -91,7 +91,7 @@ def root_stress_rows(
     index = []
     for k in range(n):
         base = k * layout.block + nx
-        index.append(tuple(range(base, base + nx * d)) + tuple(_decision_columns(transcription, decisions, k)))
+        index.append(tuple(range(base, base + nx * d)) + tuple(decision_columns(transcription, decisions, k)))
     return IntervalRows(function, tuple(index), np.arange(n).reshape(1, -1) / n)
 
 

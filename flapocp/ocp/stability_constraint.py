@@ -27,6 +27,7 @@ import numpy as np
 
 from flapocp.model.dynamics import PARAMETER_NAMES, WingModel
 from flapocp.ocp.collocation import CollocationScheme, Transcription, as_mx
+from flapocp.ocp.interval_rows import decision_columns, local_parameters
 from flapocp.ocp.stability import CollocationGrid, interval_sensitivities
 
 if TYPE_CHECKING:
@@ -74,6 +75,8 @@ class SpectralRadiusRows:
     similarity: np.ndarray
     #: m: the first m columns of Q are propagated
     modes: int
+    #: :func:`variational_interval` of this grid and m (reused for the derivatives)
+    interval: ca.Function
     squarings: int = SQUARINGS
 
     def initial_unknowns(
@@ -313,6 +316,7 @@ def spectral_radius_rows(
         max_radius=float(max_radius),
         similarity=q,
         modes=m,
+        interval=interval,
         squarings=squarings,
     )
 
@@ -375,16 +379,11 @@ def stability_derivatives(
     n_v, rows_orbit = n_orbit + n_extra, g_orbit.numel()
     block = (d + 1) * size  # variational rows and unknowns per interval
     # --- one interval, in the NLP's own unknowns
-    interval = variational_interval(model.ode, transcription.scheme, n, transcription.state_scale, stability.modes)
     xc, u = ca.SX.sym("xc", nx * d), ca.SX.sym("u", n_dec)
     z, y_next, y = ca.SX.sym("z", d * size), ca.SX.sym("y_next", size), ca.SX.sym("y", size)
     p_sym, tau0, lam = ca.SX.sym("p", len(PARAMETER_NAMES)), ca.SX.sym("tau0"), ca.SX.sym("lam", block)
-    p_parts = [p_sym[i] for i in range(len(PARAMETER_NAMES))]
-    for i, decision in enumerate(decisions):
-        p_parts[decision.index] = decision.scale * u[i]
-    p_local = ca.vertcat(*p_parts)
-    period = 1.0 / p_local[PARAMETER_NAMES.index("kinematics.frequency")]
-    residual = interval(xc, p_local, period, tau0, y, z, y_next)
+    p_local, period = local_parameters(p_sym, u, decisions)
+    residual = stability.interval(xc, p_local, period, tau0, y, z, y_next)
     local = ca.vertcat(xc, u, z, y_next)
     jac_local = ca.jacobian(residual, ca.vertcat(local, y))
     hess_local = ca.hessian(ca.dot(lam, residual), local)[0]
@@ -396,7 +395,7 @@ def stability_derivatives(
     for k in range(n):
         base = k * layout.block
         cols = list(range(base + nx, base + nx * (d + 1)))
-        cols += [layout.size + k * n_dec + i for i in range(n_dec)]
+        cols += decision_columns(transcription, decisions, k)
         cols += list(range(var_offset + k * block, var_offset + (k + 1) * block))
         y_cols = list(range(var_offset + (k - 1) * block + d * size, var_offset + k * block)) if k else [None] * size
         index.append(cols + y_cols)
@@ -446,9 +445,12 @@ def stability_derivatives(
     hess_all = hess_fn.map(n)(local_in, p_all, tau_starts, lam_var)
     grad_bound = bound_fn(v[first_col:], 0)[0]
     hess_bound = bound_fn(v[first_col:], lam_g[-1])[1]
-    g_expr = ca.substitute(ca.vertcat(g_orbit, stability.rows), ca.vertcat(v_orbit, stability.unknowns), v)
+    # the orbit rows once: the orbit jac_g's own g output (substituting g_orbit again would
+    # evaluate the mapped collocation residuals twice per call)
+    g_orbit_v, jac_orbit = orbit_derivatives["jac_g"](v[:n_orbit], p_nlp)
+    g_expr = ca.vertcat(g_orbit_v, ca.substitute(stability.rows, ca.vertcat(v_orbit, stability.unknowns), v))
     jac = ca.vertcat(
-        ca.horzcat(orbit_derivatives["jac_g"](v[:n_orbit], p_nlp)[1], ca.MX(rows_orbit, n_extra)),
+        ca.horzcat(jac_orbit, ca.MX(rows_orbit, n_extra)),
         ca.MX(jac_sp, jac_all.nz[jac_perm]),
         ca.MX(grad_sp, ca.vec(ca.densify(grad_bound))),
     )

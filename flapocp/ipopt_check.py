@@ -9,13 +9,13 @@ complaint (printed on the C-level stdout) becomes the one-line reason of the spe
 from __future__ import annotations
 
 import contextlib
-import ctypes
+import functools
 import io
-import os
 import re
-import sys
 import tempfile
 from typing import Mapping
+
+from flapocp.stdio import descriptor1_to
 
 #: IPOPT's range line in its option documentation, e.g. ``0 < (1e-08) <= +inf``
 _RANGE_RE = re.compile(r"^\s*(\S+\s*<=?\s*\([^)]*\)\s*<=?\s*\S+)\s*$", re.MULTILINE)
@@ -23,8 +23,12 @@ _RANGE_RE = re.compile(r"^\s*(\S+\s*<=?\s*\([^)]*\)\s*<=?\s*\S+)\s*$", re.MULTIL
 _VALID_RE = re.compile(r"Valid Settings:\s*(.*)", re.DOTALL)
 
 
+@functools.lru_cache(maxsize=256, typed=True)
 def ipopt_option_error(name: str, value: str | int | float) -> tuple[str, str] | None:
-    """``(reason, allowed)`` if IPOPT rejects ``name: value``, else None."""
+    """``(reason, allowed)`` if IPOPT rejects ``name: value``, else None.
+
+    Cached: a solve parses its problem file several times (CLI, multi-start, the 2N check) and
+    each check builds a throwaway IPOPT solver (~10 ms)."""
     import casadi as ca
 
     x = ca.SX.sym("x")
@@ -73,29 +77,13 @@ def _allowed(text: str) -> str:
 def _capture_stdout(call) -> tuple[str, Exception | None]:
     """Run ``call`` with stdout captured (CasADi prints through Python's ``sys.stdout``, C code
     through file descriptor 1); the captured text and the call's error."""
-    sys.stdout.flush()
-    saved = os.dup(1)
     python_level = io.StringIO()
+    error = None
     with tempfile.TemporaryFile(mode="w+b") as sink:
-        os.dup2(sink.fileno(), 1)
-        error = None
-        try:
-            with contextlib.redirect_stdout(python_level):
+        with descriptor1_to(sink.fileno()), contextlib.redirect_stdout(python_level):
+            try:
                 call()
-        except RuntimeError as exc:
-            error = exc
-        finally:
-            # C stdio buffers when stdout is not a terminal
-            _flush_c_stdio()
-            os.dup2(saved, 1)
-            os.close(saved)
+            except RuntimeError as exc:
+                error = exc
         sink.seek(0)
         return python_level.getvalue() + sink.read().decode(errors="replace"), error
-
-
-def _flush_c_stdio() -> None:
-    """``fflush(NULL)``: push C-level buffered output to its file descriptor."""
-    try:
-        ctypes.CDLL(None).fflush(None)
-    except (OSError, AttributeError):  # no C library handle (not on the platforms we support)
-        pass

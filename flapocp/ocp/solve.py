@@ -11,8 +11,6 @@
 from __future__ import annotations
 
 import contextlib
-import os
-import sys
 import time
 from dataclasses import dataclass
 from typing import Iterator
@@ -22,6 +20,7 @@ import numpy as np
 
 from flapocp.model.dynamics import PARAMETER_NAMES
 from flapocp.ocp.problem import PeriodicNLP
+from flapocp.stdio import descriptor1_to
 
 #: IPOPT return status -> flapocp status
 STATUS_NAMES = {
@@ -92,19 +91,12 @@ class IpoptOutcome:
 @contextlib.contextmanager
 def stdout_to_stderr() -> Iterator[None]:
     """Send file descriptor 1 to 2 for the duration (IPOPT and CVODES print from C)."""
-    sys.stdout.flush()
-    try:
-        saved = os.dup(1)
-    except OSError:  # no real stdout (e.g. captured by a test runner): nothing to protect
+    with contextlib.ExitStack() as stack:
+        try:
+            stack.enter_context(descriptor1_to(2))
+        except OSError:  # no real stdout (e.g. captured by a test runner): nothing to protect
+            pass
         yield
-        return
-    try:
-        os.dup2(2, 1)
-        yield
-    finally:
-        sys.stdout.flush()
-        os.dup2(saved, 1)
-        os.close(saved)
 
 
 def solver_for(nlp: PeriodicNLP, options: dict) -> ca.Function:

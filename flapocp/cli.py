@@ -30,14 +30,15 @@ def _parser() -> argparse.ArgumentParser:
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     commands.add_parser("list", help="named problems with their description")
 
-    def problem_command(name: str, help_text: str) -> argparse.ArgumentParser:
+    def problem_command(name: str, help_text: str, with_json: bool = True) -> argparse.ArgumentParser:
         sub = commands.add_parser(name, help=help_text)
         sub.add_argument("problem", help="a name from problems/ or a path to a YAML file")
         sub.add_argument(
             "--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
             help="override a leaf: kinematics.frequency=5 fixes it, kinematics.frequency.max=8 changes a bound",
         )
-        sub.add_argument("--json", action="store_true", help="print one JSON document on stdout")
+        if with_json:  # DESIGN.md §5: solve, evaluate and modes print a JSON document
+            sub.add_argument("--json", action="store_true", help="print one JSON document on stdout")
         return sub
 
     problem_command("evaluate", "periodic orbit and metrics with every variable at its guess")
@@ -48,13 +49,13 @@ def _parser() -> argparse.ArgumentParser:
     solve.add_argument("--workers", type=int, default=None, help="processes for the starts (default: the core count)")
     solve.add_argument("--dask", metavar="ADDRESS", help="run the starts on a dask.distributed scheduler")
     problem_command("modes", "natural frequencies and section properties")
-    sweep = problem_command("sweep", "evaluate or solve along one parameter")
+    sweep = problem_command("sweep", "evaluate or solve along one parameter", with_json=False)
     sweep.add_argument("--param", required=True, metavar="KEY", help="dotted key path, e.g. kinematics.frequency")
     sweep.add_argument("--values", required=True, metavar="A:B:N", help="N values from A to B, or v1,v2,...")
     sweep.add_argument("--workers", type=int, default=None, help="processes (default: the core count)")
     sweep.add_argument("--dask", metavar="ADDRESS", help="run the points on a dask.distributed scheduler")
     sweep.add_argument("--out", type=Path, help="folder for sweep.csv and sweep.png (default: sweep-PROBLEM)")
-    pareto = problem_command("pareto", "Pareto front of two metrics by the epsilon-constraint method")
+    pareto = problem_command("pareto", "Pareto front of two metrics by the epsilon-constraint method", with_json=False)
     pareto.add_argument("--objectives", required=True, metavar="M1,M2", help="e.g. efficiency,net_thrust (prefix max:/min: to choose a sense)")
     pareto.add_argument("--points", type=int, default=20, help="points on the front (default 20)")
     pareto.add_argument("--workers", type=int, default=None, help="processes (default: the core count)")
@@ -166,7 +167,7 @@ def _sweep(args: argparse.Namespace) -> int:
         values = parse_values(args.values)
     except ValueError as error:
         raise SpecError("--values", args.values, str(error), "A:B:N or v1,v2,...") from None
-    for value in (values[0], values[-1]):  # a bad key or out-of-range value stops here, exit 2
+    for value in values:  # a bad key or out-of-range value stops here, exit 2
         load_problem(args.problem, [*args.overrides, f"{args.param}={format_value(value)}"])
     workers = _workers(args.workers)
     report = _progress(len(values), lambda row: f"{args.param}={row['value']:.6g}")
@@ -194,7 +195,7 @@ def _progress(total: int, label: Callable[[dict], str]) -> Callable[[list[dict]]
 def _workers(requested: int | None) -> int:
     from flapocp.studies.executors import default_workers
 
-    workers = requested or default_workers()
+    workers = default_workers() if requested is None else requested
     if workers < 1:
         raise SpecError("--workers", str(workers), "must be >= 1")
     return workers
@@ -269,8 +270,9 @@ def _print_solution(doc: dict[str, Any]) -> None:
         stability = doc["stability"]
         print(f"stability spectral radius {stability.get('spectral_radius')} (check {stability.get('spectral_radius_check')})")
     print("verification")
-    for key, value in doc["verification"].items():
-        print(f"  {key:<28}{value:14.3g}")
+    for key, value in doc["verification"].items():  # a failed check is NaN, None in JSON
+        shown = "nan" if value is None else f"{value:14.3g}"
+        print(f"  {key:<28}{shown}")
     if "starts" in doc:
         starts = doc["starts"]
         print(f"starts    {starts['converged']}/{starts['count']} converged, {len(starts['distinct_optima'])} distinct optima, spread {starts['spread']}")

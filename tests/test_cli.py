@@ -71,6 +71,31 @@ def test_bad_input_is_one_line_and_exit_2(overrides: list[str], key: str) -> Non
     assert result.stdout == ""
 
 
+@pytest.mark.parametrize(
+    "args, key",
+    [
+        (["sweep", "bird_scale_rigid", "--param", "kinematics.frequency", "--values", "1,-1,2"], "kinematics.frequency"),
+        (["solve", "rigid_seed_max_thrust", "--workers", "0"], "--workers"),
+        (["sweep", "bird_scale_rigid", "--param", "kinematics.frequency", "--values", "1:2:2", "--json"], "--json"),
+    ],
+)
+def test_bad_command_line_is_exit_2_before_any_work(tmp_path: Path, args: list[str], key: str) -> None:
+    """An interior sweep value, --workers 0 and --json where DESIGN §5 has none are bad input."""
+    result = run(*args, "--out", str(tmp_path / "out"))
+    assert result.returncode == 2 and key in result.stderr and "Traceback" not in result.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_solution_table_prints_failed_checks(capsys: pytest.CaptureFixture) -> None:
+    """A failed 2N check is NaN in the solution (None in JSON); the table prints it as nan."""
+    from flapocp.cli import _print_solution
+
+    doc = json.loads(run("evaluate", "bird_scale_rigid", "--json").stdout)
+    doc["verification"]["refinement_change"] = None
+    _print_solution(doc)
+    assert re.search(r"refinement_change\s+nan", capsys.readouterr().out)
+
+
 def test_bad_problem_file_is_exit_2(tmp_path: Path) -> None:
     bad = tmp_path / "bad.yaml"
     bad.write_text("name: x\nwing: [1, 2\n")

@@ -82,6 +82,13 @@ def _finite(value: Any) -> Any:
     return value
 
 
+def error_summary(error: BaseException) -> str:
+    """The first line of an error's message (its class name when the message is empty), for a
+    one-line status such as a failed point's ``"error: ..."``."""
+    text = str(error)
+    return text.splitlines()[0] if text.strip() else error.__class__.__name__
+
+
 def atomic_write_text(path: Path, text: str) -> None:
     """Write ``text`` to ``path`` through a temporary file and a rename."""
     path = Path(path)

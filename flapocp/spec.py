@@ -274,6 +274,11 @@ class Objective:
     #: ``"maximize"`` or ``"minimize"``.
     sense: str
 
+    @property
+    def sign(self) -> float:
+        """-1 to maximise, +1 to minimise: the optimum minimises ``sign * metric``."""
+        return -1.0 if self.sense == "maximize" else 1.0
+
 
 @dataclass(frozen=True)
 class Bound:

@@ -34,7 +34,7 @@ from flapocp.ocp.problem import PeriodicNLP, build_nlp, quadrature_scale
 from flapocp.ocp.solve import IpoptOutcome, resimulate, run_ipopt
 from flapocp.ocp.stability import floquet_summary, monodromy_from_collocation, monodromy_from_cvodes
 from flapocp.ocp.stability_constraint import DEFAULT_MODES, dominant_modes, modal_similarity
-from flapocp.results import Solution
+from flapocp.results import Solution, error_summary
 from flapocp.spec import Problem
 
 #: Metrics that carry a physical scale for objective/constraint scaling: force or power.
@@ -292,8 +292,8 @@ def _stability(nlp: PeriodicNLP, w: np.ndarray, x_start: np.ndarray, p_full: np.
         )
         return floquet_summary(phi_collocation, phi_cvodes, nlp.model.state_names)
     except (RuntimeError, np.linalg.LinAlgError, ValueError) as error:
-        reason = str(error).splitlines()[0] if str(error) else error.__class__.__name__
-        return {"spectral_radius": float("nan"), "spectral_radius_check": float("nan"), "multipliers": [], "error": reason}
+        return {"spectral_radius": float("nan"), "spectral_radius_check": float("nan"), "multipliers": [],
+                "error": error_summary(error)}
 
 
 def _meta(problem: Problem) -> dict[str, str]:

@@ -269,7 +269,7 @@ def build_nlp(
             ]
             families.append((stress_blocks, stress))
     if free and problem.objective is not None:
-        sign = -1.0 if problem.objective.sense == "maximize" else 1.0
+        sign = problem.objective.sign
         metric = problem.objective.metric
         objective_reference = _reference(scale, metric)
         objective = sign * metrics[metric] / objective_reference

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from flapocp.ocp.pipeline import solve
-from flapocp.results import Solution
+from flapocp.results import Solution, error_summary
 from flapocp.spec import Bounded, Problem, load_problem
 from flapocp.studies.executors import run_chunks, split_chunks
 
@@ -83,7 +83,7 @@ def _solve_starts(chunk: StartChunk) -> list[dict]:
         try:
             solution = solve(problem)
         except RuntimeError as error:  # a failing start never fails the solve
-            rows.append({"index": index, "solution": None, "status": f"error: {str(error).splitlines()[0]}"})
+            rows.append({"index": index, "solution": None, "status": f"error: {error_summary(error)}"})
             continue
         rows.append({"index": index, "solution": solution, "status": solution.status})
     return rows
@@ -92,7 +92,7 @@ def _solve_starts(chunk: StartChunk) -> list[dict]:
 def distinct_optima(solutions: Sequence[Solution], problem: Problem) -> list[dict]:
     """Group successful solutions into distinct optima, best first."""
     free = problem.free_variables()
-    sign = -1.0 if problem.objective.sense == "maximize" else 1.0
+    sign = problem.objective.sign
     groups: list[dict] = []
     for solution in sorted(solutions, key=lambda s: sign * s.objective["value"]):
         value = solution.objective["value"]
@@ -211,7 +211,7 @@ def _best_of_starts(name: str, overrides: tuple[str, ...], problem: Problem, cou
     rows = [row for _, part in run_chunks(_solve_starts, chunks, workers, dask) for row in part]
     rows.sort(key=lambda row: row["index"])
     good = [row["solution"] for row in rows if row["solution"] is not None and row["solution"].success]
-    sign = -1.0 if problem.objective.sense == "maximize" else 1.0
+    sign = problem.objective.sign
     if good:
         best = min(good, key=lambda s: sign * s.objective["value"])
     else:  # nothing converged: report the first start's failure honestly

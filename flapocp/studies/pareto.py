@@ -13,12 +13,11 @@ in coordinates normalised to [0, 1].
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import numpy as np
 
 from flapocp.ocp.pipeline import solve
-from flapocp.spec import OBJECTIVE_METRICS, SpecError, load_problem
+from flapocp.spec import OBJECTIVE_METRICS, Objective, SpecError, load_problem
 from flapocp.studies.sweep import sweep
 
 #: The sense an objective has when ``--objectives`` does not say ``max:`` or ``min:``.
@@ -28,19 +27,6 @@ DEFAULT_SENSE = {
 }
 #: Relative margin for "another point is at least as good".
 DOMINANCE_TOLERANCE = 1e-7
-
-
-@dataclass(frozen=True)
-class Objective:
-    """One objective of the front."""
-
-    metric: str
-    sense: str
-
-    @property
-    def sign(self) -> float:
-        """+1 for maximise, -1 for minimise (so ``sign * value`` is to be maximised)."""
-        return 1.0 if self.sense == "maximize" else -1.0
 
 
 def parse_objectives(text: str) -> tuple[Objective, Objective]:
@@ -121,8 +107,9 @@ def mark_front(rows: list[dict], first: Objective, second: Objective) -> None:
         row["knee"] = False
     if not good:
         return
-    a = np.array([first.sign * row[first.metric] for row in good])
-    b = np.array([second.sign * row[second.metric] for row in good])
+    # spec.Objective.sign is -1 to maximise: -sign * value is to be maximised
+    a = np.array([-first.sign * row[first.metric] for row in good])
+    b = np.array([-second.sign * row[second.metric] for row in good])
     scale_a = max(np.ptp(a), 1e-12)
     scale_b = max(np.ptp(b), 1e-12)
     for i, row in enumerate(good):

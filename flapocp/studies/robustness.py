@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from flapocp.results import atomic_write_text, csv_text
+from flapocp.results import atomic_write_text, csv_text, error_summary
 from flapocp.spec import Problem, load_problem
 from flapocp.studies.executors import run_chunks, split_chunks
 from flapocp.studies.multistart import solve_problem
@@ -84,7 +84,7 @@ def _solve_instances(chunk: list[Instance]) -> list[dict]:
             status, success = solution.status, solution.success
             objective, wall = solution.objective["value"], solution.solver["wall_time_s"]
         except RuntimeError as error:
-            status, success, objective, wall = f"error: {str(error).splitlines()[0]}", False, None, None
+            status, success, objective, wall = f"error: {error_summary(error)}", False, None, None
         rows.append({"index": instance.index, "problem": instance.problem, "status": status, "success": success,
                      "objective": objective, "wall_time_s": wall, "overrides": "; ".join(instance.overrides)})
     return rows

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from flapocp.ocp.pipeline import evaluate, solve
-from flapocp.results import Solution
+from flapocp.results import Solution, error_summary
 from flapocp.spec import SpecError, load_problem
 from flapocp.studies.executors import run_chunks, split_chunks
 
@@ -89,7 +89,7 @@ def run_chunk(chunk: SweepChunk) -> list[dict]:
             row.update(solution_row(solution))
         except (SpecError, RuntimeError) as error:
             # a failed point is recorded, never fatal to the study
-            row.update({"status": f"error: {str(error).splitlines()[0]}", "success": False})
+            row.update({"status": f"error: {error_summary(error)}", "success": False})
         row.setdefault("wall_time_s", time.perf_counter() - start)
         rows.append(row)
     return rows

@@ -204,16 +204,6 @@ def printed_thrust_optimal_sr0_eq13(theta_a: ArrayLike,
     return (1.0 / 3.0 + np.sqrt(1.0 / 9.0 + a * theta_a)) / (2.0 * a)
 
 
-def printed_sectional_thrust_eq14(sr: ArrayLike, theta0: ArrayLike,
-                                  theta_a: ArrayLike) -> np.ndarray:
-    """Seed eq. (14), moderate-to-high Sr: ``(2/pi)(thA + Sr) - 4/(3 pi) thA Sr^2``.
-
-    (``theta0`` does not appear in the printed formula; kept for a uniform signature.)
-    """
-    sr, theta_a = np.asarray(sr), np.asarray(theta_a)
-    return 2.0 / math.pi * (theta_a + sr) - 4.0 / (3.0 * math.pi) * theta_a * sr**2
-
-
 def printed_mean_thrust_eq14(sr0: ArrayLike, theta0: ArrayLike, theta_a: ArrayLike,
                              span: float = 1.0) -> np.ndarray:
     """Seed eq. (14) integrated: ``(b/pi)(2 thA + Sr0 - 4 thA Sr0^2 / 9)`` (no theta0)."""

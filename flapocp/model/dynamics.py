@@ -35,7 +35,7 @@ import numpy as np
 
 from flapocp.model.aero import AeroCoefficients, StripLoads, quasi_steady_loads
 from flapocp.model.kinematics import RootMotion, harmonic_root_motion
-from flapocp.model.section import SectionProperties, section_properties
+from flapocp.model.section import section_properties
 from flapocp.model.unsteady import (
     added_mass_matrix,
     pitch_axis_position,
@@ -100,7 +100,6 @@ class WingModel:
     state_names: tuple[str, ...]
     #: nominal magnitude of each state (m, rad, m/s, rad/s) for scaling
     state_scale: np.ndarray
-    section: SectionProperties
     matrices: StructuralMatrices
     #: "flap" or "heave"
     plunge_shape: str
@@ -136,7 +135,6 @@ class _WingSetup:
 
     wing: Wing
     plunge_shape: str
-    section: SectionProperties
     mats: StructuralMatrices
     y_strip: np.ndarray
     w_strip: np.ndarray
@@ -202,7 +200,6 @@ def _wing_setup(problem: Problem, extra_states: int) -> _WingSetup:
     return _WingSetup(
         wing=wing,
         plunge_shape=plunge_shape,
-        section=section,
         mats=mats,
         y_strip=y_strip,
         w_strip=w_strip,
@@ -264,7 +261,6 @@ def build_model(problem: Problem) -> WingModel:
         outputs=outputs,
         state_names=elastic_state_names(mats.bending_modes, mats.torsion_modes),
         state_scale=_state_scale(mats, problem),
-        section=setup.section,
         matrices=mats,
         plunge_shape=plunge_shape,
         semi_span=wing.semi_span,
@@ -401,7 +397,6 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
         state_names=elastic_state_names(mats.bending_modes, mats.torsion_modes)
         + lag_state_names(aero.strips, approx.states),
         state_scale=scale,
-        section=setup.section,
         matrices=mats,
         plunge_shape=plunge_shape,
         semi_span=wing.semi_span,

@@ -11,8 +11,6 @@ from dataclasses import dataclass
 
 import casadi as ca
 
-KINEMATICS_TYPES = ("harmonic", "heave")
-
 
 @dataclass(frozen=True)
 class RootMotion:

@@ -208,16 +208,3 @@ def _classical_damping(
     weighted = mass @ modes
     damping = weighted @ np.diag(2.0 * damping_ratio * omega) @ weighted.T
     return omega, 0.5 * (damping + damping.T)
-
-
-def uncoupled_frequencies_hz(
-    section: SectionProperties, span: float, youngs_modulus: float, bending_modes: int, torsion_modes: int
-) -> tuple[np.ndarray, np.ndarray]:
-    """Exact uniform-beam bending and torsion frequencies (Hz), DESIGN.md §7."""
-    ei = section.bending_stiffness(youngs_modulus)
-    gj = section.torsional_stiffness(youngs_modulus)
-    m, i_p = section.mass_per_length, section.polar_inertia_per_length
-    bending = cantilever_roots(bending_modes) ** 2 * np.sqrt(ei / (m * span**4)) / (2 * np.pi)
-    n = np.arange(1, torsion_modes + 1)
-    torsion = (2 * n - 1) * (np.pi / 2) * np.sqrt(gj / (i_p * span**2)) / (2 * np.pi)
-    return bending, torsion

@@ -19,8 +19,6 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-SCHEMES = ("radau", "legendre")
-
 
 @dataclass(frozen=True)
 class CollocationScheme:

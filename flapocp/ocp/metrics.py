@@ -10,18 +10,6 @@ import casadi as ca
 
 from flapocp.model.dynamics import PARAMETER_NAMES, QUADRATURE_NAMES
 
-#: Metrics computed from a periodic orbit (spectral radius and stresses come from elsewhere).
-ORBIT_METRICS: tuple[str, ...] = (
-    "mean_lift",
-    "mean_thrust",
-    "mean_drag",
-    "net_thrust",
-    "mean_power",
-    "efficiency",
-    "strouhal",
-    "reduced_frequency",
-)
-
 #: Which quadrature integrand is the mean power of each power model.
 POWER_QUADRATURE = {"net": "power", "positive": "power_positive", "absolute": "power_absolute"}
 

@@ -77,8 +77,6 @@ class PeriodicNLP:
     v: ca.MX
     #: NLP parameter: the full model parameter vector p
     p_nlp: ca.MX
-    #: p as an expression of v and p_nlp
-    p_expr: ca.MX
     objective: ca.MX
     constraints: ca.MX
     lbg: np.ndarray
@@ -330,7 +328,6 @@ def build_nlp(
         decisions=decisions,
         v=v,
         p_nlp=p_nlp,
-        p_expr=p_expr,
         objective=objective,
         constraints=ca.vertcat(*rows),
         lbg=np.concatenate(lbg),

@@ -10,7 +10,7 @@ must give the same metrics, and CVODES must close the orbit.
 
 With ``constraints.spectral_radius: {max: r}`` the NLP is first solved *without* the
 spectral-radius rows: if that optimum's spectral radius is <= r the constraint is inactive and
-the point is a local optimum of the constrained problem too (the flagship: radius 0.010, no
+the point is a local optimum of the constrained problem too (the flagship: radius 0.019, no
 extra cost). Otherwise the rows (``stability_constraint.spectral_radius_rows``) are added with ``Q`` and
 the dominant modes of that optimum, warm-started there, and re-solved with ``Q`` refreshed up
 to ``SPECTRAL_ROUNDS`` times while the collocation's radius exceeds r. Finally CVODES (method
@@ -83,7 +83,8 @@ def solve_orbit(orbit_nlp: PeriodicNLP, p_full: np.ndarray, w0: np.ndarray | Non
 class OrbitEvaluator:
     """Periodic orbits and metrics of one problem at many parameter values, built once.
 
-    Used by sweeps and by checks that re-evaluate a solution with perturbed variables.
+    Used by the figure studies, the SLSQP baseline of benchmarks/ and tests that re-evaluate a
+    solution with perturbed variables.
     """
 
     def __init__(self, problem: Problem) -> None:

@@ -104,8 +104,8 @@ def solver_for(nlp: PeriodicNLP, options: dict) -> ca.Function:
     key = tuple(sorted(options.items()))
     if key not in nlp._solver_cache:
         prob = {"x": nlp.v, "p": nlp.p_nlp, "f": nlp.objective, "g": nlp.constraints}
-        # nlp.derivatives: hand-assembled jac_g / hess_lag where CasADi's own would be slow to
-        # generate (the spectral-radius rows); empty otherwise
+        # nlp.derivatives: jac_g / hess_lag assembled from one interval's SX derivatives,
+        # 3-6x cheaper than CasADi's own through the mapped intervals (ocp.derivatives)
         opts = {"print_time": False, "ipopt": dict(options), **nlp.derivatives}
         with stdout_to_stderr():
             nlp._solver_cache[key] = ca.nlpsol("flapocp", "ipopt", prob, opts)

@@ -8,7 +8,7 @@
     ``m = nx`` a guarantee; with the default ``m = 4`` (``DEFAULT_MODES``) a first-order
     estimate that ``pipeline.solve`` refreshes from each optimum and CVODES confirms. Choice,
     cost and the measured alternatives: that function's docstring. Bird-scale flexible wing,
-    N = 40, Radau 3: 9,600 extra unknowns (m = 5), 54 IPOPT iterations, ~21 s per constrained
+    N = 40, Radau 3: 9,600 extra unknowns (m = 5), 48 IPOPT iterations, 14 s per constrained
     solve (``problems/bird_scale_soft_stable_max_efficiency.yaml``); ``m = nx`` is 2.8 s per
     iteration in MUMPS.
 
@@ -61,23 +61,19 @@ class SpectralRadiusRows:
     lower: np.ndarray
     upper: np.ndarray
     labels: list[str]
-    #: number of variational unknowns (N (d + 1) nx m)
-    variational_count: int
     #: ``(Y_N, lam) -> (jac, lam * hess)`` of the bound row (SX, for hand-assembled derivatives)
     bound_derivatives: ca.Function
     #: ``S^-1 Phi S Q_m`` (nx, m): the propagated columns after one period
     phi_columns: ca.MX
-    #: the smooth bound ``r ||(P_m Phi_hat Q_m / r)^256||_F^(1/256)`` (>= the spectral radius of
-    #: the projected monodromy; of the whole monodromy when m = nx)
+    #: the smooth bound ``r ||(P_m Phi_hat Q_m / r)^k||_F^(1/k)``, ``k = 2^SQUARINGS`` (>= the
+    #: spectral radius of the projected monodromy; of the whole monodromy when m = nx)
     bound: ca.MX
-    max_radius: float
     #: Q (nx, nx): real modal basis of the start orbit's scaled monodromy
     similarity: np.ndarray
     #: m: the first m columns of Q are propagated
     modes: int
     #: :func:`variational_interval` of this grid and m (reused for the derivatives)
     interval: ca.Function
-    squarings: int = SQUARINGS
 
     def initial_unknowns(
         self, ode: ca.Function, grid: "CollocationGrid", w_value: np.ndarray, p_value: np.ndarray, period: float
@@ -233,11 +229,11 @@ def spectral_radius_rows(
     as the orbit's collocation; ``Y_N = S^-1 Phi S Q_m`` with method (a)'s ``Phi`` to round-off;
     every row touches one interval (banded KKT).
     (2) The projected monodromy ``B0 = P_m Y_N`` (m x m, ``P_m`` the first m rows of ``Q^-1``)
-    and one scalar row, the matrix-power bound ``r ||(B0 / r)^256||_F^(1/256) <= r``
-    (:func:`projected_bound`, normalised repeated squaring, derivatives in the m^2 entries).
+    and one scalar row, the matrix-power bound ``r ||(B0 / r)^k||_F^(1/k) <= r``, ``k = 2^SQUARINGS
+    = 16`` (:func:`projected_bound`, normalised repeated squaring).
     ``rho(B) <= ||B^k||^(1/k)``: with m = nx (``B0 = Q^-1 Phi_hat Q``) the row *guarantees*
-    ``rho(Phi) <= r``, conservative by at most ``(kappa sqrt(n_dom))^(1/256)`` (0.14 % for a
-    normal complex pair; ``kappa`` the eigenvector condition number in the ``Q`` basis, near 1
+    ``rho(Phi) <= r``, conservative by at most ``(kappa sqrt(n_dom))^(1/k)`` (2.2 % for a
+    normal complex pair at k = 16 unless ``leading`` = 2 removes it, :func:`matrix_power_bound`; ``kappa`` the eigenvector condition number in the ``Q`` basis, near 1
     near the start orbit). With m < nx, ``B0``'s eigenvalues are the dominant multipliers to
     first order in the change of ``Phi`` since the start orbit (``P_m (Phi_0 + E) Q_m =
     Lambda_m + P_m E Q_m``, the first-order eigenvalue perturbation): exact at the start, not a
@@ -247,8 +243,8 @@ def spectral_radius_rows(
     Cost (bird-scale flexible wing, nx = 12, N = 40, Radau 3, measured): m = nx gives
     N (d + 1) nx^2 = 23,040 variational unknowns on top of the orbit NLP's 2,400 and 2.8 s per
     IPOPT iteration, nearly all in MUMPS (each interval's 576 sensitivities couple to 144 at
-    each interval boundary: dense fronts of ~1,000); m = 4 gives 7,680 unknowns and
-    ~0.1 s per iteration (numbers in ``flapocp.ocp.problem``'s docstring).
+    each interval boundary: dense fronts of ~1,000); m = 5 (the soft wing) gives 9,600 unknowns
+    and 0.29 s per iteration (48 iterations, 14 s, ``bird_scale_soft_stable_max_efficiency``).
 
     Alternatives measured and rejected
     ----------------------------------
@@ -309,15 +305,12 @@ def spectral_radius_rows(
         lower=np.concatenate([np.zeros(count), [-np.inf]]),
         upper=np.zeros(count + 1),
         labels=labels,
-        variational_count=unknowns.numel(),
         bound_derivatives=derivatives,
         phi_columns=ca.reshape(y_last, nx, m),
         bound=max_radius * ca.exp(exponent),
-        max_radius=float(max_radius),
         similarity=q,
         modes=m,
         interval=interval,
-        squarings=squarings,
     )
 
 

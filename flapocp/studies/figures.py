@@ -30,6 +30,7 @@ unstable one (St 0.1-0.3); thrust peaks at the first bending resonance.
 from __future__ import annotations
 
 import argparse
+import functools
 import math
 import sys
 import time
@@ -270,7 +271,9 @@ def figure5(out: Path, strouhal: Sequence[float] | None = None, stall_angles: Se
     evaluator = OrbitEvaluator(load_problem("bird_scale_rigid"))
     metrics = ("mean_thrust", "mean_drag", "net_thrust", "mean_lift", "mean_power", "efficiency")
 
+    @functools.lru_cache(maxsize=None)
     def at(alpha: float, st: float) -> dict[str, float]:
+        # cached: both maximisations below scan the same wide grid (each point a cold orbit solve)
         return evaluator({"aero.stall_angle": alpha, "kinematics.frequency": _frequency(evaluator.problem, st)})[0]
 
     rows, summary = [], []
@@ -406,7 +409,7 @@ def figure6(out: Path, frequencies: Sequence[float] | None = None,
     axes[0, 0].legend(fontsize=8)
     axes[1, 1].legend(fontsize=8)
     for ax in axes[1]:
-        ax.set_xlabel(_ST_LABEL + ", f = 2-8 Hz")
+        ax.set_xlabel(_ST_LABEL + f", f = {f_grid.min():g}-{f_grid.max():g} Hz")
     figure.suptitle("Fig. 6: flexible bird-scale wing (bird_scale_flexible), V = 6 m/s, αs = 0.7, θ0 = 0.3, "
                     "θA = 0.1\n"
                     "solid: stable orbit; hollow circles: dynamically unstable (ρ > 1), curve broken; "

@@ -5,9 +5,11 @@
 Writes ``results/benchmarks.csv`` (one row per measurement: section, case, median wall time,
 IPOPT iterations, objective, ...) and ``results/benchmarks.png``. Sections:
 
-- ``problems``: median wall time and iterations of every named problem with an objective.
+- ``problems``: median wall time and iterations of every named problem with an objective and a
+  verified reference (``results/<name>/solution.json``).
 - ``split``: where the flagship's time goes: NLP construction (model, NLP, IPOPT Function),
-  CasADi function evaluation (IPOPT's callbacks) and IPOPT itself (linear algebra and the rest).
+  CasADi function evaluation (IPOPT's callbacks), IPOPT itself (linear algebra and the rest) and
+  the verification after the solve (CVODES, Floquet).
 - ``intervals``: the flagship at N = 20 ... 320; the fitted exponent of solve time in N.
 - ``modes``: the flagship with 1 ... 8 bending modes.
 - ``baseline``: the same flagship optimum found by scipy's SLSQP over the evaluate path
@@ -23,6 +25,7 @@ import argparse
 import statistics
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -30,7 +33,7 @@ import numpy as np
 from flapocp.ocp.pipeline import OrbitEvaluator, solve
 from flapocp.plots import plt, save_figure
 from flapocp.results import atomic_write_text, csv_text
-from flapocp.spec import load_problem, problem_names
+from flapocp.spec import Problem, load_problem, problem_names
 
 FLAGSHIP = "bird_scale_flexible_max_efficiency"
 
@@ -71,8 +74,8 @@ def slsqp_baseline(repeats: int) -> list[dict]:
     paths = list(free)
     scale = np.array([max(abs(free[p].min), abs(free[p].max)) for p in paths])
     bounds = [(free[p].min / s, free[p].max / s) for p, s in zip(paths, scale)]
-    lift_min = dict(problem.constraints)["mean_lift"].min
-    times, objective, evaluations = [], None, 0
+    objective = problem.objective
+    times, optimum, evaluations = [], None, 0
     for _ in range(repeats):
         evaluator = OrbitEvaluator(problem)
         cache: dict[tuple, dict] = {}
@@ -89,28 +92,38 @@ def slsqp_baseline(repeats: int) -> list[dict]:
 
         start = time.perf_counter()
         result = minimize(
-            lambda u: -metrics(u)["efficiency"],
+            lambda u: objective.sign * metrics(u)[objective.metric],
             np.array([free[p].guess for p in paths]) / scale,
             method="SLSQP",
             bounds=bounds,
-            constraints=[
-                {"type": "ineq", "fun": lambda u: metrics(u)["mean_lift"] - lift_min},
-                {"type": "ineq", "fun": lambda u: metrics(u)["net_thrust"]},
-            ],
+            constraints=_slsqp_constraints(problem, metrics),
             options={"maxiter": 300, "ftol": 1e-10},
         )
         times.append(time.perf_counter() - start)
-        objective = -result.fun
+        optimum = objective.sign * result.fun
         evaluations = len(cache)
     ours = median_solve(FLAGSHIP, [], repeats)
     base = statistics.median(times)
     return [
-        {"section": "baseline", "case": "slsqp_evaluate_fd", "median_s": base, "objective": objective, "evaluations": evaluations},
+        {"section": "baseline", "case": "slsqp_evaluate_fd", "median_s": base, "objective": optimum, "evaluations": evaluations},
         {"section": "baseline", "case": "flapocp_solve", "median_s": ours["median_s"], "objective": ours["objective"],
          "iterations": ours["iterations"]},
         {"section": "baseline", "case": "ratio", "median_s": base / ours["median_s"],
-         "objective": (ours["objective"] - objective) / abs(ours["objective"])},
+         "objective": (ours["objective"] - optimum) / abs(ours["objective"])},
     ]
+
+
+def _slsqp_constraints(problem: Problem, metrics: Callable[[np.ndarray], dict]) -> list[dict]:
+    """The problem's metric constraints in SLSQP's form (``fun(u) >= 0`` or ``== 0``)."""
+    rows = []
+    for metric, bound in problem.constraints:
+        if bound.equal is not None:
+            rows.append({"type": "eq", "fun": lambda u, m=metric, b=bound.equal: metrics(u)[m] - b})
+        if bound.min is not None:
+            rows.append({"type": "ineq", "fun": lambda u, m=metric, b=bound.min: metrics(u)[m] - b})
+        if bound.max is not None:
+            rows.append({"type": "ineq", "fun": lambda u, m=metric, b=bound.max: b - metrics(u)[m]})
+    return rows
 
 
 def fit_exponent(x: list[float], y: list[float]) -> float:

@@ -58,6 +58,11 @@ def sinusoidal_lift_coefficient(alpha: ca.SX, coeffs: AeroCoefficients) -> ca.SX
     return coeffs.lift_slope / (2 * ca.pi) * 4 * alpha_s * ca.sin(ca.pi * alpha / (2 * alpha_s))
 
 
+def drag_coefficient(alpha: ca.SX, coeffs: AeroCoefficients) -> ca.SX:
+    """DESIGN.md §2 drag law ``C_d = c_d0 + c_dmax sin^2(alpha)`` (both aerodynamic models)."""
+    return coeffs.cd0 + coeffs.cd_max * ca.sin(alpha) ** 2
+
+
 def quasi_steady_loads(plunge_rate: ca.SX, pitch: ca.SX, coeffs: AeroCoefficients) -> StripLoads:
     """Sectional loads for plunge velocity ``xi_dot`` (m/s, down) and pitch ``theta`` (rad).
 
@@ -70,7 +75,7 @@ def quasi_steady_loads(plunge_rate: ca.SX, pitch: ca.SX, coeffs: AeroCoefficient
     speed_sq = v_inf**2 + plunge_rate**2
     alpha = pitch + gamma
     cl = sinusoidal_lift_coefficient(alpha, coeffs)
-    cd = coeffs.cd0 + coeffs.cd_max * ca.sin(alpha) ** 2
+    cd = drag_coefficient(alpha, coeffs)
     dynamic = 0.5 * coeffs.air_density * speed_sq * coeffs.chord
     lift = dynamic * cl
     drag = dynamic * cd

@@ -67,7 +67,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from flapocp.model.aero import AeroCoefficients, sinusoidal_lift_coefficient
+from flapocp.model.aero import AeroCoefficients, drag_coefficient, sinusoidal_lift_coefficient
 
 
 @dataclass(frozen=True)
@@ -280,7 +280,7 @@ def unsteady_loads(
         rate_list.append(rate_s)
     alpha_e = ca.vertcat(*alpha_e_list)
     cl = sinusoidal_lift_coefficient(alpha_e, coeffs)
-    cd = coeffs.cd0 + coeffs.cd_max * ca.sin(alpha_e) ** 2
+    cd = drag_coefficient(alpha_e, coeffs)
     dynamic = 0.5 * rho * speed_sq * coeffs.chord
     lift = dynamic * cl
     drag = dynamic * cd

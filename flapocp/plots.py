@@ -5,8 +5,6 @@ Matplotlib runs with the non-interactive Agg backend; every figure is saved atom
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import matplotlib
@@ -14,21 +12,17 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (backend first)
 
+from flapocp.results import atomic_path  # noqa: E402
+
 
 def save_figure(figure: "plt.Figure", path: Path) -> None:
-    """Save through a temporary file and a rename, then close the figure."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, temp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=path.suffix)
-    os.close(handle)
+    """Save through a temporary file and a rename (``results.atomic_path``), then close the figure."""
     try:
-        figure.savefig(temp, dpi=120)
-        os.chmod(temp, 0o644)  # mkstemp creates 0600; figures are meant to be shared
-        os.replace(temp, path)
+        # the temporary name keeps the real suffix: matplotlib picks the format from it
+        with atomic_path(path, suffix=Path(path).suffix) as temp:
+            figure.savefig(temp, dpi=120)
     finally:
         plt.close(figure)
-        if os.path.exists(temp):
-            os.unlink(temp)
 
 
 def plot_cycle(columns: dict[str, list[float]], title: str, path: Path) -> None:

@@ -122,6 +122,10 @@ class Transcription:
         xc = np.array(colloc).reshape(n, d, nx) * self.state_scale
         return x0, xc
 
+    def cycle_averages(self, w_value: np.ndarray) -> np.ndarray:
+        """The numbers of :attr:`averages` at ``w_value``: ``Z_N`` unscaled."""
+        return np.asarray(self.layout.split(np.asarray(w_value).ravel())[2][-1]) * self.quad_scale
+
     def initial_w(self, x_start: np.ndarray, x_colloc: np.ndarray, quad_values: np.ndarray) -> np.ndarray:
         """Scaled ``w`` from unscaled states (N, nx), (N, d, nx) and Z_{k+1} (N, nq)."""
         parts = []

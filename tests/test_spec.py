@@ -234,7 +234,7 @@ BAD = [
     (mutate("structure.bending_modes", 9), "structure.bending_modes", "must be an integer in 1..8", "1..8"),
     (mutate("aero.lag_states", 3), "aero.lag_states", "must be one of 2, 4, 6, 8", "2, 4, 6, 8"),
     (mutate("structure.model", "elastic"), "structure.model", "unknown value 'elastic'", "rigid, flexible"),
-    (mutate("aero.model", 5), "aero.model", "unknown value 5", "quasi_steady, theodorsen"),
+    (mutate("aero.model", 5), "aero.model", "unknown value 5", "quasi_steady, theodorsen, finite_span"),
     (mutate("kinematics.type", "flapping"), "kinematics.type", "unknown value 'flapping'", "harmonic, heave, free"),
     (mutate("discretization.scheme", "gauss"), "discretization.scheme", "unknown value", "radau, legendre"),
     (mutate("power_model", "gross"), "power_model", "unknown value 'gross'", "net, positive, absolute"),

@@ -24,6 +24,8 @@ appends ``aero.lag_states`` aerodynamic lag states per strip to ``x`` (named ``"
 lag i"``, after the elastic states; a rigid wing then has states too) and adds the apparent
 (added) mass of the strips, ``rho A``, to the mass matrix; everything else — virtual work,
 root loads, power, quadratures — is the same. The quasi-steady path is untouched.
+``aero.model: finite_span`` is the same model with the strips' angles corrected by the induced
+downwash of a lifting line (:mod:`flapocp.model.lifting_line`).
 """
 
 from __future__ import annotations
@@ -35,6 +37,7 @@ import numpy as np
 
 from flapocp.model.aero import AeroCoefficients, StripLoads, quasi_steady_loads
 from flapocp.model.kinematics import FourierCoefficients, RootMotion, fourier_root_motion, harmonic_root_motion
+from flapocp.model.lifting_line import lifting_line
 from flapocp.model.section import section_properties
 from flapocp.model.unsteady import (
     added_mass_matrix,
@@ -71,6 +74,9 @@ PARAMETER_NAMES: tuple[str, ...] = (
     # free kinematics (Fourier): kinematics.flap.sin.K, ... (zero and unused otherwise)
     *FOURIER_PATHS,
 )
+
+#: Aerodynamic models with lag states per strip (the 2-D strips and their finite-span correction).
+UNSTEADY_MODELS: tuple[str, ...] = ("theodorsen", "finite_span")
 
 #: Names of the quadrature integrands; their integral over tau in [0, 1] is the cycle average.
 QUADRATURE_NAMES: tuple[str, ...] = (
@@ -244,7 +250,7 @@ def _generalised_forces(shapes: ShapeFunctions, normal: ca.SX, moment: ca.SX, w_
 
 def build_model(problem: Problem) -> WingModel:
     """Build the CasADi dynamics of ``problem``'s wing (module docstring)."""
-    if problem.aero.model == "theodorsen":
+    if problem.aero.model in UNSTEADY_MODELS:
         return _build_unsteady_model(problem)
     setup = _wing_setup(problem, extra_states=0)
     wing, mats, shapes, w_strip, par = setup.wing, setup.mats, setup.shapes, setup.w_strip, setup.par
@@ -345,13 +351,14 @@ def _state_scale(mats: StructuralMatrices, problem: Problem) -> np.ndarray:
 
 
 def lag_state_names(strips: int, lag_states: int) -> tuple[str, ...]:
-    """Physics names of the aerodynamic lag states, strip by strip (``aero.model: theodorsen``)."""
+    """Physics names of the aerodynamic lag states, strip by strip (``theodorsen``, ``finite_span``)."""
     return tuple(f"strip {s + 1} aero lag {i + 1}" for s in range(strips) for i in range(lag_states))
 
 
 def _build_unsteady_model(problem: Problem) -> WingModel:
-    """``aero.model: theodorsen``: the same structure with the unsteady strip loads of
-    :mod:`flapocp.model.unsteady`.
+    """``aero.model: theodorsen`` or ``finite_span``: the same structure with the unsteady strip
+    loads of :mod:`flapocp.model.unsteady` (for ``finite_span`` with the lifting-line induced
+    angle of :mod:`flapocp.model.lifting_line`).
 
     States ``x = (q, q_dot, lag)``: the lag states follow the elastic ones, ``aero.lag_states``
     per strip. The acceleration-proportional (added-mass) part of the aerodynamic loads is the
@@ -374,7 +381,8 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
     pitch_rate = ca.mtimes(shapes.pitch.T, setup.rates)
     rho = coeffs.air_density
     a = pitch_axis_position(wing.pitch_axis)
-    partial = unsteady_loads(plunge_rate, pitch, pitch_rate, lag, coeffs, approx, a)
+    lifting = lifting_line(y_strip, w_strip, wing.chord) if aero.model == "finite_span" else None
+    partial = unsteady_loads(plunge_rate, pitch, pitch_rate, lag, coeffs, approx, a, lifting)
     generalised_partial = _generalised_forces(shapes, partial.normal, partial.moment, w_strip)
     added = added_mass_matrix(shapes.plunge, shapes.pitch, w_strip, wing.chord, a)
 

@@ -68,6 +68,7 @@ import casadi as ca
 import numpy as np
 
 from flapocp.model.aero import AeroCoefficients, drag_coefficient, sinusoidal_lift_coefficient
+from flapocp.model.lifting_line import LiftingLine
 
 
 @dataclass(frozen=True)
@@ -250,6 +251,34 @@ def lag_filter(alpha_qs: ca.SX, lag: ca.SX, airspeed: ca.SX, semi_chord: float, 
     return alpha_e, rate
 
 
+def _lagged_angles(
+    alpha_qs: ca.SX, lag: ca.SX, coeffs: AeroCoefficients, approx: RationalApproximation, lifting: LiftingLine | None
+) -> tuple[ca.SX, ca.SX]:
+    """Effective angles and lag-state rates of all strips.
+
+    2-D strips: every strip filters its own ``alpha_qs`` (:func:`lag_filter`). Finite span
+    (``lifting``): the filter input is ``alpha_qs - alpha_i``, the induced angle of the lifting
+    line (:mod:`flapocp.model.lifting_line`: linear solve through the filter's direct part, then one
+    fixed-point step with the stall law).
+    """
+    n_strips = alpha_qs.numel()
+    n_lag = approx.states
+    b = 0.5 * coeffs.chord
+    filter_input = alpha_qs
+    if lifting is not None:
+        direct = 1.0 - float(np.sum(approx.gains))
+        lag_by_strip = ca.reshape(lag, n_lag, n_strips).T
+        forcing = direct * alpha_qs + ca.mtimes(lag_by_strip, ca.DM(approx.gains))
+        alpha_linear = lifting.linear_effective_angle(forcing, direct, coeffs.lift_slope)
+        filter_input = alpha_qs - lifting.induced_angle(sinusoidal_lift_coefficient(alpha_linear, coeffs))
+    alpha_e_list, rate_list = [], []
+    for s in range(n_strips):
+        alpha_e_s, rate_s = lag_filter(filter_input[s], lag[s * n_lag : (s + 1) * n_lag], coeffs.airspeed, b, approx)
+        alpha_e_list.append(alpha_e_s)
+        rate_list.append(rate_s)
+    return ca.vertcat(*alpha_e_list), ca.vertcat(*rate_list)
+
+
 def unsteady_loads(
     plunge_rate: ca.SX,
     pitch: ca.SX,
@@ -258,27 +287,23 @@ def unsteady_loads(
     coeffs: AeroCoefficients,
     approx: RationalApproximation,
     a: float,
+    lifting: LiftingLine | None = None,
 ) -> UnsteadyLoads:
     """Strip loads of the nonlinear Theodorsen model (module docstring) *without* the
     acceleration (added-mass) part, which :func:`with_added_mass` adds.
 
     ``plunge_rate``, ``pitch``, ``pitch_rate`` are column vectors over the strips; ``lag`` holds
-    the lag states strip by strip (``n_strips * n_lag``).
+    the lag states strip by strip (``n_strips * n_lag``). ``lifting``: the finite-span
+    correction (``aero.model: finite_span``); the lift stays normal to the effective inflow
+    ``delta``, which then includes the induced downwash, so its backward tilt is the induced drag.
     """
-    n_strips = plunge_rate.numel()
-    n_lag = approx.states
     b = 0.5 * coeffs.chord
     rho, u = coeffs.air_density, coeffs.airspeed
     w34 = plunge_rate + b * (0.5 - a) * pitch_rate
     gamma = ca.atan2(w34, u)
     speed_sq = u**2 + w34**2
     alpha_qs = pitch + gamma
-    alpha_e_list, rate_list = [], []
-    for s in range(n_strips):
-        alpha_e_s, rate_s = lag_filter(alpha_qs[s], lag[s * n_lag : (s + 1) * n_lag], u, b, approx)
-        alpha_e_list.append(alpha_e_s)
-        rate_list.append(rate_s)
-    alpha_e = ca.vertcat(*alpha_e_list)
+    alpha_e, lag_rate = _lagged_angles(alpha_qs, lag, coeffs, approx, lifting)
     cl = sinusoidal_lift_coefficient(alpha_e, coeffs)
     cd = drag_coefficient(alpha_e, coeffs)
     dynamic = 0.5 * rho * speed_sq * coeffs.chord
@@ -303,7 +328,7 @@ def unsteady_loads(
         moment=moment,
         alpha_quasi_steady=alpha_qs,
         alpha_effective=alpha_e,
-        lag_rate=ca.vertcat(*rate_list),
+        lag_rate=lag_rate,
     )
 
 

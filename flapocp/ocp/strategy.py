@@ -236,7 +236,9 @@ def fallback_paths(problem: Problem) -> list[tuple[str, dict]]:
     free = problem.free_variables()
     if problem.structure.model == "flexible" and "structure.youngs_modulus" in free:
         paths.append(("continuation from the stiff wing", {"structure.youngs_modulus": free["structure.youngs_modulus"].max}))
-    if problem.aero.model == "theodorsen":
+    if problem.aero.model == "finite_span":
+        paths.append(("continuation from the 2-D strips", {"aero.model": "theodorsen"}))
+    if problem.aero.model in ("theodorsen", "finite_span"):
         paths.append(("continuation from quasi-steady aerodynamics", {"aero.model": "quasi_steady"}))
     if problem.constraints or problem.trim:
         dropped = {f"constraints.{metric}": None for metric, _ in problem.constraints}

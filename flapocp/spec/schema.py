@@ -200,8 +200,10 @@ class Aero(_Section):
 
     key: ClassVar[str] = "aero"
 
-    model: str = _enum("quasi_steady", "quasi_steady", "theodorsen", doc=(
-        "Aerodynamic model: quasi_steady strips (the seed's) or theodorsen (unsteady, lag states)."))
+    model: str = _enum("quasi_steady", "quasi_steady", "theodorsen", "finite_span", doc=(
+        "Aerodynamic model: quasi_steady strips (the seed's), theodorsen (unsteady 2-D strips, lag "
+        "states) or finite_span (theodorsen corrected by a lifting line: induced downwash and drag, "
+        "tip loss)."))
     air_density: Value = _value(1.225, "[0, 100]", 0.0, 100.0, unit="kg/m^3", doc="Air density rho.")
     airspeed: Value = _value(6.0, "(0, 1000]", 0.0, 1000.0, unit="m/s", doc="Flight speed V.")
     stall_angle: Value = _value(0.7, "(0, pi/2]", 0.0, pi / 2, unit="rad", doc="Stall angle of attack alpha_s.")
@@ -212,7 +214,7 @@ class Aero(_Section):
         "Pitching-moment coefficient about the aerodynamic centre."))
     strips: int = _int(10, 1, 200, unit="", doc="Number of spanwise strips (Gauss points).")
     lag_states: int = _int(2, choices=(2, 4, 6, 8), unit="", doc=(
-        "Aerodynamic lag states per strip (theodorsen; accepted for any model)."))
+        "Aerodynamic lag states per strip (theodorsen, finite_span; accepted for any model)."))
 
 
 @dataclass(frozen=True)

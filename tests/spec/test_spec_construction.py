@@ -41,7 +41,7 @@ def test_spec_error_is_problem_error() -> None:
     (lambda: Structure(bending_modes=0),
      "<python>: structure.bending_modes: must be an integer in 1..8, got int 0 (allowed: 1..8)"),
     (lambda: Aero(model="x"),
-     "<python>: aero.model: unknown value 'x' (allowed: quasi_steady, theodorsen)"),
+     "<python>: aero.model: unknown value 'x' (allowed: quasi_steady, theodorsen, finite_span)"),
     (lambda: Kinematics(frequency=Bounded(3.0, 1.0, 2.0)),
      "<python>: kinematics.frequency.max: min (3) > max (1)"),
     (lambda: Kinematics(frequency=Bounded(1.0, 3.0, 5.0)),

@@ -17,6 +17,9 @@ while its mass centre sits at ``mass_axis * c`` (0.5 for a homogeneous plate).
 
 Every stiffness is proportional to ``E``, so the structure module keeps ``K = E * K_hat``;
 this lets Young's modulus be an optimisation variable without re-deriving the modes.
+``structure.bending_stiffness_scale`` and ``torsion_stiffness_scale`` multiply ``EI`` and
+``GJ`` (numbers: they separate bending from torsion stiffness, as the seed's claim that bending
+drives the optimal elasticity needs; default 1).
 """
 
 from __future__ import annotations
@@ -62,8 +65,8 @@ def section_properties(wing: Wing, structure: Structure) -> SectionProperties:
     offset = (wing.mass_axis - wing.pitch_axis) * chord
     polar = mass * (chord**2 + thickness**2) / 12.0 + mass * offset**2
     return SectionProperties(
-        bending_inertia=second_moment,
-        torsion_constant_per_e=torsion_constant * shear_per_e,
+        bending_inertia=second_moment * structure.bending_stiffness_scale,
+        torsion_constant_per_e=torsion_constant * shear_per_e * structure.torsion_stiffness_scale,
         mass_per_length=mass,
         polar_inertia_per_length=polar,
         mass_axis_offset=offset,

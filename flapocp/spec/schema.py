@@ -192,6 +192,12 @@ class Structure(_Section):
     poisson_ratio: float = _real(0.3, "[0, 0.5)", 0.0, 0.5, unit="", doc=(
         "Poisson's ratio nu (shear modulus G = E / (2 (1 + nu)))."))
     damping_ratio: float = _real(0.02, "[0, 1)", 0.0, 1.0, unit="", doc="Modal damping ratio zeta.")
+    bending_stiffness_scale: float = _real(1.0, "(0, 1000]", 0.0, 1000.0, unit="", doc=(
+        "Factor on the section's bending stiffness EI (a number, not a decision variable: the "
+        "coupled modes' damping is computed from the numeric matrices). With "
+        "torsion_stiffness_scale it varies bending and torsion stiffness separately."))
+    torsion_stiffness_scale: float = _real(1.0, "(0, 1000]", 0.0, 1000.0, unit="", doc=(
+        "Factor on the section's torsional stiffness GJ (a number, see bending_stiffness_scale)."))
 
 
 @dataclass(frozen=True)

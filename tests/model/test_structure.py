@@ -81,3 +81,18 @@ def test_classical_damping_gives_ratio_in_every_coupled_mode() -> None:
     eigenvalues = np.linalg.eigvals(system)
     ratios = -eigenvalues.real / np.abs(eigenvalues)
     np.testing.assert_allclose(ratios, 0.05, rtol=1e-8)
+
+
+@pytest.mark.parametrize("key, scaled, kept", [
+    ("structure.bending_stiffness_scale", "bending_hz", "torsion_hz"),
+    ("structure.torsion_stiffness_scale", "torsion_hz", "bending_hz"),
+])
+def test_stiffness_scales_separate_bending_from_torsion(key: str, scaled: str, kept: str) -> None:
+    """A factor 4 on EI (GJ) doubles every uncoupled bending (torsion) frequency, leaves the other
+    family and the mass alone, and moves the coupled frequencies."""
+    base = modal_summary(load_problem("bird_scale_flexible"))
+    four = modal_summary(load_problem("bird_scale_flexible", [f"{key}=4"]))
+    np.testing.assert_allclose(four[scaled], 2 * np.array(base[scaled]), rtol=1e-12)
+    np.testing.assert_allclose(four[kept], base[kept], rtol=1e-12)
+    assert four["section"]["mass_per_length"] == base["section"]["mass_per_length"]
+    assert not np.allclose(four["coupled_hz"], base["coupled_hz"])

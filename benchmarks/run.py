@@ -34,7 +34,7 @@ import numpy as np
 
 from flapocp.api import OCP, solve
 from flapocp.model.fourier import limit_margins
-from flapocp.ocp.nlp import angle_limits
+from flapocp.ocp.metric_rows import angle_limits
 from flapocp.model.dynamics import PARAMETER_NAMES
 from flapocp.ocp.orbit import OrbitEvaluator
 from flapocp.plots import plt, save_figure

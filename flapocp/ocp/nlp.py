@@ -27,7 +27,6 @@ stays: it affects IPOPT's path, not the optimum.
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 
 import casadi as ca
@@ -36,22 +35,21 @@ import numpy as np
 from flapocp.model.dynamics import PARAMETER_NAMES, QUADRATURE_NAMES, WingModel
 from flapocp.ocp.collocation import Transcription, transcribe
 from flapocp.ocp.derivatives import assembled_derivatives
-from flapocp.ocp.interval_rows import angle_limit_rows, mapped_rows, orbit_interval_rows, point_rows
+from flapocp.ocp.interval_rows import orbit_interval_rows
 from flapocp.ocp.layout import DecisionParameter, VectorLayout, decision_parameters, quadrature_scale
-from flapocp.ocp.metrics import orbit_metrics, trim_rows
+from flapocp.ocp.metric_rows import (
+    BoundedRows,
+    ConstraintRows,
+    add_metric_rows,
+    add_pointwise_rows,
+    bound_interval,
+    constraint_label,
+    objective_expression,
+    pointwise_labels,
+)
+from flapocp.ocp.metrics import orbit_metrics
 from flapocp.ocp.stability_constraint import SpectralRadiusRows, spectral_radius_rows, stability_derivatives
-from flapocp.spec import METRIC_UNITS, Bound, Problem
-
-@dataclass(frozen=True)
-class BoundedRows:
-    """Rows of ``g`` whose bounds come from one metric constraint of the problem file."""
-
-    metric: str
-    #: first row in ``g`` and number of rows (1 for a cycle average, N d for pointwise rows)
-    start: int
-    count: int
-    #: rows are ``metric / reference``
-    reference: float
+from flapocp.spec import Bound, Problem
 
 
 @dataclass
@@ -179,14 +177,14 @@ class PeriodicNLP:
         constraints = dict(problem.constraints)
         for rows in self.bounded_rows:
             bound = constraints.get(rows.metric, Bound())
-            lower, upper = _bound_interval(bound)
+            lower, upper = bound_interval(bound)
             span = slice(rows.start, rows.start + rows.count)
             if rows.count == 1:
                 lbg[span], ubg[span] = lower / rows.reference, upper / rows.reference
                 labels[rows.start] = constraint_label(rows.metric, bound)
             else:  # pointwise |sigma| <= s
                 lbg[span], ubg[span] = -upper / rows.reference, upper / rows.reference
-                labels[span] = _pointwise_labels(rows.metric, upper, self.transcription)
+                labels[span] = pointwise_labels(rows.metric, upper, self.transcription)
         return replace(
             self, problem=problem, decisions=tuple(decisions), lbv=lbv, ubv=ubv, lbg=lbg, ubg=ubg,
             constraint_labels=labels,
@@ -250,98 +248,46 @@ def build_nlp(
     v = ca.vertcat(transcription.w, ca.vec(u))
     scale = metric_scale or {}
     sign, objective_reference = 1.0, 1.0
-    rows = [transcription.residuals]
-    lbg = [np.zeros(transcription.residuals.numel())]
-    ubg = [np.zeros(transcription.residuals.numel())]
-    labels = residual_labels(model, transcription)
-    families = [(orbit_interval_rows(transcription, decisions), transcription.residuals)]
-    bounded: list[BoundedRows] = []
-    for metric, quantity in peak_quantities(problem, model).items():
-        # maxima over the collocation grid (ocp.interval_rows): the metric, and the pointwise
-        # rows of a {max: x} constraint on it right after the collocation blocks
-        reference = _reference(scale, metric)
-        blocks = point_rows(model.outputs, transcription, decisions, lambda out, q=quantity, r=reference: q(out) / r, metric)
-        values = mapped_rows(blocks, v, p_nlp)
-        metrics[metric] = ca.mmax(ca.fabs(values)) * reference
-        limit = dict(problem.constraints).get(metric) if free else None
-        if limit is not None:
-            bounded.append(BoundedRows(metric, len(labels), values.numel(), reference))
-            rows.append(values)
-            lbg.append(np.full(values.numel(), -limit.max / reference))
-            ubg.append(np.full(values.numel(), limit.max / reference))
-            labels += _pointwise_labels(metric, limit.max, transcription)
-            families.append((blocks, values))
-    limits = angle_limits(problem) if free else {}
-    if limits:
-        # free kinematics: |phi|, theta and the rates bounded at every collocation point
-        limit_blocks, lower, upper, limit_labels = angle_limit_rows(model.outputs, transcription, decisions, limits)
-        limit_rows = mapped_rows(limit_blocks, v, p_nlp)
-        rows.append(limit_rows)
-        lbg.append(lower)
-        ubg.append(upper)
-        labels += limit_labels
-        families.append((limit_blocks, limit_rows))
+    rows = ConstraintRows()
+    zeros = np.zeros(transcription.residuals.numel())
+    rows.add(transcription.residuals, zeros, zeros, residual_labels(model, transcription),
+             family=orbit_interval_rows(transcription, decisions))
+    add_pointwise_rows(rows, metrics, problem, model, transcription, decisions, v, p_nlp, scale, free)
     if free and problem.objective is not None:
-        sign = problem.objective.sign
-        metric = problem.objective.metric
-        objective_reference = _reference(scale, metric)
-        objective = sign * metrics[metric] / objective_reference
+        objective, sign, objective_reference = objective_expression(problem, metrics, scale)
     else:
         objective = ca.MX(0)
-    chain_start = len(labels)
+    chain_start = rows.count
     if copies > 1:
         chain = ca.vec(u[:, 1:] - u[:, :-1])
-        rows.append(chain)
-        lbg.append(np.zeros(chain.numel()))
-        ubg.append(np.zeros(chain.numel()))
-        labels += [f"copy of {d.path}, interval {k + 2}" for k in range(copies - 1) for d in decisions]
+        rows.add(chain, np.zeros(chain.numel()), np.zeros(chain.numel()),
+                 [f"copy of {d.path}, interval {k + 2}" for k in range(copies - 1) for d in decisions])
     with_stability, stability = stability, None
     if free:
-        for metric, bound in problem.constraints:
-            if metric in POINTWISE_METRICS:
-                continue  # pointwise rows above
-            if metric == "spectral_radius":
-                if not with_stability:
-                    continue
-                stability = spectral_radius_rows(
-                    model.ode, transcription, p_intervals, period, bound.max, similarity, model.state_names, modes,
-                    leading=leading,
-                )
-                continue
-            ref = _reference(scale, metric)
-            lower, upper = _bound_interval(bound)
-            rows.append(metrics[metric] / ref)
-            lbg.append(np.array([lower / ref]))
-            ubg.append(np.array([upper / ref]))
-            bounded.append(BoundedRows(metric, len(labels), 1, ref))
-            labels.append(constraint_label(metric, bound))
-        if problem.trim:
-            # trimmed level flight: the weight and the body's drag shared by the two wings
-            lift_residual, thrust_residual, trim_labels = trim_rows(metrics, p_expr, problem.flight)
-            for residual, metric, label in zip((lift_residual, thrust_residual), ("mean_lift", "net_thrust"), trim_labels):
-                ref = _reference(scale, metric)
-                rows.append(residual / ref)
-                lbg.append(np.zeros(1))
-                ubg.append(np.zeros(1))
-                labels.append(label)
+        bound = dict(problem.constraints).get("spectral_radius")
+        if bound is not None and with_stability:
+            stability = spectral_radius_rows(
+                model.ode, transcription, p_intervals, period, bound.max, similarity, model.state_names, modes,
+                leading=leading,
+            )
+        add_metric_rows(rows, metrics, problem, p_expr, scale)
     n_w = transcription.layout.size
     lbv = np.concatenate([np.full(n_w, -np.inf), np.tile([d.lower / d.scale for d in decisions], copies)])
     ubv = np.concatenate([np.full(n_w, np.inf), np.tile([d.upper / d.scale for d in decisions], copies)])
     # the collocation blocks' derivatives from one interval's SX derivatives (ocp.derivatives)
-    derivatives = assembled_derivatives(families, v, p_nlp, ca.vertcat(*rows[len(families):]), objective)
+    other = ca.vertcat(*rows.expressions[len(rows.families):])
+    derivatives = assembled_derivatives(rows.families, v, p_nlp, other, objective)
     variational_count = 0
     if stability is not None:
         # appended last: v = [w; u_0..u_{N-1}; variational unknowns], g = [...; rows]
         derivatives = stability_derivatives(
-            model, transcription, decisions, stability, v, ca.vertcat(*rows), p_nlp, derivatives
+            model, transcription, decisions, stability, v, ca.vertcat(*rows.expressions), p_nlp, derivatives
         )
         v = ca.vertcat(v, stability.unknowns)
         variational_count = stability.unknowns.numel()
-        rows.append(stability.rows)
-        lbg.append(stability.lower)
-        ubg.append(stability.upper)
-        labels += stability.labels
+        rows.add(stability.rows, stability.lower, stability.upper, stability.labels)
         lbv, ubv = np.concatenate([lbv, stability.lower_unknowns]), np.concatenate([ubv, stability.upper_unknowns])
+    lbg, ubg = rows.bounds()
     names = tuple(metrics)
     metric_function = ca.Function(
         "metrics", [v, p_nlp], [metrics[name] for name in names], ["v", "p"], list(names)
@@ -355,96 +301,21 @@ def build_nlp(
         v=v,
         p_nlp=p_nlp,
         objective=objective,
-        constraints=ca.vertcat(*rows),
-        lbg=np.concatenate(lbg),
-        ubg=np.concatenate(ubg),
+        constraints=ca.vertcat(*rows.expressions),
+        lbg=lbg,
+        ubg=ubg,
         lbv=lbv,
         ubv=ubv,
-        constraint_labels=labels,
+        constraint_labels=rows.labels,
         metric_function=metric_function,
         metric_names=names,
         stability_rows=stability,
         derivatives=derivatives,
-        bounded_rows=tuple(bounded),
+        bounded_rows=tuple(rows.bounded),
         objective_sign=sign,
         objective_reference=objective_reference,
         chain_start=chain_start,
     )
-
-
-#: Metrics that are maxima over the collocation grid: a {max} constraint on one is pointwise rows.
-POINTWISE_METRICS = ("peak_root_stress", "peak_tip_deflection", "peak_tip_twist")
-
-
-def peak_quantities(problem: Problem, model: WingModel) -> dict[str, Callable[[dict[str, ca.SX]], ca.SX]]:
-    """The grid-maximum metrics of ``problem``'s wing: name -> its quantity at one collocation
-    point from the model's named outputs.
-
-    ``peak_root_stress``: face bending stress 6 M_phi / (c t^2) of the root section (flapping
-    wings); ``peak_tip_deflection`` / ``peak_tip_twist``: the elastic tip deflection w(b, t) (m)
-    and tip twist (rad) of a flexible wing.
-    """
-    if model.plunge_shape != "flap":
-        return {}
-    section_modulus = problem.wing.chord * problem.wing.thickness**2 / 6.0
-    out: dict[str, Callable[[dict[str, ca.SX]], ca.SX]] = {
-        "peak_root_stress": lambda values: values["root_loads"][0] / section_modulus,
-    }
-    if model.matrices.bending_modes:
-        out["peak_tip_deflection"] = lambda values: values["tip_deflection"][0]
-    if model.matrices.torsion_modes:
-        out["peak_tip_twist"] = lambda values: values["tip_twist"][0]
-    return out
-
-
-def angle_limits(problem: Problem) -> dict[str, tuple[float, float]]:
-    """``kinematics.limits`` of free kinematics as ``(lower, upper)`` per bounded quantity."""
-    kin = problem.kinematics
-    if kin.type != "free":
-        return {}
-    limits = kin.limits
-    out = {"flap_angle": (-limits.flap_angle, limits.flap_angle), "pitch_angle": tuple(limits.pitch_angle)}
-    for key in ("flap_rate", "pitch_rate"):
-        value = getattr(limits, key)
-        if value is not None:
-            out[key] = (-value, value)
-    return out
-
-
-def _pointwise_labels(metric: str, limit: float, transcription: Transcription) -> list[str]:
-    """Labels of the N d pointwise rows of ``metric <= limit``."""
-    n = transcription.layout.intervals
-    return [
-        f"{metric} <= {limit:g} {METRIC_UNITS.get(metric, '')} at tau = {(k + point) / n:.4f}".replace("  ", " ")
-        for k in range(n) for point in transcription.scheme.points
-    ]
-
-
-def _reference(scale: dict[str, float], metric: str) -> float:
-    value = abs(scale.get(metric, 1.0))
-    return value if value > 1e-8 else 1.0
-
-
-def _bound_interval(bound: Bound) -> tuple[float, float]:
-    if bound.equal is not None:
-        return bound.equal, bound.equal
-    lower = -np.inf if bound.min is None else bound.min
-    upper = np.inf if bound.max is None else bound.max
-    return lower, upper
-
-
-def constraint_label(metric: str, bound: Bound) -> str:
-    """``"mean_lift >= 0.5 N"`` and the like (``"mean_lift (unbounded)"`` without a bound)."""
-    unit = METRIC_UNITS.get(metric, "")
-    unit = f" {unit}" if unit else ""
-    if bound.equal is not None:
-        return f"{metric} = {bound.equal:g}{unit}"
-    parts = []
-    if bound.min is not None:
-        parts.append(f"{metric} >= {bound.min:g}{unit}")
-    if bound.max is not None:
-        parts.append(f"{metric} <= {bound.max:g}{unit}")
-    return " and ".join(parts) or f"{metric} (unbounded)"
 
 
 def residual_labels(model: WingModel, transcription: Transcription) -> list[str]:

@@ -25,7 +25,8 @@ from flapocp.ocp.floquet import floquet_summary, monodromy_from_collocation, mon
 from flapocp.ocp.ipopt import IpoptOutcome
 from flapocp.ocp.layout import quadrature_scale
 from flapocp.ocp.metrics import POWER_QUADRATURE
-from flapocp.ocp.nlp import PeriodicNLP, angle_limits, constraint_label
+from flapocp.ocp.metric_rows import angle_limits, constraint_label
+from flapocp.ocp.nlp import PeriodicNLP
 from flapocp.results import Solution, error_summary
 from flapocp.spec import METRIC_UNITS, Problem
 from flapocp.stdio import stdout_to_stderr

@@ -15,6 +15,7 @@ collocation equations are divided by ``state_scale`` so their residuals are O(1)
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import casadi as ca
 import numpy as np
@@ -36,8 +37,11 @@ class CollocationScheme:
     quadrature: np.ndarray
 
 
+@lru_cache(maxsize=None)
 def collocation_scheme(degree: int, scheme: str) -> CollocationScheme:
-    """Lagrange-basis coefficients for ``degree`` points of ``scheme``."""
+    """Lagrange-basis coefficients for ``degree`` points of ``scheme`` (computed once per pair:
+    the numpy polynomial algebra cost ~9 ms a call, paid by every NLP build; the arrays are
+    read-only because the cached scheme is shared)."""
     points = np.array(ca.collocation_points(degree, scheme))
     nodes = np.concatenate([[0.0], points])
     derivative = np.zeros((degree + 1, degree + 1))
@@ -59,7 +63,10 @@ def collocation_scheme(degree: int, scheme: str) -> CollocationScheme:
                 basis *= np.poly1d([1.0, -points[s]]) / (points[j] - points[s])
         integral = np.polyint(basis)
         quadrature[j] = integral(1.0) - integral(0.0)
-    return CollocationScheme(points, derivative[:, 1:], continuity, quadrature)
+    arrays = (points, np.ascontiguousarray(derivative[:, 1:]), continuity, quadrature)
+    for array in arrays:
+        array.setflags(write=False)
+    return CollocationScheme(*arrays)
 
 
 @dataclass(frozen=True)

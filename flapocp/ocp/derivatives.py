@@ -57,7 +57,7 @@ def interval_inputs(blocks: IntervalRows, v: ca.MX) -> ca.MX:
     return ca.reshape(padded[flat], local, blocks.intervals)
 
 
-def _placement(
+def placement(
     local: ca.Sparsity, blocks: IntervalRows, shape: tuple[int, int], row_of, col_of
 ) -> tuple[ca.Sparsity, ca.DM]:
     """Global sparsity and the 0/1 matrix from the mapped local nonzeros to its nonzeros.
@@ -79,14 +79,15 @@ def _placement(
     return pattern, gather
 
 
-def _place(values: ca.MX, pattern: ca.Sparsity, gather: ca.DM) -> ca.MX:
+def place(values: ca.MX, pattern: ca.Sparsity, gather: ca.DM) -> ca.MX:
     """The MX matrix of ``pattern`` whose nonzeros are ``gather @ nonzeros(values)``."""
     if pattern.nnz() == 0:
         return ca.MX(pattern)
-    return ca.MX(pattern, ca.mtimes(gather, values.nz[:]))
+    # vec: the nonzeros of a one-row block come as a row
+    return ca.MX(pattern, ca.mtimes(gather, ca.vec(values.nz[:])))
 
 
-def _family_derivatives(blocks: IntervalRows, n_v: int) -> tuple[ca.Function, ca.Function, tuple, tuple]:
+def family_derivatives(blocks: IntervalRows, n_v: int) -> tuple[ca.Function, ca.Function, tuple, tuple]:
     """One family's interval Jacobian and Hessian Functions and their global placements."""
     z = ca.SX.sym("z", blocks.function.size1_in(0))
     p_sx = ca.SX.sym("p", blocks.function.size1_in(1))
@@ -100,10 +101,10 @@ def _family_derivatives(blocks: IntervalRows, n_v: int) -> tuple[ca.Function, ca
     rows_per = blocks.rows_per_interval
     count = blocks.intervals * rows_per
     index = np.array([[-1 if i is None else i for i in cols] for cols in blocks.index], dtype=int)
-    jac_placement = _placement(
+    jac_placement = placement(
         jac_local.sparsity(), blocks, (count, n_v), lambda k, i: k * rows_per + i, lambda k, j: index[k][j]
     )
-    hess_placement = _placement(
+    hess_placement = placement(
         hess_local.sparsity(), blocks, (n_v, n_v), lambda k, i: index[k][i], lambda k, j: index[k][j]
     )
     return jac_fn, hess_fn, jac_placement, hess_placement
@@ -137,14 +138,14 @@ def assembled_derivatives(
     jac_parts, hess = [], ca.MX(n_v, n_v)
     first = 0
     for (blocks, _), count in zip(families, counts):
-        jac_fn, hess_fn, (jac_pattern, jac_gather), (hess_pattern, hess_gather) = _family_derivatives(blocks, n_v)
+        jac_fn, hess_fn, (jac_pattern, jac_gather), (hess_pattern, hess_gather) = family_derivatives(blocks, n_v)
         local_in = interval_inputs(blocks, x)
         p_all = ca.repmat(p, 1, blocks.intervals)
         constants = ca.DM(blocks.constants)
-        jac_parts.append(_place(jac_fn.map(blocks.intervals)(local_in, p_all, constants), jac_pattern, jac_gather))
+        jac_parts.append(place(jac_fn.map(blocks.intervals)(local_in, p_all, constants), jac_pattern, jac_gather))
         lam_blocks = ca.reshape(lam_g[first : first + count], blocks.rows_per_interval, blocks.intervals)
         hess_all = hess_fn.map(blocks.intervals)(local_in, p_all, constants, lam_blocks)
-        hess = hess + _place(hess_all, hess_pattern, hess_gather)
+        hess = hess + place(hess_all, hess_pattern, hess_gather)
         first += count
     jac = ca.vertcat(*jac_parts, ca.jacobian(g_other_x, x))
     lagrangian_other = lam_f * f_x + ca.dot(lam_g[first:], g_other_x)

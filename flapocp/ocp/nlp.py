@@ -91,6 +91,15 @@ class PeriodicNLP:
     chain_start: int = 0
     #: IPOPT Functions by option set (``ocp.ipopt.solver_for``), shared by rebound copies
     solver_cache: dict = field(default_factory=dict, repr=False)
+    #: ``(v, p) -> cycle averages`` when they are not quadrature states in ``v`` (the explicit
+    #: NLP of a wing without states, ``ocp.explicit``); None: they are ``Z_N``
+    average_function: ca.Function | None = field(default=None, repr=False)
+
+    def cycle_averages(self, v_value: np.ndarray, p_value: np.ndarray) -> np.ndarray:
+        """The cycle averages of the quadrature integrands (unscaled) at a point."""
+        if self.average_function is not None:
+            return np.array(self.average_function(v_value, p_value)).ravel()
+        return self.transcription.cycle_averages(self.layout.orbit_part(v_value))
 
     def constraint_prices(self, lam_g: np.ndarray) -> dict[str, float]:
         """d(objective metric)/d(bound) of every bounded cycle-average constraint, from IPOPT's

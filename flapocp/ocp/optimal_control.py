@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 from flapocp.model.dynamics import build_model
+from flapocp.ocp.explicit import build_explicit_nlp, explicit_applies
 from flapocp.ocp.ipopt import run_ipopt
 from flapocp.ocp.nlp import PeriodicNLP, build_nlp
 from flapocp.ocp.orbit import metric_scale, orbit_state_scale, solve_orbit
@@ -76,6 +77,10 @@ class OCP:
     problem
         The validated problem; ``values`` and ``bounds`` of :meth:`solve` are applied to it
         afresh on every call (they do not accumulate).
+    explicit
+        Solve a wing without states (rigid, quasi-steady) on its explicit cycle averages
+        (``ocp.explicit``, the default); False: on the collocation NLP whatever the model (tests
+        and benchmarks compare the two).
 
     Attributes
     ----------
@@ -84,8 +89,9 @@ class OCP:
         graph). The spectral-radius rounds' extra NLPs are counted in ``spectral_builds``.
     """
 
-    def __init__(self, problem: Problem) -> None:
+    def __init__(self, problem: Problem, explicit: bool = True) -> None:
         self.problem = problem
+        self.explicit = explicit
         self.builds = 0
         self.spectral_builds = 0
         self._build(problem)
@@ -161,6 +167,10 @@ class OCP:
         orbit_nlp = self._orbit_nlp.rebound(problem)
         parameters = self.model.parameter_values(problem)
         guess = None
+        if self._nlp is None and self.explicit and explicit_applies(self.model, self._built):
+            # no states (rigid wing, quasi-steady strips): the NLP on the explicit cycle averages,
+            # scaled by its own metrics at the guess (ocp.explicit)
+            self._nlp = build_explicit_nlp(self._built, self.model, parameters)
         if self._nlp is None:
             # the first build is scaled by the orbit at the guess (state amplitudes, metrics)
             guess = solve_orbit(orbit_nlp, parameters)
@@ -176,6 +186,8 @@ class OCP:
             v0 = np.array(warm["v"], dtype=float)
             if len(warm.get("lam_g", [])) == nlp.lbg.size:
                 lam_g0, lam_x0 = np.array(warm["lam_g"], dtype=float), np.array(warm["lam_x"], dtype=float)
+        elif not nlp.layout.orbit.size:
+            v0 = nlp.initial_v(np.zeros(0))  # no orbit unknowns (ocp.explicit): the guesses alone
         else:
             # the orbit at the guess starts IPOPT on the dynamics
             guess = guess or solve_orbit(orbit_nlp, parameters)
@@ -189,7 +201,8 @@ class OCP:
             nlp, outcome, built = spectral_rounds(nlp, outcome, parameters, limit, self._references_of(nlp), self._built)
             self.spectral_builds += built
         optimum = nlp.full_parameters(outcome.v, parameters)
-        check = solve_orbit(orbit_nlp, optimum, nlp.layout.orbit_part(outcome.v))
+        w_optimum = nlp.layout.orbit_part(outcome.v)  # empty for the explicit averages: from zero
+        check = solve_orbit(orbit_nlp, optimum, w_optimum if w_optimum.size else None)
         return verified_solution(nlp, outcome, parameters, check.outcome, time.perf_counter() - start, orbit_nlp)
 
     @staticmethod
@@ -204,7 +217,9 @@ class OCP:
 class OCPCache:
     """One built :class:`OCP` per graph: what a worker keeps across the solves of a study."""
 
-    def __init__(self) -> None:
+    def __init__(self, explicit: bool = True) -> None:
+        #: passed to every OCP (``OCP(problem, explicit)``)
+        self.explicit = explicit
         self._ocps: dict[str, OCP] = {}
 
     def for_problem(self, problem: Problem) -> OCP:
@@ -212,7 +227,7 @@ class OCPCache:
         for ocp in self._ocps.values():
             if ocp.reusable_for(problem):
                 return ocp
-        ocp = OCP(problem)
+        ocp = OCP(problem, self.explicit)
         self._ocps[structure_signature(problem)] = ocp
         return ocp
 

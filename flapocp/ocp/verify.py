@@ -122,7 +122,7 @@ def verified_solution(
     amplitude = float(np.max(np.abs(x_colloc))) if x_colloc.size else 0.0
     sim = resimulate(nlp, x_start[0] if x_start.size else np.zeros(0), p_full, amplitude)
     verification = {"periodicity_defect": sim.periodicity_defect}
-    averages = transcription.cycle_averages(w)
+    averages = nlp.cycle_averages(outcome.v, p_value)
     # the averages that enter the metrics: lift, thrust, drag and this power model's power
     used = [0, 1, 2, QUADRATURE_NAMES.index(POWER_QUADRATURE[problem.power_model])]
     floor = 1e-6 * quadrature_scale(problem)[used]

@@ -113,13 +113,14 @@ def test_the_kinematics_block_replays_through_evaluate(rigid_free: flapocp.Solut
         assert replay.metrics[name] == pytest.approx(rigid_free.metrics[name], rel=REPLAY_TOLERANCE, abs=1e-9), name
 
 
-@pytest.mark.parametrize("shift", [0.03, 0.5])
+@pytest.mark.parametrize("shift", [0.01, 0.05])
 def test_a_time_shifted_guess_reaches_the_same_optimum(rigid_free: flapocp.Solution, shift: float) -> None:
     # The optimum shifted by `shift` periods as the guess of every coefficient but the anchor
     # (flap.cos k = 1, fixed at 0), the first harmonic then re-started from the one-harmonic
-    # optimum as a user's solve does. Measured: shifts 0.01-0.05 and 0.5 return to this optimum
-    # (eta 0.8224557); shifts 0.1 and 0.25 end in another local optimum (eta 0.82056), which is
-    # what solver.starts is for.
+    # optimum as a user's solve does. Measured on the explicit-averages NLP (ocp.explicit):
+    # shifts 0.01-0.05 return to this optimum (eta 0.8224557); shifts 0.1 and 0.4 end in another
+    # local optimum (eta 0.82056), 0.25 and 0.5 in others (0.81886, 0.82012; on the collocation
+    # NLP 0.5 returned), which is what solver.starts is for.
     guesses = {}
     for angle in ("flap", "pitch"):
         for k in range(1, 6):

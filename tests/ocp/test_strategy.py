@@ -3,7 +3,8 @@
 import pytest
 
 import flapocp
-from flapocp.ocp.optimal_control import OCP
+from flapocp.ocp import strategy
+from flapocp.ocp.optimal_control import OCP, OCPCache
 from flapocp.ocp.strategy import latin_hypercube
 from flapocp.spec import load_problem
 
@@ -19,7 +20,8 @@ UNDER_RESOLVED = 1e-3
 NO_REFINE = ["discretization.refinement_check=false"]
 # From this start the rigid problem converges to the no-pitching stationary point (eta = 0.7297,
 # thetaA -> 0) while the feathering optimum (psi = 3 pi / 2, thetaA = 0.6) has eta = 0.8116.
-WORSE_START = ["kinematics.phase.guess=0.3", "kinematics.pitch_amplitude.guess=0.3"]
+# (Measured on the explicit-averages NLP, ocp.explicit; from phase 0.3 it now finds 0.8116.)
+WORSE_START = ["kinematics.phase.guess=0.0", "kinematics.pitch_amplitude.guess=0.3"]
 
 
 def test_latin_hypercube_fills_every_stratum() -> None:
@@ -89,7 +91,10 @@ def test_flagship_multistart_is_grid_independent() -> None:
 
 
 # A perturbed instance (flapocp.studies.robustness, seed 7, index 86) on which IPOPT reports local
-# infeasibility from the problem's own guess, although the problem is feasible.
+# infeasibility from the problem's own guess on the collocation NLP, although the problem is
+# feasible. The explicit-averages NLP of this stateless wing (the default, ocp.explicit) solves it
+# from the guess (as every rigid instance of seed 7), so the fallbacks are exercised on the
+# collocation NLP (OCP / OCPCache with explicit=False).
 HARD_INSTANCE = [
     "wing.semi_span=0.425638", "wing.chord=0.134456", "aero.airspeed=7.01377",
     "kinematics.frequency={min: 1.7135, max: 6.44244, guess: 4}",
@@ -101,10 +106,12 @@ HARD_INSTANCE = [
 
 
 def test_a_failed_solve_is_rescued_and_the_path_recorded() -> None:
-    first = OCP(load_problem("bird_scale_max_efficiency", HARD_INSTANCE)).solve()
+    first = OCP(load_problem("bird_scale_max_efficiency", HARD_INSTANCE), explicit=False).solve()
     assert not first.success
+    assert OCP(load_problem("bird_scale_max_efficiency", HARD_INSTANCE)).solve().success
     messages: list[str] = []
-    rescued = flapocp.solve(flapocp.load("bird_scale_max_efficiency", HARD_INSTANCE), workers=1, report=messages.append)
+    rescued = strategy.solve(flapocp.load("bird_scale_max_efficiency", HARD_INSTANCE), workers=1,
+                             ocps=OCPCache(explicit=False), report=messages.append)
     assert rescued.success
     assert rescued.solver["fallback"] == "continuation from the unconstrained problem"
     # every attempt is announced as it starts and recorded

@@ -1,0 +1,47 @@
+"""The UVLM's one error of its own, :class:`UvlmUnavailable`, and the lazy PteraSoftware import.
+
+PteraSoftware is an optional dependency (``pip install 'flapocp[uvlm]'``): it pulls in numba,
+VTK, PyVista and MuJoCo (about 1.3 GB), which flapocp's optimiser never needs. So it is imported
+only when a UVLM run starts, through :func:`require_pterasoftware`.
+"""
+
+from __future__ import annotations
+
+from types import ModuleType
+
+from flapocp.spec import ProblemError
+
+__all__ = ["UvlmUnavailable", "require_pterasoftware", "INSTALL_HINT"]
+
+#: The whole message of :class:`UvlmUnavailable` (one line).
+INSTALL_HINT = "the UVLM needs PteraSoftware: pip install 'flapocp[uvlm]'"
+
+
+class UvlmUnavailable(ProblemError):
+    """PteraSoftware is not installed.
+
+    A :class:`~flapocp.spec.ProblemError`, so that whatever reports bad input as one line
+    (the CLI prints ``error: ...`` and exits 2) reports this as well; ``str()`` is
+    :data:`INSTALL_HINT` alone, with no file or key path.
+    """
+
+    def __init__(self) -> None:
+        super().__init__("flapocp.uvlm", "pterasoftware", INSTALL_HINT)
+
+    def __str__(self) -> str:
+        return INSTALL_HINT
+
+
+def require_pterasoftware() -> ModuleType:
+    """The ``pterasoftware`` module.
+
+    Raises
+    ------
+    UvlmUnavailable
+        It cannot be imported.
+    """
+    try:
+        import pterasoftware
+    except ImportError:
+        raise UvlmUnavailable() from None
+    return pterasoftware

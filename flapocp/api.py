@@ -12,9 +12,9 @@ from typing import Any
 
 from flapocp.executors import default_workers
 from flapocp.ocp import strategy
-from flapocp.ocp.optimal_control import OCP
+from flapocp.ocp.optimal_control import OCP, OCPCache
 from flapocp.results import Solution
-from flapocp.spec import Problem, ProblemError, load_problem
+from flapocp.spec import PYTHON_SOURCE, Problem, ProblemError, load_problem
 
 __all__ = ["load", "evaluate", "solve", "OCP", "Problem", "ProblemError", "Solution"]
 
@@ -41,6 +41,9 @@ def solve(
     dask_address: str | None = None,
     warm_start: Solution | Mapping[str, Any] | None = None,
     report: Callable[[str], None] | None = None,
+    *,
+    warm_start_source: str = PYTHON_SOURCE,
+    checked: Callable[[], None] | None = None,
 ) -> Solution:
     """Optimise ``problem`` exactly as ``flapocp solve`` does.
 
@@ -48,11 +51,31 @@ def solve(
     ``workers`` processes run them (default: the usable cores); a failed single solve is retried
     by continuation and then from starts; the optimum is re-solved at 2N
     (``verification.refinement_change``) unless ``discretization.refinement_check`` is off.
-    ``report`` (e.g. ``print``) is told each phase as it starts.
+    ``warm_start`` (a Solution or a solution.json's ``warm_start`` block) starts IPOPT there; it
+    must fit the problem (the same decision variables, grid and model) and a single start.
+    ``report`` (e.g. ``print``) is told each phase as it starts; ``checked`` is called once the
+    arguments are checked, before any solve (the CLI prints its start line then).
+
+    Raises
+    ------
+    ProblemError
+        ``starts`` or ``workers`` below 1, or a warm start that does not fit (why, naming
+        ``warm_start_source``, its file), before any solve.
     """
     if starts is not None and starts < 1:
         raise ProblemError("--starts", str(starts), "must be >= 1")
     count = default_workers() if workers is None else workers
     if count < 1:
         raise ProblemError("--workers", str(count), "must be >= 1")
-    return strategy.solve(problem, starts, count, dask_address, warm_start, report=report)
+    ocps = OCPCache()
+    if warm_start is not None:
+        if (starts or problem.solver.starts) > 1:
+            raise ProblemError(warm_start_source, "--warm-start", "a warm start is one start: not with multi-start",
+                               "--starts 1")
+        why = ocps.for_problem(problem).warm_start_mismatch(problem, warm_start)
+        if why is not None:
+            raise ProblemError(warm_start_source, "--warm-start", f"does not fit {problem.name}: {why}",
+                               "a solution.json of this problem (flapocp solve --out)")
+    if checked is not None:
+        checked()
+    return strategy.solve(problem, starts, count, dask_address, warm_start, ocps=ocps, report=report)

@@ -27,6 +27,7 @@ import numpy as np
 from flapocp.model.dynamics import build_model
 from flapocp.ocp.explicit import build_explicit_nlp, explicit_applies
 from flapocp.ocp.ipopt import run_ipopt
+from flapocp.ocp.layout import VectorLayout
 from flapocp.ocp.nlp import PeriodicNLP, build_nlp
 from flapocp.ocp.orbit import metric_scale, orbit_state_scale, solve_orbit
 from flapocp.ocp.spectral_rounds import spectral_rounds
@@ -61,12 +62,52 @@ def structure_signature(problem: Problem) -> str:
 
 
 def _warm_start_block(warm_start: Solution | Mapping[str, Any] | None) -> Mapping[str, Any] | None:
-    """The ``{"v", "lam_g", "lam_x"}`` block of a Solution or of a solution.json's ``warm_start``."""
+    """The ``{"v", "lam_g", "lam_x", "layout"}`` block of a Solution or of a solution.json's
+    ``warm_start``."""
     if warm_start is None:
         return None
     if isinstance(warm_start, Solution):
         return warm_start.warm_start
     return warm_start
+
+
+def warm_start_layout(nlp: PeriodicNLP, references: Mapping[str, float]) -> dict[str, Any]:
+    """What a warm start's ``v`` means (the ``layout`` of a solution.json's ``warm_start``): the
+    grid, the state and quadrature counts, the decisions in order, the scales that turn ``v``
+    into physical values, the spectral-radius unknowns appended last, and the metric
+    ``references`` the NLP was built with (an NLP built with them and these state scales is the
+    same scaled NLP, so ``v`` and the multipliers carry over as they are)."""
+    layout = nlp.layout
+    return {
+        "intervals": layout.orbit.intervals, "degree": layout.orbit.degree,
+        "states": layout.orbit.state_count, "quadratures": layout.orbit.quad_count,
+        "decisions": [d.path for d in nlp.decisions], "variational": layout.variational_count,
+        "state_scale": np.asarray(nlp.transcription.state_scale, dtype=float).tolist(),
+        "quad_scale": np.asarray(nlp.transcription.quad_scale, dtype=float).tolist(),
+        "decision_scale": [d.scale for d in nlp.decisions],
+        "references": {name: float(value) for name, value in references.items()},
+    }
+
+
+def _warm_scales(warm: Mapping[str, Any] | None, states: int) -> tuple[dict[str, float], np.ndarray] | None:
+    """The metric references and state scales a warm start's NLP was built with, when it
+    records them for a model of ``states`` states; else None."""
+    described = (warm or {}).get("layout")
+    if not isinstance(described, Mapping) or not isinstance(described.get("references"), Mapping):
+        return None
+    state_scale = np.asarray(described.get("state_scale", []), dtype=float)
+    if state_scale.size != states:
+        return None
+    return {str(k): float(v) for k, v in described["references"].items()}, state_scale
+
+
+def _entry_scales(layout: VectorLayout, described: Mapping[str, Any]) -> np.ndarray:
+    """Per entry of ``v`` without its variational part: the physical value of one unit."""
+    orbit = layout.orbit
+    block = np.concatenate([np.tile(np.asarray(described["state_scale"], dtype=float), orbit.degree + 1),
+                            np.asarray(described["quad_scale"], dtype=float)])
+    return np.concatenate([np.tile(block, orbit.intervals),
+                           np.tile(np.asarray(described["decision_scale"], dtype=float), layout.copies)])
 
 
 class OCP:
@@ -104,6 +145,7 @@ class OCP:
         self._orbit_nlp = build_nlp(problem, self.model, free=False)
         # the optimisation NLP needs the guess orbit's scales: built at the first solve
         self._nlp: PeriodicNLP | None = None
+        self._metric_scale: dict[str, float] = {}
 
     def problem_for(self, values: Mapping[str, Any] | None = None, bounds: Mapping[str, Any] | None = None) -> Problem:
         """The base problem with ``values`` (dotted keys, as ``--set``) and constraint ``bounds``.
@@ -166,29 +208,13 @@ class OCP:
         self._prepare(problem)
         orbit_nlp = self._orbit_nlp.rebound(problem)
         parameters = self.model.parameter_values(problem)
-        guess = None
-        if self._nlp is None and self.explicit and explicit_applies(self.model, self._built):
-            # no states (rigid wing, quasi-steady strips): the NLP on the explicit cycle averages,
-            # scaled by its own metrics at the guess (ocp.explicit)
-            self._nlp = build_explicit_nlp(self._built, self.model, parameters)
-        if self._nlp is None:
-            # the first build is scaled by the orbit at the guess (state amplitudes, metrics)
-            guess = solve_orbit(orbit_nlp, parameters)
-            x_colloc = orbit_nlp.transcription.states(guess.w)[1]
-            self._nlp = build_nlp(
-                self._built, self.model, free=True, metric_scale=metric_scale(guess.metrics(), problem),
-                state_scale=orbit_state_scale(x_colloc, self.model.state_scale), stability=False,
-            )
-        nlp = self._nlp.rebound(problem)
         warm = _warm_start_block(warm_start)
-        v0 = lam_g0 = lam_x0 = None
-        if warm and len(warm.get("v", [])) == nlp.layout.size:
-            v0 = np.array(warm["v"], dtype=float)
-            if len(warm.get("lam_g", [])) == nlp.lbg.size:
-                lam_g0, lam_x0 = np.array(warm["lam_g"], dtype=float), np.array(warm["lam_x"], dtype=float)
-        elif not nlp.layout.orbit.size:
+        guess = self._ensure_nlp(problem, orbit_nlp, parameters, warm)
+        nlp = self._nlp.rebound(problem)
+        v0, lam_g0, lam_x0 = _warm_vectors(nlp, warm)
+        if v0 is None and not nlp.layout.orbit.size:
             v0 = nlp.initial_v(np.zeros(0))  # no orbit unknowns (ocp.explicit): the guesses alone
-        else:
+        if v0 is None:
             # the orbit at the guess starts IPOPT on the dynamics
             guess = guess or solve_orbit(orbit_nlp, parameters)
             x_start, x_colloc = orbit_nlp.transcription.states(guess.w)
@@ -203,7 +229,66 @@ class OCP:
         optimum = nlp.full_parameters(outcome.v, parameters)
         w_optimum = nlp.layout.orbit_part(outcome.v)  # empty for the explicit averages: from zero
         check = solve_orbit(orbit_nlp, optimum, w_optimum if w_optimum.size else None)
-        return verified_solution(nlp, outcome, parameters, check.outcome, time.perf_counter() - start, orbit_nlp)
+        solution = verified_solution(nlp, outcome, parameters, check.outcome, time.perf_counter() - start, orbit_nlp)
+        solution.warm_start["layout"] = warm_start_layout(nlp, self._metric_scale)
+        return solution
+
+    def _ensure_nlp(self, problem: Problem, orbit_nlp: PeriodicNLP, parameters: np.ndarray,
+                    warm: Mapping[str, Any] | None) -> Any:
+        """Build the optimisation NLP at the first solve; the guess orbit when one was solved for
+        its scaling (the solve starts from it), else None."""
+        guess = None
+        if self._nlp is None and self.explicit and explicit_applies(self.model, self._built):
+            # no states (rigid wing, quasi-steady strips): the NLP on the explicit cycle averages,
+            # scaled like the warm start's NLP, else by its own metrics at the guess (ocp.explicit)
+            scales = _warm_scales(warm, 0)
+            self._nlp = build_explicit_nlp(self._built, self.model, parameters, references=scales[0] if scales else None)
+            self._metric_scale = self._references_of(self._nlp)
+        if self._nlp is None:
+            # the first build is scaled like the warm start's NLP (then v and the multipliers carry
+            # over as they are), else by the orbit at the guess (state amplitudes, metrics)
+            scales = _warm_scales(warm, self.model.state_scale.size)
+            if scales is None:
+                guess = solve_orbit(orbit_nlp, parameters)
+                x_colloc = orbit_nlp.transcription.states(guess.w)[1]
+                scales = metric_scale(guess.metrics(), problem), orbit_state_scale(x_colloc, self.model.state_scale)
+            self._nlp = build_nlp(self._built, self.model, free=True, metric_scale=scales[0], state_scale=scales[1],
+                                  stability=False)
+            self._metric_scale = dict(scales[0])
+        return guess
+
+    def warm_start_mismatch(self, problem: Problem, warm_start: Solution | Mapping[str, Any]) -> str | None:
+        """Why ``warm_start`` cannot start ``problem`` on this OCP (None when it can), before any
+        solve (the optimisation NLP is built here if it was not): no primal values, other
+        decision variables, another grid or model (states), or a ``v`` of another length. A
+        block without ``layout`` (an older solution.json) is checked by its length only."""
+        warm = _warm_start_block(warm_start) or {}
+        v = warm.get("v")
+        if not isinstance(v, (list, tuple, np.ndarray)) or not len(v):
+            return "has no primal values (warm_start.v)"
+        self._prepare(problem)
+        self._ensure_nlp(problem, self._orbit_nlp.rebound(problem), self.model.parameter_values(problem), warm)
+        nlp = self._nlp.rebound(problem)
+        orbit, decisions = nlp.layout.orbit, [d.path for d in nlp.decisions]
+        described = warm.get("layout")
+        if isinstance(described, Mapping):
+            if list(described.get("decisions", [])) != decisions:
+                return (f"its decision variables ({', '.join(described.get('decisions', [])) or 'none'}) are not "
+                        f"this problem's ({', '.join(decisions) or 'none'})")
+            grid = (described.get("intervals"), described.get("degree"))
+            if orbit.size and grid != (orbit.intervals, orbit.degree):  # (no orbit unknowns: v = u on any grid)
+                return (f"it was solved on {grid[0]} intervals of degree {grid[1]}, this problem has "
+                        f"{orbit.intervals} of degree {orbit.degree} (discretization.intervals, .degree)")
+            if (described.get("states"), described.get("quadratures")) != (orbit.state_count, orbit.quad_count):
+                return (f"its model has {described.get('states')} states and {described.get('quadratures')} "
+                        f"averages, this problem's {orbit.state_count} and {orbit.quad_count} (another structure, "
+                        "number of modes or aerodynamic model)")
+        extra = len(v) - nlp.layout.size
+        spectral = isinstance(described, Mapping) and extra == described.get("variational") and extra > 0
+        if extra and not spectral:
+            return (f"its v has {len(v)} entries, this problem's NLP {nlp.layout.size} (another grid, model or set "
+                    "of decision variables)")
+        return None
 
     @staticmethod
     def _references_of(nlp: PeriodicNLP) -> dict[str, float]:
@@ -212,6 +297,41 @@ class OCP:
         if nlp.problem.objective is not None:
             references[nlp.problem.objective.metric] = nlp.objective_reference
         return references
+
+
+def _warm_vectors(
+    nlp: PeriodicNLP, warm: Mapping[str, Any] | None,
+) -> tuple[np.ndarray | None, np.ndarray | None, np.ndarray | None]:
+    """``(v0, lam_g0, lam_x0)`` of a warm start for ``nlp`` (Nones: start cold).
+
+    The spectral-radius unknowns, appended last (``layout.variational``), are dropped: the NLP
+    starts without their rows (``spectral_rounds``). When the block's scales differ from
+    ``nlp``'s (another guess or bounds built the scaled NLP) ``v`` is rescaled to the same
+    physical point and the multipliers, in other units, are not used. A ``v`` that fits
+    neither way is not used (a neighbour of another graph in a sweep).
+    """
+    if not warm or not len(warm.get("v", [])):
+        return None, None, None
+    v = np.array(warm["v"], dtype=float)
+    described = warm.get("layout") if isinstance(warm.get("layout"), Mapping) else None
+    size, duals, stripped = nlp.layout.size, True, False
+    if described is not None and described.get("variational") and len(v) == size + described["variational"]:
+        v, stripped = v[:size], True
+    if len(v) != size:
+        return None, None, None
+    if described is not None and "state_scale" in described:
+        mine = warm_start_layout(nlp, {})
+        if any(len(described[key]) != len(mine[key]) for key in ("state_scale", "quad_scale", "decision_scale")):
+            return None, None, None
+        old, new = _entry_scales(nlp.layout, described), _entry_scales(nlp.layout, mine)
+        if not np.array_equal(old, new):
+            v, duals = v * old / new, False
+    lam_g, lam_x = warm.get("lam_g", []), warm.get("lam_x", [])
+    rows_fit = len(lam_g) > nlp.lbg.size if stripped else len(lam_g) == nlp.lbg.size
+    if duals and rows_fit and len(lam_x) == len(warm["v"]):
+        # the spectral-radius rows come last in g as their unknowns do in v
+        return v, np.array(lam_g[:nlp.lbg.size], dtype=float), np.array(lam_x[:size], dtype=float)
+    return v, None, None
 
 
 class OCPCache:

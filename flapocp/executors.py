@@ -10,10 +10,12 @@ from __future__ import annotations
 
 import contextlib
 import math
+import multiprocessing
 import os
+import queue
 import signal
 from collections.abc import Callable, Iterator, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -123,40 +125,88 @@ def split_chunks(items: Sequence[Any], count: int) -> list[list[Any]]:
     return chunks
 
 
+#: Where :func:`report_item` sends an item: the ``on_item`` of :func:`run_chunks` in this
+#: process, a queue's ``put`` in a pool worker, None when nobody listens.
+_item_sink: list[Callable[[dict], None] | None] = [None]
+#: How often the parent looks for finished items while pool workers run (s).
+ITEM_POLL_S = 0.1
+
+
+def report_item(item: dict) -> None:
+    """Tell the caller of :func:`run_chunks` that one item of a chunk finished (a study point,
+    as a small dict of plain values), before the whole chunk is done: directly when the chunk
+    runs in this process, through a queue from a pool worker. Nothing happens on dask or when
+    the caller passed no ``on_item``."""
+    sink = _item_sink[0]
+    if sink is not None:
+        sink(item)
+
+
 def run_chunks(
     function: Callable[[Chunk], list[dict]],
     chunks: Sequence[Chunk],
     workers: int = 1,
     dask_address: str | None = None,
     local: Callable[[Chunk], list[dict]] | None = None,
+    on_item: Callable[[dict], None] | None = None,
 ) -> Iterator[tuple[int, list[dict]]]:
     """Yield ``(chunk index, rows)`` as chunks finish: serially, in processes or on dask.
 
     ``local`` replaces ``function`` when the chunks run in this process (it may hold state the
-    processes cannot share, such as the caller's built OCPs).
+    processes cannot share, such as the caller's built OCPs). ``on_item`` is called in this
+    process with what the chunk function passes to :func:`report_item`, as each item finishes
+    (serially and in the pool; not on dask, where only whole chunks come back). An item may
+    arrive after its chunk's rows: callers that need each once de-duplicate.
     """
     if dask_address is not None:
         yield from _run_dask(function, chunks, dask_address)
         return
     if workers <= 1 or len(chunks) <= 1:
-        for index, chunk in enumerate(chunks):
-            yield index, (local or function)(chunk)
+        previous, _item_sink[0] = _item_sink[0], on_item
+        try:
+            for index, chunk in enumerate(chunks):
+                yield index, (local or function)(chunk)
+        finally:
+            _item_sink[0] = previous
         return
+    items = multiprocessing.get_context().Queue() if on_item is not None else None
     # the workers ignore Ctrl-C (SIGINT reaches the whole process group): the parent gets the
     # KeyboardInterrupt and stops them, so no worker prints a traceback or finishes its chunk
-    pool = ProcessPoolExecutor(max_workers=workers, initializer=_ignore_sigint)
+    pool = ProcessPoolExecutor(max_workers=workers, initializer=_init_worker, initargs=(items,))
     try:
         futures = {pool.submit(function, chunk): index for index, chunk in enumerate(chunks)}
-        for future in as_completed(futures):
-            yield futures[future], future.result()
+        pending: set[Future] = set(futures)
+        while pending:
+            done, pending = wait(pending, timeout=ITEM_POLL_S, return_when=FIRST_COMPLETED)
+            _drain(items, on_item)
+            for future in done:
+                yield futures[future], future.result()
     except BaseException:  # KeyboardInterrupt, a failed chunk, or the consumer closing the generator
         _stop(pool)
         raise
+    finally:
+        if items is not None:
+            items.close()
+            items.cancel_join_thread()
     pool.shutdown(wait=True)
 
 
-def _ignore_sigint() -> None:
+def _init_worker(items: "multiprocessing.queues.Queue | None") -> None:
+    """A pool worker: Ctrl-C ignored; :func:`report_item` puts on the parent's queue."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _item_sink[0] = items.put if items is not None else None
+
+
+def _drain(items: "multiprocessing.queues.Queue | None", on_item: Callable[[dict], None] | None) -> None:
+    """Pass every item waiting in ``items`` to ``on_item``."""
+    if items is None or on_item is None:
+        return
+    while True:
+        try:
+            item = items.get_nowait()
+        except queue.Empty:
+            return
+        on_item(item)
 
 
 def _stop(pool: ProcessPoolExecutor) -> None:

@@ -1,18 +1,20 @@
-"""Figures from result data (no CasADi): one flapping cycle, sweeps.
+"""Figures from result data (no CasADi): one flapping cycle, sweeps, Pareto fronts.
 
 Matplotlib runs with the non-interactive Agg backend; every figure is saved atomically.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (backend first)
 
-from flapocp.results import atomic_path  # noqa: E402
+from flapocp.results import atomic_path, with_unit  # noqa: E402
 from flapocp.spec import METRIC_UNITS  # noqa: E402
 
 
@@ -28,45 +30,53 @@ def save_figure(figure: "plt.Figure", path: Path) -> None:
 
 def plot_cycle(
     columns: dict[str, list[float]], title: str, path: Path, reference: dict[str, list[float]] | None = None,
-    reference_label: str = "",
+    reference_label: str = "", elastic: bool | None = None,
 ) -> None:
     """Root angles, tip deflection and twist, lift, thrust and power over one cycle.
 
     ``reference`` (columns of another solution, e.g. the best harmonic kinematics) is drawn
-    dashed beside the root motion, forces and power.
+    dashed beside the root motion, forces and power. ``elastic`` says whether the wing bends
+    and twists (a flexible wing); a rigid wing's figure has no elastic panel. None: a wing
+    whose tip deflection and twist are zero throughout is taken as rigid.
     """
     tau = columns["tau"]
-    figure, axes = plt.subplots(2, 2, figsize=(10, 7), sharex=True)
+    if elastic is None:
+        elastic = any(value != 0 for name in ("tip_deflection", "tip_twist") for value in columns.get(name, ()))
+    if elastic:
+        figure, grid = plt.subplots(2, 2, figsize=(10, 7), sharex=True)
+        motion, tip, forces, power = grid.flat
+        bottom = list(grid[1])
+    else:
+        figure, grid = plt.subplots(1, 3, figsize=(14, 4.2), sharex=True)
+        motion, forces, power = grid.flat
+        tip, bottom = None, list(grid)
     plunge = "heave" if "heave" in columns else "flap_angle"
-    ax = axes[0, 0]
-    ax.plot(tau, columns[plunge], label="heave (m)" if plunge == "heave" else "flap angle φ (rad)")
-    ax.plot(tau, columns["pitch_angle_root"], label="root pitch θ (rad)")
+    motion.plot(tau, columns[plunge], label="heave (m)" if plunge == "heave" else "flap angle φ (rad)")
+    motion.plot(tau, columns["pitch_angle_root"], label="root pitch θ (rad)")
     if reference:
-        ax.plot(reference["tau"], reference[plunge], "--", color="C0", label=f"{'h' if plunge == 'heave' else 'φ'}, {reference_label}")
-        ax.plot(reference["tau"], reference["pitch_angle_root"], "--", color="C1", label=f"θ, {reference_label}")
-        axes[1, 0].plot(reference["tau"], reference["thrust"], "--", color="C1", label=f"thrust, {reference_label}")
-        axes[1, 1].plot(reference["tau"], reference["power"], "--", color="C0", label=f"power, {reference_label}")
-    ax.set_title("root motion")
-    ax.set_ylabel("heave [m], pitch [rad]" if plunge == "heave" else "angle [rad]")
-    ax = axes[0, 1]
-    ax.plot(tau, columns["tip_deflection"], label="tip deflection w (m)")
-    ax.plot(tau, columns["tip_twist"], label="tip twist ϑ (rad)")
-    ax.set_title("elastic tip motion")
-    ax.set_ylabel("w [m], ϑ [rad]")
-    ax = axes[1, 0]
-    ax.plot(tau, columns["lift"], label="lift (N)")
-    ax.plot(tau, columns["thrust"], label="thrust (N)")
-    ax.plot(tau, columns["drag"], label="drag (N)")
-    ax.set_title("forces (one wing)")
-    ax.set_ylabel("force [N]")
-    ax = axes[1, 1]
-    ax.plot(tau, columns["power"], label="input power (W)")
-    ax.set_title("root input power")
-    ax.set_ylabel("power [W]")
-    for ax in axes.flat:
+        motion.plot(reference["tau"], reference[plunge], "--", color="C0", label=f"{'h' if plunge == 'heave' else 'φ'}, {reference_label}")
+        motion.plot(reference["tau"], reference["pitch_angle_root"], "--", color="C1", label=f"θ, {reference_label}")
+        forces.plot(reference["tau"], reference["thrust"], "--", color="C1", label=f"thrust, {reference_label}")
+        power.plot(reference["tau"], reference["power"], "--", color="C0", label=f"power, {reference_label}")
+    motion.set_title("root motion")
+    motion.set_ylabel("heave [m], pitch [rad]" if plunge == "heave" else "angle [rad]")
+    if tip is not None:
+        tip.plot(tau, columns["tip_deflection"], label="tip deflection w (m)")
+        tip.plot(tau, columns["tip_twist"], label="tip twist ϑ (rad)")
+        tip.set_title("elastic tip motion")
+        tip.set_ylabel("w [m], ϑ [rad]")
+    forces.plot(tau, columns["lift"], label="lift (N)")
+    forces.plot(tau, columns["thrust"], label="thrust (N)")
+    forces.plot(tau, columns["drag"], label="drag (N)")
+    forces.set_title("forces (one wing)")
+    forces.set_ylabel("force [N]")
+    power.plot(tau, columns["power"], label="input power (W)")
+    power.set_title("root input power")
+    power.set_ylabel("power [W]")
+    for ax in figure.axes:
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
-    for ax in axes[1]:
+    for ax in bottom:
         ax.set_xlabel("τ = f t [-]")
     figure.suptitle(title)
     figure.tight_layout()
@@ -96,59 +106,157 @@ def _column(columns: dict[str, list], name: str, default: list | None = None) ->
 
 def metric_label(name: str) -> str:
     """An axis or legend label with the metric's unit: ``mean_lift [N]``, ``efficiency [-]``."""
-    unit = METRIC_UNITS.get(name)
-    return name if unit is None else f"{name} [{unit or '-'}]"
+    return with_unit(name, METRIC_UNITS.get(name))
 
 
-def plot_sweep(columns: dict[str, list], parameter: str, title: str, path: Path, xlabel: str | None = None) -> None:
-    """Forces, power, efficiency and spectral radius along a sweep (failed points left out).
+def _unit(header: str) -> str | None:
+    """The unit in a header ``"name [unit]"`` (``""`` for ``[-]``), None without one."""
+    if not header.endswith("]") or " [" not in header:
+        return None
+    unit = header.rsplit(" [", 1)[1][:-1]
+    return "" if unit == "-" else unit
+
+
+#: Decision variables drawn one panel each up to this many; more share one panel, each as its
+#: position in its box (0 = min, 1 = max).
+VARIABLE_PANELS = 6
+VARIABLE_PREFIX = "variables."
+
+
+def _variables(columns: dict[str, list]) -> list[tuple[str, str | None, list]]:
+    """``(path, unit, values)`` of every ``variables.PATH`` column, in column order."""
+    return [(_plain(header)[len(VARIABLE_PREFIX):], _unit(header), values)
+            for header, values in columns.items() if header.startswith(VARIABLE_PREFIX)]
+
+
+def _variable_cells(count: int) -> int:
+    """Panels the decision variables take: one each, or one shared (more than VARIABLE_PANELS)."""
+    return 0 if count == 0 else count if count <= VARIABLE_PANELS else 1
+
+
+def _draw_variables(
+    axes: list, x: list[float], variables: list[tuple[str, str | None, list]], ok: list[bool],
+    bounds: Mapping[str, tuple[float, float]] | None, xlabel: str, style: Mapping[str, Any] | None = None,
+) -> None:
+    """The decision variables against ``x`` (failed points left out), into ``axes``; ``style``
+    (matplotlib keywords) defaults to a line with dots."""
+    style = dict(style or {"marker": "."})
+
+    def values_of(raw: list) -> list[float]:
+        return [v if good else float("nan") for v, good in zip(_numbers(raw), ok)]
+
+    if len(axes) == len(variables):
+        for ax, (path, unit, raw) in zip(axes, variables):
+            ax.plot(x, values_of(raw), color="C2", **style)
+            if bounds and path in bounds:
+                for level in bounds[path]:
+                    ax.axhline(level, color="grey", lw=0.8, ls=":")
+            ax.set_title(path, fontsize=9)
+            ax.set_ylabel(with_unit(path.rsplit(".", 1)[-1], unit))
+    else:
+        ax = axes[0]
+        for path, _, raw in variables:
+            low, high = (bounds or {}).get(path, (float("nan"), float("nan")))
+            span = high - low if high > low else float("nan")
+            ax.plot(x, [(v - low) / span for v in values_of(raw)], label=path, **{"lw": 0.8, **style})
+        ax.set_title("decision variables in their boxes")
+        ax.set_ylabel("(value - min) / (max - min) [-]")
+        ax.legend(fontsize=6, ncol=3)
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+        ax.set_xlabel(xlabel)
+
+
+def _positions(values: list) -> tuple[list[float], list[str] | None]:
+    """x positions of swept values: the numbers, or 0, 1, ... with the words as tick labels."""
+    try:
+        return _numbers(values), None
+    except (TypeError, ValueError):
+        return [float(i) for i in range(len(values))], [str(v) for v in values]
+
+
+def plot_sweep(
+    columns: dict[str, list], parameter: str, title: str, path: Path, xlabel: str | None = None,
+    bounds: Mapping[str, tuple[float, float]] | None = None,
+) -> None:
+    """Forces, power, efficiency and spectral radius along a sweep, and the optimal decision
+    variables (failed points left out).
 
     ``columns`` are the sweep's columns, with or without units in the headers; ``xlabel``
-    (default ``parameter``) labels the swept key, with its unit.
+    (default ``parameter``) labels the swept key, with its unit. Values that are words
+    (``aero.model``) are evenly spaced categories. ``bounds`` (path -> (min, max)) draws each
+    variable's box.
     """
-    x = _numbers(_column(columns, "value"))
+    x, ticks = _positions(_column(columns, "value"))
     ok = [bool(flag) and flag != "False" for flag in _column(columns, "success", [True] * len(x))]
+    variables = _variables(columns)
+    cells = _variable_cells(len(variables))
+    rows = 2 + (cells + 1) // 2
+    figure, grid = plt.subplots(rows, 2, figsize=(10, 3.5 * rows), sharex=True, squeeze=False)
+    # words are categories: points without lines between them
+    style: dict[str, Any] = {"marker": "o", "ls": "none"} if ticks else {"marker": "."}
 
     def series(name: str) -> list[float]:
         values = _numbers(_column(columns, name, [None] * len(x)))
         return [v if good else float("nan") for v, good in zip(values, ok)]
 
-    figure, axes = plt.subplots(2, 2, figsize=(10, 7), sharex=True)
     for name in ("mean_lift", "mean_thrust", "mean_drag", "net_thrust"):
-        axes[0, 0].plot(x, series(name), marker=".", label=name)
-    axes[0, 0].set_title("forces (one wing)")
-    axes[0, 0].set_ylabel(f"force [{METRIC_UNITS['mean_lift']}]")
-    axes[0, 1].plot(x, series("mean_power"), marker=".", label="mean_power")
-    axes[0, 1].set_title("input power")
-    axes[0, 1].set_ylabel(metric_label("mean_power"))
-    axes[1, 0].plot(x, series("efficiency"), marker=".", label="efficiency")
-    axes[1, 0].set_title("propulsive efficiency")
-    axes[1, 0].set_ylabel(metric_label("efficiency"))
-    axes[1, 1].plot(x, series("spectral_radius"), marker=".", label="spectral radius")
-    axes[1, 1].axhline(1.0, color="k", lw=0.8, ls="--", label="stability limit")
-    axes[1, 1].set_title("Floquet spectral radius")
-    axes[1, 1].set_ylabel(metric_label("spectral_radius"))
-    for ax in axes.flat:
+        grid[0, 0].plot(x, series(name), **style, label=name)
+    grid[0, 0].set_title("forces (one wing)")
+    grid[0, 0].set_ylabel(f"force [{METRIC_UNITS['mean_lift']}]")
+    grid[0, 1].plot(x, series("mean_power"), **style, label="mean_power")
+    grid[0, 1].set_title("input power")
+    grid[0, 1].set_ylabel(metric_label("mean_power"))
+    grid[1, 0].plot(x, series("efficiency"), **style, label="efficiency")
+    grid[1, 0].set_title("propulsive efficiency")
+    grid[1, 0].set_ylabel(metric_label("efficiency"))
+    grid[1, 1].plot(x, series("spectral_radius"), **style, label="spectral radius")
+    grid[1, 1].axhline(1.0, color="k", lw=0.8, ls="--", label="stability limit")
+    grid[1, 1].set_title("Floquet spectral radius")
+    grid[1, 1].set_ylabel(metric_label("spectral_radius"))
+    for ax in grid[:2].flat:
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
-    for ax in axes[1]:
-        ax.set_xlabel(xlabel or parameter)
+    cell_axes = list(grid[2:].flat)
+    for ax in cell_axes[cells:]:
+        ax.remove()
+    _draw_variables(cell_axes[:cells], x, variables, ok, bounds, xlabel or parameter, style)
+    shown = [ax for ax in grid.flat if ax.figure is not None and ax in figure.axes]
+    for column in range(2):
+        lowest = [ax for ax in grid[:, column] if ax in shown][-1]
+        for ax in grid[:, column]:
+            if ax in shown:
+                ax.set_xlabel(xlabel or parameter if ax is lowest else "")
+        lowest.xaxis.set_tick_params(labelbottom=True)
+    if ticks:
+        for ax in figure.axes:
+            ax.set_xticks(x)
+            ax.set_xticklabels(ticks)
     figure.suptitle(title)
     figure.tight_layout()
     save_figure(figure, path)
 
 
-def plot_front(columns: dict[str, list], first: str, second: str, title: str, path: Path) -> None:
-    """The front M2 against M1: optimal points, dominated and failed ones, the knee.
+def plot_front(
+    columns: dict[str, list], first: str, second: str, title: str, path: Path,
+    bounds: Mapping[str, tuple[float, float]] | None = None,
+) -> None:
+    """The front M2 against M1 (optimal points, dominated and failed ones, the knee) and,
+    beside it, every decision variable along the front against M2.
 
     ``columns`` are the front's columns, with or without units in the headers; the axes are
-    labelled with the metrics' units.
+    labelled with the metrics' units. ``bounds`` (path -> (min, max)) draws each variable's box.
     """
     m1, m2 = _numbers(_column(columns, first)), _numbers(_column(columns, second))
     success = [flag is True or flag == "True" for flag in _column(columns, "success")]
     dominated = [flag is True or flag == "True" for flag in _column(columns, "dominated")]
     knee = [flag is True or flag == "True" for flag in _column(columns, "knee")]
-    figure, ax = plt.subplots(figsize=(7, 5))
+    variables = _variables(columns)
+    cells = _variable_cells(len(variables))
+    side = (cells + 1) // 2
+    figure = plt.figure(figsize=(7 + 3.6 * side, 6))
+    shape = (2, 2 + side)
+    ax = plt.subplot2grid(shape, (0, 0), rowspan=2, colspan=2, fig=figure)
     good = [(a, b) for a, b, s, d in zip(m1, m2, success, dominated) if s and not d]
     if good:
         ax.plot(*zip(*good), "o-", label="Pareto-optimal points")
@@ -166,5 +274,10 @@ def plot_front(columns: dict[str, list], first: str, second: str, title: str, pa
     ax.grid(True, alpha=0.3)
     ax.legend()
     ax.set_title(title)
+    if cells == 1 and len(variables) > 1:
+        variable_axes = [plt.subplot2grid(shape, (0, 2), rowspan=2, fig=figure)]
+    else:
+        variable_axes = [plt.subplot2grid(shape, (i % 2, 2 + i // 2), fig=figure) for i in range(cells)]
+    _draw_variables(variable_axes, m2, variables, success, bounds, metric_label(second))
     figure.tight_layout()
     save_figure(figure, path)

@@ -19,6 +19,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Iterator
 
+import yaml
+
 
 @dataclass
 class Solution:
@@ -133,6 +135,12 @@ def atomic_write_text(path: Path, text: str) -> None:
         temp.write_text(text, encoding="utf-8", newline="")
 
 
+def with_unit(name: str, unit: str | None) -> str:
+    """A header or axis label with its unit: ``name [unit]``, ``name [-]`` when dimensionless
+    (``unit == ""``), ``name`` alone when it has none (``unit is None``)."""
+    return name if unit is None else f"{name} [{unit or '-'}]"
+
+
 def csv_text(columns: dict[str, list[float]]) -> str:
     """Columns of equal length as CSV text with a header row."""
     names = list(columns)
@@ -144,17 +152,44 @@ def csv_text(columns: dict[str, list[float]]) -> str:
     return buffer.getvalue()
 
 
-def write_solution(solution: Solution, out_dir: Path) -> list[Path]:
-    """``solution.json`` and ``trajectories.csv`` in ``out_dir``; returns the paths."""
+#: The physical-time column of trajectories.csv, written right after ``tau``.
+TIME_COLUMN = "t [s]"
+
+
+def write_solution(solution: Solution, out_dir: Path, frequency: float | None = None) -> list[Path]:
+    """``solution.json`` and ``trajectories.csv`` in ``out_dir``; returns the paths.
+
+    With the flapping ``frequency`` (Hz), trajectories.csv has the physical time
+    ``t [s] = tau / f`` beside ``tau``.
+    """
     out_dir = Path(out_dir)
     json_path = out_dir / "solution.json"
     atomic_write_text(json_path, json.dumps(solution.to_json(include_warm_start=True), indent=2) + "\n")
     paths = [json_path]
     if solution.trajectories:
         csv_path = out_dir / "trajectories.csv"
-        atomic_write_text(csv_path, csv_text(solution.trajectories))
+        atomic_write_text(csv_path, csv_text(with_time(solution.trajectories, frequency)))
         paths.append(csv_path)
     return paths
+
+
+def with_time(columns: dict[str, list[float]], frequency: float | None) -> dict[str, list[float]]:
+    """``columns`` with :data:`TIME_COLUMN` (``tau / frequency``) right after ``tau``; unchanged
+    without a positive frequency or a ``tau`` column."""
+    if not frequency or frequency <= 0 or "tau" not in columns:
+        return columns
+    out: dict[str, list[float]] = {}
+    for name, values in columns.items():
+        out[name] = values
+        if name == "tau":
+            out[TIME_COLUMN] = [float(tau) / frequency for tau in values]
+    return out
+
+
+def problem_yaml_text(data: dict[str, Any], comment: str = "") -> str:
+    """A problem mapping (``Problem.to_dict()``) as a problem file, ``comment`` on top."""
+    head = "".join(f"# {line}\n" for line in comment.splitlines())
+    return head + yaml.safe_dump(data, sort_keys=False, allow_unicode=True)
 
 
 def read_solution(path: Path) -> dict[str, Any]:

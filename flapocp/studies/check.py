@@ -3,6 +3,9 @@
 A problem with an objective is solved; one without is evaluated. The reference is
 ``results/<name>/solution.json`` (written by ``flapocp check --update``, deliberately), compared
 with :func:`flapocp.results.compare_solutions` under :class:`flapocp.results.Tolerances`.
+The references are a source checkout's ``results/``, found beside its ``problems/`` (where the
+named problems come from), whatever the working directory (:func:`default_references`); they do
+not ship in the wheel (``--update`` rewrites them, which an installed package must not do).
 """
 
 from __future__ import annotations
@@ -14,7 +17,10 @@ from pathlib import Path
 from flapocp.api import OCP
 from flapocp.ocp import strategy
 from flapocp.results import Comparison, Solution, Tolerances, atomic_write_text, compare_solutions, read_solution
-from flapocp.spec import load_problem, problem_names
+from flapocp.spec import load_problem, problem_names, problems_dir
+
+#: The folder of the references, beside the named problems' ``problems/``.
+REFERENCES_FOLDER = "results"
 
 
 @dataclass(frozen=True)
@@ -33,6 +39,13 @@ class CheckRow:
     def passed(self) -> bool:
         """Compared and within tolerance."""
         return self.comparison is not None and self.comparison.passed
+
+
+def default_references() -> Path | None:
+    """``results/`` beside the named problems' folder (``problems/`` of the source checkout the
+    package runs from), None when there is none (an installed wheel ships ``problems/`` only)."""
+    folder = problems_dir().resolve().parent / REFERENCES_FOLDER
+    return folder if folder.is_dir() else None
 
 
 def reference_path(references: Path, name: str) -> Path:

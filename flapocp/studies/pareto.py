@@ -1,24 +1,46 @@
 """Pareto fronts by the epsilon-constraint method (``flapocp pareto``).
 
-For objectives (M1, M2): the two single-objective optima span the range of M2; then M1 is
-optimised subject to ``M2 >= eps`` (``<=`` for a minimised M2) for N values of eps across that
-range, each point warm-started from its neighbour (the sweep machinery, with the key
-``constraints.M2.min`` or ``.max``). The problem's own constraint on M2, if any, is replaced
-by the eps constraint; its other constraints stay. Each point reports the trade-off price
-``dM1/dM2`` from the eps constraint's multiplier; points dominated by another point, and
-failed points, are flagged; the knee is the point farthest from the chord between the ends
-in coordinates normalised to [0, 1].
+For objectives (M1, M2): the two single-objective optima (the *anchors*, solved as
+``flapocp solve`` solves, with its fallbacks but without the 2N check) span the range of M2; then
+M1 is optimised subject to ``M2 >= eps`` (``<=`` for a minimised M2) for N values of eps across
+that range (the key ``constraints.M2.min`` or ``.max``). The problem's own constraint on M2, if
+any, is replaced by the eps constraint; its other constraints stay.
+
+How the points are reached, so that the front reaches both ends:
+
+1. **Continuation.** Each worker takes a contiguous run of eps values. Its first point starts
+   from the variables interpolated between the anchors at that eps, each later one from its
+   solved neighbour's variables (a fresh periodic orbit there, IPOPT started cold: a primal-dual
+   warm start across a step of eps ended at ``max_iter`` on a pigeon-sized flexible wing where
+   this took 20 iterations). A point at an anchor's eps starts from that anchor: at the far end
+   the eps constraint admits only the anchor's M2, and a start from the neighbour wandered
+   (``max_iter`` there too).
+2. **Repair.** Every failed point is retried, from the far end inwards: first from the nearest
+   solved point on the far side (or the second anchor), then from the nearest solved point on
+   the near side with ``RETRY_ITERATIONS`` times IPOPT's ``max_iter``. The row's ``retry``
+   column says what was tried and how it ended; a point that still fails stays a row with its
+   IPOPT status and never stops the front.
+
+Each point reports the trade-off price ``dM1/dM2`` from the eps constraint's multiplier;
+points dominated by another point, and failed points, are flagged; the knee is the point
+farthest from the chord between the ends in coordinates normalised to [0, 1]. Each row keeps
+its Solution (``_solution``) and the problem it solved, with the guesses moved to its optimum
+(``_problem``), so that the command line can write every point.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
+from flapocp.executors import report_item, run_chunks, split_chunks
+from flapocp.ocp import strategy
 from flapocp.ocp.optimal_control import OCPCache
+from flapocp.results import Solution
 from flapocp.spec import OBJECTIVE_METRICS, Objective, Problem, ProblemError, override_problem
-from flapocp.studies.sweep import sweep
+from flapocp.studies.sweep import point_row, public
 
 #: The sense an objective has when ``--objectives`` does not say ``max:`` or ``min:``.
 DEFAULT_SENSE = {
@@ -27,6 +49,10 @@ DEFAULT_SENSE = {
 }
 #: Relative margin for "another point is at least as good".
 DOMINANCE_TOLERANCE = 1e-7
+#: A repaired point's second retry runs IPOPT with this many times the problem's max_iter.
+RETRY_ITERATIONS = 4
+#: IPOPT's own default of max_iter (``ocp.ipopt.DEFAULT_IPOPT_OPTIONS``), when the file sets none.
+DEFAULT_MAX_ITER = 500
 
 
 def parse_objectives(text: str) -> tuple[Objective, Objective]:
@@ -50,6 +76,58 @@ def parse_objectives(text: str) -> tuple[Objective, Objective]:
     return objectives[0], objectives[1]
 
 
+@dataclass(frozen=True)
+class FrontChunk:
+    """A contiguous run of front points for one worker (picklable)."""
+
+    problem: Problem
+    key: str
+    values: tuple[float, ...]
+    first_index: int
+    #: per point: the variables it starts from when it has no solved neighbour in the chunk
+    #: (the anchors interpolated at its eps)
+    starts: tuple[tuple[tuple[str, float], ...], ...]
+    #: points on the whole front (the last one starts from the second anchor)
+    points: int = 0
+
+
+def run_front_chunk(chunk: FrontChunk, ocps: OCPCache | None = None) -> list[dict]:
+    """Solve the chunk's points in order, each from its given start or its solved neighbour's
+    variables (else the given start)."""
+    ocps = ocps or OCPCache()
+    rows, neighbour = [], None
+    for offset, (value, start) in enumerate(zip(chunk.values, chunk.starts)):
+        index = chunk.first_index + offset
+        at_anchor = index in (0, chunk.points - 1)
+        begin = dict(start) if neighbour is None or offset == 0 or at_anchor else neighbour
+        row = solve_point(chunk.problem, chunk.key, value, index, ocps, begin)
+        solution = row["_solution"]
+        if solution is not None and solution.success:
+            neighbour = dict(solution.variables)
+        report_item(public(row))
+        rows.append(row)
+    return rows
+
+
+def solve_point(
+    problem: Problem, key: str, value: float, index: int, ocps: OCPCache, start: dict[str, float] | None = None,
+    overrides: dict | None = None,
+) -> dict:
+    """One front point from the variables ``start``: its row, with the Solution
+    (``_solution``) and the problem with its guesses at the optimum (``_problem``)."""
+    base = strategy.with_guesses(problem, start) if start else problem
+    row, solution = point_row(base, key, value, index, ocps, None, overrides)
+    row["_solution"] = solution
+    try:
+        point = override_problem(problem, {key: value, **(overrides or {})})
+    except ProblemError:
+        point = None  # the row says why
+    if point is not None and solution is not None and solution.success:
+        point = strategy.with_guesses(point, solution.variables)
+    row["_problem"] = point
+    return row
+
+
 def front(
     problem: Problem,
     first: Objective,
@@ -58,41 +136,101 @@ def front(
     workers: int = 1,
     dask_address: str | None = None,
     on_rows: Callable[[list[dict]], None] | None = None,
+    report: Callable[[str], None] | None = None,
 ) -> list[dict]:
-    """The front's rows (eps order), with ``eps``, ``price``, ``dominated`` and ``knee``.
+    """The front's rows (eps order), with ``eps``, ``price``, ``dominated``, ``knee`` and ``retry``.
 
-    The first anchor is the eps problem with its eps bound dropped, so it and (in process) every
-    point run on one built OCP; the second anchor, another objective, builds its own.
+    ``on_rows`` sees each point's row once, as it finishes (its first attempt); ``report`` is
+    told each phase (the anchors, each retry and how it ended). Raises RuntimeError when an
+    anchor cannot be solved (the front has no range then).
     """
+    say = report or (lambda message: None)
     bound = "min" if second.sense == "maximize" else "max"
+    key = f"constraints.{second.metric}.{bound}"
     base = override_problem(problem, {f"constraints.{second.metric}": None})
     eps_problem = override_problem(base, {f"objective.{first.sense}": first.metric,
                                           f"constraints.{second.metric}": {bound: 0.0}})
     ocps = OCPCache()
-    unbounded = override_problem(eps_problem, {f"constraints.{second.metric}": None})
-    anchor_first = ocps.for_problem(eps_problem).solve_problem(unbounded)
-    second_problem = override_problem(base, {f"objective.{second.sense}": second.metric})
-    anchor_second = ocps.for_problem(second_problem).solve_problem(second_problem)
-    for anchor in (anchor_first, anchor_second):
+    ocps.for_problem(eps_problem)  # the first anchor and the in-process points share this build
+    anchors = []
+    for number, (objective, anchor_problem) in enumerate((
+            (first, override_problem(eps_problem, {f"constraints.{second.metric}": None})),
+            (second, override_problem(base, {f"objective.{second.sense}": second.metric}))), start=1):
+        say(f"anchor {number}/2: {objective.sense} {objective.metric}")
+        anchor = strategy.solve(anchor_problem, starts=1, workers=workers, dask_address=dask_address, ocps=ocps,
+                                refine=False, report=say)
         if not anchor.success:
-            raise RuntimeError(f"an anchor of the front did not solve: {anchor.status} ({anchor.solver['return_status']})")
-    low, high = anchor_first.metrics[second.metric], anchor_second.metrics[second.metric]
+            raise RuntimeError(f"an anchor of the front did not solve: {objective.sense} {objective.metric}: "
+                               f"{anchor.status} ({anchor.solver['return_status']})")
+        anchors.append(anchor)
+    low, high = (anchor.metrics[second.metric] for anchor in anchors)
     values = np.linspace(low, high, points).tolist()
-    rows = sweep(eps_problem, f"constraints.{second.metric}.{bound}", values, workers, dask_address, on_rows, ocps)
+    starts = _starts(values, anchors)
+    chunks = [FrontChunk(eps_problem, key, tuple(values[i] for i in part), part[0], tuple(starts[i] for i in part),
+                         points) for part in split_chunks(list(range(points)), workers)]
+    rows: list[dict] = []
+    seen: set[int] = set()
+
+    def tell(finished: list[dict]) -> None:
+        new = [public(row) for row in finished if row["index"] not in seen]
+        seen.update(row["index"] for row in new)
+        if new and on_rows is not None:
+            on_rows(new)
+
+    for _, chunk_rows in run_chunks(run_front_chunk, chunks, workers, dask_address,
+                                    local=lambda c: run_front_chunk(c, ocps), on_item=lambda row: tell([row])):
+        rows.extend(chunk_rows)
+        tell(chunk_rows)
+    rows.sort(key=lambda row: row["index"])
+    _repair(rows, eps_problem, key, anchors, ocps, second, say)
     for row in rows:
         row["eps"] = row.pop("value")
-        label = f"{second.metric} >= " if bound == "min" else f"{second.metric} <= "
-        row["price"] = _price(row, label)
+        row["price"] = row.get(f"price.{second.metric}")
+        row.setdefault("retry", "")
     mark_front(rows, first, second)
     return rows
 
 
-def _price(row: dict, label_prefix: str) -> float | None:
-    """dM1/dM2 at the point: the eps constraint's price, if the solve reported it."""
-    for key, value in row.items():
-        if key.startswith("price.") and key[len("price."):].startswith(label_prefix):
-            return value
-    return None
+def _starts(values: Sequence[float], anchors: Sequence[Solution]) -> list[tuple[tuple[str, float], ...]]:
+    """Per point, the variables interpolated between the two anchors at its eps (the anchors'
+    own at the ends)."""
+    low, high = values[0], values[-1]
+    one, two = (anchor.variables for anchor in anchors)
+    starts = []
+    for value in values:
+        t = 0.0 if high == low else (value - low) / (high - low)
+        starts.append(tuple((path, (1 - t) * one[path] + t * two.get(path, one[path])) for path in one))
+    return starts
+
+
+def _repair(rows: list[dict], problem: Problem, key: str, anchors: Sequence[Solution], ocps: OCPCache,
+            second: Objective, say: Callable[[str], None]) -> None:
+    """Retry every failed point, from the far end inwards (module docstring)."""
+    max_iter = int(dict(problem.solver.ipopt).get("max_iter", DEFAULT_MAX_ITER))
+    for i in reversed(range(len(rows))):
+        if rows[i].get("success"):
+            continue
+        far = next((rows[j] for j in range(i + 1, len(rows)) if rows[j].get("success")), None)
+        near = next((rows[j] for j in reversed(range(i)) if rows[j].get("success")), None)
+        tries = [("restart from the other end", _variables(far) if far else anchors[1].variables, None),
+                 (f"{RETRY_ITERATIONS}x iterations from the neighbour", _variables(near) if near else anchors[0].variables,
+                  {"solver.ipopt.max_iter": RETRY_ITERATIONS * max_iter})]
+        notes = [f"first attempt: {rows[i]['status']}"]
+        for label, start, overrides in tries:
+            say(f"retry {second.metric} bound {rows[i]['value']:.6g} ({rows[i]['status']}): {label}")
+            row = solve_point(problem, key, rows[i]["value"], rows[i]["index"], ocps, start, overrides=overrides)
+            notes.append(f"{label}: {row['status']}")
+            say(f"  {row['status']} ({row['wall_time_s']:.2f} s)")
+            if row.get("success") or label == tries[-1][0]:
+                row["retry"] = "; ".join(notes)
+                rows[i] = row
+            if row.get("success"):
+                break
+
+
+def _variables(row: dict) -> dict[str, float]:
+    """The decision variables of a solved row."""
+    return dict(row["_solution"].variables)
 
 
 def mark_front(rows: list[dict], first: Objective, second: Objective) -> None:

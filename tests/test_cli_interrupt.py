@@ -1,6 +1,7 @@
 """Ctrl-C: exit code 130, the one line ``interrupted`` on stderr, no traceback, nothing written."""
 
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -34,7 +35,7 @@ def test_interrupted_sweep_is_130_and_writes_nothing(tmp_path: Path, capsys: pyt
     out = tmp_path / "sweep"
     code, stdout, err = run_main([*SWEEP, "--out", str(out)], capsys)
     assert code == 130 and stdout == ""
-    assert err == "[1/4] kinematics.frequency=2: optimal (0.10 s)\ninterrupted\n"
+    assert re.fullmatch(r"\[1/4\] kinematics\.frequency=2: optimal \(0\.10 s; elapsed 0 s, ETA 0 s\)\ninterrupted\n", err), err
     assert not (out / "sweep.csv").exists() and not out.exists()
 
 

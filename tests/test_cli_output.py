@@ -240,9 +240,9 @@ def test_pareto_json_is_one_document_with_rows_and_paths(tmp_path: Path, capsys:
     doc = json.loads(stdout)
     assert set(doc) == {"problem", "objectives", "rows", "written"}
     assert doc["objectives"] == ["maximize:efficiency", "maximize:net_thrust"]
-    assert doc["written"] == [str(out / "front.csv"), str(out / "front.png")]
-    assert len(doc["rows"]) == 3 and list(doc["rows"][0])[:9] == [
-        "index", "eps", "status", "success", "efficiency", "net_thrust", "price", "dominated", "knee"]
+    assert doc["written"] == [str(out / "front.csv"), str(out / "front.png"), str(out / "points")]
+    assert len(doc["rows"]) == 3 and list(doc["rows"][0])[:10] == [
+        "index", "eps", "status", "success", "efficiency", "net_thrust", "price", "dominated", "knee", "retry"]
     assert "[3/3] net_thrust bound" in err
     header = (out / "front.csv").read_text().splitlines()[0].split(",")
     assert header[:6] == ["index", "eps [N]", "status", "success", "efficiency [-]", "net_thrust [N]"]
@@ -255,6 +255,7 @@ def test_solve_announces_itself_on_stderr(capsys: pytest.CaptureFixture, monkeyp
 
     def interrupted_solve(*args: object, **kwargs: object) -> None:  # the start line comes before any work
         calls.append(args)
+        kwargs["checked"]()  # flapocp.solve calls back once its arguments are checked
         raise KeyboardInterrupt
 
     monkeypatch.setattr(flapocp.api, "solve", interrupted_solve)

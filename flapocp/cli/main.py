@@ -15,11 +15,12 @@ import contextlib
 import json
 import sys
 from pathlib import Path
-from typing import Any, Callable, Sequence
+from typing import Any, Sequence
 
-from flapocp.spec import METRIC_UNITS, ProblemError, load_problem, override_problem, problem_names
+from flapocp.spec import ProblemError, load_problem, problem_names
 from flapocp.cli.interrupt import _CtrlC, _stdout_to_devnull
-from flapocp.cli.output import _check_out, _key_unit, _print_solution, _staged, _study_document, _with_unit, unit_headers
+from flapocp.cli.output import _check_out, _print_solution, _staged
+from flapocp.cli.study import PARETO_FILES, SWEEP_FILES, run_pareto, run_sweep
 from flapocp.version import __version__
 
 EXIT_OK, EXIT_SOLVER_FAILED, EXIT_BAD_INPUT = 0, 1, 2
@@ -32,8 +33,8 @@ EXIT_INTERRUPTED = 130
 OUT_FILES: dict[str, tuple[str, ...]] = {
     "evaluate": ("solution.json", "trajectories.csv", "cycle.png"),
     "solve": ("solution.json", "trajectories.csv", "cycle.png"),
-    "sweep": ("sweep.csv", "sweep.png"),
-    "pareto": ("front.csv", "front.png"),
+    "sweep": SWEEP_FILES,
+    "pareto": PARETO_FILES,
 }
 
 
@@ -78,7 +79,8 @@ def _parser() -> argparse.ArgumentParser:
     problem_command("modes", "natural frequencies and section properties")
     sweep = problem_command("sweep", "evaluate or solve along one parameter")
     sweep.add_argument("--param", required=True, metavar="KEY", help="dotted key path, e.g. kinematics.frequency")
-    sweep.add_argument("--values", required=True, metavar="A:B:N", help="N values from A to B, or v1,v2,...")
+    sweep.add_argument("--values", required=True, metavar="A:B:N|v1,v2,...",
+                       help="N numbers from A to B, or a list: numbers, or the key's words (aero.model: quasi_steady,theodorsen)")
     sweep.add_argument("--workers", type=int, default=None, metavar="N", help=workers_help)
     sweep.add_argument("--dask", metavar="ADDRESS", help="run the points on a dask.distributed scheduler")
     out_options(sweep, "folder for sweep.csv and sweep.png (default: sweep-PROBLEM)")
@@ -87,11 +89,12 @@ def _parser() -> argparse.ArgumentParser:
     pareto.add_argument("--points", type=int, default=20, metavar="N", help="points on the front (default 20)")
     pareto.add_argument("--workers", type=int, default=None, metavar="N", help=workers_help)
     pareto.add_argument("--dask", metavar="ADDRESS", help="run the points on a dask.distributed scheduler")
-    out_options(pareto, "folder for front.csv and front.png (default: pareto-PROBLEM)")
+    out_options(pareto, "folder for front.csv, front.png and points/NN/ (default: pareto-PROBLEM)")
     check = commands.add_parser("check", help="re-solve named problems and compare with results/")
     check.add_argument("problems", nargs="*", help="names (default: every named problem)")
     check.add_argument("--update", action="store_true", help="rewrite the references deliberately")
-    check.add_argument("--references", type=Path, default=Path("results"), help="folder of references (default: results)")
+    check.add_argument("--references", type=Path, default=None, metavar="DIR",
+                       help="folder of references (default: results/ beside the named problems of the source checkout)")
     return parser
 
 
@@ -132,9 +135,11 @@ def _run(argv: Sequence[str] | None, ctrl_c: "_CtrlC | None" = None) -> int:
         if args.command == "evaluate":
             return _evaluate(problem, args)
         if args.command == "sweep":
-            return _sweep(problem, args)
+            args.workers = _workers(args.workers)
+            return run_sweep(problem, args)
         if args.command == "pareto":
-            return _pareto(problem, args)
+            args.workers = _workers(args.workers)
+            return run_pareto(problem, args)
         return _solve(problem, args)
     except ProblemError as error:
         sys.stderr.write(f"error: {error}\n")
@@ -198,17 +203,20 @@ def _write_solution_files(problem: Any, solution: Any, out: Path, ctrl_c: "_Ctrl
 
     harmonic = solution.harmonic_reference
     shown = harmonic is not None and harmonic.success and bool(harmonic.trajectories)
+    frequency = solution.variables.get("kinematics.frequency", problem.value("kinematics.frequency"))
     with _staged(out, OUT_FILES["solve"], ctrl_c) as stage:
-        write_solution(solution, stage)
+        write_solution(solution, stage, frequency=frequency)
         plot_cycle(
             solution.trajectories, f"{problem.name}: {solution.status}", stage / "cycle.png",
             reference=harmonic.trajectories if shown else None,
             reference_label=f"best one-harmonic ({harmonic.objective['value']:.4g})" if shown and harmonic.objective else "",
+            elastic=problem.structure.model == "flexible",
         )
 
 
 def _solve(problem: Any, args: argparse.Namespace) -> int:
     from flapocp.api import solve
+    from flapocp.executors import default_workers
     from flapocp.results import read_solution
 
     warm = None
@@ -221,14 +229,14 @@ def _solve(problem: Any, args: argparse.Namespace) -> int:
             raise ProblemError(str(args.warm_start), "warm_start", "missing: not a flapocp solution.json")
     if problem.objective is None:
         raise ProblemError(getattr(problem, "error_file", problem.source), "objective", "solve needs an objective (use evaluate otherwise)", "maximize: METRIC or minimize: METRIC")
-    if args.starts is not None and args.starts < 1:
-        raise ProblemError("--starts", str(args.starts), "must be >= 1")
-    workers = _workers(args.workers)
     if args.out is not None:
         _check_out(args.out, OUT_FILES["solve"], args.force)
     starts = problem.solver.starts if args.starts is None else args.starts
-    _start_line(problem, starts, workers)
-    solution = solve(problem, args.starts, workers, args.dask, warm, report=lambda message: print(message, file=sys.stderr, flush=True))
+    workers = default_workers() if args.workers is None else args.workers
+    # flapocp.solve checks --starts, --workers and the warm start before it calls back
+    solution = solve(problem, args.starts, workers, args.dask, warm,
+                     report=lambda message: print(message, file=sys.stderr, flush=True),
+                     warm_start_source=str(args.warm_start), checked=lambda: _start_line(problem, starts, workers))
     return _report_solution(problem, solution, args)
 
 
@@ -245,64 +253,6 @@ def _start_line(problem: Any, starts: int, workers: int) -> None:
     sys.stderr.flush()
 
 
-def _sweep(problem: Any, args: argparse.Namespace) -> int:
-    from flapocp.studies.sweep import parse_values, rows_to_columns, sweep
-
-    try:
-        values = parse_values(args.values)
-    except ValueError as error:
-        raise ProblemError("--values", args.values, str(error), "A:B:N or v1,v2,...") from None
-    for value in values:  # a bad key or out-of-range value stops here, exit 2
-        override_problem(problem, {args.param: value})
-    workers = _workers(args.workers)
-    out = args.out or Path(f"sweep-{Path(args.problem).stem}")
-    _check_out(out, OUT_FILES["sweep"], args.force)
-    report = _progress(len(values), lambda row: f"{args.param}={row['value']:.6g}")
-    rows = sweep(problem, args.param, values, workers, args.dask, report)
-    columns = rows_to_columns(rows, first=("index", "value", "status", "success"))
-    units = {"value": _key_unit(args.param)}
-    stem = Path(args.problem).stem
-    _write_study(out, OUT_FILES["sweep"], columns, units, lambda columns, path: _plots().plot_sweep(
-        columns, args.param, f"{stem}: sweep of {args.param}", path, xlabel=_with_unit(args.param, _key_unit(args.param))),
-        args.ctrl_c)
-    succeeded = sum(bool(row["success"]) for row in rows)
-    if args.json:
-        print(json.dumps(_study_document(problem, columns, out, OUT_FILES["sweep"], param=args.param)))
-    else:
-        print(f"written  {out}/sweep.csv, sweep.png  ({succeeded}/{len(rows)} points succeeded)")
-    return EXIT_OK if succeeded == len(rows) else EXIT_SOLVER_FAILED
-
-
-def _plots() -> Any:
-    import flapocp.plots
-
-    return flapocp.plots
-
-
-def _write_study(
-    out: Path, files: Sequence[str], columns: dict[str, list], units: dict[str, str | None],
-    plot: Callable[[dict[str, list], Path], None], ctrl_c: "_CtrlC",
-) -> None:
-    """The study's CSV (headers with units) and its figure, all or nothing."""
-    from flapocp.results import atomic_write_text, csv_text
-
-    with _staged(out, files, ctrl_c) as stage:
-        plot(columns, stage / files[1])
-        atomic_write_text(stage / files[0], csv_text(unit_headers(columns, units)))
-
-
-def _progress(total: int, label: Callable[[dict], str]) -> Callable[[list[dict]], None]:
-    """A stderr line per finished point of a study."""
-    done = [0]
-
-    def report(rows: list[dict]) -> None:
-        for row in rows:
-            done[0] += 1
-            sys.stderr.write(f"[{done[0]}/{total}] {label(row)}: {row['status']} ({row['wall_time_s']:.2f} s)\n")
-
-    return report
-
-
 def _workers(requested: int | None) -> int:
     from flapocp.executors import default_workers
 
@@ -312,42 +262,20 @@ def _workers(requested: int | None) -> int:
     return workers
 
 
-def _pareto(problem: Any, args: argparse.Namespace) -> int:
-    from flapocp.studies.pareto import front, parse_objectives
-    from flapocp.studies.sweep import rows_to_columns
-
-    first, second = parse_objectives(args.objectives)
-    if args.points < 2:
-        raise ProblemError("--points", str(args.points), "must be >= 2")
-    workers = _workers(args.workers)
-    out = args.out or Path(f"pareto-{Path(args.problem).stem}")
-    _check_out(out, OUT_FILES["pareto"], args.force)
-    report = _progress(args.points, lambda row: f"{second.metric} bound {row['value']:.6g}")
-    try:
-        rows = front(problem, first, second, args.points, workers, args.dask, report)
-    except RuntimeError as error:
-        sys.stderr.write(f"error: {error}\n")
-        return EXIT_SOLVER_FAILED
-    columns = rows_to_columns(rows, first=("index", "eps", "status", "success", first.metric, second.metric, "price", "dominated", "knee"))
-    units = {"eps": METRIC_UNITS.get(second.metric)}
-    stem = Path(args.problem).stem
-    _write_study(out, OUT_FILES["pareto"], columns, units, lambda columns, path: _plots().plot_front(
-        columns, first.metric, second.metric, f"{stem}: {first.metric} vs {second.metric}", path), args.ctrl_c)
-    succeeded = sum(bool(row["success"]) for row in rows)
-    if args.json:
-        print(json.dumps(_study_document(problem, columns, out, OUT_FILES["pareto"],
-                                         objectives=[f"{first.sense}:{first.metric}", f"{second.sense}:{second.metric}"])))
-    else:
-        print(f"written  {out}/front.csv, front.png  ({succeeded}/{len(rows)} points optimal)")
-    return EXIT_OK if succeeded == len(rows) else EXIT_SOLVER_FAILED
-
-
 def _check(args: argparse.Namespace) -> int:
-    from flapocp.studies.check import check
+    from flapocp.studies.check import default_references
 
     for name in args.problems:
         load_problem(name)  # bad names stop here with exit 2, before any solve
-    rows = check(args.problems or None, args.references, update=args.update)
+    references = args.references or default_references()
+    if references is None:
+        raise ProblemError("--references", "(default)", "no results/ beside the named problems (an installed package "
+                           "ships none)", "--references PATH/TO/results of a source checkout")
+    if not args.update and not references.is_dir():
+        raise ProblemError(str(references), "--references", "no such folder", "a folder of NAME/solution.json references")
+    from flapocp.studies.check import check
+
+    rows = check(args.problems or None, references, update=args.update)
     width = max([len("problem")] + [len(row.problem) for row in rows]) + 2
     print(f"{'problem':<{width}}{'status':<12}{'reference':>14}{'new':>14}{'worst rel':>11}  result")
     for row in rows:

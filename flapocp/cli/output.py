@@ -6,7 +6,6 @@ solution table.
 from __future__ import annotations
 
 import contextlib
-import dataclasses
 import math
 import os
 import shutil
@@ -15,7 +14,9 @@ from pathlib import Path
 from typing import Any, Iterator, Sequence
 
 from flapocp.cli.interrupt import _CtrlC
-from flapocp.spec import METRIC_UNITS, Aero, Discretization, Kinematics, ProblemError, Solver, Structure, Wing
+from flapocp.results import with_unit
+from flapocp.spec import METRIC_UNITS, ProblemError
+from flapocp.spec.schema import _field
 
 
 def _check_out(out: Path, files: Sequence[str], force: bool) -> None:
@@ -50,6 +51,8 @@ def _staged(out: Path, files: Sequence[str], ctrl_c: "_CtrlC") -> Iterator[Path]
             ctrl_c.check()
             for name in reversed(files):
                 if (stage / name).exists():
+                    if (stage / name).is_dir() and (out / name).is_dir():  # --force: the old folder goes
+                        shutil.rmtree(out / name)
                     os.replace(stage / name, out / name)
     finally:
         with shielded():
@@ -79,24 +82,20 @@ def _json_value(value: Any) -> Any:
     return value
 
 
-#: Sections of the problem file by key, for the unit of a key path.
-_SECTION_CLASSES = {cls.key: cls for cls in (Wing, Structure, Aero, Kinematics, Discretization, Solver)}
-
-
 def _key_unit(path: str) -> str | None:
     """The SI unit of a problem-file key path ("" dimensionless, None unknown):
-    ``kinematics.frequency`` Hz, ``kinematics.flap.sin.1`` rad, ``constraints.mean_lift.min`` N."""
+    ``kinematics.frequency`` Hz, ``kinematics.flap.sin.1`` rad, ``constraints.mean_lift.min`` N,
+    ``flight.mass`` kg; the spec's own field table (``spec.schema._field``) says."""
     parts = path.split(".")
     if len(parts) >= 2 and parts[0] == "constraints":
         return METRIC_UNITS.get(parts[1])
-    cls = _SECTION_CLASSES.get(parts[0])
-    if cls is None or len(parts) < 2:
+    if len(parts) < 2:
         return None
-    for item in dataclasses.fields(cls):
-        if item.name == parts[1]:
-            unit = item.metadata.get("unit")
-            return unit if isinstance(unit, str) else None
-    return None
+    try:
+        unit = _field(parts[0], parts[1]).metadata.get("unit")
+    except KeyError:
+        return None
+    return unit if isinstance(unit, str) else None
 
 
 def _column_unit(name: str) -> str | None:
@@ -110,18 +109,29 @@ def _column_unit(name: str) -> str | None:
         return _VERIFICATION_UNITS.get(name, "")
     if name.startswith("variables."):
         return _key_unit(name[len("variables."):])
+    if name.startswith("constraints."):
+        return _key_unit(name)
     return None
 
 
-def _with_unit(name: str, unit: str | None) -> str:
-    return name if unit is None else f"{name} [{unit or '-'}]"
+def price_unit(objective: str | None, metric: str) -> str | None:
+    """The unit of d objective / d bound of ``metric``: ``1/N`` for efficiency per newton,
+    ``W/N``, ``""`` when both share a unit; None when either metric is unknown."""
+    if objective not in METRIC_UNITS or metric not in METRIC_UNITS:
+        return None
+    top, bottom = METRIC_UNITS[objective], METRIC_UNITS[metric]
+    if top == bottom:
+        return ""
+    if not bottom:
+        return top
+    return f"{top or '1'}/{f'({bottom})' if ' ' in bottom else bottom}"
 
 
 def unit_headers(columns: dict[str, list], extra: dict[str, str | None] | None = None) -> dict[str, list]:
     """``columns`` with a unit appended to every metric and variable header, ``[-]`` when
     dimensionless: ``mean_lift [N]``, ``efficiency [-]``; ``extra`` gives other columns' units."""
     extra = extra or {}
-    return {_with_unit(name, extra[name] if name in extra else _column_unit(name)): values
+    return {with_unit(name, extra[name] if name in extra else _column_unit(name)): values
             for name, values in columns.items()}
 
 

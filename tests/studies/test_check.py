@@ -56,3 +56,22 @@ def test_check_cli_exit_1_on_mismatch(tmp_path: Path) -> None:
     )
     assert result.returncode == 1
     assert "FAIL" in result.stdout and "metrics.mean_lift" in result.stdout
+
+
+def test_check_finds_the_references_from_any_folder(tmp_path: Path) -> None:
+    """The default references are results/ beside the named problems, not ./results: run
+    elsewhere, the old default found none and every row failed with 'no reference'."""
+    from flapocp.studies.check import default_references
+
+    assert default_references() == REFERENCES
+    result = subprocess.run([sys.executable, "-m", "flapocp", "check", "bird_scale_rigid"], capture_output=True,
+                            text=True, timeout=300, cwd=tmp_path)
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "pass" in result.stdout and "no reference" not in result.stdout
+
+
+def test_a_references_folder_that_is_not_there_is_exit_2(tmp_path: Path) -> None:
+    result = subprocess.run([sys.executable, "-m", "flapocp", "check", "bird_scale_rigid", "--references",
+                             str(tmp_path / "nowhere")], capture_output=True, text=True, timeout=300)
+    assert result.returncode == 2 and result.stdout == ""
+    assert result.stderr == f"error: {tmp_path / 'nowhere'}: --references: no such folder (allowed: a folder of NAME/solution.json references)\n"

@@ -1,0 +1,71 @@
+"""Issue 17 (d, f): the figures show what there is: no elastic panel for a rigid wing, the
+decision variables beside a front; trajectories.csv carries the physical time."""
+
+import csv
+from pathlib import Path
+
+import pytest
+
+from flapocp import plots
+from flapocp.cli import main
+from flapocp.results import TIME_COLUMN, with_time
+
+CYCLE = {"tau": [0.0, 0.5], "flap_angle": [0.0, 0.1], "pitch_angle_root": [0.1, 0.2], "lift": [1.0, 0.5],
+         "thrust": [0.2, 0.3], "drag": [0.1, 0.1], "power": [3.0, 4.0]}
+
+
+@pytest.fixture
+def figures(monkeypatch: pytest.MonkeyPatch) -> list:
+    saved: list = []
+    monkeypatch.setattr(plots, "save_figure", lambda figure, path: saved.append(figure))
+    return saved
+
+
+def test_a_rigid_wing_has_no_elastic_panel(figures: list, tmp_path: Path) -> None:
+    rigid = {**CYCLE, "tip_deflection": [0.0, 0.0], "tip_twist": [0.0, 0.0]}
+    plots.plot_cycle(rigid, "rigid", tmp_path / "c.png", elastic=False)
+    plots.plot_cycle(rigid, "rigid, inferred", tmp_path / "c.png")
+    flexible = {**CYCLE, "tip_deflection": [0.0, 0.02], "tip_twist": [0.0, 0.01]}
+    plots.plot_cycle(flexible, "flexible", tmp_path / "c.png", elastic=True)
+    titles = [[ax.get_title() for ax in figure.axes] for figure in figures]
+    assert titles[0] == titles[1] == ["root motion", "forces (one wing)", "root input power"]
+    assert titles[2] == ["root motion", "elastic tip motion", "forces (one wing)", "root input power"]
+
+
+def test_the_front_figure_shows_the_variables_along_the_front(figures: list, tmp_path: Path) -> None:
+    columns = {"index": [0, 1, 2], "success": [True, True, False], "dominated": [False] * 3, "knee": [False, True, False],
+               "efficiency [-]": [0.81, 0.79, 0.7], "net_thrust [N]": [1.4, 3.2, 6.6],
+               "variables.kinematics.frequency [Hz]": [6.0, 7.5, 8.0], "variables.structure.youngs_modulus [Pa]": [5e8, 4e8, 3e8]}
+    plots.plot_front(columns, "efficiency", "net_thrust", "t", tmp_path / "f.png",
+                     bounds={"kinematics.frequency": (2.0, 8.0), "structure.youngs_modulus": (1e7, 5e8)})
+    axes = {ax.get_title(): ax for ax in figures[0].axes}
+    assert {"t", "kinematics.frequency", "structure.youngs_modulus"} <= set(axes)
+    frequency = axes["kinematics.frequency"]
+    assert frequency.get_xlabel() == "net_thrust [N]" and frequency.get_ylabel() == "frequency [Hz]"
+    values = list(frequency.lines[0].get_ydata())
+    assert values[:2] == [6.0, 7.5] and values[2] != values[2]  # the failed point is left out (NaN)
+
+
+def test_many_variables_share_one_panel_in_their_boxes(figures: list, tmp_path: Path) -> None:
+    names = [f"kinematics.flap.sin.{k}" for k in range(1, 9)]
+    columns = {"value": [1.0, 2.0], "success": [True, True],
+               **{f"variables.{name} [rad]": [0.0, 0.4] for name in names}}
+    plots.plot_sweep(columns, "aero.airspeed", "t", tmp_path / "s.png", bounds={name: (-0.8, 0.8) for name in names})
+    (shared,) = [ax for ax in figures[0].axes if ax.get_title() == "decision variables in their boxes"]
+    assert len(shared.lines) == len(names) and list(shared.lines[0].get_ydata()) == pytest.approx([0.5, 0.75])
+
+
+def test_time_column_is_tau_over_the_frequency() -> None:
+    columns = with_time({"tau": [0.0, 0.5], "lift": [1.0, 2.0]}, 4.0)
+    assert list(columns) == ["tau", TIME_COLUMN, "lift"] and columns[TIME_COLUMN] == [0.0, 0.125]
+    assert with_time({"tau": [0.0]}, None) == {"tau": [0.0]}
+
+
+def test_trajectories_csv_has_the_physical_time(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    assert main(["evaluate", "bird_scale_rigid", "--out", str(tmp_path)]) == 0  # f = 4 Hz
+    capsys.readouterr()
+    with open(tmp_path / "trajectories.csv") as stream:
+        rows = list(csv.reader(stream))
+    assert rows[0][:2] == ["tau", "t [s]"]
+    assert all(float(row[1]) == pytest.approx(float(row[0]) / 4.0, rel=1e-10, abs=1e-15) for row in rows[1:])
+    assert float(rows[-1][1]) > 0.2  # most of a 0.25 s cycle

@@ -132,7 +132,8 @@ def test_all_free() -> None:
     for path in used:
         section, key = path.split(".")
         lo = -0.1 if key in ("pitch_mean", "phase", "cm_ac") else 0.1
-        data.setdefault(section, {})[key] = {"min": lo, "max": 0.2}
+        hi = 0.12 if key == "thickness" else 0.2  # at most the default chord
+        data.setdefault(section, {})[key] = {"min": lo if key != "thickness" else 0.01, "max": hi}
     p = parse_problem(data, "all")
     free = p.free_variables()
     order = ["wing", "structure", "aero", "kinematics"]

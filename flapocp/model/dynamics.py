@@ -5,7 +5,8 @@
 - ``ode(x, p, tau) -> (xdot, quad)``: state derivative (per second) and the integrands of the
   cycle averages (lift, thrust, drag, power and its smoothed positive part and modulus);
 - ``outputs(x, p, tau) -> (root_angles, root_loads, power, lift, thrust, drag, tip_deflection,
-  tip_twist, root_rates)``: what a user plots over a cycle (rates per second).
+  tip_twist, root_rates, root_stress)``: what a user plots over a cycle (rates per second, stress
+  in Pa).
 
 ``p`` is the full parameter vector (``PARAMETER_NAMES``): every scalar that may be a decision
 variable, so the same Functions serve evaluation, optimisation and sweeps.
@@ -38,7 +39,7 @@ import numpy as np
 from flapocp.model.aero import AeroCoefficients, StripLoads, quasi_steady_loads
 from flapocp.model.kinematics import FourierCoefficients, RootMotion, fourier_root_motion, harmonic_root_motion
 from flapocp.model.lifting_line import lifting_line
-from flapocp.model.section import section_properties
+from flapocp.model.section import section_properties, thickness_scales
 from flapocp.model.unsteady import (
     added_mass_matrix,
     pitch_axis_position,
@@ -71,6 +72,8 @@ PARAMETER_NAMES: tuple[str, ...] = (
     "aero.cd0",
     "aero.cd_max",
     "aero.cm_ac",
+    # the section's thickness: stiffness that costs mass (model/section.thickness_scales)
+    "wing.thickness",
     # free kinematics (Fourier): kinematics.flap.sin.K, ... (zero and unused otherwise)
     *FOURIER_PATHS,
 )
@@ -243,6 +246,28 @@ def _root_motion(kin: Kinematics, par: dict, tau: ca.SX, plunge_shape: str) -> R
     )
 
 
+def _internal_forces(setup: _WingSetup) -> tuple[ca.SX, ca.SX]:
+    """``(mu, C q_dot + K q)``: the mass factor of the thickness and the elastic and damping
+    forces on the elastic coordinates.
+
+    ``K = E (kappa_b K_b + kappa_t K_t)`` (bending and torsion blocks of ``K_hat``, scaled by the
+    thickness, :func:`~flapocp.model.section.thickness_scales`), ``C = sqrt(E kappa_b mu) C_hat``:
+    classical damping of ``mu M`` and ``kappa K`` is ``sqrt(kappa mu)`` times that of ``M`` and
+    ``K`` (the mode shapes do not change), exact for a fixed thickness and, for a free one, to
+    the extent that GJ / EI stays fixed (Roark's ``t / c`` term).
+    """
+    mats, par, q, q_rate = setup.mats, setup.par, setup.q, setup.q_rate
+    youngs = par["structure.youngs_modulus"]
+    mu, kappa_b, kappa_t = thickness_scales(par["wing.thickness"], setup.wing)
+    if not mats.elastic_count:
+        return mu, ca.SX(0, 1)
+    nb = mats.bending_modes
+    stiffness = mats.stiffness_per_e
+    elastic = youngs * (kappa_b * ca.mtimes(stiffness[:, :nb], q[:nb]) + kappa_t * ca.mtimes(stiffness[:, nb:], q[nb:]))
+    damping = ca.sqrt(youngs * kappa_b * mu) * ca.mtimes(mats.damping_per_sqrt_e, q_rate)
+    return mu, elastic + damping
+
+
 def _generalised_forces(shapes: ShapeFunctions, normal: ca.SX, moment: ca.SX, w_strip: np.ndarray) -> ca.SX:
     """Virtual work of the strip loads: ``Q = sum_s w_s (-f_n,s dxi_s/dr + M_s dtheta_s/dr)``."""
     return ca.mtimes(shapes.plunge, -normal * w_strip) + ca.mtimes(shapes.pitch, moment * w_strip)
@@ -261,26 +286,20 @@ def build_model(problem: Problem) -> WingModel:
     generalised = _generalised_forces(shapes, loads.normal, loads.moment, w_strip)
 
     mass = mats.mass
-    youngs = par["structure.youngs_modulus"]
+    mu, internal = _internal_forces(setup)
     if n_e:
         mass_ee_inv = np.linalg.inv(mass[2:, 2:])
-        elastic_force = (
-            generalised[2:]
-            - ca.sqrt(youngs) * ca.mtimes(mats.damping_per_sqrt_e, q_rate)
-            - youngs * ca.mtimes(mats.stiffness_per_e, q)
-            - ca.mtimes(mass[2:, :2], root.acceleration)
-        )
-        q_accel = ca.mtimes(mass_ee_inv, elastic_force)
+        elastic_force = generalised[2:] - internal - mu * ca.mtimes(mass[2:, :2], root.acceleration)
+        q_accel = ca.mtimes(mass_ee_inv, elastic_force) / mu
         xdot = ca.vertcat(q_rate, q_accel)
         root_loads = (
-            ca.mtimes(mass[:2, :2], root.acceleration)
-            + ca.mtimes(mass[:2, 2:], q_accel)
+            mu * (ca.mtimes(mass[:2, :2], root.acceleration) + ca.mtimes(mass[:2, 2:], q_accel))
             - generalised[:2]
         )
     else:
         xdot = ca.SX(0, 1)
-        root_loads = ca.mtimes(mass[:2, :2], root.acceleration) - generalised[:2]
-    ode, outputs = _functions(x, p, tau, xdot, root, root_loads, loads, w_strip, coeffs, wing, mats, q, plunge_shape)
+        root_loads = mu * ca.mtimes(mass[:2, :2], root.acceleration) - generalised[:2]
+    ode, outputs = _functions(x, p, tau, xdot, root, root_loads, loads, w_strip, coeffs, wing, mats, q, plunge_shape, par)
     return WingModel(
         ode=ode,
         outputs=outputs,
@@ -307,6 +326,7 @@ def _functions(
     mats: StructuralMatrices,
     q: ca.SX,
     plunge_shape: str,
+    par: dict,
 ) -> tuple[ca.Function, ca.Function]:
     """The ``ode`` and ``outputs`` Functions from the loads of either aerodynamic model.
 
@@ -331,12 +351,15 @@ def _functions(
     tip_shapes = shape_functions(tip, wing.semi_span, mats.bending_modes, mats.torsion_modes, plunge_shape)
     tip_deflection = ca.mtimes(tip_shapes.plunge[2:].T, q) if n_e else ca.SX(1, 1)
     tip_twist = ca.mtimes(tip_shapes.pitch[2:].T, q) if n_e else ca.SX(1, 1)
+    # face bending stress of the root section, 6 M_phi / (c t^2) (flat plate, README "Section model")
+    root_stress = 6.0 * root_loads[0] / (wing.chord * par["wing.thickness"] ** 2)
     outputs = ca.Function(
         "outputs",
         [x, p, tau],
-        [root.position, root_loads, power, lift, thrust, drag, tip_deflection, tip_twist, root.velocity],
+        [root.position, root_loads, power, lift, thrust, drag, tip_deflection, tip_twist, root.velocity, root_stress],
         ["x", "p", "tau"],
-        ["root_angles", "root_loads", "power", "lift", "thrust", "drag", "tip_deflection", "tip_twist", "root_rates"],
+        ["root_angles", "root_loads", "power", "lift", "thrust", "drag", "tip_deflection", "tip_twist", "root_rates",
+         "root_stress"],
     )
     return ode, outputs
 
@@ -364,7 +387,7 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
     per strip. The acceleration-proportional (added-mass) part of the aerodynamic loads is the
     constant matrix ``rho A`` (``unsteady.added_mass_matrix``) and joins the structural mass:
     ``(M_ee + rho A_ee) q_ddot = Q_e' - C q_dot - K q - (M_eR + rho A_eR) r_R_ddot`` with ``Q'``
-    the loads without it. ``(M_ee + rho A_ee)^-1 = G diag(1 / (1 + rho lambda)) G^T`` from the
+    the loads without it. ``(mu M_ee + rho A_ee)^-1 = G diag(1 / (mu + rho lambda)) G^T`` from the
     eigenvalues ``lambda`` of ``L^-1 A_ee L^-T`` (``M_ee = L L^T``, ``G = L^-T V``), exact for
     a symbolic density. The root loads and the power use the complete loads, as in the
     quasi-steady model.
@@ -387,18 +410,15 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
     added = added_mass_matrix(shapes.plunge, shapes.pitch, w_strip, wing.chord, a)
 
     mass = mats.mass
-    youngs = par["structure.youngs_modulus"]
+    mu, internal = _internal_forces(setup)
     if n_e:
         chol_inv = np.linalg.inv(np.linalg.cholesky(mass[2:, 2:]))
         lam, vectors = np.linalg.eigh(chol_inv @ added[2:, 2:] @ chol_inv.T)
         g_matrix = chol_inv.T @ vectors
         elastic_force = (
-            generalised_partial[2:]
-            - ca.sqrt(youngs) * ca.mtimes(mats.damping_per_sqrt_e, q_rate)
-            - youngs * ca.mtimes(mats.stiffness_per_e, q)
-            - ca.mtimes(mass[2:, :2] + rho * added[2:, :2], root.acceleration)
+            generalised_partial[2:] - internal - ca.mtimes(mu * mass[2:, :2] + rho * added[2:, :2], root.acceleration)
         )
-        modal = ca.mtimes(g_matrix.T, elastic_force) / (1.0 + rho * ca.DM(lam))
+        modal = ca.mtimes(g_matrix.T, elastic_force) / (mu + rho * ca.DM(lam))
         q_accel = ca.mtimes(g_matrix, modal)
         accel = ca.vertcat(root.acceleration, q_accel)
         xdot = ca.vertcat(q_rate, q_accel, partial.lag_rate)
@@ -415,8 +435,8 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
         a,
     )
     generalised = generalised_partial - rho * ca.mtimes(added, accel)
-    root_loads = ca.mtimes(mass[:2, :], accel) - generalised[:2]
-    ode, outputs = _functions(x, p, tau, xdot, root, root_loads, loads, w_strip, coeffs, wing, mats, q, plunge_shape)
+    root_loads = mu * ca.mtimes(mass[:2, :], accel) - generalised[:2]
+    ode, outputs = _functions(x, p, tau, xdot, root, root_loads, loads, w_strip, coeffs, wing, mats, q, plunge_shape, par)
     scale = np.concatenate([_state_scale(mats, problem), _lag_state_scale(problem, y_strip, approx.states)])
     return WingModel(
         ode=ode,

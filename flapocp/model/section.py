@@ -20,13 +20,17 @@ this lets Young's modulus be an optimisation variable without re-deriving the mo
 ``structure.bending_stiffness_scale`` and ``torsion_stiffness_scale`` multiply ``EI`` and
 ``GJ`` (numbers: they separate bending from torsion stiffness, as the seed's claim that bending
 drives the optimal elasticity needs; default 1).
+
+``wing.thickness`` may be a decision variable (stiffness that costs mass): the numeric section
+is built at its guess ``t0`` and the dynamics scale it symbolically (:func:`thickness_scales`):
+mass by ``t / t0``, EI by ``(t / t0)^3``, GJ by Roark's ``J(t) / J(t0)``.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from flapocp.spec import Structure, Wing
+from flapocp.spec import Bounded, Structure, Wing
 
 
 @dataclass(frozen=True)
@@ -53,13 +57,36 @@ class SectionProperties:
         return youngs_modulus * self.torsion_constant_per_e
 
 
-def section_properties(wing: Wing, structure: Structure) -> SectionProperties:
-    """Section properties of the flat-plate section model (see module docstring)."""
-    chord = wing.chord
-    thickness = wing.thickness
+def reference_thickness(wing: Wing) -> float:
+    """The thickness the numeric section is built at, m: the number, or a variable's guess."""
+    return wing.thickness.guess if isinstance(wing.thickness, Bounded) else float(wing.thickness)
+
+
+def torsion_shape_factor(thickness, chord: float):
+    """``t^3 (1/3 - 0.21 (t/c)(1 - (t/c)^4 / 12))``: Roark's ``J / c`` (numbers or CasADi)."""
     ratio = thickness / chord
+    return thickness**3 * (1.0 / 3.0 - 0.21 * ratio * (1.0 - ratio**4 / 12.0))
+
+
+def thickness_scales(thickness, wing: Wing) -> tuple:
+    """Factors on the section at :func:`reference_thickness` ``t0`` for the thickness ``t``
+    (numbers or CasADi expressions): ``(mu, kappa_b, kappa_t)`` = mass ``t / t0``, bending
+    stiffness ``(t / t0)^3`` and torsional stiffness (Roark's ``J`` at ``t`` over ``J`` at ``t0``).
+
+    The mass matrix scales with ``mu`` as a whole: the pitch inertia's own-thickness term
+    ``m t^2 / 12`` stays at ``t0`` (0.4 % of ``I_p`` on the flagship section).
+    """
+    t0 = reference_thickness(wing)
+    return thickness / t0, (thickness / t0) ** 3, torsion_shape_factor(thickness, wing.chord) / torsion_shape_factor(t0, wing.chord)
+
+
+def section_properties(wing: Wing, structure: Structure) -> SectionProperties:
+    """Section properties of the flat-plate section model (see module docstring) at
+    :func:`reference_thickness`."""
+    chord = wing.chord
+    thickness = reference_thickness(wing)
     second_moment = chord * thickness**3 / 12.0
-    torsion_constant = chord * thickness**3 * (1.0 / 3.0 - 0.21 * ratio * (1.0 - ratio**4 / 12.0))
+    torsion_constant = chord * torsion_shape_factor(thickness, chord)
     shear_per_e = 1.0 / (2.0 * (1.0 + structure.poisson_ratio))
     mass = wing.density * chord * thickness
     offset = (wing.mass_axis - wing.pitch_axis) * chord

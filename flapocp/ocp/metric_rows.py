@@ -169,9 +169,8 @@ def peak_quantities(problem: Problem, model: WingModel) -> dict[str, Callable[[d
     """
     if model.plunge_shape != "flap":
         return {}
-    section_modulus = problem.wing.chord * problem.wing.thickness**2 / 6.0
     out: dict[str, Callable[[dict[str, ca.SX]], ca.SX]] = {
-        "peak_root_stress": lambda values: values["root_loads"][0] / section_modulus,
+        "peak_root_stress": lambda values: values["root_stress"][0],
     }
     if model.matrices.bending_modes:
         out["peak_tip_deflection"] = lambda values: values["tip_deflection"][0]

@@ -18,10 +18,14 @@ from flapocp.spec.checks import _bounded, _Range, _ranged
 __all__ = ["FrozenMap", "Bounded", "Value"]
 
 
-def _real(default: float, label: str, lo: float, hi: float, *, unit: str, doc: str) -> Any:
-    """A fixed float field (never a decision variable) in the interval ``label``."""
+def _real(default: float, label: str, lo: float, hi: float, *, unit: str, doc: str, hashed_default: bool = True) -> Any:
+    """A fixed float field (never a decision variable) in the interval ``label``.
+
+    ``hashed_default=False``: a key added after problems were stored; at its default it is left
+    out of ``Problem.to_dict`` so that their ``sha256`` (and stored references) stay valid.
+    """
     return field(default=default, metadata={
-        "kind": "float", "range": _Range(label, lo, hi), "unit": unit, "doc": doc})
+        "kind": "float", "range": _Range(label, lo, hi), "unit": unit, "doc": doc, "hashed_default": hashed_default})
 
 
 def _required_real(label: str, lo: float, hi: float, *, unit: str, doc: str) -> Any:

@@ -357,6 +357,8 @@ def _section_dict(obj: Any, skip: tuple[str, ...] = ()) -> dict[str, Any]:
         if f.name in skip:
             continue
         v = getattr(obj, f.name)
+        if not f.metadata.get("hashed_default", True) and v == f.default:
+            continue
         if isinstance(v, Bounded):
             v = _plain_variable(v)
         elif isinstance(v, Mapping):

@@ -96,7 +96,7 @@ FREE_ALLOWED: tuple[str, ...] = (
     "kinematics.frequency", "kinematics.flap_amplitude", "kinematics.heave_amplitude",
     "kinematics.pitch_mean", "kinematics.pitch_amplitude", "kinematics.phase",
     "structure.youngs_modulus", "aero.airspeed", "aero.air_density", "aero.stall_angle",
-    "aero.lift_slope", "aero.cd0", "aero.cd_max", "aero.cm_ac", *FOURIER_PATHS,
+    "aero.lift_slope", "aero.cd0", "aero.cd_max", "aero.cm_ac", "wing.thickness", *FOURIER_PATHS,
 )
 #: :data:`FREE_ALLOWED` in words (the Fourier coefficients as patterns), for messages.
 _FREE_TEXT = ", ".join(FREE_ALLOWED[:-len(FOURIER_PATHS)]) + ", " + _FOURIER_TEXT
@@ -156,7 +156,7 @@ class _Section:
 
 @dataclass(frozen=True)
 class Wing(_Section):
-    """Wing geometry and section material (fixed per model build)."""
+    """Wing geometry and section material (fixed per model build, except the thickness)."""
 
     key: ClassVar[str] = "wing"
 
@@ -166,16 +166,18 @@ class Wing(_Section):
         "Pitch (elastic) axis, fraction of the chord from the leading edge."))
     mass_axis: float = _real(0.5, "[0, 1]", 0.0, 1.0, unit="", doc=(
         "Section mass centre, fraction of the chord from the leading edge."))
-    thickness: float = _real(0.008, "(0, 5]", 0.0, 5.0, unit="m", doc=(
-        "Thickness of the solid flat-plate section (sets EI, GJ and the mass); at most wing.chord."))
+    thickness: Value = _value(0.008, "(0, 5]", 0.0, 5.0, unit="m", doc=(
+        "Thickness of the solid flat-plate section (sets EI, GJ and the mass); at most wing.chord. "
+        "May be a decision variable: stiffness that costs mass (EI, GJ ~ t^3, mass ~ t)."))
     density: float = _real(100.0, "[0, 1e5]", 0.0, 1e5, unit="kg/m^3", doc=(
         "Smeared density of the section material; > 0 for a flexible wing."))
 
     def _check(self) -> None:
-        """``thickness <= chord``."""
-        if self.thickness > self.chord:
+        """``thickness <= chord`` (its upper bound, for a decision variable)."""
+        thickest = self.thickness.max if isinstance(self.thickness, Bounded) else self.thickness
+        if thickest > self.chord:
             raise _Invalid("wing.thickness", f"must be <= wing.chord ({_fmt(self.chord)}), got "
-                           f"{_fmt(self.thickness)}", f"(0, {_fmt(self.chord)}]")
+                           f"{_fmt(thickest)}", f"(0, {_fmt(self.chord)}]")
 
 
 @dataclass(frozen=True)
@@ -195,9 +197,10 @@ class Structure(_Section):
     bending_stiffness_scale: float = _real(1.0, "(0, 1000]", 0.0, 1000.0, unit="", doc=(
         "Factor on the section's bending stiffness EI (a number, not a decision variable: the "
         "coupled modes' damping is computed from the numeric matrices). With "
-        "torsion_stiffness_scale it varies bending and torsion stiffness separately."))
+        "torsion_stiffness_scale it varies bending and torsion stiffness separately."), hashed_default=False)
     torsion_stiffness_scale: float = _real(1.0, "(0, 1000]", 0.0, 1000.0, unit="", doc=(
-        "Factor on the section's torsional stiffness GJ (a number, see bending_stiffness_scale)."))
+        "Factor on the section's torsional stiffness GJ (a number, see bending_stiffness_scale)."),
+        hashed_default=False)
 
 
 @dataclass(frozen=True)

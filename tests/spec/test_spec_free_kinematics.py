@@ -266,7 +266,7 @@ FREE_ERRORS = [
     (mutate(setter("harmonics", value={"min": 1, "max": 5})), "kinematics.harmonics", "cannot be a decision variable",
      "kinematics.frequency, kinematics.flap_amplitude, kinematics.heave_amplitude, kinematics.pitch_mean, "
      "kinematics.pitch_amplitude, kinematics.phase, structure.youngs_modulus, aero.airspeed, aero.air_density, "
-     "aero.stall_angle, aero.lift_slope, aero.cd0, aero.cd_max, aero.cm_ac, kinematics.flap.sin.K, "
+     "aero.stall_angle, aero.lift_slope, aero.cd0, aero.cd_max, aero.cm_ac, wing.thickness, kinematics.flap.sin.K, "
      "kinematics.flap.cos.K, kinematics.pitch.mean, kinematics.pitch.sin.K, kinematics.pitch.cos.K "
      "(K = 1..kinematics.harmonics)"),
     *[(mutate(setter(key, value=value)), f"kinematics.{key}", "not used by kinematics.type: free", "flap, pitch")

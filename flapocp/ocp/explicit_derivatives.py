@@ -22,6 +22,7 @@ A test compares every one of them with CasADi's own derivatives of the same NLP.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import replace
 
 import casadi as ca
 import numpy as np
@@ -49,28 +50,37 @@ def explicit_derivatives(
     x = ca.MX.sym("x", n_v)
     lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", sum(n_family_rows) + n_outer)
 
-    # the averages and their Jacobian: each interval's share, summed into the same nq rows
-    share_jac, share_hess, _, (share_hess_pattern, share_hess_gather) = family_derivatives(shares, n_v)
-    share_in, share_p, share_c = _mapped_inputs(shares, x, p)
-    averages = ca.sum2(shares.function.map(shares.intervals)(share_in, share_p, share_c))
-    index = np.array([[-1 if i is None else i for i in cols] for cols in shares.index], dtype=int)
-    jac_pattern, jac_gather = placement(
-        share_jac.sparsity_out(0), shares, (n_a, n_v), lambda k, i: i, lambda k, j: index[k][j],
-    )
-    d_averages = ca.densify(place(share_jac.map(shares.intervals)(share_in, share_p, share_c), jac_pattern, jac_gather))
-    chain = ca.vertcat(d_averages, ca.MX.eye(n_v))  # d(A, v)/dv
-
     # the outer functions of (A, v): value, first and second derivatives, taken once in SX
     z = ca.SX.sym("z", n_a + n_v)
     p_sx = ca.SX.sym("p", p.numel())
     f_sx, g_sx = outer(z, p_sx)
     lf_sx, lo_sx = ca.SX.sym("lam_f"), ca.SX.sym("lam_o", n_outer)
     lagrangian = lf_sx * f_sx + ca.dot(lo_sx, g_sx)
-    outer_first = ca.Function("outer_first", [z, p_sx], [g_sx, ca.jacobian(g_sx, z)])
+    # the averages the outer functions read (lift, thrust, drag and one power: the other powers'
+    # derivatives would cost 13 % of the Hessian for nothing) and, with v, the chain's unknowns
+    used = sorted(set(ca.jacobian(ca.vertcat(f_sx, g_sx), z[:n_a]).sparsity().get_col()))
+    keep = used + list(range(n_a, n_a + n_v))
+    outer_first = ca.Function("outer_first", [z, p_sx], [g_sx, ca.jacobian(g_sx, z)[:, keep]])
     outer_second = ca.Function("outer_second", [z, p_sx, lf_sx, lo_sx],
-                               [ca.gradient(lagrangian, z)[:n_a], ca.hessian(lagrangian, z)[0]])
+                               [ca.gradient(lagrangian, z)[used], ca.hessian(lagrangian, z)[0][keep, keep]])
+
+    # the averages, and the Jacobian of the used ones: each interval's share, summed into the same rows
+    share_in, share_p, share_c = _mapped_inputs(shares, x, p)
+    averages = ca.sum2(shares.function.map(shares.intervals)(share_in, share_p, share_c))
     z_value = ca.vertcat(averages, x)
     g_outer, jac_outer_g = outer_first(z_value, p)
+    chain, share_hessian = ca.MX.eye(n_v), None  # d(A_used, v)/dv
+    if used:
+        zl, pl, cl = (ca.SX.sym(name, shares.function.size1_in(i)) for i, name in enumerate(("z", "p", "c")))
+        used_shares = replace(shares, function=ca.Function(
+            "average_share_used", [zl, pl, cl], [shares.function(zl, pl, cl)[used]], ["z", "p", "tau0"], ["r"]))
+        share_jac, share_hess, _, share_hessian = family_derivatives(used_shares, n_v)
+        index = np.array([[-1 if i is None else i for i in cols] for cols in shares.index], dtype=int)
+        jac_pattern, jac_gather = placement(
+            share_jac.sparsity_out(0), used_shares, (len(used), n_v), lambda k, i: i, lambda k, j: index[k][j],
+        )
+        d_averages = place(share_jac.map(shares.intervals)(share_in, share_p, share_c), jac_pattern, jac_gather)
+        chain = ca.vertcat(ca.densify(d_averages), chain)
 
     # the pointwise families: stacked Jacobians, Hessians summed into u's block
     jac_parts, hess = [], ca.MX(n_v, n_v)
@@ -84,9 +94,10 @@ def explicit_derivatives(
         hess = hess + place(hess_fn.map(blocks.intervals)(local_in, p_all, constants, lam_blocks), h_pattern, h_gather)
         first += count
     mu, hess_outer = outer_second(z_value, p, lam_f, lam_g[first:])
-    mu_blocks = ca.repmat(mu, 1, shares.intervals)
-    hess = hess + place(share_hess.map(shares.intervals)(share_in, share_p, share_c, mu_blocks),
-                        share_hess_pattern, share_hess_gather)
+    if share_hessian is not None:
+        # every interval's share weighted by the same mu = dL_outer/dA
+        mu_blocks = ca.repmat(mu, 1, shares.intervals)
+        hess = hess + place(share_hess.map(shares.intervals)(share_in, share_p, share_c, mu_blocks), *share_hessian)
     hess = hess + ca.mtimes([chain.T, hess_outer, chain])
     g = ca.vertcat(*g_parts, g_outer)
     return {

@@ -127,6 +127,9 @@ DERIVATIVE_CASES = [
     ("pigeon_cruise_min_power", {}),  # trim rows, positive power
     ("rigid_seed_max_thrust", {}),  # one decision, no constraint
     ("bird_scale_free_max_efficiency", {"discretization.intervals": 8}),  # angle-limit rows, 21 decisions
+    # an objective of the decisions alone (no average in the outer functions), a pointwise family
+    ("bird_scale_max_efficiency", {"objective.maximize": "strouhal", "constraints.mean_lift": None,
+                                   "constraints.net_thrust": None, "constraints.peak_root_stress": {"max": 3e6}}),
 ]
 
 

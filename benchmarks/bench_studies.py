@@ -1,0 +1,116 @@
+"""Section ``studies``: what users run, each as a ratio to one flagship solve of the same run.
+
+The base is ``flapocp.solve`` of the flagship in process (one start, one worker, 2N check off;
+``bench_common.flagship_row``). Against it, with issue #14's targets where it sets one:
+
+- the flagship as a whole ``flapocp solve`` process (CLI, 2N check off): target <= 1.3 s;
+- 8 starts, ``flapocp.solve(problem, starts=8, workers=2)``: target <= 3x;
+- a 10-point airspeed sweep of the flagship, 5-7 m/s (``flapocp.studies.sweep.sweep``, 2
+  workers): target <= 2.5x;
+- a 20-point efficiency / net-thrust Pareto front of the flagship (``flapocp.studies.pareto.front``,
+  2 workers): target <= 5x;
+- the flagship with ``aero.model=theodorsen`` (target <= 2.5x) and with ``finite_span``;
+- the 20-point rigid front (bird_scale_max_efficiency, in process) on the explicit averages and,
+  for comparison in the same run, on the collocation NLP.
+
+Every study runs once (``--quick``: 3 starts, 4 sweep points, 6 front points, no targets).
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from functools import partial
+from unittest import mock
+
+import numpy as np
+
+import flapocp.studies.pareto as pareto
+from bench_common import FLAGSHIP, NO_REFINE, median_solve, median_time, ratio_row
+from flapocp.api import solve
+from flapocp.ocp.optimal_control import OCPCache
+from flapocp.spec import Objective, load_problem
+from flapocp.studies.sweep import sweep
+
+#: The rigid problem of the rigid front (and of the NSGA-II comparison, bench_nsga).
+RIGID = "bird_scale_max_efficiency"
+#: The front's objectives: both maximised; the problem's own net_thrust >= 0 gives way to eps.
+FRONT_OBJECTIVES = (Objective("efficiency", "maximize"), Objective("net_thrust", "maximize"))
+#: Airspeeds of the sweep (m/s).
+SWEEP_RANGE = (5.0, 7.0)
+
+
+def full_sizes(quick: bool) -> dict[str, int]:
+    """Starts, sweep points and front points of this run."""
+    return {"starts": 3, "sweep": 4, "front": 6} if quick else {"starts": 8, "sweep": 10, "front": 20}
+
+
+def rigid_front(points: int, explicit: bool = True) -> tuple[float, list[dict]]:
+    """Wall time and rows of the rigid front in process; ``explicit=False``: every OCP of the
+    front on the collocation NLP (the front makes its own OCPCache: it is given that default)."""
+    problem = load_problem(RIGID, NO_REFINE)
+    cache = partial(OCPCache, explicit=explicit)
+    with mock.patch.object(pareto, "OCPCache", cache):
+        start = time.perf_counter()
+        rows = pareto.front(problem, *FRONT_OBJECTIVES, points, workers=1)
+        return time.perf_counter() - start, rows
+
+
+def _front_figures(rows: list[dict]) -> dict:
+    solved = [row for row in rows if row.get("success")]
+    return {"status": f"{len(solved)}/{len(rows)} points solved",
+            "iterations": sum(int(row.get("iterations") or 0) for row in rows)}
+
+
+def _cli_flagship(repeats: int) -> float:
+    """Median wall time of the whole ``flapocp solve`` process of the flagship (2N check off)."""
+    command = [sys.executable, "-m", "flapocp", "solve", FLAGSHIP, "--set", "discretization.refinement_check=false",
+               "--workers", "1"]
+    seconds, _ = median_time(lambda: subprocess.run(command, check=True, capture_output=True), repeats)
+    return seconds
+
+
+def study_rows(flagship_s: float, repeats: int, quick: bool, rigid: tuple[float, list[dict]] | None = None,
+               report: Callable[[dict], None] = lambda row: None) -> list[dict]:
+    """The section's rows (module docstring); ``rigid``: the explicit rigid front if already run."""
+    sizes = full_sizes(quick)
+
+    def target(value: float, sense: str = "<=") -> tuple[str, float] | None:
+        return None if quick else (sense, value)
+
+    rows: list[dict] = []
+
+    def add(row: dict) -> None:
+        rows.append(row)
+        report(row)
+
+    seconds = _cli_flagship(repeats)
+    add({"section": "studies", "case": "flagship: whole flapocp solve process", "median_s": seconds,
+         "ratio": seconds / flagship_s, **({} if quick else {"target": "<= 1.3 s", "met": seconds <= 1.3})})
+    problem = load_problem(FLAGSHIP, NO_REFINE)
+    start = time.perf_counter()
+    multi = solve(problem, starts=sizes["starts"], workers=2)
+    add(ratio_row("studies", f"flagship: {sizes['starts']} starts, 2 workers", time.perf_counter() - start, flagship_s,
+                  target(3.0), status=f"{multi.starts['converged']}/{sizes['starts']} converged"))
+    values = np.linspace(*SWEEP_RANGE, sizes["sweep"]).tolist()
+    start = time.perf_counter()
+    points = sweep(problem, "aero.airspeed", values, workers=2)
+    add(ratio_row("studies", f"flagship: {sizes['sweep']}-point airspeed sweep, 2 workers", time.perf_counter() - start,
+                  flagship_s, target(2.5), **_front_figures(points)))
+    start = time.perf_counter()
+    front = pareto.front(problem, *FRONT_OBJECTIVES, sizes["front"], workers=2)
+    add(ratio_row("studies", f"flagship: {sizes['front']}-point efficiency/net_thrust front, 2 workers",
+                  time.perf_counter() - start, flagship_s, target(5.0), **_front_figures(front)))
+    for model, goal in (("theodorsen", 2.5), ("finite_span", None)):
+        row = median_solve(FLAGSHIP, {"aero.model": model}, repeats)
+        add(ratio_row("studies", f"flagship: aero.model={model}", row.pop("median_s"), flagship_s,
+                      target(goal) if goal else None, **row))
+    explicit_s, explicit_rows = rigid if rigid is not None else rigid_front(sizes["front"])
+    add(ratio_row("studies", f"rigid: {sizes['front']}-point front, explicit averages, in process", explicit_s,
+                  flagship_s, **_front_figures(explicit_rows)))
+    collocation_s, collocation_rows = rigid_front(sizes["front"], explicit=False)
+    add(ratio_row("studies", f"rigid: {sizes['front']}-point front, collocation NLP, in process", collocation_s,
+                  flagship_s, **_front_figures(collocation_rows)))
+    return rows

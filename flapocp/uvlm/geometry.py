@@ -16,8 +16,9 @@ on the symmetry plane as one panel grid (its "type 4"), and a wing may not chang
 type during a run. Flapping tilts the half-wing's axes off the plane, so the wing is placed
 :data:`ROOT_GAP_FRACTION` · b off it from the start ("type 5": two wings, the second the
 mirror image with mirrored motion). The two root edges then nearly coincide and their trailing
-vortices cancel; ``tests/uvlm`` measures how little the gap changes a steady wing's lift
-against the seamless type-4 mesh.
+vortices cancel: on a pitching wing that does not flap (which Ptera can also mesh seamlessly) the
+gap changes no load by more than 1e-3 relative (``tests/uvlm/test_uvlm_runs.py``); on a steady
+wing the lift slope agrees to four digits (4.8590 and 4.8591 per rad at 8x4 panels).
 """
 
 from __future__ import annotations

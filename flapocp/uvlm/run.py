@@ -41,8 +41,10 @@ __all__ = ["UvlmResult", "evaluate_uvlm", "default_steps_per_cycle", "METRICS", 
 METRICS: tuple[str, ...] = ("mean_lift", "mean_thrust", "net_thrust", "mean_power", "efficiency")
 #: Fewest time steps per period the default allows (Ptera's own default clamps at 30 too).
 MIN_STEPS_PER_CYCLE = 30
-#: Wake length kept by default, in chords: the circulation shed further back changes the
-#: bound loads by less than the panel refinement does (tests/uvlm measures it).
+#: Wake length kept by default, in chords: it bounds the cost of slow (low-k) runs. Measured on
+#: bird_scale_rigid (8x4 panels, 3 periods): against the whole wake, 20 chords change the mean
+#: lift by -0.13 % and thrust and power by -0.04 % (10 chords: -0.9 %), less than the panel
+#: refinement does.
 DEFAULT_WAKE_CHORDS = 20.0
 #: Floor of the relative cycle-to-cycle change, as a fraction of each metric's scale (q∞ S for
 #: forces, q∞ S V∞ for power, 1 for efficiency): a metric near zero would otherwise report a
@@ -136,7 +138,8 @@ def _averages(lift: np.ndarray, thrust: np.ndarray, power: np.ndarray, window: r
     return out
 
 
-def _change(last: dict[str, float], previous: dict[str, float], force_scale: float, power_scale: float) -> dict[str, float]:
+def _change(last: dict[str, float], previous: dict[str, float], force_scale: float,
+            power_scale: float) -> dict[str, float]:
     """Relative change of each metric between two periods (floored, :data:`CHANGE_FLOOR`)."""
     scales = {"mean_lift": force_scale, "mean_thrust": force_scale, "net_thrust": force_scale,
               "mean_power": power_scale, "efficiency": 1.0}

@@ -26,7 +26,8 @@ lag i"``, after the elastic states; a rigid wing then has states too) and adds t
 (added) mass of the strips, ``rho A``, to the mass matrix; everything else — virtual work,
 root loads, power, quadratures — is the same. The quasi-steady path is untouched.
 ``aero.model: finite_span`` is the same model with the strips' angles corrected by the induced
-downwash of a lifting line (:mod:`flapocp.model.lifting_line`).
+downwash of a lifting line (:mod:`flapocp.model.lifting_line`), one more state per strip (its
+induced angle, ``"strip s induced angle"``, after the lag states).
 """
 
 from __future__ import annotations
@@ -383,8 +384,8 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
     loads of :mod:`flapocp.model.unsteady` (for ``finite_span`` with the lifting-line induced
     angle of :mod:`flapocp.model.lifting_line`).
 
-    States ``x = (q, q_dot, lag)``: the lag states follow the elastic ones, ``aero.lag_states``
-    per strip. The acceleration-proportional (added-mass) part of the aerodynamic loads is the
+    States ``x = (q, q_dot, lag, induced)``: the lag states follow the elastic ones,
+    ``aero.lag_states`` per strip; ``finite_span`` adds one induced-angle state per strip. The acceleration-proportional (added-mass) part of the aerodynamic loads is the
     constant matrix ``rho A`` (``unsteady.added_mass_matrix``) and joins the structural mass:
     ``(M_ee + rho A_ee) q_ddot = Q_e' - C q_dot - K q - (M_eR + rho A_eR) r_R_ddot`` with ``Q'``
     the loads without it. ``(mu M_ee + rho A_ee)^-1 = G diag(1 / (mu + rho lambda)) G^T`` from the
@@ -395,17 +396,20 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
     aero = problem.aero
     approx = rational_approximation(aero.lag_states)
     n_lag = approx.states * aero.strips
-    setup = _wing_setup(problem, extra_states=n_lag)
+    finite_span = aero.model == "finite_span"
+    n_induced = aero.strips if finite_span else 0
+    setup = _wing_setup(problem, extra_states=n_lag + n_induced)
     wing, mats, shapes, w_strip, par = setup.wing, setup.mats, setup.shapes, setup.w_strip, setup.par
     x, p, tau, q, q_rate, root, coeffs = setup.x, setup.p, setup.tau, setup.q, setup.q_rate, setup.root, setup.coeffs
     plunge_shape, n_e, y_strip = setup.plunge_shape, mats.elastic_count, setup.y_strip
     plunge_rate, pitch = setup.plunge_rate, setup.pitch
-    lag = x[2 * n_e :]
+    lag = x[2 * n_e : 2 * n_e + n_lag]
+    induced = x[2 * n_e + n_lag :] if finite_span else None
     pitch_rate = ca.mtimes(shapes.pitch.T, setup.rates)
     rho = coeffs.air_density
     a = pitch_axis_position(wing.pitch_axis)
-    lifting = lifting_line(y_strip, w_strip, wing.chord) if aero.model == "finite_span" else None
-    partial = unsteady_loads(plunge_rate, pitch, pitch_rate, lag, coeffs, approx, a, lifting)
+    lifting = lifting_line(y_strip, w_strip, wing.chord) if finite_span else None
+    partial = unsteady_loads(plunge_rate, pitch, pitch_rate, lag, coeffs, approx, a, lifting, induced)
     generalised_partial = _generalised_forces(shapes, partial.normal, partial.moment, w_strip)
     added = added_mass_matrix(shapes.plunge, shapes.pitch, w_strip, wing.chord, a)
 
@@ -421,10 +425,10 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
         modal = ca.mtimes(g_matrix.T, elastic_force) / (mu + rho * ca.DM(lam))
         q_accel = ca.mtimes(g_matrix, modal)
         accel = ca.vertcat(root.acceleration, q_accel)
-        xdot = ca.vertcat(q_rate, q_accel, partial.lag_rate)
+        xdot = ca.vertcat(q_rate, q_accel, partial.lag_rate, partial.induced_rate)
     else:
         accel = root.acceleration
-        xdot = partial.lag_rate
+        xdot = ca.vertcat(partial.lag_rate, partial.induced_rate)
     loads = with_added_mass(
         partial,
         ca.mtimes(shapes.plunge.T, accel),
@@ -437,13 +441,18 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
     generalised = generalised_partial - rho * ca.mtimes(added, accel)
     root_loads = mu * ca.mtimes(mass[:2, :], accel) - generalised[:2]
     ode, outputs = _functions(x, p, tau, xdot, root, root_loads, loads, w_strip, coeffs, wing, mats, q, plunge_shape, par)
-    scale = np.concatenate([_state_scale(mats, problem), _lag_state_scale(problem, y_strip, approx.states)])
+    lag_scale = _lag_state_scale(problem, y_strip, approx.states)
+    scale = [_state_scale(mats, problem), lag_scale]
+    names = elastic_state_names(mats.bending_modes, mats.torsion_modes) + lag_state_names(aero.strips, approx.states)
+    if finite_span:
+        # induced angle ~ K a0 alpha: the lifting line's row sums times the strip's angle scale
+        scale.append(np.maximum(lag_scale[:: approx.states] * lifting.influence.sum(axis=1) * 2 * np.pi, 1e-8))
+        names += tuple(f"strip {s + 1} induced angle" for s in range(aero.strips))
     return WingModel(
         ode=ode,
         outputs=outputs,
-        state_names=elastic_state_names(mats.bending_modes, mats.torsion_modes)
-        + lag_state_names(aero.strips, approx.states),
-        state_scale=scale,
+        state_names=names,
+        state_scale=np.concatenate(scale),
         matrices=mats,
         plunge_shape=plunge_shape,
         semi_span=wing.semi_span,

@@ -237,6 +237,8 @@ class UnsteadyLoads:
     alpha_effective: ca.SX
     #: d/dt of the lag states, (n_strips, n_lag) flattened strip by strip, rad/s
     lag_rate: ca.SX
+    #: d/dt of the strips' induced angles (finite span; empty for 2-D strips), rad/s
+    induced_rate: ca.SX
 
 
 def lag_filter(alpha_qs: ca.SX, lag: ca.SX, airspeed: ca.SX, semi_chord: float, approx: RationalApproximation):
@@ -252,31 +254,30 @@ def lag_filter(alpha_qs: ca.SX, lag: ca.SX, airspeed: ca.SX, semi_chord: float, 
 
 
 def _lagged_angles(
-    alpha_qs: ca.SX, lag: ca.SX, coeffs: AeroCoefficients, approx: RationalApproximation, lifting: LiftingLine | None
-) -> tuple[ca.SX, ca.SX]:
-    """Effective angles and lag-state rates of all strips.
+    alpha_qs: ca.SX, lag: ca.SX, coeffs: AeroCoefficients, approx: RationalApproximation,
+    lifting: LiftingLine | None, induced: ca.SX | None,
+) -> tuple[ca.SX, ca.SX, ca.SX]:
+    """Effective angles, lag-state rates and induced-angle rates of all strips.
 
     2-D strips: every strip filters its own ``alpha_qs`` (:func:`lag_filter`). Finite span
-    (``lifting``): the filter input is ``alpha_qs - alpha_i``, the induced angle of the lifting
-    line (:mod:`flapocp.model.lifting_line`: linear solve through the filter's direct part, then one
-    fixed-point step with the stall law).
+    (``lifting``, with the strips' induced-angle states ``induced``): the filter input is
+    ``alpha_qs - alpha_i`` and ``alpha_i`` relaxes to the lifting line's ``K c_l(alpha_e)``
+    (:mod:`flapocp.model.lifting_line`).
     """
     n_strips = alpha_qs.numel()
     n_lag = approx.states
     b = 0.5 * coeffs.chord
-    filter_input = alpha_qs
-    if lifting is not None:
-        direct = 1.0 - float(np.sum(approx.gains))
-        lag_by_strip = ca.reshape(lag, n_lag, n_strips).T
-        forcing = direct * alpha_qs + ca.mtimes(lag_by_strip, ca.DM(approx.gains))
-        alpha_linear = lifting.linear_effective_angle(forcing, direct, coeffs.lift_slope)
-        filter_input = alpha_qs - lifting.induced_angle(sinusoidal_lift_coefficient(alpha_linear, coeffs))
+    filter_input = alpha_qs if lifting is None else alpha_qs - induced
     alpha_e_list, rate_list = [], []
     for s in range(n_strips):
         alpha_e_s, rate_s = lag_filter(filter_input[s], lag[s * n_lag : (s + 1) * n_lag], coeffs.airspeed, b, approx)
         alpha_e_list.append(alpha_e_s)
         rate_list.append(rate_s)
-    return ca.vertcat(*alpha_e_list), ca.vertcat(*rate_list)
+    alpha_e = ca.vertcat(*alpha_e_list)
+    induced_rate = ca.SX(0, 1)
+    if lifting is not None:
+        induced_rate = lifting.induced_angle_rate(induced, sinusoidal_lift_coefficient(alpha_e, coeffs), coeffs.airspeed)
+    return alpha_e, ca.vertcat(*rate_list), induced_rate
 
 
 def unsteady_loads(
@@ -288,14 +289,16 @@ def unsteady_loads(
     approx: RationalApproximation,
     a: float,
     lifting: LiftingLine | None = None,
+    induced: ca.SX | None = None,
 ) -> UnsteadyLoads:
     """Strip loads of the nonlinear Theodorsen model (module docstring) *without* the
     acceleration (added-mass) part, which :func:`with_added_mass` adds.
 
     ``plunge_rate``, ``pitch``, ``pitch_rate`` are column vectors over the strips; ``lag`` holds
-    the lag states strip by strip (``n_strips * n_lag``). ``lifting``: the finite-span
-    correction (``aero.model: finite_span``); the lift stays normal to the effective inflow
-    ``delta``, which then includes the induced downwash, so its backward tilt is the induced drag.
+    the lag states strip by strip (``n_strips * n_lag``). ``lifting`` and ``induced`` (the
+    strips' induced-angle states): the finite-span correction (``aero.model: finite_span``); the
+    lift stays normal to the effective inflow ``delta``, which then includes the induced
+    downwash, so its backward tilt is the induced drag.
     """
     b = 0.5 * coeffs.chord
     rho, u = coeffs.air_density, coeffs.airspeed
@@ -303,7 +306,7 @@ def unsteady_loads(
     gamma = ca.atan2(w34, u)
     speed_sq = u**2 + w34**2
     alpha_qs = pitch + gamma
-    alpha_e, lag_rate = _lagged_angles(alpha_qs, lag, coeffs, approx, lifting)
+    alpha_e, lag_rate, induced_rate = _lagged_angles(alpha_qs, lag, coeffs, approx, lifting, induced)
     cl = sinusoidal_lift_coefficient(alpha_e, coeffs)
     cd = drag_coefficient(alpha_e, coeffs)
     dynamic = 0.5 * rho * speed_sq * coeffs.chord
@@ -329,6 +332,7 @@ def unsteady_loads(
         alpha_quasi_steady=alpha_qs,
         alpha_effective=alpha_e,
         lag_rate=lag_rate,
+        induced_rate=induced_rate,
     )
 
 
@@ -356,4 +360,5 @@ def with_added_mass(
         alpha_quasi_steady=loads.alpha_quasi_steady,
         alpha_effective=loads.alpha_effective,
         lag_rate=loads.lag_rate,
+        induced_rate=loads.induced_rate,
     )

@@ -20,9 +20,11 @@ from flapocp.model.structure import gauss_points
 #: Steady lift of the model against Glauert's lifting line (the issue's target). Measured: 1.2 %
 #: (AR 4), 0.9 % (AR 8), 0.8 % (AR 12) with 10 strips; 0.55 / 0.42 / 0.35 % with 20.
 LIFTING_LINE_TOLERANCE = 0.03
-#: 2-D limit: relative change of thrust, power and efficiency from the 2-D strips at AR 1e5. The
-#: physical correction is ~3 / AR (measured 2.9e-5 at AR 1e5, 2.9e-4 at AR 1e4), so a 1e-4
-#: agreement needs AR >= ~3e4.
+#: 2-D limit (the issue's target): relative change of thrust, power and efficiency from the 2-D
+#: strips at AR 1e4. Measured 7.6e-8: at a fixed chord-based k the span-based frequency
+#: omega b / V = k AR grows with AR and the lagged trailing wake filters out the oscillating
+#: downwash, so the oscillating loads' correction falls as ~1/AR^2 (4.7e-2, 2.3e-4, 7.1e-6 at AR
+#: 10, 100, 1000); only the mean loads keep the steady 1/AR lifting-line correction.
 TWO_D_LIMIT_TOLERANCE = 1.0e-4
 #: small steady angle of attack, rad (the stall law 2 pi sin(alpha) is linear to 1e-4 there)
 STEADY_ANGLE = 0.02
@@ -129,16 +131,28 @@ def _heave_metrics(model: str, aspect_ratio: float) -> np.ndarray:
 
 @pytest.mark.slow
 def test_large_aspect_ratio_gives_the_two_dimensional_strips() -> None:
-    change = {ar: np.abs(_heave_metrics("finite_span", ar) / _heave_metrics("theodorsen", ar) - 1) for ar in (1e3, 1e4, 1e5)}
-    assert np.all(change[1e5] < TWO_D_LIMIT_TOLERANCE)
-    # the correction is first order in 1 / AR (and not zero: the model is really finite-span)
-    np.testing.assert_allclose(change[1e3] / change[1e4], 10.0, rtol=0.1)
-    assert np.all(change[1e3] > 1e-3)
+    change = {ar: np.abs(_heave_metrics("finite_span", ar) / _heave_metrics("theodorsen", ar) - 1) for ar in (10, 1e2, 1e4)}
+    assert np.all(change[1e4] < TWO_D_LIMIT_TOLERANCE)
+    # the correction falls by more than a decade per decade of AR, and is real at AR 10
+    assert np.all(change[1e2] < change[10] / 10)
+    assert np.all(change[10] > 1e-2)
 
 
-def test_finite_span_has_the_theodorsen_states() -> None:
+def test_finite_span_has_the_theodorsen_states_and_one_induced_angle_per_strip() -> None:
     problem = flapocp.load("bird_scale_rigid", overrides={"aero.model": "finite_span", "aero.lag_states": 4})
     model = build_model(problem)
     two_d = build_model(flapocp.load("bird_scale_rigid", overrides={"aero.model": "theodorsen", "aero.lag_states": 4}))
-    assert model.state_names == two_d.state_names
-    assert model.state_count == 4 * problem.aero.strips
+    strips = problem.aero.strips
+    assert model.state_names[: two_d.state_count] == two_d.state_names
+    assert model.state_names[two_d.state_count :] == tuple(f"strip {s + 1} induced angle" for s in range(strips))
+    assert model.state_count == 5 * strips and np.all(model.state_scale > 0)
+
+
+def test_trailing_wake_lags_the_circulation() -> None:
+    """The induced-angle states relax towards K c_l at the rates of (4 pi V / c) K: the slowest
+    (elliptic) mode in about 2 b / (pi V)."""
+    semi_span, chord, airspeed = 0.5, 0.12, 6.0
+    y, w = gauss_points(10, semi_span)
+    line = lifting_line(y, w, chord)
+    slowest = 4 * np.pi * airspeed / chord * line.eigenvalues[0]
+    assert 1 / slowest == pytest.approx(2 * semi_span / (np.pi * airspeed), rel=0.15)

@@ -1,0 +1,68 @@
+"""``aero.model: finite_span`` against the stored PteraSoftware UVLM references.
+
+``results/uvlm_reference.json`` is written by ``python -m flapocp.studies.uvlm_comparison`` (the
+UVLM at its refined resolution); these tests need no PteraSoftware. DESIGN.md's target — lift and
+power within 5 %, thrust and efficiency within 10 % at AR >= 6, k >= 0.1 — is NOT met on every
+case: the tolerances below are the measured worst gaps of the moderate cases (AR >= 6, flap
+amplitude <= 0.5 rad, mean pitch <= 0.1 rad) rounded up, so a change that makes the model worse
+fails; docs/uvlm.md gives the whole table.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+import flapocp
+
+REFERENCES = Path(__file__).resolve().parents[2] / "results" / "uvlm_reference.json"
+#: Largest |finite_span / UVLM - 1| per metric over the moderate cases (measured, rounded up).
+TOLERANCE = {"mean_lift": 0.10, "mean_power": 0.08, "mean_thrust": 0.14, "efficiency": 0.17}
+#: A case the fast test runs (the rest run in the slow one).
+FAST_CASES = ("k0.2_flap", "k0.3_pitch", "AR12_pitch")
+
+
+def _cases() -> list[dict]:
+    return json.loads(REFERENCES.read_text())["cases"]
+
+
+def _moderate(case: dict) -> bool:
+    d = case["definition"]
+    return d["aspect_ratio"] >= 6 and d["flap_amplitude"] <= 0.5 and abs(d["pitch_mean"]) <= 0.1 and d["reduced_frequency"] >= 0.1
+
+
+def _gaps(case: dict, model: str) -> dict[str, float]:
+    problem = flapocp.load(case["problem"], {**case["overrides"], "aero.model": model})
+    metrics = flapocp.evaluate(problem).metrics
+    return {name: metrics[name] / case["uvlm"][name] - 1 for name in TOLERANCE}
+
+
+def test_references_cover_the_issue_range() -> None:
+    cases = _cases()
+    definitions = [c["definition"] for c in cases]
+    assert len(cases) >= 8
+    assert min(d["reduced_frequency"] for d in definitions) <= 0.1 and max(d["reduced_frequency"] for d in definitions) >= 0.6
+    assert min(d["aspect_ratio"] for d in definitions) <= 4 and max(d["aspect_ratio"] for d in definitions) >= 12
+    assert any(d["pitch_amplitude"] == 0 for d in definitions) and any(d["pitch_amplitude"] > 0 for d in definitions)
+    assert {name for name in FAST_CASES} <= {c["name"] for c in cases if _moderate(c)}
+
+
+@pytest.mark.parametrize("name", FAST_CASES)
+def test_finite_span_within_its_measured_gap(name: str) -> None:
+    case = next(c for c in _cases() if c["name"] == name)
+    for metric, gap in _gaps(case, "finite_span").items():
+        assert abs(gap) <= TOLERANCE[metric], (metric, gap)
+
+
+@pytest.mark.slow
+def test_finite_span_beats_the_two_dimensional_strips_everywhere() -> None:
+    """Every case, every metric: finite_span is closer to the UVLM than theodorsen; the moderate
+    cases within TOLERANCE."""
+    for case in _cases():
+        finite, two_d = _gaps(case, "finite_span"), _gaps(case, "theodorsen")
+        for metric in TOLERANCE:
+            assert abs(finite[metric]) < abs(two_d[metric]), (case["name"], metric, finite[metric], two_d[metric])
+            if _moderate(case):
+                assert abs(finite[metric]) <= TOLERANCE[metric], (case["name"], metric, finite[metric])

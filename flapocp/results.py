@@ -60,6 +60,8 @@ class Solution:
     #: False when the metrics are the NLP's unconverged numbers (a failed solve whose orbit did
     #: not converge either); True when they belong to a verified periodic orbit
     metrics_verified: bool = True
+    #: the UVLM re-evaluation of the optimum (``solve --verify-uvlm``, docs/uvlm.md), or None
+    uvlm: dict[str, Any] | None = None
 
     def to_json(self, include_warm_start: bool = False) -> dict[str, Any]:
         """The DESIGN.md §5 document."""
@@ -87,6 +89,8 @@ class Solution:
             doc["harmonic_reference"] = {
                 "status": reference.status, "objective": reference.objective, "variables": reference.variables,
                 "metrics": reference.metrics}
+        if self.uvlm is not None:
+            doc["uvlm"] = self.uvlm
         doc["meta"] = self.meta
         if include_warm_start and self.warm_start:
             doc["warm_start"] = self.warm_start

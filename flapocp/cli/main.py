@@ -19,7 +19,7 @@ from typing import Any, Sequence
 
 from flapocp.spec import ProblemError, load_problem, problem_names
 from flapocp.cli.interrupt import _CtrlC, _stdout_to_devnull
-from flapocp.cli.output import _check_out, _print_solution, _staged
+from flapocp.cli.output import _check_out, _print_solution, _print_uvlm, _staged
 from flapocp.cli.study import PARETO_FILES, SWEEP_FILES, run_pareto, run_sweep
 from flapocp.version import __version__
 
@@ -69,9 +69,14 @@ def _parser() -> argparse.ArgumentParser:
 
     workers_help = "processes (default: the cores this process may use)"
     evaluate = problem_command("evaluate", "periodic orbit and metrics with every variable at its guess")
-    out_options(evaluate, "write solution.json, trajectories.csv, cycle.png here")
+    out_options(evaluate, "write solution.json, trajectories.csv, cycle.png here (uvlm.json with --aero uvlm)")
+    evaluate.add_argument("--aero", choices=("strips", "uvlm"), default="strips",
+                          help="uvlm: fly the wing with PteraSoftware's UVLM beside the inviscid strip model "
+                               "(pip install 'flapocp[uvlm]'; docs/uvlm.md)")
     solve = problem_command("solve", "optimise the problem with IPOPT")
     out_options(solve, "write solution.json, trajectories.csv, cycle.png here")
+    solve.add_argument("--verify-uvlm", action="store_true",
+                       help="re-evaluate the optimum with PteraSoftware's UVLM: the uvlm block and its gap (docs/uvlm.md)")
     solve.add_argument("--warm-start", type=Path, metavar="FILE", help="start from a previous solution.json")
     solve.add_argument("--starts", type=int, metavar="K", help="multi-start: the guess plus K-1 space-filling starts (default: solver.starts)")
     solve.add_argument("--workers", type=int, default=None, metavar="N", help=f"{workers_help}, for the starts")
@@ -177,10 +182,35 @@ def _modes(problem: Any, as_json: bool) -> int:
 def _evaluate(problem: Any, args: argparse.Namespace) -> int:
     from flapocp.api import evaluate
 
+    if args.aero == "uvlm":
+        return _evaluate_uvlm(problem, args)
     if args.out is not None:
         _check_out(args.out, OUT_FILES["evaluate"], args.force)
     solution = evaluate(problem)
     return _report_solution(problem, solution, args)
+
+
+def _evaluate_uvlm(problem: Any, args: argparse.Namespace) -> int:
+    """``evaluate --aero uvlm``: the UVLM document, printed and (``--out``) written as uvlm.json."""
+    from flapocp.studies.uvlm_check import uvlm_report
+    from flapocp.results import atomic_write_text
+
+    if args.out is not None:
+        _check_out(args.out, ("uvlm.json",), args.force)
+    document = {"problem": problem.name, **uvlm_report(problem, report=_progress)}
+    args.ctrl_c.check()
+    if args.out is not None:
+        with _staged(args.out, ("uvlm.json",), args.ctrl_c) as stage:
+            atomic_write_text(stage / "uvlm.json", json.dumps(document, indent=2) + "\n")
+    if args.json:
+        print(json.dumps(document))
+    else:
+        _print_uvlm(document)
+    return EXIT_OK
+
+
+def _progress(message: str) -> None:
+    print(message, file=sys.stderr, flush=True)
 
 
 def _report_solution(problem: Any, solution: Any, args: argparse.Namespace) -> int:
@@ -234,9 +264,17 @@ def _solve(problem: Any, args: argparse.Namespace) -> int:
     starts = problem.solver.starts if args.starts is None else args.starts
     workers = default_workers() if args.workers is None else args.workers
     # flapocp.solve checks --starts, --workers and the warm start before it calls back
-    solution = solve(problem, args.starts, workers, args.dask, warm,
-                     report=lambda message: print(message, file=sys.stderr, flush=True),
+    if args.verify_uvlm:
+        from flapocp.uvlm.errors import require_pterasoftware
+
+        require_pterasoftware()  # a missing extra is exit 2 before the solve, not after it
+    solution = solve(problem, args.starts, workers, args.dask, warm, report=_progress,
                      warm_start_source=str(args.warm_start), checked=lambda: _start_line(problem, starts, workers))
+    if args.verify_uvlm and solution.success:
+        from flapocp.studies.uvlm_check import uvlm_report
+
+        _progress("verifying the optimum with the UVLM")
+        solution.uvlm = uvlm_report(problem, solution.variables, report=_progress)
     return _report_solution(problem, solution, args)
 
 

@@ -207,3 +207,20 @@ def _print_solution(doc: dict[str, Any]) -> None:
             print(f"  objective {optimum['objective']:.8g} reached by {optimum['starts']} start(s)")
     for line in doc.get("violations", []):
         print(f"  violated: {line}")
+    if "uvlm" in doc:
+        _print_uvlm(doc["uvlm"])
+
+
+def _print_uvlm(doc: dict[str, Any]) -> None:
+    """The UVLM re-evaluation (docs/uvlm.md): UVLM, inviscid strips and their gap per metric."""
+    settings = doc["settings"]
+    print(f"uvlm      PteraSoftware {settings.get('pterasoftware_version', '')}: {settings['spanwise_panels']}x"
+          f"{settings['chordwise_panels']} panels per half-wing, {settings['steps_per_cycle']} steps per cycle, "
+          f"{settings['cycles']} cycles, {doc['wall_time_s']:.1f} s")
+    print(f"  replay: {doc['replay']}; strips: {doc['strip_model']}, inviscid (cd0 = cd_max = 0, no stall, massless)")
+    print(f"  {'metric':<16}{'UVLM':>14}{'strips':>14}{'gap':>10}{'last-cycle change':>20}")
+    for key, value in doc["uvlm"].items():
+        unit = METRIC_UNITS.get(key) or "-"
+        change = doc["last_cycle_change"].get(key)
+        print(f"  {key:<16}{_number(value, '14.6g')}{_number(doc['strip_inviscid'].get(key), '14.6g')}"
+              f"{_number(doc['uvlm_gap'].get(key), '10.3f')}{_number(change, '20.2e')} {unit}")

@@ -1,0 +1,73 @@
+"""An optimum (or a problem at its guesses) re-evaluated by PteraSoftware's UVLM.
+
+What ``flapocp evaluate PROBLEM --aero uvlm`` and ``flapocp solve PROBLEM --verify-uvlm``
+report (docs/uvlm.md): the problem with every decision variable fixed (at the optimum, or at its
+guess), flown by the UVLM and by the problem's own strip model evaluated the UVLM's way —
+inviscid, no stall, massless (:data:`flapocp.uvlm.INVISCID_STRIP_OVERRIDES`) — and the gap
+``strip / UVLM - 1`` per metric. The UVLM flies rigid wings only: a flexible problem is replayed
+on the rigid wing with the same root motion (said in ``replay``), which measures the
+aerodynamic model's error at those kinematics, not the elastic wing's loads.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from typing import Any
+
+from flapocp.api import evaluate
+from flapocp.spec import Problem, override_problem
+from flapocp.uvlm import INVISCID_STRIP_OVERRIDES, METRICS, evaluate_uvlm, uvlm_gap
+from flapocp.uvlm.errors import require_pterasoftware
+
+#: ``replay`` when the problem's wing is flexible (the UVLM's wing is rigid).
+RIGID_REPLAY = "rigid wing with the same root motion (the UVLM flies rigid wings only)"
+
+
+def uvlm_replay(problem: Problem, variables: Mapping[str, float] | None = None) -> tuple[Problem, str]:
+    """``problem`` with its decision variables fixed (to ``variables``, else their guesses) and
+    a rigid wing, without constraints or objective (only the orbit is evaluated); and what
+    ``replay`` says about it."""
+    fixed = problem.with_values({**{k: v.guess for k, v in problem.free_variables().items()}, **(variables or {})})
+    overrides: dict[str, Any] = {f"constraints.{metric}": None for metric, _ in fixed.constraints}
+    if fixed.trim:
+        overrides["constraints.trim"] = None
+    replay = "the problem's own wing"
+    if fixed.structure.model == "flexible":
+        overrides["structure.model"] = "rigid"
+        replay = RIGID_REPLAY
+    return override_problem(fixed, overrides), replay
+
+
+def uvlm_report(
+    problem: Problem,
+    variables: Mapping[str, float] | None = None,
+    *,
+    report: Callable[[str], None] | None = None,
+    **uvlm_settings: Any,
+) -> dict[str, Any]:
+    """The UVLM re-evaluation document (the ``uvlm`` block of solution.json, docs/uvlm.md).
+
+    Keys: ``replay``, ``strip_model`` (the problem's ``aero.model``), ``uvlm`` and
+    ``strip_inviscid`` (metric -> value), ``uvlm_gap`` (strip / UVLM - 1), ``last_cycle_change``
+    (the UVLM's periodicity of its wake), ``settings`` and ``wall_time_s`` of the UVLM run.
+
+    Raises
+    ------
+    UvlmUnavailable
+        PteraSoftware is not installed (a ProblemError: one line, exit 2 on the CLI).
+    """
+    require_pterasoftware()  # a missing extra is said before any work
+    replay_problem, replay = uvlm_replay(problem, variables)
+    # the strip model first: a bad problem fails in seconds, not after the UVLM's minutes
+    strip = evaluate(override_problem(replay_problem, INVISCID_STRIP_OVERRIDES))
+    result = evaluate_uvlm(replay_problem, report=report, **uvlm_settings)
+    return {
+        "replay": replay,
+        "strip_model": problem.aero.model,
+        "uvlm": result.metrics(),
+        "strip_inviscid": {name: strip.metrics.get(name) for name in METRICS},
+        "uvlm_gap": uvlm_gap(strip.metrics, result),
+        "last_cycle_change": dict(result.last_cycle_change),
+        "settings": dict(result.settings),
+        "wall_time_s": result.wall_time_s,
+    }

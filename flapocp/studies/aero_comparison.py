@@ -3,8 +3,8 @@
     python -m flapocp.studies.aero_comparison [--out results] [--problems NAME,...]
 
 For each problem (default: the rigid ``bird_scale_max_efficiency`` and the flexible flagship) the
-optimum is solved with ``aero.model: quasi_steady`` and with ``theodorsen`` at 2 (Jones) and 4
-(fitted) lag states, all else equal; ``aero_model_comparison.csv`` lists efficiency, Strouhal
+optimum is solved with ``aero.model: quasi_steady``, with ``theodorsen`` at 2 (Jones) and 4
+(fitted) lag states, and with ``finite_span`` (2 lag states), all else equal; ``aero_model_comparison.csv`` lists efficiency, Strouhal
 number, reduced frequency and the optimal variables, and ``aero_model_comparison.png`` plots them.
 """
 
@@ -24,6 +24,7 @@ MODELS = (
     ("quasi_steady", {"aero.model": "quasi_steady"}),
     ("theodorsen_2", {"aero.model": "theodorsen", "aero.lag_states": 2}),
     ("theodorsen_4", {"aero.model": "theodorsen", "aero.lag_states": 4}),
+    ("finite_span_2", {"aero.model": "finite_span", "aero.lag_states": 2}),
 )
 DEFAULT_PROBLEMS = ("bird_scale_max_efficiency", "bird_scale_flexible_max_efficiency")
 
@@ -34,7 +35,7 @@ def compare(problems: tuple[str, ...] = DEFAULT_PROBLEMS) -> list[dict]:
     for name in problems:
         for label, overrides in MODELS:
             solution = OCP(load_problem(name, overrides)).solve()
-            row = {"problem": name, "aero_model": label, **solution_row(solution)}
+            row = {"problem": name, "aero_model": label, **solution_row(solution, problem)}
             rows.append(row)
     return rows
 

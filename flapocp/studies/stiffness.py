@@ -16,6 +16,15 @@ tip-deflection bound that keeps the linear beam model valid (|w(b, t)| <= 10 % o
 
 Writes ``results/stiffness.csv`` (one row per configuration and E, plus the E-free optimum with
 ``E_free = True``) and ``results/stiffness.png``.
+
+``--aero quasi_steady,finite_span`` picks the aerodynamic models (default quasi-steady and
+Theodorsen). ``--split`` asks the seed's second question — is it the bending or the twisting that sets the
+optimal elasticity? — on the configurations with an interior optimum (positive and absolute
+power, tip bound on): with ``E`` at the flagship's 5e8 Pa, one family scales only the bending
+stiffness EI (``structure.bending_stiffness_scale``) and one only the torsional stiffness GJ
+(``torsion_stiffness_scale``) by the same factors ``E / 5e8`` as the E grid, beside the E grid
+itself (both scaled). Each point is its own build (the scales are numbers in the structural
+matrices). Writes ``results/bending_torsion.csv`` and ``results/bending_torsion.png``.
 """
 
 from __future__ import annotations
@@ -37,9 +46,18 @@ BASE = "bird_scale_flexible_max_efficiency"
 #: Young's modulus grid, Pa (the flagship's own range is 1e7-5e8).
 YOUNGS_GRID = tuple(np.geomspace(1e7, 5e8, 9))
 POWER_MODELS = ("net", "positive", "absolute")
-AERO_MODELS = ("quasi_steady", "theodorsen")
+AERO_MODELS = ("quasi_steady", "theodorsen", "finite_span")
+#: The models of the default run (finite_span on request: --aero).
+DEFAULT_AERO = ("quasi_steady", "theodorsen")
 #: The flagship's deflection bound (10 % of the 0.5 m semi-span), m.
 TIP_BOUND = 0.05
+
+
+#: Which stiffness a curve varies: both (Young's modulus), or EI or GJ alone (--split).
+VARIED = ("both", "bending", "torsion")
+#: The split families scale EI or GJ of the wing at this modulus (the flagship's upper bound), Pa.
+SPLIT_YOUNGS = 5.0e8
+_SCALE_KEY = {"bending": "structure.bending_stiffness_scale", "torsion": "structure.torsion_stiffness_scale"}
 
 
 @dataclass(frozen=True)
@@ -50,27 +68,35 @@ class Configuration:
     aero_model: str
     tip_bound: bool
     youngs: tuple[float, ...]
+    #: "both": E on the grid; "bending"/"torsion": E = SPLIT_YOUNGS and only EI or GJ scaled
+    #: by youngs / SPLIT_YOUNGS (the grid value is then the equivalent modulus of that stiffness)
+    varied: str = "both"
 
     @property
     def label(self) -> str:
         """Short name of the curve."""
         bound = f"|w| <= {TIP_BOUND:g} m" if self.tip_bound else "no tip bound"
-        return f"{self.power_model}, {self.aero_model}, {bound}"
+        varied = "" if self.varied == "both" else f", {self.varied} stiffness only"
+        return f"{self.power_model}, {self.aero_model}, {bound}{varied}"
 
-    def problem(self) -> Problem:
-        """The flagship with this configuration's models and bound (refinement check off)."""
-        return load_problem(BASE, {
+    def problem(self, youngs: float | None = None) -> Problem:
+        """The flagship with this configuration's models and bound (refinement check off); for a
+        split family, its stiffness scaled to the equivalent modulus ``youngs``."""
+        overrides = {
             "power_model": self.power_model, "aero.model": self.aero_model,
             "constraints.peak_tip_deflection": {"max": TIP_BOUND} if self.tip_bound else None,
             "discretization.refinement_check": False,
-        })
+        }
+        if self.varied != "both" and youngs is not None:
+            overrides.update({"structure.youngs_modulus": SPLIT_YOUNGS, _SCALE_KEY[self.varied]: youngs / SPLIT_YOUNGS})
+        return load_problem(BASE, overrides)
 
 
 def _row(config: Configuration, youngs: float | None, solution) -> dict:
     metrics = solution.metrics
     return {
         "power_model": config.power_model, "aero_model": config.aero_model, "tip_bound": config.tip_bound,
-        "E_free": youngs is None,
+        "varied": config.varied, "E_free": youngs is None,
         "youngs_modulus": solution.variables.get("structure.youngs_modulus", youngs),
         "status": solution.status, "success": solution.success,
         "efficiency": metrics.get("efficiency"), "mean_power": metrics.get("mean_power"),
@@ -83,33 +109,62 @@ def _row(config: Configuration, youngs: float | None, solution) -> dict:
 
 
 def run_configuration(config: Configuration) -> list[dict]:
-    """The E grid (warm-started along it) and the E-free optimum of one configuration."""
+    """The E grid (warm-started along it) and the E-free optimum of one configuration; a split
+    family has no E-free optimum (its scales are numbers) and builds once per point."""
     ocp, rows, warm = OCP(config.problem()), [], None
     for youngs in config.youngs:
         values = {"structure.youngs_modulus": float(youngs)}
         try:
+            if config.varied != "both":
+                ocp, values = OCP(config.problem(float(youngs))), {}
             candidates = [ocp.solve(values=values)]
             if warm is not None:
                 candidates.append(ocp.solve(values=values, warm_start=warm))
         except RuntimeError as error:  # a failed point is a row, never the end of the study
             rows.append({"power_model": config.power_model, "aero_model": config.aero_model,
-                         "tip_bound": config.tip_bound, "E_free": False, "youngs_modulus": youngs,
-                         "status": f"error: {error_summary(error)}", "success": False})
+                         "tip_bound": config.tip_bound, "varied": config.varied, "E_free": False,
+                         "youngs_modulus": youngs, "status": f"error: {error_summary(error)}", "success": False})
             continue
         good = [c for c in candidates if c.success]
         solution = max(good, key=lambda c: c.objective["value"]) if good else candidates[0]
         warm = solution if solution.success else None
         rows.append(_row(config, float(youngs), solution))
-    rows.append(_row(config, None, ocp.solve()))
+    if config.varied == "both":
+        rows.append(_row(config, None, ocp.solve()))
     return rows
 
 
-def configurations(quick: bool = False) -> list[Configuration]:
-    """Every curve; ``quick`` keeps the quasi-steady ones on a 5-point grid."""
+def configurations(quick: bool = False, split: bool = False, aero: tuple[str, ...] | None = None) -> list[Configuration]:
+    """Every curve; ``quick`` keeps the quasi-steady ones (unless ``aero`` names the models) on a
+    5-point grid; ``split``: the bending/torsion families (and the E grid beside them) of the
+    interior-optimum configurations."""
     youngs = YOUNGS_GRID[::2] if quick else YOUNGS_GRID
-    aero = ("quasi_steady",) if quick else AERO_MODELS
+    aero = aero or (("quasi_steady",) if quick else DEFAULT_AERO)
+    if split:
+        return [Configuration(power, model, True, tuple(youngs), varied) for model in aero
+                for power in ("positive", "absolute") for varied in VARIED]
     return [Configuration(power, model, bound, tuple(youngs)) for model in aero for power in POWER_MODELS
             for bound in (False, True)]
+
+
+def plot_split(rows: list[dict], path: Path) -> None:
+    """η against the equivalent modulus of the varied stiffness, one panel per configuration."""
+    keys = sorted({(r["aero_model"], r["power_model"]) for r in rows}, key=lambda k: (AERO_MODELS.index(k[0]), k[1]))
+    figure, axes = plt.subplots(1, len(keys), figsize=(5.5 * len(keys), 4.5), squeeze=False)
+    for ax, (model, power) in zip(axes[0], keys):
+        for index, varied in enumerate(VARIED):
+            curve = [r for r in rows if (r["aero_model"], r["power_model"], r["varied"]) == (model, power, varied)
+                     and r.get("success") and not r["E_free"]]
+            label = {"both": "EI and GJ (E varied)", "bending": "EI only", "torsion": "GJ only"}[varied]
+            ax.semilogx([r["youngs_modulus"] for r in curve], [r["efficiency"] for r in curve], "-o",
+                        color=f"C{index}", markersize=3, label=label)
+        ax.set_xlabel("equivalent Young's modulus of the varied stiffness (Pa)")
+        ax.set_ylabel("optimal propulsive efficiency η (-)")
+        ax.set_title(f"{model}, {power} power, |w| <= {TIP_BOUND:g} m")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+    figure.tight_layout()
+    save_figure(figure, path)
 
 
 def plot(rows: list[dict], path: Path) -> None:
@@ -142,18 +197,30 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=Path("results"))
     parser.add_argument("--quick", action="store_true", help="quasi-steady only, 5 moduli")
     parser.add_argument("--workers", type=int, default=None)
+    parser.add_argument("--split", action="store_true", help="bending-only and torsion-only stiffness families")
+    parser.add_argument("--aero", default=None, help=f"comma list of aero models (of {', '.join(AERO_MODELS)})")
     args = parser.parse_args(argv)
-    configs = configurations(args.quick)
+    aero = tuple(args.aero.split(",")) if args.aero else None
+    if aero and not set(aero) <= set(AERO_MODELS):
+        parser.error(f"--aero: {args.aero}: allowed: {', '.join(AERO_MODELS)}")
+    configs = configurations(args.quick, args.split, aero)
     rows = [row for _, part in run_chunks(run_configuration, configs, args.workers or default_workers()) for row in part]
-    order = {(c.power_model, c.aero_model, c.tip_bound): i for i, c in enumerate(configs)}
-    rows.sort(key=lambda r: (order[(r["power_model"], r["aero_model"], r["tip_bound"])], r["E_free"], r["youngs_modulus"]))
-    atomic_write_text(args.out / "stiffness.csv", csv_text(rows_to_columns(rows)))
-    plot(rows, args.out / "stiffness.png")
-    for config in configs:
-        free = next(r for r in rows if r["E_free"] and order[(r["power_model"], r["aero_model"], r["tip_bound"])] == order[
-            (config.power_model, config.aero_model, config.tip_bound)])
-        print(f"{config.label:<52} E* = {free['youngs_modulus']:.3g} Pa  eta = {free.get('efficiency') or float('nan'):.4f}"
-              f"  {'(at its bound)' if free.get('E_at_bound') else ''} {free['status']}")
+    order = {(c.power_model, c.aero_model, c.tip_bound, c.varied): i for i, c in enumerate(configs)}
+    key = lambda r: order[(r["power_model"], r["aero_model"], r["tip_bound"], r["varied"])]  # noqa: E731
+    rows.sort(key=lambda r: (key(r), r["E_free"], r["youngs_modulus"]))
+    stem = "bending_torsion" if args.split else "stiffness"
+    atomic_write_text(args.out / f"{stem}.csv", csv_text(rows_to_columns(rows)))
+    (plot_split if args.split else plot)(rows, args.out / f"{stem}.png")
+    for index, config in enumerate(configs):
+        curve = [r for r in rows if key(r) == index and r.get("success")]
+        best = [r for r in curve if r["E_free"]] or sorted(curve, key=lambda r: -r["efficiency"])[:1]
+        if not best:
+            print(f"{config.label:<70} no successful point")
+            continue
+        row = best[0]
+        where = "E-free optimum" if row["E_free"] else "best grid point"
+        print(f"{config.label:<70} {where}: E = {row['youngs_modulus']:.3g} Pa  eta = {row['efficiency']:.4f}"
+              f"  {'(at its bound)' if row.get('E_at_bound') else ''} {row['status']}")
     return 0
 
 

@@ -1,11 +1,13 @@
 """Optimum of the bird-scale wing under quasi-steady and unsteady aerodynamics (issue #5).
 
-    python -m flapocp.studies.aero_comparison [--out results] [--problems NAME,...]
+    python -m flapocp.studies.aero_comparison [--out results] [--problems NAME,...] [--uvlm]
 
 For each problem (default: the rigid ``bird_scale_max_efficiency`` and the flexible flagship) the
 optimum is solved with ``aero.model: quasi_steady``, with ``theodorsen`` at 2 (Jones) and 4
 (fitted) lag states, and with ``finite_span`` (2 lag states), all else equal; ``aero_model_comparison.csv`` lists efficiency, Strouhal
 number, reduced frequency and the optimal variables, and ``aero_model_comparison.png`` plots them.
+``--uvlm`` flies every optimum with PteraSoftware's UVLM as well (``pip install 'flapocp[uvlm]'``):
+``uvlm.*`` columns and the inviscid strips' ``uvlm_gap.*`` (docs/uvlm.md).
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ from flapocp.plots import plt, save_figure
 from flapocp.results import atomic_write_text, csv_text
 from flapocp.spec import load_problem
 from flapocp.studies.sweep import rows_to_columns, solution_row
+from flapocp.studies.uvlm_check import uvlm_report
 
 #: (label, overrides) of the aerodynamic models compared.
 MODELS = (
@@ -29,13 +32,21 @@ MODELS = (
 DEFAULT_PROBLEMS = ("bird_scale_max_efficiency", "bird_scale_flexible_max_efficiency")
 
 
-def compare(problems: tuple[str, ...] = DEFAULT_PROBLEMS) -> list[dict]:
-    """One row per (problem, aerodynamic model) optimum."""
+def compare(problems: tuple[str, ...] = DEFAULT_PROBLEMS, uvlm: bool = False) -> list[dict]:
+    """One row per (problem, aerodynamic model) optimum; with ``uvlm``, each optimum also flown
+    by PteraSoftware's UVLM (``uvlm.*``: its metrics and the inviscid strips' gap to them, the
+    flexible wing replayed rigid; see :mod:`flapocp.studies.uvlm_check`)."""
     rows = []
     for name in problems:
         for label, overrides in MODELS:
-            solution = OCP(load_problem(name, overrides)).solve()
+            problem = load_problem(name, overrides)
+            solution = OCP(problem).solve()
             row = {"problem": name, "aero_model": label, **solution_row(solution, problem)}
+            if uvlm and solution.success:
+                document = uvlm_report(problem, solution.variables)
+                row.update({f"uvlm.{key}": value for key, value in document["uvlm"].items()})
+                row.update({f"uvlm_gap.{key}": value for key, value in document["uvlm_gap"].items()})
+                row["uvlm.replay"] = document["replay"]
             rows.append(row)
     return rows
 
@@ -67,14 +78,20 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=Path("results"))
     parser.add_argument("--problems", default=",".join(DEFAULT_PROBLEMS))
+    parser.add_argument("--uvlm", action="store_true", help="fly every optimum with PteraSoftware's UVLM too")
     args = parser.parse_args(argv)
-    rows = compare(tuple(name.strip() for name in args.problems.split(",") if name.strip()))
+    rows = compare(tuple(name.strip() for name in args.problems.split(",") if name.strip()), uvlm=args.uvlm)
     first = ("problem", "aero_model", "status", "efficiency", "strouhal", "reduced_frequency")
     atomic_write_text(args.out / "aero_model_comparison.csv", csv_text(rows_to_columns(rows, first=first)))
     plot(rows, args.out / "aero_model_comparison.png")
     for row in rows:
+        gaps = ""
+        if "uvlm.efficiency" in row:
+            gaps = (f"  UVLM eta {row['uvlm.efficiency']:.4f}, gaps lift {row['uvlm_gap.mean_lift']:+.3f} "
+                    f"thrust {row['uvlm_gap.mean_thrust']:+.3f} power {row['uvlm_gap.mean_power']:+.3f} "
+                    f"eta {row['uvlm_gap.efficiency']:+.3f}")
         print(f"{row['problem']:<38} {row['aero_model']:<13} {row['status']:<10} "
-              f"eta {row['efficiency']:.4f}  St {row['strouhal']:.3f}  k {row['reduced_frequency']:.3f}")
+              f"eta {row['efficiency']:.4f}  St {row['strouhal']:.3f}  k {row['reduced_frequency']:.3f}{gaps}")
     return 0
 
 

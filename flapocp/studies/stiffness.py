@@ -158,13 +158,19 @@ def plot_split(rows: list[dict], path: Path) -> None:
             label = {"both": "EI and GJ (E varied)", "bending": "EI only", "torsion": "GJ only"}[varied]
             ax.semilogx([r["youngs_modulus"] for r in curve], [r["efficiency"] for r in curve], "-o",
                         color=f"C{index}", markersize=3, label=label)
-        ax.set_xlabel("equivalent Young's modulus of the varied stiffness (Pa)")
-        ax.set_ylabel("optimal propulsive efficiency η (-)")
-        ax.set_title(f"{model}, {power} power, |w| <= {TIP_BOUND:g} m")
-        ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=8)
+        _label_panel(ax, "equivalent Young's modulus of the varied stiffness (Pa)",
+                     f"{model}, {power} power, |w| <= {TIP_BOUND:g} m", legend_size=8)
     figure.tight_layout()
     save_figure(figure, path)
+
+
+def _label_panel(ax, xlabel: str, title: str, legend_size: int) -> None:
+    """Axes labels, title, grid and legend of one η-against-stiffness panel."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("optimal propulsive efficiency η (-)")
+    ax.set_title(title)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=legend_size)
 
 
 def plot(rows: list[dict], path: Path) -> None:
@@ -183,11 +189,7 @@ def plot(rows: list[dict], path: Path) -> None:
                             color=f"C{index}", marker="o", markersize=3, label=label)
                 if free:
                     ax.semilogx(free[0]["youngs_modulus"], free[0]["efficiency"], "*", color=f"C{index}", markersize=11)
-        ax.set_xlabel("Young's modulus E (Pa)")
-        ax.set_ylabel("optimal propulsive efficiency η (-)")
-        ax.set_title(f"{model}: η over the kinematics at fixed E (★: E free)")
-        ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=7)
+        _label_panel(ax, "Young's modulus E (Pa)", f"{model}: η over the kinematics at fixed E (★: E free)", legend_size=7)
     figure.tight_layout()
     save_figure(figure, path)
 

@@ -124,8 +124,8 @@ def test_evaluate_out_writes_the_files_of_solve(tmp_path: Path, capsys: pytest.C
     out = tmp_path / "evaluated"
     code, stdout, _ = run_main(["evaluate", "bird_scale_rigid", "--out", str(out)], capsys)
     assert code == 0
-    assert stdout.endswith(f"written  {out}/solution.json, trajectories.csv, cycle.png\n")
-    assert sorted(path.name for path in out.iterdir()) == ["cycle.png", "solution.json", "trajectories.csv"]
+    assert stdout.endswith(f"written  {out}/solution.json, trajectories.csv, cycle.png, cycle.gif\n")
+    assert sorted(path.name for path in out.iterdir()) == ["cycle.gif", "cycle.png", "solution.json", "trajectories.csv"]
     doc = json.loads((out / "solution.json").read_text())
     assert doc["problem"] == "bird_scale_rigid" and doc["success"] and "objective" not in doc
     assert (out / "trajectories.csv").read_text().startswith("tau,")

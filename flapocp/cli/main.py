@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import json
+import math
 import sys
 from pathlib import Path
 from typing import Any, Sequence
@@ -31,8 +32,8 @@ EXIT_INTERRUPTED = 130
 #: The files each command writes to ``--out``, the main result first (written last: a folder
 #: holding it holds the whole set).
 OUT_FILES: dict[str, tuple[str, ...]] = {
-    "evaluate": ("solution.json", "trajectories.csv", "cycle.png"),
-    "solve": ("solution.json", "trajectories.csv", "cycle.png"),
+    "evaluate": ("solution.json", "trajectories.csv", "cycle.png", "cycle.gif"),
+    "solve": ("solution.json", "trajectories.csv", "cycle.png", "cycle.gif"),
     "sweep": SWEEP_FILES,
     "pareto": PARETO_FILES,
 }
@@ -67,14 +68,20 @@ def _parser() -> argparse.ArgumentParser:
         sub.add_argument("--out", type=Path, metavar="DIR", help=help_text)
         sub.add_argument("--force", action="store_true", help="overwrite the results already in --out")
 
+    def exaggerate_option(sub: argparse.ArgumentParser) -> None:
+        sub.add_argument("--exaggerate", type=_positive, default=1.0, metavar="K",
+                         help="cycle.gif: multiply the elastic bending and twist by K > 0 (default 1)")
+
     workers_help = "processes (default: the cores this process may use)"
     evaluate = problem_command("evaluate", "periodic orbit and metrics with every variable at its guess")
-    out_options(evaluate, "write solution.json, trajectories.csv, cycle.png here (uvlm.json with --aero uvlm)")
+    out_options(evaluate, "write solution.json, trajectories.csv, cycle.png, cycle.gif here (uvlm.json with --aero uvlm)")
+    exaggerate_option(evaluate)
     evaluate.add_argument("--aero", choices=("strips", "uvlm"), default="strips",
                           help="uvlm: fly the wing with PteraSoftware's UVLM beside the inviscid strip model "
                                "(pip install 'flapocp[uvlm]'; docs/uvlm.md)")
     solve = problem_command("solve", "optimise the problem with IPOPT")
-    out_options(solve, "write solution.json, trajectories.csv, cycle.png here")
+    out_options(solve, "write solution.json, trajectories.csv, cycle.png, cycle.gif here")
+    exaggerate_option(solve)
     solve.add_argument("--verify-uvlm", action="store_true",
                        help="re-evaluate the optimum with PteraSoftware's UVLM: the uvlm block and its gap (docs/uvlm.md)")
     solve.add_argument("--warm-start", type=Path, metavar="FILE", help="start from a previous solution.json")
@@ -101,6 +108,17 @@ def _parser() -> argparse.ArgumentParser:
     check.add_argument("--references", type=Path, default=None, metavar="DIR",
                        help="folder of references (default: results/ beside the named problems of the source checkout)")
     return parser
+
+
+def _positive(text: str) -> float:
+    """``--exaggerate K``: a finite number > 0 (else the parser's one-line error, exit 2)."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"must be a number > 0, got {text!r}")
+    return value
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -217,17 +235,18 @@ def _report_solution(problem: Any, solution: Any, args: argparse.Namespace) -> i
     """Write ``--out`` (all files or none), then print the table or the JSON document."""
     args.ctrl_c.check()
     if args.out is not None:
-        _write_solution_files(problem, solution, args.out, args.ctrl_c)
+        _write_solution_files(problem, solution, args.out, args.ctrl_c, args.exaggerate)
     if args.json:
         print(json.dumps(solution.to_json()))
     else:
         _print_solution(solution.to_json())
         if args.out is not None:
-            print(f"written  {args.out}/solution.json, trajectories.csv, cycle.png")
+            print(f"written  {args.out}/solution.json, trajectories.csv, cycle.png, cycle.gif")
     return EXIT_OK if solution.success else EXIT_SOLVER_FAILED
 
 
-def _write_solution_files(problem: Any, solution: Any, out: Path, ctrl_c: "_CtrlC") -> None:
+def _write_solution_files(problem: Any, solution: Any, out: Path, ctrl_c: "_CtrlC", exaggerate: float = 1.0) -> None:
+    from flapocp.animation import write_cycle_gif
     from flapocp.plots import plot_cycle
     from flapocp.results import write_solution
 
@@ -242,6 +261,8 @@ def _write_solution_files(problem: Any, solution: Any, out: Path, ctrl_c: "_Ctrl
             reference_label=f"best one-harmonic ({harmonic.objective['value']:.4g})" if shown and harmonic.objective else "",
             elastic=problem.structure.model == "flexible",
         )
+        write_cycle_gif(solution.trajectories, problem.wing, stage / "cycle.gif", f"{problem.name}: {solution.status}",
+                        exaggerate, elastic=problem.structure.model == "flexible")
 
 
 def _solve(problem: Any, args: argparse.Namespace) -> int:

@@ -1,0 +1,196 @@
+"""The wing over one cycle as a 3-D surface, written as ``cycle.gif`` (no CasADi).
+
+Axes as docs/metrics.md §1: x forward (flight direction), y spanwise root to tip, z up. The
+surface is built from the columns of ``trajectories.csv`` (``Solution.trajectories``) alone:
+root flap ``flap_angle`` (or ``heave``), root pitch ``pitch_angle_root`` and, for a flexible
+wing, the modal amplitudes ``bending_i``/``torsion_j`` (or only ``tip_deflection``/``tip_twist``).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402  (backend first)
+import numpy as np  # noqa: E402
+from matplotlib.animation import PillowWriter  # noqa: E402
+from matplotlib.ticker import MaxNLocator  # noqa: E402
+
+from flapocp.model.structure import bending_shapes, torsion_shapes  # noqa: E402
+from flapocp.results import atomic_path  # noqa: E402
+from flapocp.spec import Wing  # noqa: E402
+
+Columns = dict[str, list[float]]
+#: Frames per cycle, and the figure: small enough that a write takes about a second.
+FRAMES, FIGSIZE, DPI = 30, (5.0, 4.0), 60
+
+
+def _modal(columns: Columns, prefix: str) -> list[str]:
+    """``prefix_1``, ``prefix_2``, ... as far as the columns go (the state columns)."""
+    names = []
+    while f"{prefix}_{len(names) + 1}" in columns:
+        names.append(f"{prefix}_{len(names) + 1}")
+    return names
+
+
+def elastic_field(columns: Columns, y: np.ndarray, span: float) -> tuple[np.ndarray, np.ndarray]:
+    """Elastic deflection ``w(y, t)`` (m, positive down) and twist ``ϑ(y, t)`` (rad, nose up).
+
+    With the modal amplitude columns (the states ``bending_i``, ``torsion_j``, each the tip
+    value of a unit-tip mode) this is exact at every row: ``w = Σ_i W_i(y) q_i(t)``,
+    ``ϑ = Σ_j T_j(y) p_j(t)`` with the model's own modes (``flapocp.model.structure``). Without
+    them ``tip_deflection``/``tip_twist`` are spread along the first mode: exact at the tip only.
+
+    Parameters
+    ----------
+    columns : the trajectories (``tau`` and the columns above; missing ones count as zero)
+    y : span stations, m
+    span : the semi-span b, m
+
+    Returns
+    -------
+    w, twist : arrays of shape ``(rows, len(y))``
+    """
+    rows = len(columns["tau"])
+    fields = []
+    for prefix, tip, shapes in (("bending", "tip_deflection", lambda n: bending_shapes(y, span, n)[0]),
+                                ("torsion", "tip_twist", lambda n: torsion_shapes(y, span, n)[0])):
+        names = _modal(columns, prefix)
+        if names:
+            amplitudes = np.array([columns[name] for name in names], dtype=float)
+        elif tip in columns:
+            amplitudes = np.array([columns[tip]], dtype=float)
+        else:
+            fields.append(np.zeros((rows, y.size)))
+            continue
+        fields.append(amplitudes.T @ shapes(amplitudes.shape[0]))
+    return fields[0], fields[1]
+
+
+def has_elastic(columns: Columns) -> bool:
+    """Whether the wing bends or twists: a tip or modal column that is not zero throughout."""
+    names = ["tip_deflection", "tip_twist", *_modal(columns, "bending"), *_modal(columns, "torsion")]
+    return any(value != 0 for name in names for value in columns.get(name, ()))
+
+
+def wing_surface(
+    plunge: float, pitch: float, w: np.ndarray, twist: np.ndarray, y: np.ndarray, wing: Wing,
+    chordwise: int = 5, heave: bool = False,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The wing surface at one instant.
+
+    Each section is pitched by ``pitch + twist(y)`` (nose up) about the pitch axis at
+    ``wing.pitch_axis`` of the chord, moved by ``w(y)`` along the wing plane's normal (down; no
+    spanwise shortening, as in the linear model), and the plane is rotated by the flap angle
+    about x at the root (tip down): a finite rotation, where the model linearises it (ξ = yφ + w).
+
+    Parameters
+    ----------
+    plunge : flap angle φ (rad), or with ``heave`` a heave h (m, down: no rotation)
+    pitch : root pitch θ_root, rad
+    w, twist : elastic deflection (m) and twist (rad) at ``y``
+    y : span stations, m
+    wing : semi-span, chord and pitch axis
+    chordwise : stations from the leading to the trailing edge
+
+    Returns
+    -------
+    X, Y, Z : arrays ``(chordwise, len(y))``, m; row 0 the leading edge, the last the trailing edge
+    """
+    offset = (wing.pitch_axis - np.linspace(0.0, 1.0, chordwise))[:, None] * wing.chord  # ahead of the axis
+    angle = pitch + twist[None, :]
+    forward = offset * np.cos(angle)
+    normal = offset * np.sin(angle) - w[None, :]  # up, in the wing plane's frame
+    span = np.broadcast_to(y[None, :], forward.shape)
+    if heave:
+        return forward, span.copy(), normal - plunge
+    c, s = math.cos(plunge), math.sin(plunge)
+    return forward, span * c + normal * s, -span * s + normal * c
+
+
+def cycle_surfaces(
+    columns: Columns, wing: Wing, exaggerate: float = 1.0, elastic: bool | None = None, frames: int = FRAMES,
+    spanwise: int = 11, chordwise: int = 5,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The surface (:func:`wing_surface`) at ``frames`` evenly spaced τ in [0, 1).
+
+    Parameters
+    ----------
+    columns, wing : as :func:`elastic_field` and :func:`wing_surface`; between rows every column
+        is interpolated linearly in τ
+    exaggerate : factor on the elastic part (w and ϑ) only
+    elastic : False (a rigid wing) drops the elastic part; None keeps it unless zero throughout
+    frames, spanwise, chordwise : instants and stations
+
+    Returns
+    -------
+    tau : ``(frames,)``; surfaces : ``(frames, 3, chordwise, spanwise)``, X, Y, Z in m
+    """
+    y = np.linspace(0.0, wing.semi_span, spanwise)
+    tau = np.linspace(0.0, 1.0, frames, endpoint=False)
+    source = np.asarray(columns["tau"], dtype=float)
+    heave = "heave" in columns
+    plunge = np.interp(tau, source, columns["heave" if heave else "flap_angle"])
+    pitch = np.interp(tau, source, columns["pitch_angle_root"])
+    w, twist = elastic_field(columns, y, wing.semi_span)
+    if elastic is None:
+        elastic = has_elastic(columns)
+    scale = exaggerate if elastic else 0.0
+    w = scale * np.array([np.interp(tau, source, w[:, k]) for k in range(y.size)]).T
+    twist = scale * np.array([np.interp(tau, source, twist[:, k]) for k in range(y.size)]).T
+    surfaces = np.array([wing_surface(plunge[i], pitch[i], w[i], twist[i], y, wing, chordwise, heave)
+                         for i in range(frames)])
+    return tau, surfaces
+
+
+def write_cycle_gif(
+    columns: Columns, wing: Wing, path: Path, title: str = "", exaggerate: float = 1.0,
+    elastic: bool | None = None, frames: int = FRAMES,
+) -> None:
+    """Draw :func:`cycle_surfaces` in matplotlib's 3-D axes (true proportions, leading edge red)
+    and write the looping GIF, one cycle in 2 s, with PillowWriter, atomically.
+
+    Parameters
+    ----------
+    columns, wing, exaggerate, elastic, frames : as :func:`cycle_surfaces`; ``exaggerate`` must
+        be finite and > 0 (ValueError), and the title says when it is not 1
+    path : the GIF to write
+    title : figure title, e.g. ``NAME: STATUS``
+    """
+    if not (math.isfinite(exaggerate) and exaggerate > 0):
+        raise ValueError(f"exaggerate must be a finite number > 0, got {exaggerate}")
+    elastic = has_elastic(columns) if elastic is None else elastic
+    tau, surfaces = cycle_surfaces(columns, wing, exaggerate, elastic, frames)
+    low, high = surfaces.min(axis=(0, 2, 3)), surfaces.max(axis=(0, 2, 3))
+    middle, extent = (low + high) / 2, np.maximum(high - low, 0.2 * wing.semi_span)
+    figure = plt.figure(figsize=FIGSIZE, dpi=DPI)
+    try:
+        ax = figure.add_subplot(projection="3d")
+        ax.set_box_aspect(tuple(extent), zoom=1.15)
+        for set_limits, centre, size in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), middle, extent):
+            set_limits(centre - size / 2, centre + size / 2)
+        for axis, label in zip((ax.xaxis, ax.yaxis, ax.zaxis), ("x, forward", "y, span", "z, up")):
+            axis.set_major_locator(MaxNLocator(3))
+            axis.set_label_text(f"{label} [m]", fontsize=7)
+        ax.tick_params(labelsize=6, pad=0)
+        ax.view_init(elev=25, azim=-35)  # from ahead, above and the root side
+        figure.subplots_adjust(left=0, right=0.95, bottom=0.08, top=0.93)
+        if exaggerate != 1 and elastic:
+            title = f"{title}{', ' if title else ''}elastic part x{exaggerate:g}"
+        figure.suptitle(title, fontsize=8)
+        clock = figure.text(0.02, 0.9, "", fontsize=8)
+        drawn: list = []
+        writer = PillowWriter(fps=max(1, round(len(tau) / 2)))
+        with atomic_path(path, suffix=".gif") as temp, writer.saving(figure, str(temp), DPI):
+            for i, (X, Y, Z) in enumerate(surfaces):  # the writer alone: each frame drawn once
+                for artist in drawn:
+                    artist.remove()
+                drawn[:] = [ax.plot_surface(X, Y, Z, color="C0", alpha=0.85, edgecolor="k", linewidth=0.3),
+                            *ax.plot(X[0], Y[0], Z[0], color="C3", lw=1.5)]  # the leading edge
+                clock.set_text(f"τ = {tau[i]:.3f}   (red: leading edge)")
+                writer.grab_frame()
+    finally:
+        plt.close(figure)

@@ -1,0 +1,134 @@
+"""Issue 17 (9): cycle.gif, the wing surface over one cycle: its geometry (signs of flap and
+pitch, the elastic part and its exaggeration), the written GIF, and --exaggerate on the CLI."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from flapocp import animation
+from flapocp.cli import main
+from flapocp.model.structure import bending_shapes, torsion_shapes
+from flapocp.spec import Wing
+
+WING = Wing(semi_span=0.5, chord=0.12, pitch_axis=0.25)
+Y = np.linspace(0.0, WING.semi_span, 11)
+ZERO = np.zeros_like(Y)
+TAU = [0.0, 0.25, 0.5, 0.75, 1.0]
+# a flexible wing's columns: two bending and one torsion modal amplitudes (unit tip value)
+FLEXIBLE = {"tau": TAU, "flap_angle": [0.0, 0.4, 0.0, -0.4, 0.0], "pitch_angle_root": [0.2, 0.0, -0.2, 0.0, 0.2],
+            "bending_1": [0.0, 0.03, 0.0, -0.03, 0.0], "bending_2": [0.0, -0.005, 0.0, 0.005, 0.0],
+            "torsion_1": [0.05, 0.0, -0.05, 0.0, 0.05],
+            "tip_deflection": [0.0, 0.025, 0.0, -0.025, 0.0], "tip_twist": [0.05, 0.0, -0.05, 0.0, 0.05]}
+
+
+def test_positive_flap_puts_the_tip_below_the_root() -> None:
+    X, Ys, Z = animation.wing_surface(0.3, 0.0, ZERO, ZERO, Y, WING)
+    assert np.all(Z[:, -1] < Z[:, 0] - 0.1)  # tip 0.5 sin 0.3 = 0.15 m down, every chord station
+    assert Ys[0, -1] == pytest.approx(0.5 * np.cos(0.3)) and np.all(X[0] > X[-1])  # LE ahead (+x)
+    _, _, up = animation.wing_surface(-0.3, 0.0, ZERO, ZERO, Y, WING)
+    assert np.all(up[:, -1] > up[:, 0])
+
+
+def test_positive_pitch_puts_the_leading_edge_above_the_trailing_edge() -> None:
+    X, _, Z = animation.wing_surface(0.0, 0.2, ZERO, ZERO, Y, WING)
+    assert np.all(Z[0] > Z[-1]) and np.all(Z[0] > 0) and np.all(Z[-1] < 0)  # about the quarter chord
+    assert Z[0, 0] == pytest.approx(0.25 * 0.12 * np.sin(0.2)) and Z[-1, 0] == pytest.approx(-0.75 * 0.12 * np.sin(0.2))
+    assert X[0, 0] - X[-1, 0] == pytest.approx(0.12 * np.cos(0.2))
+    _, _, both = animation.wing_surface(0.3, 0.2, ZERO, ZERO, Y, WING)  # flapped and pitched together
+    assert np.all(both[0] > both[-1]) and np.all(both[:, -1] < both[:, 0])
+
+
+def test_elastic_deflection_is_down_and_twist_nose_up() -> None:
+    w, twist = 0.05 * (Y / Y[-1]) ** 2, 0.1 * Y / Y[-1]
+    _, _, rigid = animation.wing_surface(0.0, 0.0, ZERO, ZERO, Y, WING)
+    _, _, bent = animation.wing_surface(0.0, 0.0, w, ZERO, Y, WING)
+    assert bent[:, -1] == pytest.approx(rigid[:, -1] - 0.05)
+    _, _, twisted = animation.wing_surface(0.0, 0.0, ZERO, twist, Y, WING)
+    assert twisted[0, -1] > twisted[-1, -1] and twisted[0, 0] == twisted[-1, 0] == 0.0  # root untwisted
+    _, _, heaved = animation.wing_surface(0.02, 0.0, ZERO, ZERO, Y, WING, heave=True)  # heave h down
+    assert heaved == pytest.approx(rigid - 0.02)
+
+
+def test_the_modal_columns_give_the_exact_elastic_field() -> None:
+    w, twist = animation.elastic_field(FLEXIBLE, Y, WING.semi_span)
+    W, T = bending_shapes(Y, WING.semi_span, 2)[0], torsion_shapes(Y, WING.semi_span, 1)[0]
+    assert w == pytest.approx(np.outer(FLEXIBLE["bending_1"], W[0]) + np.outer(FLEXIBLE["bending_2"], W[1]))
+    assert twist == pytest.approx(np.outer(FLEXIBLE["torsion_1"], T[0]))
+    assert w[:, -1] == pytest.approx(FLEXIBLE["tip_deflection"]) and w[:, 0] == pytest.approx(0.0)
+    tips_only = {key: FLEXIBLE[key] for key in ("tau", "tip_deflection", "tip_twist")}
+    w_tip, twist_tip = animation.elastic_field(tips_only, Y, WING.semi_span)  # the first mode, scaled
+    assert w_tip == pytest.approx(np.outer(FLEXIBLE["tip_deflection"], W[0]))
+    assert twist_tip[:, -1] == pytest.approx(FLEXIBLE["tip_twist"])
+
+
+def test_exaggeration_scales_only_the_elastic_part() -> None:
+    rigid = animation.cycle_surfaces(FLEXIBLE, WING, elastic=False, frames=8)[1]
+    assert animation.cycle_surfaces(FLEXIBLE, WING, 5.0, elastic=False, frames=8)[1] == pytest.approx(rigid)
+    bending = {key: value for key, value in FLEXIBLE.items() if not key.startswith(("torsion", "tip_twist"))}
+    one = animation.cycle_surfaces(bending, WING, 1.0, frames=8)[1]
+    three = animation.cycle_surfaces(bending, WING, 3.0, frames=8)[1]
+    assert np.abs(one - rigid).max() > 1e-3
+    assert three - rigid == pytest.approx(3.0 * (one - rigid), abs=1e-12)  # w enters linearly
+    assert three[:, :, :, 0] == pytest.approx(rigid[:, :, :, 0])  # the root moves rigidly
+    twisted = {key: value for key, value in FLEXIBLE.items() if not key.startswith(("bending", "tip_deflection"))}
+    tau, surfaces = animation.cycle_surfaces({**twisted, "flap_angle": [0.0] * 5}, WING, 3.0, frames=4)
+    X, _, Z = surfaces[0]  # tau = 0: root pitch 0.2, tip twist 0.05, times 3
+    assert tau[0] == 0.0 and np.arctan2(Z[0] - Z[-1], X[0] - X[-1])[[0, -1]] == pytest.approx([0.2, 0.2 + 3 * 0.05])
+
+
+def test_the_gif_is_written_with_one_frame_per_instant(tmp_path: Path) -> None:
+    path = tmp_path / "cycle.gif"
+    animation.write_cycle_gif(FLEXIBLE, WING, path, "flexible", exaggerate=2.0, frames=12)
+    with Image.open(path) as image:
+        assert image.format == "GIF" and image.n_frames == 12 and image.size == (300, 240)
+    assert [p.name for p in tmp_path.iterdir()] == ["cycle.gif"]  # written atomically, no temporary left
+    rigid = {key: FLEXIBLE[key] for key in ("tau", "flap_angle", "pitch_angle_root")}
+    animation.write_cycle_gif(rigid, WING, path, "rigid")
+    with Image.open(path) as image:
+        assert image.n_frames == animation.FRAMES
+    with pytest.raises(ValueError, match="exaggerate"):
+        animation.write_cycle_gif(rigid, WING, path, exaggerate=0.0)
+
+
+def test_evaluate_out_writes_the_gif(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    out = tmp_path / "evaluated"
+    assert main(["evaluate", "bird_scale_rigid", "--out", str(out), "--exaggerate", "2"]) == 0
+    assert capsys.readouterr().out.endswith(f"written  {out}/solution.json, trajectories.csv, cycle.png, cycle.gif\n")
+    with Image.open(out / "cycle.gif") as image:
+        assert image.n_frames == animation.FRAMES
+
+
+@pytest.mark.parametrize("args", [["evaluate", "bird_scale_rigid"], ["solve", "bird_scale_max_efficiency"]])
+def test_out_holding_only_a_gif_is_refused_before_any_work(
+    args: list[str], tmp_path: Path, capsys: pytest.CaptureFixture, monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    import flapocp.api
+
+    def no_work(*_: object, **__: object) -> None:
+        raise AssertionError("work started before --out was checked")
+
+    monkeypatch.setattr(flapocp.api, "evaluate", no_work)
+    monkeypatch.setattr(flapocp.api, "solve", no_work)
+    (tmp_path / "cycle.gif").write_text("old\n")
+    assert main([*args, "--out", str(tmp_path)]) == 2
+    assert capsys.readouterr().err == f"error: {tmp_path}: --out: already holds cycle.gif (allowed: a new folder, or --force)\n"
+    assert (tmp_path / "cycle.gif").read_text() == "old\n"
+
+
+@pytest.mark.parametrize("command", ["evaluate", "solve"])
+@pytest.mark.parametrize("value", ["0", "-1", "nan", "inf", "big"])
+def test_exaggerate_must_be_positive(command: str, value: str, capsys: pytest.CaptureFixture) -> None:
+    with pytest.raises(SystemExit) as exit_:
+        main([command, "bird_scale_max_efficiency", "--exaggerate", value])
+    assert exit_.value.code == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith(f"error: flapocp {command}: argument --exaggerate: must be")
+
+
+def test_the_animation_does_not_load_casadi() -> None:
+    code = "import sys, flapocp.animation; assert 'casadi' not in sys.modules"
+    assert subprocess.run([sys.executable, "-c", code], timeout=120).returncode == 0

@@ -23,8 +23,8 @@ def run_main(argv: list[str], capsys: pytest.CaptureFixture) -> tuple[int, str, 
     return code, out, err
 
 
-def test_interrupted_sweep_is_130_and_writes_nothing(tmp_path: Path, capsys: pytest.CaptureFixture,
-                                                     monkeypatch: pytest.MonkeyPatch) -> None:
+def test_interrupted_sweep_is_130_and_keeps_the_finished_point(tmp_path: Path, capsys: pytest.CaptureFixture,
+                                                               monkeypatch: pytest.MonkeyPatch) -> None:
     import flapocp.studies.sweep
 
     def interrupted(problem, key, values, workers, dask, on_rows, *rest):  # noqa: ANN001
@@ -35,8 +35,10 @@ def test_interrupted_sweep_is_130_and_writes_nothing(tmp_path: Path, capsys: pyt
     out = tmp_path / "sweep"
     code, stdout, err = run_main([*SWEEP, "--out", str(out)], capsys)
     assert code == 130 and stdout == ""
-    assert re.fullmatch(r"\[1/4\] kinematics\.frequency=2: optimal \(0\.10 s; elapsed 0 s, ETA 0 s\)\ninterrupted\n", err), err
-    assert not (out / "sweep.csv").exists() and not out.exists()
+    assert re.fullmatch(r"\[1/4\] kinematics\.frequency=2: optimal \(0\.10 s; elapsed 0 s, ETA 0 s\)\n"
+                        r"interrupted after 1 of 4 points: .*sweep\.csv holds them\ninterrupted\n", err), err
+    # the finished point is kept, written whole (tests/test_cli_sweep_interrupt.py checks the rows)
+    assert (out / "sweep.csv").read_text().count("\n") == 2
 
 
 def test_a_swallowed_ctrl_c_still_writes_nothing(tmp_path: Path, capsys: pytest.CaptureFixture,

@@ -23,7 +23,7 @@ PARETO_FILES = ("front.csv", "front.png", "points")
 
 def run_sweep(problem: Any, args: argparse.Namespace) -> int:
     """``flapocp sweep``: every value validated before any work, then the points."""
-    from flapocp.studies.sweep import is_numeric, parse_values, rows_to_columns, sweep
+    from flapocp.studies.sweep import is_numeric, parse_values, sweep
 
     try:
         values = parse_values(args.values)
@@ -36,18 +36,49 @@ def run_sweep(problem: Any, args: argparse.Namespace) -> int:
     _check_out(out, SWEEP_FILES, args.force)
     numeric = is_numeric(values)
     report = progress(len(values), workers, lambda row: f"{args.param}={_show(row['value'])}")
-    rows = sweep(problem, args.param, values, workers, args.dask, report)
+    finished: list[dict] = []
+
+    def collect(rows: list[dict]) -> None:
+        finished.extend(rows)
+        report(rows)
+
+    try:
+        rows = sweep(problem, args.param, values, workers, args.dask, collect)
+    except KeyboardInterrupt:  # Ctrl-C keeps what finished: those rows, written whole, then exit 130
+        if finished:
+            _write_sweep(sorted(finished, key=lambda row: row["index"]), problem, args, out, numeric, _UNCHECKED,
+                         summary=False)
+            sys.stderr.write(f"interrupted after {len(finished)} of {len(values)} points: {out}/sweep.csv holds them\n")
+        raise
+    return _write_sweep(rows, problem, args, out, numeric, args.ctrl_c)
+
+
+class _Unchecked:
+    """A Ctrl-C flag that lets a write finish (the partial result of an interrupted sweep)."""
+
+    def check(self) -> None:
+        """Never raises."""
+
+
+_UNCHECKED = _Unchecked()
+
+
+def _write_sweep(rows: list[dict], problem: Any, args: argparse.Namespace, out: Path, numeric: bool, ctrl_c: Any,
+                 summary: bool = True) -> int:
+    """sweep.csv and sweep.png of ``rows``, then (``summary``) the summary line or --json; the exit code."""
+    from flapocp.studies.sweep import rows_to_columns
+
     columns = rows_to_columns(rows, first=("index", "value", "status", "success"))
     units = {"value": _key_unit(args.param) if numeric else None, **_price_units(columns, problem)}
     stem = Path(args.problem).stem
     xlabel = with_unit(args.param, _key_unit(args.param) if numeric else None)
     _write_study(out, SWEEP_FILES, columns, units, lambda columns, path: _plots().plot_sweep(
         columns, args.param, f"{stem}: sweep of {args.param}", path, xlabel=xlabel, bounds=_bounds(problem)),
-        args.ctrl_c)
+        ctrl_c)
     succeeded = sum(bool(row["success"]) for row in rows)
-    if args.json:
+    if summary and args.json:
         print(json.dumps(_study_document(problem, columns, out, SWEEP_FILES, param=args.param)))
-    else:
+    elif summary:
         print(f"written  {out}/sweep.csv, sweep.png  ({succeeded}/{len(rows)} points succeeded)")
     return EXIT_OK if succeeded == len(rows) else EXIT_SOLVER_FAILED
 

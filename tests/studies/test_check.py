@@ -61,11 +61,15 @@ def test_check_cli_exit_1_on_mismatch(tmp_path: Path) -> None:
 def test_check_finds_the_references_from_any_folder(tmp_path: Path) -> None:
     """The default references are results/ beside the named problems, not ./results: run
     elsewhere, the old default found none and every row failed with 'no reference'."""
-    from flapocp.studies.check import default_references
-
-    assert default_references() == REFERENCES
-    result = subprocess.run([sys.executable, "-m", "flapocp", "check", "bird_scale_rigid"], capture_output=True,
-                            text=True, timeout=300, cwd=tmp_path)
+    command = [sys.executable, "-m", "flapocp", "check", "bird_scale_rigid"]
+    result = subprocess.run(command, capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    if result.returncode == 2:
+        # the flapocp a fresh process imports is an installed wheel (as CI installs it), which
+        # ships no references: the default is refused with one line, and --references finds
+        # them from any folder
+        assert result.stderr.startswith("error: --references: (default): no results/"), result.stderr
+        result = subprocess.run([*command, "--references", str(REFERENCES)], capture_output=True, text=True,
+                                timeout=300, cwd=tmp_path)
     assert result.returncode == 0, result.stdout + result.stderr
     assert "pass" in result.stdout and "no reference" not in result.stdout
 

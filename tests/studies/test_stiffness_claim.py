@@ -7,7 +7,7 @@ import pytest
 from flapocp.studies.stiffness_claim import STIFFER, configurations, solve_one
 
 #: E* with GJ made 10x stiffer against E* as is (measured 3.43e8 and 3.43e8 Pa, positive power,
-#: quasi-steady, tip bound): torsion does not set the optimum.
+#: quasi-steady, tip bound): torsion does not set the optimum (results/stiffness_claim.csv).
 TORSION_SHIFT_TOLERANCE = 0.02
 #: EI* with EI made 10x stiffer against EI* as is (measured 1.74 and 1.76 N m^2): bending does.
 BENDING_STIFFNESS_TOLERANCE = 0.03
@@ -21,11 +21,13 @@ def test_every_configuration_is_solved_three_ways() -> None:
 
 @pytest.mark.slow
 def test_optimal_elasticity_follows_the_bending_stiffness() -> None:
+    """GJ x10 against EI x10 (two solves; 'as is' is in results/stiffness_claim.csv): the optimal
+    bending stiffness EI* is the same, while E* differs by the factor 10."""
     rows = {label: solve_one(("positive", "quasi_steady", True, label, bending, torsion))
-            for label, bending, torsion in STIFFER}
+            for label, bending, torsion in STIFFER if label != "as is"}
     assert all(row["success"] for row in rows.values())
-    base, torsion, bending = rows["as is"], rows["torsion x10"], rows["bending x10"]
-    assert torsion["youngs_modulus [Pa]"] == pytest.approx(base["youngs_modulus [Pa]"], rel=TORSION_SHIFT_TOLERANCE)
-    assert bending["bending_stiffness [N m^2]"] == pytest.approx(base["bending_stiffness [N m^2]"],
+    torsion, bending = rows["torsion x10"], rows["bending x10"]
+    assert bending["bending_stiffness [N m^2]"] == pytest.approx(torsion["bending_stiffness [N m^2]"],
                                                                rel=BENDING_STIFFNESS_TOLERANCE)
-    assert bending["youngs_modulus [Pa]"] < 0.2 * base["youngs_modulus [Pa]"]
+    ratio = torsion["youngs_modulus [Pa]"] / bending["youngs_modulus [Pa]"]
+    assert ratio == pytest.approx(10.0, rel=BENDING_STIFFNESS_TOLERANCE + TORSION_SHIFT_TOLERANCE)

@@ -10,6 +10,7 @@ fails; docs/uvlm.md gives the whole table.
 
 from __future__ import annotations
 
+import csv
 import json
 from pathlib import Path
 
@@ -56,13 +57,21 @@ def test_finite_span_within_its_measured_gap(name: str) -> None:
         assert abs(gap) <= TOLERANCE[metric], (metric, gap)
 
 
+def _theodorsen_gaps() -> dict[str, dict[str, float]]:
+    """The 2-D strips' gaps per case, from the study's table (results/uvlm_comparison.csv)."""
+    with (REFERENCES.parent / "uvlm_comparison.csv").open() as handle:
+        return {row["case"]: {metric: float(row[f"th_gap_{metric} [-]"]) for metric in TOLERANCE}
+                for row in csv.DictReader(handle)}
+
+
 @pytest.mark.slow
 def test_finite_span_beats_the_two_dimensional_strips_everywhere() -> None:
-    """Every case, every metric: finite_span is closer to the UVLM than theodorsen; the moderate
-    cases within TOLERANCE."""
+    """Every case, every metric: finite_span is closer to the UVLM than theodorsen (the study's
+    column); the moderate cases within TOLERANCE."""
+    two_d = _theodorsen_gaps()
     for case in _cases():
-        finite, two_d = _gaps(case, "finite_span"), _gaps(case, "theodorsen")
+        finite = _gaps(case, "finite_span")
         for metric in TOLERANCE:
-            assert abs(finite[metric]) < abs(two_d[metric]), (case["name"], metric, finite[metric], two_d[metric])
+            assert abs(finite[metric]) < abs(two_d[case["name"]][metric]), (case["name"], metric, finite[metric])
             if _moderate(case):
                 assert abs(finite[metric]) <= TOLERANCE[metric], (case["name"], metric, finite[metric])

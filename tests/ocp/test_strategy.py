@@ -128,10 +128,18 @@ def test_an_infeasible_problem_stays_infeasible() -> None:
     assert solution.solver["fallback"].startswith("none succeeded")
 
 
+#: Perturbed instances the robustness test solves (the study, python -m flapocp.studies.robustness,
+#: runs 100: results/robustness.csv); 60 keep the suite under 10 minutes on 2 cores.
+ROBUSTNESS_INSTANCES = 60
+#: Share of them that must solve.
+ROBUSTNESS_RATE = 0.97
+
+
 @pytest.mark.slow
 def test_perturbed_instances_solve_at_least_97_percent() -> None:
     from flapocp.studies.robustness import run
 
-    rows = run(count=100, seed=7, workers=2)
+    rows = run(count=ROBUSTNESS_INSTANCES, seed=7, workers=2)
     solved = sum(row["success"] for row in rows)
-    assert solved >= 97, [(row["problem"], row["status"]) for row in rows if not row["success"]]
+    assert solved >= math.ceil(ROBUSTNESS_RATE * ROBUSTNESS_INSTANCES), [
+        (row["problem"], row["status"]) for row in rows if not row["success"]]

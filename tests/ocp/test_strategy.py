@@ -1,5 +1,7 @@
 """Multi-start, fallbacks and the discretisation check (issue #8), through ``flapocp.solve``."""
 
+import math
+
 import pytest
 
 import flapocp

@@ -254,30 +254,25 @@ def lag_filter(alpha_qs: ca.SX, lag: ca.SX, airspeed: ca.SX, semi_chord: float, 
 
 
 def _lagged_angles(
-    alpha_qs: ca.SX, lag: ca.SX, coeffs: AeroCoefficients, approx: RationalApproximation,
-    lifting: LiftingLine | None, induced: ca.SX | None,
-) -> tuple[ca.SX, ca.SX, ca.SX]:
-    """Effective angles, lag-state rates and induced-angle rates of all strips.
+    alpha_qs: ca.SX, lag: ca.SX, coeffs: AeroCoefficients, approx: RationalApproximation, induced: ca.SX | None,
+) -> tuple[ca.SX, ca.SX]:
+    """Effective angles and lag-state rates of all strips.
 
     2-D strips: every strip filters its own ``alpha_qs`` (:func:`lag_filter`). Finite span
-    (``lifting``, with the strips' induced-angle states ``induced``): the filter input is
-    ``alpha_qs - alpha_i`` and ``alpha_i`` relaxes to the lifting line's ``K c_l(alpha_e)``
-    (:mod:`flapocp.model.lifting_line`).
+    (the strips' induced-angle states ``induced``): the filter input is
+    ``alpha_qs - alpha_i`` (``alpha_i`` relaxes to the lifting line's ``K c_l(alpha_e)``,
+    :meth:`~flapocp.model.lifting_line.LiftingLine.induced_angle_rate`).
     """
     n_strips = alpha_qs.numel()
     n_lag = approx.states
     b = 0.5 * coeffs.chord
-    filter_input = alpha_qs if lifting is None else alpha_qs - induced
+    filter_input = alpha_qs if induced is None else alpha_qs - induced
     alpha_e_list, rate_list = [], []
     for s in range(n_strips):
         alpha_e_s, rate_s = lag_filter(filter_input[s], lag[s * n_lag : (s + 1) * n_lag], coeffs.airspeed, b, approx)
         alpha_e_list.append(alpha_e_s)
         rate_list.append(rate_s)
-    alpha_e = ca.vertcat(*alpha_e_list)
-    induced_rate = ca.SX(0, 1)
-    if lifting is not None:
-        induced_rate = lifting.induced_angle_rate(induced, sinusoidal_lift_coefficient(alpha_e, coeffs), coeffs.airspeed)
-    return alpha_e, ca.vertcat(*rate_list), induced_rate
+    return ca.vertcat(*alpha_e_list), ca.vertcat(*rate_list)
 
 
 def unsteady_loads(
@@ -306,8 +301,10 @@ def unsteady_loads(
     gamma = ca.atan2(w34, u)
     speed_sq = u**2 + w34**2
     alpha_qs = pitch + gamma
-    alpha_e, lag_rate, induced_rate = _lagged_angles(alpha_qs, lag, coeffs, approx, lifting, induced)
+    alpha_e, lag_rate = _lagged_angles(alpha_qs, lag, coeffs, approx, induced)
     cl = sinusoidal_lift_coefficient(alpha_e, coeffs)
+    # the induced angles relax towards the lifting line's K c_l of the same lift coefficients
+    induced_rate = ca.SX(0, 1) if lifting is None else lifting.induced_angle_rate(induced, cl, u)
     cd = drag_coefficient(alpha_e, coeffs)
     dynamic = 0.5 * rho * speed_sq * coeffs.chord
     lift = dynamic * cl

@@ -15,7 +15,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (backend first)
 
 from flapocp.results import atomic_path, with_unit  # noqa: E402
-from flapocp.spec import METRIC_UNITS  # noqa: E402
+from flapocp.spec import METRIC_UNITS, REPORTED_METRIC_UNITS  # noqa: E402
 
 
 def save_figure(figure: "plt.Figure", path: Path) -> None:
@@ -106,7 +106,7 @@ def _column(columns: dict[str, list], name: str, default: list | None = None) ->
 
 def metric_label(name: str) -> str:
     """An axis or legend label with the metric's unit: ``mean_lift [N]``, ``efficiency [-]``."""
-    return with_unit(name, METRIC_UNITS.get(name))
+    return with_unit(name, REPORTED_METRIC_UNITS.get(name))
 
 
 def _unit(header: str) -> str | None:

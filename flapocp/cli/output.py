@@ -15,7 +15,7 @@ from typing import Any, Iterator, Sequence
 
 from flapocp.cli.interrupt import _CtrlC
 from flapocp.results import with_unit
-from flapocp.spec import METRIC_UNITS, ProblemError
+from flapocp.spec import METRIC_UNITS, REPORTED_METRIC_UNITS, ProblemError
 from flapocp.spec.schema import _field
 
 
@@ -101,8 +101,8 @@ def _key_unit(path: str) -> str | None:
 def _column_unit(name: str) -> str | None:
     """The unit of a sweep/front column: metrics (METRIC_UNITS), the spectral radius check and
     the decision variables; None for columns without one (status, counts, prices, ...)."""
-    if name in METRIC_UNITS:
-        return METRIC_UNITS[name]
+    if name in REPORTED_METRIC_UNITS:
+        return REPORTED_METRIC_UNITS[name]
     if name == "spectral_radius_check":
         return METRIC_UNITS["spectral_radius"]
     if name in _VERIFICATION_KEYS:
@@ -191,7 +191,7 @@ def _print_solution(doc: dict[str, Any]) -> None:
     print("metrics" if doc.get("metrics_verified", True) else
           "metrics   UNVERIFIED: the NLP's last iterate (the periodic orbit there did not converge)")
     for key, value in doc["metrics"].items():
-        print(f"  {key:<28}{_number(value, '14.6g')} {METRIC_UNITS.get(key) or '-'}")
+        print(f"  {key:<28}{_number(value, '14.6g')} {REPORTED_METRIC_UNITS.get(key) or '-'}")
     if doc["stability"]:
         stability = doc["stability"]
         radius, check = stability.get("spectral_radius"), stability.get("spectral_radius_check")

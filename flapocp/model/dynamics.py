@@ -5,8 +5,8 @@
 - ``ode(x, p, tau) -> (xdot, quad)``: state derivative (per second) and the integrands of the
   cycle averages (lift, thrust, drag, power and its smoothed positive part and modulus);
 - ``outputs(x, p, tau) -> (root_angles, root_loads, power, lift, thrust, drag, tip_deflection,
-  tip_twist, root_rates, root_stress)``: what a user plots over a cycle (rates per second, stress
-  in Pa).
+  tip_twist, root_rates, root_stress, root_accelerations)``: what a user plots over a cycle (rates
+  per second, stress in Pa).
 
 ``p`` is the full parameter vector (``PARAMETER_NAMES``): every scalar that may be a decision
 variable, so the same Functions serve evaluation, optimisation and sweeps.
@@ -28,6 +28,11 @@ root loads, power, quadratures — is the same. The quasi-steady path is untouch
 ``aero.model: finite_span`` is the same model with the strips' angles corrected by the induced
 downwash of a lifting line (:mod:`flapocp.model.lifting_line`), one more state per strip (its
 induced angle, ``"strip s induced angle"``, after the lag states).
+
+Free kinematics with ``representation: collocated`` (:func:`flapocp.model.kinematics.collocated_root_motion`)
+appends the root motion itself as the last six states, ``(phi, phi', a_phi, theta, theta', a_theta)``
+in derivatives per unit ``tau``; ``a`` has zero rate inside an interval and its continuity is free
+(the transcription's job), so it is the acceleration held on each interval: a control.
 """
 
 from __future__ import annotations
@@ -38,7 +43,14 @@ import casadi as ca
 import numpy as np
 
 from flapocp.model.aero import AeroCoefficients, StripLoads, quasi_steady_loads
-from flapocp.model.kinematics import FourierCoefficients, RootMotion, fourier_root_motion, harmonic_root_motion
+from flapocp.model.kinematics import (
+    COLLOCATED_STATE_NAMES,
+    RootMotion,
+    collocated_root_motion,
+    is_collocated,
+    prescribed_root_motion,
+    with_collocated_states,
+)
 from flapocp.model.lifting_line import lifting_line
 from flapocp.model.section import section_properties, thickness_scales
 from flapocp.model.unsteady import (
@@ -55,7 +67,7 @@ from flapocp.model.structure import (
     shape_functions,
     structural_matrices,
 )
-from flapocp.spec import FOURIER_PATHS, Kinematics, Problem, Wing
+from flapocp.spec import FOURIER_PATHS, Problem, Wing
 
 #: Every scalar that may be an NLP decision variable or parameter, in the order of ``p``.
 PARAMETER_NAMES: tuple[str, ...] = (
@@ -117,11 +129,21 @@ class WingModel:
     plunge_shape: str
     semi_span: float
     chord: float
+    #: trailing states that prescribe the root motion (collocated free kinematics): the wing's own
+    #: states are the first ``state_count - prescribed_states``, and only they have Floquet multipliers
+    prescribed_states: int = 0
+    #: indices of the states held constant on each interval whose continuity is free (controls)
+    control_states: tuple[int, ...] = ()
 
     @property
     def state_count(self) -> int:
         """Number of differential states."""
         return len(self.state_names)
+
+    @property
+    def wing_state_count(self) -> int:
+        """States of the wing itself (elastic, aerodynamic), without the prescribed root motion."""
+        return self.state_count - self.prescribed_states
 
     def parameter_values(self, problem: Problem) -> np.ndarray:
         """``p`` with every leaf of ``problem`` at its value (a guess for a variable)."""
@@ -164,6 +186,8 @@ class _WingSetup:
     plunge_rate: ca.SX
     pitch: ca.SX
     coeffs: AeroCoefficients
+    #: rates (per second) of the prescribed root-motion states (empty unless collocated)
+    kinematic_rates: ca.SX
 
 
 def _wing_setup(problem: Problem, extra_states: int) -> _WingSetup:
@@ -185,9 +209,13 @@ def _wing_setup(problem: Problem, extra_states: int) -> _WingSetup:
     shapes = shape_functions(y_strip, wing.semi_span, mats.bending_modes, mats.torsion_modes, plunge_shape)
     p, par = parameter_symbols()
     tau = ca.SX.sym("tau")
-    x = ca.SX.sym("x", 2 * n_e + extra_states)
+    n_kin = len(COLLOCATED_STATE_NAMES) if is_collocated(kin) else 0
+    x = ca.SX.sym("x", 2 * n_e + extra_states + n_kin)
     q, q_rate = x[:n_e], x[n_e : 2 * n_e]
-    root = _root_motion(kin, par, tau, plunge_shape)
+    if n_kin:
+        root, kinematic_rates = collocated_root_motion(x[x.numel() - n_kin :], par["kinematics.frequency"])
+    else:
+        root, kinematic_rates = prescribed_root_motion(kin, par, tau, plunge_shape), ca.SX(0, 1)
     coords = ca.vertcat(root.position, q)
     rates = ca.vertcat(root.velocity, q_rate)
     coeffs = AeroCoefficients(
@@ -219,31 +247,7 @@ def _wing_setup(problem: Problem, extra_states: int) -> _WingSetup:
         plunge_rate=ca.mtimes(shapes.plunge.T, rates),
         pitch=ca.mtimes(shapes.pitch.T, coords),
         coeffs=coeffs,
-    )
-
-
-def _root_motion(kin: Kinematics, par: dict, tau: ca.SX, plunge_shape: str) -> RootMotion:
-    """The prescribed root motion of ``kin`` in the parameter symbols ``par``."""
-    if kin.type == "free":
-        def series(angle: str, mean: ca.SX) -> FourierCoefficients:
-            k_range = range(1, kin.harmonics + 1)
-            return FourierCoefficients(
-                mean=mean,
-                sin=tuple(par[f"kinematics.{angle}.sin.{k}"] for k in k_range),
-                cos=tuple(par[f"kinematics.{angle}.cos.{k}"] for k in k_range),
-            )
-
-        return fourier_root_motion(
-            tau, par["kinematics.frequency"], series("flap", ca.SX(0)), series("pitch", par["kinematics.pitch.mean"])
-        )
-    plunge_amplitude = par["kinematics.heave_amplitude" if plunge_shape == "heave" else "kinematics.flap_amplitude"]
-    return harmonic_root_motion(
-        tau,
-        par["kinematics.frequency"],
-        plunge_amplitude,
-        par["kinematics.pitch_mean"],
-        par["kinematics.pitch_amplitude"],
-        par["kinematics.phase"],
+        kinematic_rates=kinematic_rates,
     )
 
 
@@ -300,16 +304,18 @@ def build_model(problem: Problem) -> WingModel:
     else:
         xdot = ca.SX(0, 1)
         root_loads = mu * ca.mtimes(mass[:2, :2], root.acceleration) - generalised[:2]
+    states = with_collocated_states(problem.kinematics, setup.kinematic_rates, xdot, elastic_state_names(mats.bending_modes, mats.torsion_modes),
+                              _state_scale(mats, problem))
+    xdot = states.pop("xdot")
     ode, outputs = _functions(x, p, tau, xdot, root, root_loads, loads, w_strip, coeffs, wing, mats, q, plunge_shape, par)
     return WingModel(
         ode=ode,
         outputs=outputs,
-        state_names=elastic_state_names(mats.bending_modes, mats.torsion_modes),
-        state_scale=_state_scale(mats, problem),
         matrices=mats,
         plunge_shape=plunge_shape,
         semi_span=wing.semi_span,
         chord=wing.chord,
+        **states,
     )
 
 
@@ -357,10 +363,11 @@ def _functions(
     outputs = ca.Function(
         "outputs",
         [x, p, tau],
-        [root.position, root_loads, power, lift, thrust, drag, tip_deflection, tip_twist, root.velocity, root_stress],
+        [root.position, root_loads, power, lift, thrust, drag, tip_deflection, tip_twist, root.velocity, root_stress,
+         root.acceleration],
         ["x", "p", "tau"],
         ["root_angles", "root_loads", "power", "lift", "thrust", "drag", "tip_deflection", "tip_twist", "root_rates",
-         "root_stress"],
+         "root_stress", "root_accelerations"],
     )
     return ode, outputs
 
@@ -404,7 +411,7 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
     plunge_shape, n_e, y_strip = setup.plunge_shape, mats.elastic_count, setup.y_strip
     plunge_rate, pitch = setup.plunge_rate, setup.pitch
     lag = x[2 * n_e : 2 * n_e + n_lag]
-    induced = x[2 * n_e + n_lag :] if finite_span else None
+    induced = x[2 * n_e + n_lag : 2 * n_e + n_lag + n_induced] if finite_span else None
     pitch_rate = ca.mtimes(shapes.pitch.T, setup.rates)
     rho = coeffs.air_density
     a = pitch_axis_position(wing.pitch_axis)
@@ -440,7 +447,6 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
     )
     generalised = generalised_partial - rho * ca.mtimes(added, accel)
     root_loads = mu * ca.mtimes(mass[:2, :], accel) - generalised[:2]
-    ode, outputs = _functions(x, p, tau, xdot, root, root_loads, loads, w_strip, coeffs, wing, mats, q, plunge_shape, par)
     lag_scale = _lag_state_scale(problem, y_strip, approx.states)
     scale = [_state_scale(mats, problem), lag_scale]
     names = elastic_state_names(mats.bending_modes, mats.torsion_modes) + lag_state_names(aero.strips, approx.states)
@@ -448,15 +454,17 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
         # induced angle ~ K a0 alpha: the lifting line's row sums times the strip's angle scale
         scale.append(np.maximum(lag_scale[:: approx.states] * lifting.influence.sum(axis=1) * 2 * np.pi, 1e-8))
         names += tuple(f"strip {s + 1} induced angle" for s in range(aero.strips))
+    states = with_collocated_states(problem.kinematics, setup.kinematic_rates, xdot, names, np.concatenate(scale))
+    xdot = states.pop("xdot")
+    ode, outputs = _functions(x, p, tau, xdot, root, root_loads, loads, w_strip, coeffs, wing, mats, q, plunge_shape, par)
     return WingModel(
         ode=ode,
         outputs=outputs,
-        state_names=names,
-        state_scale=np.concatenate(scale),
         matrices=mats,
         plunge_shape=plunge_shape,
         semi_span=wing.semi_span,
         chord=wing.chord,
+        **states,
     )
 
 

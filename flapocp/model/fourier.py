@@ -38,8 +38,16 @@ def series_rate(sin: np.ndarray, cos: np.ndarray, tau: np.ndarray, frequency: fl
     return (sin[:, None] * omega_k * np.cos(angle) - cos[:, None] * omega_k * np.sin(angle)).sum(axis=0)
 
 
+def series_acceleration(sin: np.ndarray, cos: np.ndarray, tau: np.ndarray, frequency: float) -> np.ndarray:
+    """Second time derivative (per second squared) of :func:`series` at ``tau``."""
+    k = np.arange(1, len(sin) + 1)[:, None]
+    angle = 2 * np.pi * k * np.asarray(tau)[None, :]
+    omega_k = 2 * np.pi * frequency * k
+    return -(omega_k**2 * (sin[:, None] * np.sin(angle) + cos[:, None] * np.cos(angle))).sum(axis=0)
+
+
 def angle_quantities(value: Callable[[str], float], harmonics: int, tau: np.ndarray) -> dict[str, np.ndarray]:
-    """The root angles and their rates at ``tau``, keyed as ``kinematics.limits`` keys them."""
+    """The root angles, their rates and accelerations at ``tau``, keyed as ``kinematics.limits`` keys them."""
     frequency = value("kinematics.frequency")
     flap_sin, flap_cos = coefficients(value, "flap", harmonics)
     pitch_sin, pitch_cos = coefficients(value, "pitch", harmonics)
@@ -48,6 +56,8 @@ def angle_quantities(value: Callable[[str], float], harmonics: int, tau: np.ndar
         "pitch_angle": series(value("kinematics.pitch.mean"), pitch_sin, pitch_cos, tau),
         "flap_rate": series_rate(flap_sin, flap_cos, tau, frequency),
         "pitch_rate": series_rate(pitch_sin, pitch_cos, tau, frequency),
+        "flap_acceleration": series_acceleration(flap_sin, flap_cos, tau, frequency),
+        "pitch_acceleration": series_acceleration(pitch_sin, pitch_cos, tau, frequency),
     }
 
 

@@ -4,7 +4,8 @@ Harmonic flapping ``phi = phi_A sin(w t)``, feathering ``theta_root = theta_0 + 
 psi)``; ``heave`` replaces the flap angle by a uniform plunge ``h = h_A sin(w t)`` of every section
 (2-D validation). Free kinematics in the Fourier representation (docs/problem-file.md):
 ``phi = sum_k s_k sin(2 pi k tau) + c_k cos(2 pi k tau)`` and ``theta = theta_m + sum_k (...)``,
-k = 1..K. Rates are per second (``d/dt = f d/dtau``).
+k = 1..K; in the collocated representation the root motion is six states of the model
+(:func:`collocated_root_motion`). Rates are per second (``d/dt = f d/dtau``).
 """
 
 from __future__ import annotations
@@ -12,6 +13,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import casadi as ca
+import numpy as np
+
+from flapocp.spec import Kinematics
 
 
 @dataclass(frozen=True)
@@ -85,3 +89,92 @@ def fourier_root_motion(
         velocity=ca.vertcat(flap_motion[1], pitch_motion[1]),
         acceleration=ca.vertcat(flap_motion[2], pitch_motion[2]),
     )
+
+
+#: The root-motion states of collocated free kinematics, in order (per unit ``tau``: ``' = d/dtau``).
+COLLOCATED_STATE_NAMES: tuple[str, ...] = (
+    "kinematic flap angle",
+    "kinematic flap angle tau-rate",
+    "kinematic flap acceleration (control)",
+    "kinematic pitch angle",
+    "kinematic pitch angle tau-rate",
+    "kinematic pitch acceleration (control)",
+)
+#: Positions of the controls among :data:`COLLOCATED_STATE_NAMES`.
+COLLOCATED_CONTROLS: tuple[int, ...] = (2, 5)
+
+
+def collocated_root_motion(states: ca.SX, frequency: ca.SX) -> tuple[RootMotion, ca.SX]:
+    """Root motion of collocated free kinematics from its six states, and their rates per second.
+
+    ``states = (phi, phi', a_phi, theta, theta', a_theta)`` with ``' = d/dtau``: the angles obey
+    ``phi'' = a_phi`` with ``a`` constant on each collocation interval (its rate is zero; the
+    transcription leaves its continuity free, so it is the interval's control). Working in
+    ``tau`` keeps these equations linear and independent of the (free) frequency:
+    ``dphi/dt = f phi'``, ``d2phi/dt2 = f^2 a_phi``.
+    """
+    phi, phi_tau, a_phi, theta, theta_tau, a_theta = (states[i] for i in range(6))
+    motion = RootMotion(
+        position=ca.vertcat(phi, theta),
+        velocity=frequency * ca.vertcat(phi_tau, theta_tau),
+        acceleration=frequency**2 * ca.vertcat(a_phi, a_theta),
+    )
+    rates = frequency * ca.vertcat(phi_tau, a_phi, 0, theta_tau, a_theta, 0)
+    return motion, rates
+
+
+def collocated_state_scale(limits: object) -> np.ndarray:
+    """Nominal magnitudes of the six collocated states: half the flap limit and of the pitch
+    interval's reach for the angles, times ``2 pi`` per derivative in ``tau`` (one sinusoid a cycle)."""
+    flap = 0.5 * limits.flap_angle  # type: ignore[attr-defined]
+    pitch = 0.5 * max(abs(x) for x in limits.pitch_angle)  # type: ignore[attr-defined]
+    w = 2 * np.pi
+    return np.array([flap, w * flap, w * w * flap, pitch, w * pitch, w * w * pitch])
+
+
+def prescribed_root_motion(kin: Kinematics, par: dict, tau: ca.SX, plunge_shape: str) -> RootMotion:
+    """The prescribed root motion of ``kin`` in the parameter symbols ``par``."""
+    if kin.type == "free":
+        def series(angle: str, mean: ca.SX) -> FourierCoefficients:
+            k_range = range(1, kin.harmonics + 1)
+            return FourierCoefficients(
+                mean=mean,
+                sin=tuple(par[f"kinematics.{angle}.sin.{k}"] for k in k_range),
+                cos=tuple(par[f"kinematics.{angle}.cos.{k}"] for k in k_range),
+            )
+
+        return fourier_root_motion(
+            tau, par["kinematics.frequency"], series("flap", ca.SX(0)), series("pitch", par["kinematics.pitch.mean"])
+        )
+    plunge_amplitude = par["kinematics.heave_amplitude" if plunge_shape == "heave" else "kinematics.flap_amplitude"]
+    return harmonic_root_motion(
+        tau,
+        par["kinematics.frequency"],
+        plunge_amplitude,
+        par["kinematics.pitch_mean"],
+        par["kinematics.pitch_amplitude"],
+        par["kinematics.phase"],
+    )
+
+
+
+def is_collocated(kin: Kinematics) -> bool:
+    """Free kinematics whose root motion is states of the model (``representation: collocated``)."""
+    return kin.type == "free" and kin.representation == "collocated"
+
+
+def with_collocated_states(kin: Kinematics, kinematic_rates: ca.SX, xdot: ca.SX, names: tuple[str, ...],
+                           scale: np.ndarray) -> dict:
+    """``xdot``, state names and scales (and, for collocated kinematics, the WingModel fields
+    ``prescribed_states`` and ``control_states``) with the root-motion states appended after the
+    wing's; unchanged for the other kinematics."""
+    if not is_collocated(kin):
+        return {"xdot": xdot, "state_names": names, "state_scale": scale}
+    first = len(names)
+    return {
+        "xdot": ca.vertcat(xdot, kinematic_rates),
+        "state_names": names + COLLOCATED_STATE_NAMES,
+        "state_scale": np.concatenate([scale, collocated_state_scale(kin.limits)]),
+        "prescribed_states": len(COLLOCATED_STATE_NAMES),
+        "control_states": tuple(first + i for i in COLLOCATED_CONTROLS),
+    }

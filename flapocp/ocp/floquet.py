@@ -181,31 +181,32 @@ def interval_sensitivities(
     return sens, steps
 
 
-def _cvodes_variational(ode: ca.Function, method: str) -> ca.Function:
-    """CVODES integrator of ``[x_hat; vec(Phi_hat)]`` over tau in [0, 1]; parameters [p; S; T].
+def _cvodes_variational(ode: ca.Function, method: str, span: float = 1.0) -> ca.Function:
+    """CVODES integrator of ``[x_hat; vec(Phi_hat)]`` over ``tau0 + [0, span]``; parameters
+    ``[p; S; T; tau0]``.
 
     ``x = S x_hat``, ``Phi = S Phi_hat S^-1``: ``dx_hat/dtau = T S^-1 xdot``,
     ``dPhi_hat/dtau = T S^-1 J S Phi_hat``.
     """
-    key = ("cvodes", id(ode), method)
+    key = ("cvodes", id(ode), method, span)
     if key in _cvodes_cache:
         return _cvodes_cache[key][1]
     nx, npar = ode.size1_in(0), ode.size1_in(1)
-    x, tau = ca.SX.sym("x_hat", nx), ca.SX.sym("tau")
+    x, t = ca.SX.sym("x_hat", nx), ca.SX.sym("t")
     phi = ca.SX.sym("phi_hat", nx, nx)
-    p, scale, period = ca.SX.sym("p", npar), ca.SX.sym("s", nx), ca.SX.sym("T")
-    xdot = ode(scale * x, p, tau)[0] / scale
+    p, scale, period, tau0 = ca.SX.sym("p", npar), ca.SX.sym("s", nx), ca.SX.sym("T"), ca.SX.sym("tau0")
+    xdot = ode(scale * x, p, tau0 + t)[0] / scale
     dae = {
         "x": ca.vertcat(x, ca.vec(phi)),
-        "p": ca.vertcat(p, scale, period),
-        "t": tau,
+        "p": ca.vertcat(p, scale, period, tau0),
+        "t": t,
         "ode": period * ca.vertcat(xdot, ca.vec(ca.jacobian(xdot, x) @ phi)),
     }
     opts = {"abstol": CVODES_TOLERANCE, "reltol": CVODES_TOLERANCE, "max_num_steps": 1000000}
     if method == "adams":
         opts.update(linear_multistep_method="adams", nonlinear_solver_iteration="functional")
     with stdout_to_stderr():
-        integrator = ca.integrator("variational", "cvodes", dae, 0.0, 1.0, opts)
+        integrator = ca.integrator("variational", "cvodes", dae, 0.0, span, opts)
     return _remember(_cvodes_cache, key, (ode, integrator))[1]
 
 
@@ -216,6 +217,8 @@ def monodromy_from_cvodes(
     period: float,
     state_scale: np.ndarray | None = None,
     method: str = "adams",
+    controls: Sequence[int] = (),
+    control_values: np.ndarray | None = None,
 ) -> np.ndarray:
     """Monodromy matrix by CVODES integration of the variational equations (method b).
 
@@ -236,6 +239,11 @@ def monodromy_from_cvodes(
         CVODES' multistep method. Adams (functional iteration) suits the lightly damped,
         oscillatory, non-stiff wing (2.4x faster than BDF at better accuracy); if it fails
         (a stiff model) the integration is repeated with BDF.
+    controls, control_values : optional
+        States held constant on each collocation interval and reset at its start (collocated free
+        kinematics): their indices and their values ``(N, len(controls))``, interval by interval.
+        The cycle is then integrated interval by interval, ``Phi = prod_k Phi_k R`` with ``R`` the
+        reset's derivative (identity with the control rows zero).
 
     Returns
     -------
@@ -246,19 +254,39 @@ def monodromy_from_cvodes(
     if nx == 0:
         return np.zeros((0, 0))
     scale = np.ones(nx) if state_scale is None else np.asarray(state_scale, dtype=float)
-    start = np.concatenate([np.asarray(x0, dtype=float).ravel() / scale, np.eye(nx).ravel(order="F")])
-    params = np.concatenate([np.asarray(p_value, dtype=float).ravel(), scale, [float(period)]])
+    x = np.asarray(x0, dtype=float).ravel().copy()
+    pieces = [None] if not controls else list(np.asarray(control_values, dtype=float))
+    span = 1.0 / len(pieces)
+    reset = np.eye(nx)
+    reset[list(controls), list(controls)] = 0.0
+    phi = np.eye(nx)
+    for k, values in enumerate(pieces):
+        if values is not None:
+            x[list(controls)] = values
+        step_x, step_phi = _variational_step(ode, x, p_value, period, scale, method, span, k * span)
+        phi = step_phi @ (reset @ phi if values is not None else phi)
+        x = step_x
+    return phi
+
+
+def _variational_step(ode: ca.Function, x0: np.ndarray, p_value: np.ndarray, period: float, scale: np.ndarray,
+                      method: str, span: float, tau0: float) -> tuple[np.ndarray, np.ndarray]:
+    """State and ``dx(tau0 + span) / dx(tau0)`` (physical units) of one CVODES integration."""
+    nx = x0.size
+    start = np.concatenate([x0 / scale, np.eye(nx).ravel(order="F")])
+    params = np.concatenate([np.asarray(p_value, dtype=float).ravel(), scale, [float(period), tau0]])
     methods = [method] + (["bdf"] if method != "bdf" else [])
     for attempt, name in enumerate(methods):
         try:
             with stdout_to_stderr():
-                out = _cvodes_variational(ode, name)(x0=start, p=params)
+                out = _cvodes_variational(ode, name, span)(x0=start, p=params)
             break
         except RuntimeError:
             if attempt == len(methods) - 1:
                 raise
-    phi_hat = np.array(out["xf"]).ravel()[nx:].reshape(nx, nx, order="F")
-    return scale[:, None] * phi_hat / scale[None, :]
+    end = np.array(out["xf"]).ravel()
+    phi_hat = end[nx:].reshape(nx, nx, order="F")
+    return scale * end[:nx], scale[:, None] * phi_hat / scale[None, :]
 
 
 def mode_label(state_name: str) -> str:

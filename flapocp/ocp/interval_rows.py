@@ -102,6 +102,8 @@ ANGLE_LIMITS = (
     ("pitch_angle", "root_angles", 1, "rad"),
     ("flap_rate", "root_rates", 0, "rad/s"),
     ("pitch_rate", "root_rates", 1, "rad/s"),
+    ("flap_acceleration", "root_accelerations", 0, "rad/s^2"),
+    ("pitch_acceleration", "root_accelerations", 1, "rad/s^2"),
 )
 
 

@@ -186,7 +186,7 @@ def angle_limits(problem: Problem) -> dict[str, tuple[float, float]]:
         return {}
     limits = kin.limits
     out = {"flap_angle": (-limits.flap_angle, limits.flap_angle), "pitch_angle": tuple(limits.pitch_angle)}
-    for key in ("flap_rate", "pitch_rate"):
+    for key in ("flap_rate", "pitch_rate", "flap_acceleration", "pitch_acceleration"):
         value = getattr(limits, key)
         if value is not None:
             out[key] = (-value, value)

@@ -22,14 +22,15 @@ def orbit_metrics(
     semi_span: float,
     chord: float,
     plunge_shape: str,
-    flap_amplitude: str = "kinematics.flap_amplitude",
+    flap_amplitude: str | ca.MX = "kinematics.flap_amplitude",
     flight: Flight | None = None,
 ) -> dict[str, ca.MX]:
     """Metric expressions by name.
 
     ``efficiency = V_inf (T - D) / <P>``; ``strouhal = f A b / V_inf`` with ``A`` the flap
     amplitude, the parameter named ``flap_amplitude`` (free kinematics: the first harmonic's
-    sine coefficient ``kinematics.flap.sin.1``; for heave: ``f h_A / V_inf``);
+    sine coefficient ``kinematics.flap.sin.1``; collocated: an expression, the first harmonic's
+    amplitude; for heave: ``f h_A / V_inf``);
     ``reduced_frequency = omega c / (2 V_inf)``; ``strouhal_peak_to_peak = f A_tip / V_inf`` with
     the peak-to-peak tip excursion ``A_tip = 2 b sin A`` (Taylor, Nudds & Thomas 2003; heave:
     ``2 h_A``). With a ``flight`` block: ``cost_of_transport = 2 <P> / (m g V_inf)`` (both wings)
@@ -45,8 +46,9 @@ def orbit_metrics(
         strouhal = frequency * par["kinematics.heave_amplitude"] / airspeed
         peak_to_peak = 2 * par["kinematics.heave_amplitude"]
     else:
-        strouhal = frequency * par[flap_amplitude] * semi_span / airspeed
-        peak_to_peak = 2 * semi_span * ca.sin(par[flap_amplitude])
+        amplitude = par[flap_amplitude] if isinstance(flap_amplitude, str) else flap_amplitude
+        strouhal = frequency * amplitude * semi_span / airspeed
+        peak_to_peak = 2 * semi_span * ca.sin(amplitude)
     extra = {}
     if flight is not None:
         density = par["aero.air_density"]

@@ -48,6 +48,13 @@ from flapocp.ocp.metric_rows import (
     pointwise_labels,
 )
 from flapocp.ocp.metrics import orbit_metrics
+from flapocp.ocp.prescribed import (
+    anchor_bounds,
+    first_harmonic_amplitude,
+    fixed_motion_bounds,
+    prescribed_row_bounds,
+    trajectory_of,
+)
 from flapocp.ocp.stability_constraint import SpectralRadiusRows, spectral_radius_rows, stability_derivatives
 from flapocp.spec import Bound, Problem
 
@@ -94,6 +101,9 @@ class PeriodicNLP:
     #: ``(v, p) -> cycle averages`` when they are not quadrature states in ``v`` (the explicit
     #: NLP of a wing without states, ``ocp.explicit``); None: they are ``Z_N``
     average_function: ca.Function | None = field(default=None, repr=False)
+    #: the square periodic-orbit system (``free=False``): a collocated motion is fixed to the
+    #: problem's trajectory, re-fixed by :meth:`rebound`
+    square: bool = False
 
     def cycle_averages(self, v_value: np.ndarray, p_value: np.ndarray) -> np.ndarray:
         """The cycle averages of the quadrature integrands (unscaled) at a point."""
@@ -183,6 +193,9 @@ class PeriodicNLP:
             if d.lower == d.upper:
                 rows = self.chain_start + i + layout.decision_count * np.arange(max(layout.copies - 1, 0))
                 lbg[rows], ubg[rows] = -np.inf, np.inf
+        if self.square and self.model.prescribed_states:
+            fixed_motion_bounds(self.model, self.transcription, lbv, ubv, trajectory_of(problem),
+                                problem.value("kinematics.frequency"))
         constraints = dict(problem.constraints)
         for rows in self.bounded_rows:
             bound = constraints.get(rows.metric, Bound())
@@ -251,7 +264,7 @@ def build_nlp(
         model.semi_span,
         model.chord,
         model.plunge_shape,
-        "kinematics.flap.sin.1" if problem.kinematics.type == "free" else "kinematics.flap_amplitude",
+        _flap_amplitude(problem, model, transcription),
         problem.flight,
     )
     v = ca.vertcat(transcription.w, ca.vec(u))
@@ -297,6 +310,12 @@ def build_nlp(
         rows.add(stability.rows, stability.lower, stability.upper, stability.labels)
         lbv, ubv = np.concatenate([lbv, stability.lower_unknowns]), np.concatenate([ubv, stability.upper_unknowns])
     lbg, ubg = rows.bounds()
+    # collocated free kinematics: controls, phase anchor, or the fixed motion of the orbit system
+    prescribed_row_bounds(model, transcription, lbg, ubg, square=not free)
+    if model.prescribed_states and free:
+        anchor_bounds(model, transcription, lbv, ubv)
+    elif model.prescribed_states:
+        fixed_motion_bounds(model, transcription, lbv, ubv, trajectory_of(problem), problem.value("kinematics.frequency"))
     names = tuple(metrics)
     metric_function = ca.Function(
         "metrics", [v, p_nlp], [metrics[name] for name in names], ["v", "p"], list(names)
@@ -324,7 +343,16 @@ def build_nlp(
         objective_sign=sign,
         objective_reference=objective_reference,
         chain_start=chain_start,
+        square=not free,
     )
+
+
+def _flap_amplitude(problem: Problem, model: WingModel, transcription: Transcription) -> str | ca.MX:
+    """What the Strouhal numbers take as the flap amplitude: a parameter's path, or (collocated) the
+    first harmonic's amplitude of the flap states."""
+    if model.prescribed_states:
+        return first_harmonic_amplitude(model, transcription)
+    return "kinematics.flap.sin.1" if problem.kinematics.type == "free" else "kinematics.flap_amplitude"
 
 
 def residual_labels(model: WingModel, transcription: Transcription) -> list[str]:

@@ -24,12 +24,13 @@ from typing import Any
 
 import numpy as np
 
-from flapocp.model.dynamics import build_model
+from flapocp.model.dynamics import PARAMETER_NAMES, build_model
 from flapocp.ocp.explicit import build_explicit_nlp, explicit_applies
 from flapocp.ocp.ipopt import run_ipopt
 from flapocp.ocp.layout import VectorLayout
 from flapocp.ocp.nlp import PeriodicNLP, build_nlp
 from flapocp.ocp.orbit import metric_scale, orbit_state_scale, solve_orbit
+from flapocp.ocp.prescribed import trajectory_from_w, with_trajectory
 from flapocp.ocp.spectral_rounds import spectral_rounds
 from flapocp.ocp.verify import spectral_radius_limit, verified_solution
 from flapocp.results import Solution
@@ -39,8 +40,9 @@ from flapocp.spec import FREE_ALLOWED, Problem, ProblemError, override_problem
 #: FREE_ALLOWED parameters: changing them never rebuilds.
 _NUMERIC_OUTSIDE_GRAPH = ("discretization.refinement_check", "discretization.auto_refine",
                           "discretization.refinement_tolerance", "kinematics.guess_from_harmonic",
-                          # free kinematics: every coefficient is an entry of p (FOURIER_PATHS)
-                          "kinematics.flap", "kinematics.pitch")
+                          # free kinematics: every coefficient is an entry of p (FOURIER_PATHS); a
+                          # collocated trajectory is bounds of the orbit system and a start
+                          "kinematics.flap", "kinematics.pitch", "kinematics.trajectory")
 
 
 def structure_signature(problem: Problem) -> str:
@@ -228,6 +230,12 @@ class OCP:
             self.spectral_builds += built
         optimum = nlp.full_parameters(outcome.v, parameters)
         w_optimum = nlp.layout.orbit_part(outcome.v)  # empty for the explicit averages: from zero
+        if self.model.prescribed_states:
+            # collocated kinematics: the evaluate path flies the optimal trajectory
+            frequency = float(optimum[PARAMETER_NAMES.index("kinematics.frequency")])
+            flown = with_trajectory(problem, trajectory_from_w(self.model, nlp.transcription, w_optimum, frequency))
+            orbit_nlp = orbit_nlp.rebound(flown.with_values({"kinematics.frequency": frequency})
+                                          if "kinematics.frequency" in problem.free_variables() else flown)
         check = solve_orbit(orbit_nlp, optimum, w_optimum if w_optimum.size else None)
         solution = verified_solution(nlp, outcome, parameters, check.outcome, time.perf_counter() - start, orbit_nlp)
         solution.warm_start["layout"] = warm_start_layout(nlp, self._metric_scale)

@@ -30,9 +30,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from flapocp.executors import run_chunks, split_chunks
+from flapocp.model.kinematics import is_collocated
+from flapocp.model.piecewise import resampled
 from flapocp.ocp.optimal_control import OCPCache
+from flapocp.ocp.prescribed import sampled_trajectory, with_trajectory
 from flapocp.results import Solution, error_summary
-from flapocp.spec import Bounded, Problem, override_problem
+from flapocp.spec import Bounded, NodeTrajectory, Problem, override_problem
 
 #: Seed of the space-filling starts (results are reproducible run to run).
 START_SEED = 20261214
@@ -133,8 +136,22 @@ def refinement_changes(coarse: Solution, fine: Solution, problem: Problem) -> tu
 
 
 def _refined(problem: Problem, solution: Solution, intervals: int, ocps: OCPCache) -> tuple[Problem, Solution]:
-    fine = with_guesses(override_problem(problem, {"discretization.intervals": intervals}), solution.variables)
+    coarse = problem.kinematics.trajectory
+    fine = override_problem(problem, {"discretization.intervals": intervals, "kinematics.trajectory": None}
+                            if coarse.given else {"discretization.intervals": intervals})
+    fine = started_from(fine, solution)
     return fine, ocps.for_problem(fine).solve_problem(fine)
+
+
+def started_from(problem: Problem, solution: Solution) -> Problem:
+    """``problem`` started at ``solution``: its variables' guesses moved there and, for collocated
+    kinematics, the solution's trajectory (resampled to the problem's intervals) as its start."""
+    start = with_guesses(problem, solution.variables)
+    block = solution.kinematics or {}
+    if not (is_collocated(problem.kinematics) and "trajectory" in block):
+        return start
+    trajectory = resampled(NodeTrajectory(**block["trajectory"]), block["frequency"], start.discretization.intervals)
+    return with_trajectory(start, trajectory)
 
 
 def solve(
@@ -146,17 +163,25 @@ def solve(
     ocps: OCPCache | None = None,
     refine: bool = True,
     report: Callable[[str], None] | None = None,
+    compare_harmonic: bool = False,
 ) -> Solution:
     """Solve ``problem`` with multi-start, fallbacks and the discretisation check as it asks.
 
     ``starts`` defaults to ``solver.starts``; ``ocps`` keeps the built OCPs (one is made when
     omitted); ``refine=False`` skips the 2N check whatever the problem says (``flapocp check``:
     a reference freezes one grid's optimum); ``report`` is told each phase as it starts (the
-    one-harmonic pre-solve, starts, each fallback, the 2N check: the CLI prints them on stderr).
+    one-harmonic pre-solve, starts, each fallback, the 2N check: the CLI prints them on stderr);
+    ``compare_harmonic`` (free kinematics) solves the one-harmonic problem under the same limits
+    when the solve did not start from it, so the solution carries it (``harmonic_reference``).
     Raises ``ProblemError`` for a problem without an objective.
     """
     ocps = ocps or OCPCache()
-    solution = _solve(problem, starts, workers, dask_address, warm_start, ocps, refine, report or _silent)
+    report = report or _silent
+    solution = _solve(problem, starts, workers, dask_address, warm_start, ocps, refine, report)
+    if compare_harmonic and solution.harmonic_reference is None and problem.kinematics.type == "free":
+        report("--compare harmonic: solving the one-harmonic problem under the same limits")
+        one = one_harmonic_problem(problem)
+        _attach_harmonic(solution, ocps.for_problem(one).solve_problem(one), problem)
     # starts and the harmonic pre-solve move guesses: the record names the problem as given
     solution.meta = {**solution.meta, "spec_sha256": problem.sha256()}
     return solution
@@ -171,7 +196,9 @@ def _solve(
     warm_start: dict | Solution | None, ocps: OCPCache, refine: bool, report: Callable[[str], None],
 ) -> Solution:
     harmonic = None
-    if problem.kinematics.type == "free" and problem.kinematics.guess_from_harmonic and problem.kinematics.harmonics > 1:
+    kin = problem.kinematics
+    if kin.type == "free" and kin.guess_from_harmonic and (kin.harmonics > 1 or is_collocated(kin)) \
+            and not kin.trajectory.given:
         report("solving the one-harmonic problem under the same limits first (its optimum starts the free one)")
         harmonic, problem = harmonic_start(problem, ocps)
     count = starts or problem.solver.starts
@@ -184,11 +211,7 @@ def _solve(
             report(f"the solve ended {solution.status} ({solution.solver['return_status']}): trying fallbacks")
             solution = _rescue(problem, solution, workers, dask_address, ocps, report)
     if harmonic is not None:
-        solution.harmonic_reference = harmonic
-        if harmonic.success and solution.success:
-            # >= 0 when the free optimum is at least as good as the one-harmonic one (it started there)
-            sign = problem.objective.sign
-            solution.verification["gain_over_harmonic"] = sign * (harmonic.objective["value"] - solution.objective["value"])
+        _attach_harmonic(solution, harmonic, problem)
     disc = problem.discretization
     if not refine or not (disc.refinement_check or disc.auto_refine) or not solution.success or not problem.free_variables():
         return solution
@@ -209,21 +232,51 @@ def _solve(
         solution, problem, intervals = fine, fine_problem, 2 * intervals
 
 
+def _attach_harmonic(solution: Solution, harmonic: Solution, problem: Problem) -> None:
+    """``harmonic`` as the solution's one-harmonic reference, with the gain over it."""
+    solution.harmonic_reference = harmonic
+    if harmonic.success and solution.success:
+        # >= 0 when the free optimum is at least as good as the one-harmonic one (it started there)
+        sign = problem.objective.sign
+        solution.verification["gain_over_harmonic"] = sign * (harmonic.objective["value"] - solution.objective["value"])
+
+
 def one_harmonic_problem(problem: Problem) -> Problem:
-    """Free Fourier kinematics cut to its first harmonic, same limits: the harmonic problem of the
-    same constraints (phi = s_1 sin 2 pi tau, theta = mean + s_1 sin 2 pi tau + c_1 cos 2 pi tau)."""
-    kinematics = problem.to_dict()["kinematics"]
-    first = {f"kinematics.{angle}.{part}": kinematics[angle][part][:1]
-             for angle in ("flap", "pitch") for part in ("sin", "cos")}
-    return override_problem(problem, {"kinematics.harmonics": 1, **first, "kinematics.guess_from_harmonic": False})
+    """Free kinematics cut to its first harmonic, same limits: the harmonic problem of the same
+    constraints (phi = s_1 sin 2 pi tau, theta = mean + s_1 sin 2 pi tau + c_1 cos 2 pi tau). From
+    collocated kinematics: the Fourier representation with every coefficient free (the pitch mean
+    within the pitch limits)."""
+    if is_collocated(problem.kinematics):
+        lo, hi = problem.kinematics.limits.pitch_angle
+        first = {"kinematics.representation": "fourier", "kinematics.trajectory": None,
+                 "kinematics.pitch.mean": {"min": lo, "max": hi, "guess": 0.5 * (lo + hi)}}
+    else:
+        kinematics = problem.to_dict()["kinematics"]
+        first = {f"kinematics.{angle}.{part}": kinematics[angle][part][:1]
+                 for angle in ("flap", "pitch") for part in ("sin", "cos")}
+    return override_problem(problem, {**first, "kinematics.harmonics": 1, "kinematics.guess_from_harmonic": False})
 
 
 def harmonic_start(problem: Problem, ocps: OCPCache) -> tuple[Solution, Problem]:
     """The one-harmonic optimum, and ``problem`` started from it (higher harmonics at their
-    guesses): the free optimum then starts at a feasible point at least as good."""
+    guesses; a collocated trajectory sampled from it): the free optimum then starts at a feasible
+    point at least as good."""
     one = one_harmonic_problem(problem)
     harmonic = ocps.for_problem(one).solve_problem(one)
-    return harmonic, with_guesses(problem, harmonic.variables) if harmonic.success else problem
+    if not harmonic.success:
+        return harmonic, problem
+    start = with_guesses(problem, harmonic.variables)
+    if is_collocated(problem.kinematics):
+        block = harmonic.kinematics
+        flap, pitch = block["flap"], block["pitch"]
+
+        def series(mean: float, sin: list, cos: list):
+            return lambda tau: mean + sin[0] * np.sin(2 * np.pi * tau) + cos[0] * np.cos(2 * np.pi * tau)
+
+        start = with_trajectory(start, sampled_trajectory(
+            problem.discretization.intervals, block["frequency"],
+            series(0.0, flap["sin"], flap["cos"]), series(pitch["mean"], pitch["sin"], pitch["cos"])))
+    return harmonic, start
 
 
 def fallback_paths(problem: Problem) -> list[tuple[str, dict]]:
@@ -262,7 +315,7 @@ def _rescue(
         if not easier.success:
             attempts.append({"fallback": label, "easier_problem": easier.status})
             continue
-        start = with_guesses(problem, easier.variables)
+        start = started_from(problem, easier)
         rescued = ocps.for_problem(start).solve_problem(start)
         attempts.append({"fallback": label, "easier_problem": easier.status, "status": rescued.status})
         if rescued.success:

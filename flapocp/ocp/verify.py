@@ -21,14 +21,17 @@ import numpy as np
 
 from flapocp.model.dynamics import PARAMETER_NAMES, QUADRATURE_NAMES, WingModel
 from flapocp.model.fourier import free_kinematics_metrics, kinematics_document, limit_excess
+from flapocp.model.piecewise import collocated_metrics
+from flapocp.model.piecewise import limit_excess as piecewise_limit_excess
 from flapocp.ocp.floquet import floquet_summary, monodromy_from_collocation, monodromy_from_cvodes
 from flapocp.ocp.ipopt import IpoptOutcome
 from flapocp.ocp.layout import quadrature_scale
 from flapocp.ocp.metrics import POWER_QUADRATURE
 from flapocp.ocp.metric_rows import angle_limits, constraint_label
 from flapocp.ocp.nlp import PeriodicNLP
+from flapocp.ocp.prescribed import trajectory_from_w
 from flapocp.results import Solution, error_summary
-from flapocp.spec import METRIC_UNITS, Problem
+from flapocp.spec import METRIC_UNITS, TRAJECTORY_KEYS, Problem
 from flapocp.stdio import stdout_to_stderr
 from flapocp.version import __version__
 
@@ -65,36 +68,47 @@ class Resimulation:
     averages: np.ndarray
 
 
-def resimulate(nlp: PeriodicNLP, x0: np.ndarray, p_full: np.ndarray, amplitude: float) -> Resimulation:
+def resimulate(nlp: PeriodicNLP, x0: np.ndarray, p_full: np.ndarray, amplitude: float,
+               control_values: np.ndarray | None = None) -> Resimulation:
     """Integrate ``dx/dtau = T xdot`` over tau in [0, 1] from ``x0`` with CVODES.
 
-    ``amplitude`` normalises the defect (the largest state magnitude on the orbit).
+    ``amplitude`` normalises the defect (the largest state magnitude on the orbit). A model with
+    controls (collocated free kinematics) is integrated interval by interval, its controls reset to
+    ``control_values[k]`` at the start of interval ``k``; they are left out of the defect.
     """
-    ode = nlp.model.ode
+    ode, controls = nlp.model.ode, list(nlp.model.control_states)
     nx = ode.size1_in(0)
-    tau = ca.SX.sym("tau")
+    pieces = [None] if not controls else list(np.asarray(control_values, dtype=float))
+    span = 1.0 / len(pieces)
+    t, tau0 = ca.SX.sym("t"), ca.SX.sym("tau0")
     p = ca.SX.sym("p", p_full.size)
     period = 1.0 / p[PARAMETER_NAMES.index("kinematics.frequency")]
     tol = RESIMULATION_TOLERANCE
     opts = {"abstol": tol, "reltol": tol, "max_num_steps": 200000, "quad_err_con": True}
     # CVODES needs a state; a rigid quasi-steady wing has none, so integrate a dummy zero state.
     x = ca.SX.sym("x", max(nx, 1))
-    xdot, quad = ode(x[:nx] if nx else ca.SX(0, 1), p, tau)
+    xdot, quad = ode(x[:nx] if nx else ca.SX(0, 1), p, tau0 + t)
     dxdt = period * xdot if nx else ca.SX.zeros(1)
-    dae = {"x": x, "p": p, "t": tau, "ode": dxdt, "quad": quad}
-    start = np.asarray(x0, dtype=float) if nx else np.zeros(1)
+    dae = {"x": x, "p": ca.vertcat(p, tau0), "t": t, "ode": dxdt, "quad": quad}
+    start = np.asarray(x0, dtype=float).copy() if nx else np.zeros(1)
+    state, averages = start.copy(), np.zeros(ode.size1_out(1))
     try:
         with stdout_to_stderr():
-            integrator = ca.integrator("resimulate", "cvodes", dae, 0.0, 1.0, opts)
-            out = integrator(x0=start, p=p_full)
+            integrator = ca.integrator("resimulate", "cvodes", dae, 0.0, span, opts)
+            for k, values in enumerate(pieces):
+                if values is not None:
+                    state[controls] = values
+                out = integrator(x0=state, p=np.append(p_full, k * span))
+                state = np.array(out["xf"]).ravel()
+                averages += np.array(out["qf"]).ravel()
     except RuntimeError:
         # CVODES fails on NaN or on a diverging orbit: the check failed, report it as NaN
         return Resimulation(periodicity_defect=float("nan"), averages=np.full(ode.size1_out(1), np.nan))
-    xf = np.array(out["xf"]).ravel()
     defect = 0.0
     if nx:
-        defect = float(np.max(np.abs(xf - start)) / max(amplitude, 1e-300))
-    return Resimulation(periodicity_defect=defect, averages=np.array(out["qf"]).ravel())
+        kept = np.setdiff1d(np.arange(nx), controls)
+        defect = float(np.max(np.abs(state[kept] - start[kept])) / max(amplitude, 1e-300))
+    return Resimulation(periodicity_defect=defect, averages=averages)
 
 
 def verified_solution(
@@ -120,7 +134,8 @@ def verified_solution(
     w = nlp.layout.orbit_part(outcome.v)
     x_start, x_colloc = transcription.states(w)
     amplitude = float(np.max(np.abs(x_colloc))) if x_colloc.size else 0.0
-    sim = resimulate(nlp, x_start[0] if x_start.size else np.zeros(0), p_full, amplitude)
+    controls = x_start[:, list(nlp.model.control_states)] if nlp.model.control_states else None
+    sim = resimulate(nlp, x_start[0] if x_start.size else np.zeros(0), p_full, amplitude, controls)
     verification = {"periodicity_defect": sim.periodicity_defect}
     averages = nlp.cycle_averages(outcome.v, p_value)
     # the averages that enter the metrics: lift, thrust, drag and this power model's power
@@ -163,10 +178,7 @@ def verified_solution(
     kinematics = None
     if problem.kinematics.type == "free":
         # how non-sinusoidal the motion is, and the limits between the collocation points
-        value = dict(zip(PARAMETER_NAMES, p_full)).__getitem__
-        metrics.update(free_kinematics_metrics(value, problem.kinematics.harmonics))
-        verification["limit_excess_between_points"] = limit_excess(value, problem.kinematics.harmonics, angle_limits(problem))
-        kinematics = kinematics_document(value, problem.kinematics.harmonics)
+        kinematics = _free_kinematics(nlp, w, p_full, metrics, verification)
         kinematics["limits"] = problem.to_dict()["kinematics"]["limits"]  # so that a paste-back replays them
     columns = trajectories(nlp.model, nlp, w, p_full)
     verification_s = time.perf_counter() - verify_start
@@ -198,6 +210,26 @@ def verified_solution(
         kinematics=kinematics,
         at_bound=bound_report(nlp, outcome),
     )
+
+
+def _free_kinematics(nlp: PeriodicNLP, w: np.ndarray, p_full: np.ndarray, metrics: dict[str, float],
+                     verification: dict[str, float]) -> dict:
+    """Free kinematics: its metrics and limit check into ``metrics`` and ``verification``, and the
+    motion in the problem file's form (returned; ``flapocp evaluate`` replays it)."""
+    problem, model = nlp.problem, nlp.model
+    limits = angle_limits(problem)
+    if model.prescribed_states:
+        frequency = float(p_full[PARAMETER_NAMES.index("kinematics.frequency")])
+        trajectory = trajectory_from_w(model, nlp.transcription, w, frequency)
+        metrics.update(collocated_metrics(trajectory, frequency))
+        # exact between the points: the angles are piecewise quadratic
+        verification["limit_excess_between_points"] = piecewise_limit_excess(trajectory, frequency, limits)
+        return {"type": "free", "representation": "collocated", "frequency": frequency,
+                "trajectory": {key: list(getattr(trajectory, key)) for key in TRAJECTORY_KEYS}}
+    value = dict(zip(PARAMETER_NAMES, p_full)).__getitem__
+    metrics.update(free_kinematics_metrics(value, problem.kinematics.harmonics))
+    verification["limit_excess_between_points"] = limit_excess(value, problem.kinematics.harmonics, limits)
+    return kinematics_document(value, problem.kinematics.harmonics)
 
 
 def metric_floors(problem: Problem) -> dict[str, float]:
@@ -294,13 +326,21 @@ def unmet_constraints(problem: Problem, metrics: dict[str, float]) -> list[str]:
 
 
 def _stability(nlp: PeriodicNLP, w: np.ndarray, x_start: np.ndarray, p_full: np.ndarray, period: float) -> dict:
-    """The Floquet block; on a point where the model fails (NaN, diverging CVODES) the reason."""
+    """The Floquet block; on a point where the model fails (NaN, diverging CVODES) the reason.
+
+    Only the wing's own states have multipliers: a prescribed root motion (collocated kinematics,
+    the last states) does not depend on them, so the monodromy is block triangular and its wing
+    block carries the wing's multipliers."""
+    model = nlp.model
+    controls = list(model.control_states)
     try:
-        phi_collocation = monodromy_from_collocation(nlp.model.ode, nlp.transcription, w, p_full, period)
+        phi_collocation = monodromy_from_collocation(model.ode, nlp.transcription, w, p_full, period)
         phi_cvodes = monodromy_from_cvodes(
-            nlp.model.ode, x_start[0] if x_start.size else np.zeros(0), p_full, period, nlp.transcription.state_scale
+            model.ode, x_start[0] if x_start.size else np.zeros(0), p_full, period, nlp.transcription.state_scale,
+            controls=controls, control_values=x_start[:, controls] if controls else None,
         )
-        return floquet_summary(phi_collocation, phi_cvodes, nlp.model.state_names)
+        wing = model.wing_state_count
+        return floquet_summary(phi_collocation[:wing, :wing], phi_cvodes[:wing, :wing], model.state_names[:wing])
     except (RuntimeError, np.linalg.LinAlgError, ValueError) as error:
         return {"spectral_radius": float("nan"), "spectral_radius_check": float("nan"), "multipliers": [],
                 "error": error_summary(error)}
@@ -332,7 +372,7 @@ def trajectories(model: WingModel, nlp: PeriodicNLP, w: np.ndarray, p_full: np.n
     x_all = np.vstack([x_all, x_all[:1]])
     out = model.outputs.map(tau.size)(x_all.T if nx else ca.DM(0, tau.size), ca.repmat(ca.DM(p_full), 1, tau.size), tau.reshape(1, -1))
     columns: dict[str, list[float]] = {"tau": tau.tolist()}
-    for i, name in enumerate(model.state_names):
+    for i, name in enumerate(model.state_names[: model.wing_state_count]):  # the root motion has its own columns
         columns[name.replace(" mode ", "_").replace(" ", "_")] = x_all[:, i].tolist()
     plunge = "heave" if model.plunge_shape == "heave" else "flap_angle"
     names = dict(zip(model.outputs.name_out(), out))

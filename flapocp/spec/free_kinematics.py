@@ -22,7 +22,7 @@ from flapocp.spec.checks import _fmt, _mapping, _Range, _ranged, _show
 from flapocp.spec.errors import _Invalid
 from flapocp.spec.fields import Bounded, Value, _plain_variable, _value_leaf
 
-__all__ = ["FOURIER_PATHS", "FourierSeries", "AngleLimits"]
+__all__ = ["FOURIER_PATHS", "FourierSeries", "AngleLimits", "NodeTrajectory", "TRAJECTORY_KEYS"]
 
 #: The most harmonics a Fourier series may have (``kinematics.harmonics``).
 _HARMONICS_MAX = 20
@@ -51,10 +51,17 @@ _FOURIER_TEXT = ", ".join(_FOURIER_PATTERNS) + " (K = 1..kinematics.harmonics)"
 #: The keys of each series mapping.
 _PARTS: dict[str, tuple[str, ...]] = {"flap": ("sin", "cos"), "pitch": ("mean", "sin", "cos")}
 #: Kinematics keys used only by ``type: free``, and only by ``type: harmonic`` or ``heave``.
-_FREE_ONLY: tuple[str, ...] = ("representation", "harmonics", "flap", "pitch", "limits", "guess_from_harmonic")
+_FREE_ONLY: tuple[str, ...] = ("representation", "harmonics", "flap", "pitch", "limits", "guess_from_harmonic",
+                               "trajectory")
 _HARMONIC_ONLY: tuple[str, ...] = ("flap_amplitude", "heave_amplitude", "pitch_mean", "pitch_amplitude", "phase")
-#: Representations the solver implements (``collocated`` is accepted by the enum, rejected here).
-_IMPLEMENTED: tuple[str, ...] = ("fourier",)
+#: Representations the solver implements.
+_IMPLEMENTED: tuple[str, ...] = ("fourier", "collocated")
+#: The lists of a collocated trajectory, in order: angle (rad), rate (rad/s), acceleration (rad/s^2).
+TRAJECTORY_KEYS: tuple[str, ...] = ("flap_angle", "flap_rate", "flap_acceleration",
+                                    "pitch_angle", "pitch_rate", "pitch_acceleration")
+#: A collocated trajectory's accelerations must sum to zero (periodic rates) to this fraction of
+#: the sum of their magnitudes: a solution.json written with 17 digits passes by far.
+TRAJECTORY_PERIODICITY = 1e-9
 
 
 @dataclass(frozen=True)
@@ -101,15 +108,50 @@ class AngleLimits:
         "doc": "Pitch-rate limit |dtheta/dt| <= pitch_rate; absent (null): no limit."})
     flap_acceleration: float | None = field(default=None, metadata={
         "kind": "optional", "range": _RATE, "unit": "rad/s^2",
-        "doc": "Flap-acceleration limit |d2phi/dt2|; representation: collocated only."})
+        "doc": "Flap-acceleration limit |d2phi/dt2| <= flap_acceleration; absent (null): no limit."})
     pitch_acceleration: float | None = field(default=None, metadata={
         "kind": "optional", "range": _RATE, "unit": "rad/s^2",
-        "doc": "Pitch-acceleration limit |d2theta/dt2|; representation: collocated only."})
+        "doc": "Pitch-acceleration limit |d2theta/dt2| <= pitch_acceleration; absent (null): no limit."})
+
+
+@dataclass(frozen=True)
+class NodeTrajectory:
+    """Collocated root motion at the interval starts ``tau_k = k / N`` (``N`` =
+    ``discretization.intervals``): angle, rate and the acceleration held on interval ``k``.
+
+    With piecewise-constant accelerations the angles are piecewise quadratic and C1: the nodes
+    define the whole motion (``flap_angle[0]``, ``pitch_angle[0]`` and the accelerations fix it;
+    the other entries start the solver). Empty lists: no trajectory given.
+    """
+
+    flap_angle: tuple[float, ...] = ()
+    flap_rate: tuple[float, ...] = ()
+    flap_acceleration: tuple[float, ...] = ()
+    pitch_angle: tuple[float, ...] = ()
+    pitch_rate: tuple[float, ...] = ()
+    pitch_acceleration: tuple[float, ...] = ()
+
+    @property
+    def given(self) -> bool:
+        """Whether the lists hold a trajectory."""
+        return bool(self.flap_angle)
+
+    @property
+    def nodes(self) -> int:
+        """Number of nodes (intervals) of the trajectory, 0 when none is given."""
+        return len(self.flap_angle)
 
 
 def _series_field(*, mean: bool, doc: str) -> Any:
     """A :class:`FourierSeries` field of :class:`~flapocp.spec.schema.Kinematics`."""
     return field(default_factory=FourierSeries, metadata={"kind": "series", "mean": mean, "unit": "rad", "doc": doc})
+
+
+def _trajectory_field(*, doc: str) -> Any:
+    """The :class:`NodeTrajectory` field of :class:`~flapocp.spec.schema.Kinematics` (a key added
+    after problems were stored: left out of the plain form and the hash while empty)."""
+    return field(default_factory=NodeTrajectory, metadata={"kind": "trajectory", "unit": "", "doc": doc,
+                                                           "hashed_default": False})
 
 
 def _limits_field(*, doc: str) -> Any:
@@ -165,6 +207,39 @@ def _check_limits(v: object, path: str) -> AngleLimits:
         else:
             out[k] = None if kind == "optional" and x is None else _ranged(x, f"{path}.{k}", rng)
     return AngleLimits(**out)
+
+
+def _check_trajectory(v: object, path: str) -> NodeTrajectory:
+    """A :class:`NodeTrajectory` (or its mapping; ``None`` or ``{}`` → none) with every list checked:
+    all six present, of one length >= 2, finite, angles in [-pi/2, pi/2], accelerations summing
+    to zero (periodic rates)."""
+    if v is None or (isinstance(v, dict) and not v):
+        return NodeTrajectory()
+    raw: dict = ({k: getattr(v, k) for k in TRAJECTORY_KEYS} if isinstance(v, NodeTrajectory)
+                 else _mapping(v, path, TRAJECTORY_KEYS))
+    if isinstance(v, NodeTrajectory) and not v.given and not any(raw.values()):
+        return v
+    missing = [k for k in TRAJECTORY_KEYS if k not in raw]
+    if missing:
+        raise _Invalid(f"{path}.{missing[0]}", "is missing: a trajectory lists all six quantities",
+                       ", ".join(TRAJECTORY_KEYS))
+    out: dict[str, tuple[float, ...]] = {}
+    for key in TRAJECTORY_KEYS:
+        entries = raw[key]
+        if not isinstance(entries, (list, tuple)) or len(entries) < 2:
+            raise _Invalid(f"{path}.{key}", f"must be a list of at least 2 numbers, got {_show(entries)}")
+        rng = _PITCH_ANGLE if key.endswith("_angle") else _Range("(-inf, inf)", -inf, inf)
+        out[key] = tuple(_ranged(x, f"{path}.{key}.{k}", rng) for k, x in enumerate(entries))
+    lengths = {len(x) for x in out.values()}
+    if len(lengths) > 1:
+        raise _Invalid(path, f"its lists have different lengths ({', '.join(str(len(out[k])) for k in TRAJECTORY_KEYS)})",
+                       "one entry per interval in every list")
+    for key in ("flap_acceleration", "pitch_acceleration"):
+        total, size = sum(out[key]), sum(abs(x) for x in out[key])
+        if abs(total) > TRAJECTORY_PERIODICITY * max(size, 1e-300) and size > 0:
+            raise _Invalid(f"{path}.{key}", f"must sum to 0 over the cycle (the rate returns to its start), "
+                           f"sums to {total:.3g}", "accelerations with a zero sum")
+    return NodeTrajectory(**out)
 
 
 # ---------------------------------------------------------------- rules of kinematics.type: free
@@ -245,10 +320,19 @@ def _check_free(kin: Any) -> dict[str, FourierSeries]:
     if kin.representation not in _IMPLEMENTED:
         raise _Invalid("kinematics.representation", f"{kin.representation} is not implemented yet",
                        ", ".join(_IMPLEMENTED))
-    for name in ("flap_acceleration", "pitch_acceleration"):
-        if kin.representation != "collocated" and getattr(kin.limits, name) is not None:
-            raise _Invalid(f"kinematics.limits.{name}", f"only with representation: collocated, not "
-                           f"{kin.representation}", "representation: collocated")
+    if kin.representation == "collocated":
+        # the collocated motion is the trajectory: the Fourier keys would be ignored
+        for name in ("flap", "pitch"):
+            if getattr(kin, name) != FourierSeries():
+                raise _Invalid(f"kinematics.{name}", "not used by representation: collocated (its motion is "
+                               "free at every collocation point)", "kinematics.trajectory, kinematics.limits")
+        if kin.harmonics != 5:
+            raise _Invalid("kinematics.harmonics", "not used by representation: collocated",
+                           "representation: fourier")
+        return {}
+    if kin.trajectory.given:
+        raise _Invalid("kinematics.trajectory", "only with representation: collocated, not fourier",
+                       "representation: collocated")
     return {s: _complete(getattr(kin, s), s, kin.harmonics, kin.limits) for s in ("flap", "pitch")}
 
 
@@ -318,6 +402,11 @@ def _series_dict(s: FourierSeries, series: str, limits: AngleLimits) -> dict[str
             entries.pop()
         out[part] = [_plain(x) for x in entries]
     return out
+
+
+def _trajectory_dict(trajectory: NodeTrajectory) -> dict[str, list[float]]:
+    """Plain form of a trajectory."""
+    return {key: list(getattr(trajectory, key)) for key in TRAJECTORY_KEYS}
 
 
 def _limits_dict(limits: AngleLimits) -> dict[str, Any]:

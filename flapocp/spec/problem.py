@@ -26,6 +26,7 @@ from flapocp.spec.errors import PYTHON_SOURCE, ProblemError, _filed, _Invalid, _
 from flapocp.spec.fields import _plain_variable
 from flapocp.spec.free_kinematics import (
     _FOURIER_INDEX, _FREE_ONLY, _HARMONIC_ONLY, FOURIER_PATHS, _entry, _limits_dict, _series_dict,
+    _trajectory_dict,
     _with_entries,
 )
 from flapocp.spec.schema import (
@@ -119,6 +120,22 @@ def _check_needs(structure: Structure, kinematics: Kinematics, flight: Flight | 
         if metric in FLIGHT_METRICS and flight is None:
             raise _Invalid(path, "needs the flight block (the bird's mass, gravity and body drag area)",
                            _FLIGHT_TEXT)
+
+
+def _check_collocated(kinematics: Kinematics, intervals: int, constraints: Sequence[tuple[str, Bound]]) -> None:
+    """A collocated trajectory has one node per interval; its prescribed angle states have no
+    Floquet meaning, so the spectral-radius constraint is not available with it."""
+    if kinematics.type != "free" or kinematics.representation != "collocated":
+        return
+    nodes = kinematics.trajectory.nodes
+    if nodes and nodes != intervals:
+        raise _Invalid("kinematics.trajectory", f"has {nodes} nodes, discretization.intervals is {intervals}",
+                       f"{intervals} entries per list (one per interval)")
+    for metric, _ in constraints:
+        if metric == "spectral_radius":
+            raise _Invalid("constraints.spectral_radius", "is not available with kinematics.representation: "
+                           "collocated (the multipliers are reported, not constrained)",
+                           "kinematics.representation: fourier")
 
 
 def _check_trim_value(v: object) -> bool:
@@ -225,6 +242,7 @@ class Problem:
             object.__setattr__(self, "constraints", _check_constraints(self.constraints))
             _check_trim_value(self.trim)
             _check_needs(self.structure, self.kinematics, self.flight, self.constraints)
+            _check_collocated(self.kinematics, self.discretization.intervals, self.constraints)
             _check_trim(self.flight, self.trim, self.constraints)
             _choice(self.power_model, "power_model", POWER_MODELS)
             if self.objective is not None:
@@ -371,10 +389,15 @@ def _kinematics_dict(kin: Kinematics) -> dict[str, Any]:
     """Plain-data form of the kinematics section: the keys its type uses."""
     if kin.type != "free":
         return _section_dict(kin, _FREE_ONLY)
-    out = _section_dict(kin, ("flap", "pitch", "limits", *_HARMONIC_ONLY))
-    out["flap"] = _series_dict(kin.flap, "flap", kin.limits)
-    out["pitch"] = _series_dict(kin.pitch, "pitch", kin.limits)
+    out = _section_dict(kin, ("flap", "pitch", "limits", "trajectory", *_HARMONIC_ONLY))
+    if kin.representation == "collocated":
+        out.pop("harmonics", None)
+    else:
+        out["flap"] = _series_dict(kin.flap, "flap", kin.limits)
+        out["pitch"] = _series_dict(kin.pitch, "pitch", kin.limits)
     out["limits"] = _limits_dict(kin.limits)
+    if kin.trajectory.given:
+        out["trajectory"] = _trajectory_dict(kin.trajectory)
     return out
 
 

@@ -76,6 +76,22 @@ objective: {maximize: efficiency}
 constraints: {mean_lift: {min: 0.8}, net_thrust: {min: 0.0}}
 """
 
+#: A collocated trajectory of four intervals (a test checks that it is valid).
+COLLOCATED_EXAMPLE = """\
+kinematics:
+  type: free
+  representation: collocated
+  frequency: 5.0                                                        # Hz
+  limits: {flap_angle: 0.8, pitch_angle: [-0.6, 0.9], pitch_acceleration: 3000.0}
+  trajectory:
+    flap_angle: [0.0, 0.5, 0.0, -0.5]                                   # rad
+    flap_rate: [20.0, 0.0, -20.0, 0.0]                                  # rad/s
+    flap_acceleration: [-400.0, -400.0, 400.0, 400.0]                   # rad/s^2, on interval k
+    pitch_angle: [0.4, 0.0, -0.4, 0.0]
+    pitch_rate: [0.0, -16.0, 0.0, 16.0]
+    pitch_acceleration: [-320.0, 320.0, 320.0, -320.0]
+"""
+
 #: A bird in trimmed level flight, minimising the cost of transport (a test checks that it is valid).
 FLIGHT_EXAMPLE = """\
 name: example_trimmed_cruise
@@ -99,7 +115,7 @@ _TYPES = {
     "float": "number", "value": "number or `{min, max, guess}`", "int": "integer", "enum": "choice",
     "bool": "boolean", "options": "mapping", "name": "string", "text": "string",
     "section": "mapping", "objective": "mapping", "constraints": "mapping", "series": "mapping",
-    "limits": "mapping", "coefficients": "list of numbers or `{min, max, guess}`",
+    "limits": "mapping", "trajectory": "mapping of lists", "coefficients": "list of numbers or `{min, max, guess}`",
     "interval": "list `[lo, hi]`", "optional": "number or `null`", "flight": "mapping",
 }
 
@@ -168,7 +184,7 @@ def _allowed(f: Field) -> str:
         return "IPOPT option names `[a-z_0-9]+`; string, number or boolean values"
     return {"name": "`[A-Za-z0-9_-]+`", "text": "one line", "section": f"see [`{f.name}`](#{f.name})",
             "objective": "see [`objective`](#objective)", "series": "see [`flap`, `pitch`](#flap-and-pitch)",
-            "limits": "see [`limits`](#limits)", "constraints": "see [`constraints`](#constraints)",
+            "limits": "see [`limits`](#limits)", "trajectory": "see [`trajectory`](#trajectory)", "constraints": "see [`constraints`](#constraints)",
             "flight": "see [`flight`](#flight)"}[kind]
 
 
@@ -179,6 +195,8 @@ def _default(f: Field) -> str:
         return "required"
     if kind in ("section", "limits"):
         return "all defaults"
+    if kind == "trajectory":
+        return "absent"
     if kind == "series":
         return "all padded"
     if kind == "coefficients":
@@ -238,8 +256,9 @@ def _free_lines() -> list[str]:
         "for `type: free` only; with `type: free`, `flap_amplitude`, `heave_amplitude`, "
         "`pitch_mean`, `pitch_amplitude` and `phase` must not be written. `--set "
         "kinematics.type=free` drops those harmonic keys (and switching back drops the free ones).",
-        "`representation: collocated` is not implemented yet; `limits.flap_acceleration` and "
-        "`limits.pitch_acceleration` need it. `type: free` works with a rigid and a flexible wing.",
+        "`representation: collocated` makes the motion free at every collocation point (below); "
+        "`type: free` works with a rigid and a flexible wing, both power models and every "
+        "aerodynamic model.",
         "`guess_from_harmonic: true` solves the one-harmonic problem under the same limits first "
         "and starts from its optimum.",
     ]
@@ -259,6 +278,45 @@ def _free_lines() -> list[str]:
         *_wrap((AngleLimits.__doc__ or "").strip().splitlines()[0]),
         "", *_key_table(AngleLimits),
         "", "```yaml", *FREE_EXAMPLE.rstrip("\n").splitlines(), "```",
+        *_collocated_lines(),
+    ]
+
+
+def _collocated_lines() -> list[str]:
+    """The ``representation: collocated`` subsection and its ``trajectory``."""
+    rules = [
+        "The flap and pitch angles are states of the model, `phi'' = a_phi` and `theta'' = a_theta` "
+        "(`'` = d/dtau), with each acceleration held constant on one collocation interval: "
+        "2 x `discretization.intervals` controls the optimiser chooses besides the scalar decision "
+        "variables. The angles are piecewise quadratic and C1: any periodic motion, to the grid's "
+        "resolution.",
+        "Phase anchor: `phi(0) = 0` and `dphi/dt(0) >= 0`.",
+        "`flap`, `pitch` and `harmonics` are not used (writing them is an error); `limits` works as "
+        "for Fourier kinematics, including `flap_acceleration` and `pitch_acceleration`. Rates are "
+        "linear and accelerations constant on an interval, so their limits hold between the "
+        "collocation points exactly; an angle can pass its limit between points by at most "
+        "`|a| (dt/2)^2 / 2` (`verification.limit_excess_between_points` reports the exact excess).",
+        "`trajectory` (optional): lists `flap_angle`, `flap_rate`, `flap_acceleration`, "
+        "`pitch_angle`, `pitch_rate`, `pitch_acceleration` (rad, rad/s, rad/s^2) at the interval "
+        "starts `tau_k = k / N`, `N = discretization.intervals` entries each; accelerations sum to "
+        "0 (periodic rates). `evaluate` flies it (it is fixed by the angles at `tau = 0` and the "
+        "accelerations; the other entries start the solver); `solve` starts from it. "
+        "`solution.json`'s `kinematics` block holds the optimum in this form, so pasting it back "
+        "replays it.",
+        "Without a trajectory, `solve` starts from the one-harmonic optimum under the same limits "
+        "(`guess_from_harmonic: true`, the Fourier representation with every coefficient free), or "
+        "from `phi = L/2 sin(2 pi tau)`, `theta` at the middle of its interval leading by a quarter "
+        "cycle (`guess_from_harmonic: false`).",
+        "Not available with it: `constraints.spectral_radius` (the multipliers are reported: the "
+        "wing's own, without the prescribed root motion).",
+    ]
+    return [
+        "", "### Collocated motion (`representation: collocated`)", "",
+        *(line for text in rules for line in _wrap(text, bullet=True)),
+        "", "### `trajectory`", "",
+        *_wrap("The collocated motion at the interval starts, six lists of `N` numbers (a mapping; "
+               "absent by default). Example with N = 4 (a problem needs `discretization.intervals: 4`):"),
+        "", "```yaml", *COLLOCATED_EXAMPLE.rstrip("\n").splitlines(), "```",
     ]
 
 

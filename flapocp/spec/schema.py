@@ -31,12 +31,13 @@ from flapocp.spec.fields import (
     Bounded, FrozenMap, Value, _bool, _enum, _int, _options, _real, _required_real, _value, _value_leaf,
 )
 from flapocp.spec.free_kinematics import (
-    _FOURIER_TEXT, _HARMONICS_MAX, FOURIER_PATHS, AngleLimits, FourierSeries, _check_free, _check_limits,
+    _FOURIER_TEXT, _HARMONICS_MAX, FOURIER_PATHS, AngleLimits, FourierSeries, NodeTrajectory, _check_free,
+    _check_limits, _check_trajectory, _trajectory_field,
     _check_series, _limits_field, _series_field,
 )
 
 __all__ = [
-    "METRICS", "METRIC_UNITS", "METRIC_DOCS", "OBJECTIVE_METRICS", "UPPER_BOUND_METRICS",
+    "METRICS", "METRIC_UNITS", "REPORTED_METRIC_UNITS", "METRIC_DOCS", "OBJECTIVE_METRICS", "UPPER_BOUND_METRICS",
     "FLEXIBLE_METRICS", "FLIGHT_METRICS", "TRIM_METRICS", "FREE_ALLOWED", "FOURIER_PATHS", "POWER_MODELS",
     "SENSES", "BOUND_KEYS", "VARIABLE_KEYS",
     "FrozenMap", "Bounded", "Value", "FourierSeries", "AngleLimits", "Wing", "Structure", "Aero",
@@ -56,6 +57,10 @@ METRIC_UNITS: dict[str, str] = {
     "spectral_radius": "", "strouhal_peak_to_peak": "", "peak_tip_deflection": "m",
     "peak_tip_twist": "rad", "cost_of_transport": "", "body_drag_power": "W",
 }
+#: Units of every reported metric: :data:`METRIC_UNITS` and those of free kinematics (reported
+#: only, never objectives or constraints: kinematics.limits bounds them).
+REPORTED_METRIC_UNITS: dict[str, str] = {**METRIC_UNITS, "peak_flap_angle": "rad", "pitch_range": "rad",
+                                         "harmonic_content": ""}
 #: One-line meaning of every metric.
 METRIC_DOCS: dict[str, str] = {
     "mean_lift": "cycle-averaged lift L",
@@ -121,6 +126,8 @@ def _check_field(f: Field, v: object, path: str) -> Any:
         return _check_series(v, path, meta["mean"])
     if kind == "limits":
         return _check_limits(v, path)
+    if kind == "trajectory":
+        return _check_trajectory(v, path)
     if kind == "value":
         return _value_leaf(v, path, meta["range"])
     if isinstance(v, (dict, Bounded)):
@@ -245,8 +252,9 @@ class Kinematics(_Section):
     phase: Value = _value(pi / 2, "[-2pi, 2pi]", -2 * pi, 2 * pi, unit="rad", doc=(
         "Phase psi by which pitch leads flap (harmonic, heave)."))
     representation: str = _enum("fourier", "fourier", "collocated", doc=(
-        "How free motion is represented (free): fourier; collocated (angles at the collocation "
-        "points) is not implemented yet."))
+        "How free motion is represented (free): fourier (the series below), or collocated (flap and "
+        "pitch angles and rates are states driven by accelerations held constant on each collocation "
+        "interval: any periodic C1 motion)."))
     harmonics: int = _int(5, 1, _HARMONICS_MAX, unit="", doc="Number of harmonics K of the Fourier series (free).")
     flap: FourierSeries = _series_field(mean=False, doc=(
         "Flap angle phi(tau) = sum_K s_K sin(2 pi K tau) + c_K cos(2 pi K tau) (free)."))
@@ -254,6 +262,12 @@ class Kinematics(_Section):
         "Pitch angle theta(tau) = mean + sum_K s_K sin(2 pi K tau) + c_K cos(2 pi K tau) (free)."))
     limits: AngleLimits = _limits_field(doc=(
         "Pointwise limits of the angles, rates and accelerations at every collocation point (free)."))
+    trajectory: NodeTrajectory = _trajectory_field(doc=(
+        "Collocated motion at the interval starts tau_k = k/N (collocated): lists flap_angle, "
+        "flap_rate, flap_acceleration, pitch_angle, pitch_rate, pitch_acceleration of N = "
+        "discretization.intervals numbers each (rad, rad/s, rad/s^2; accelerations held on interval k, "
+        "summing to 0). evaluate replays it; solve starts from it. Absent: solve starts from the "
+        "one-harmonic optimum (guess_from_harmonic) or a sine."))
     guess_from_harmonic: bool = _bool(True, doc=(
         "Solve the one-harmonic problem under the same limits first and start from its optimum (free)."))
 

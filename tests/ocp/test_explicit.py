@@ -36,11 +36,12 @@ REUSE_TOLERANCE = 1e-7
 
 def _rigid_quasi_steady() -> list[str]:
     """Named problems whose wing has no states (``grep -l "model: rigid" problems/*.yaml``,
-    quasi-steady aerodynamics)."""
+    quasi-steady aerodynamics; collocated free kinematics makes the root motion states)."""
     names = []
     for name, _ in problem_names():
         problem = load_problem(name)
-        if problem.structure.model == "rigid" and problem.aero.model == "quasi_steady":
+        collocated = problem.kinematics.type == "free" and problem.kinematics.representation == "collocated"
+        if problem.structure.model == "rigid" and problem.aero.model == "quasi_steady" and not collocated:
             names.append(name)
     return names
 

@@ -209,6 +209,17 @@ def setter(*path: object, value: object):
     return change
 
 
+def _trajectory(nodes: int) -> dict:
+    """A valid collocated trajectory of ``nodes`` nodes (the motion at rest)."""
+    return {key: [0.0] * nodes for key in ("flap_angle", "flap_rate", "flap_acceleration", "pitch_angle",
+                                           "pitch_rate", "pitch_acceleration")}
+
+
+def _collocated(**kinematics: object) -> dict:
+    """A collocated free problem (40 intervals by default) with ``kinematics`` keys added."""
+    return {"name": "c", "kinematics": {"type": "free", "representation": "collocated", **kinematics}}
+
+
 FREE_ERRORS = [
     # (data, key_path, message, allowed)
     (mutate(setter("harmonics", value=0)), "kinematics.harmonics", "must be an integer in 1..20, got int 0", "1..20"),
@@ -251,14 +262,32 @@ FREE_ERRORS = [
      "must be in (0, pi/2], got 1.6", "(0, pi/2]"),
     (mutate(setter("limits", "flap_rate", value=-1)), "kinematics.limits.flap_rate", "must be in (0, inf), got -1",
      "(0, inf)"),
-    (mutate(setter("limits", "flap_acceleration", value=3000.0)), "kinematics.limits.flap_acceleration",
+    (mutate(setter("limits", "flap_acceleration", value=-3000.0)), "kinematics.limits.flap_acceleration",
+     "must be in (0, inf), got -3000", "(0, inf)"),
+    (mutate(setter("trajectory", value=_trajectory(2))), "kinematics.trajectory",
      "only with representation: collocated, not fourier", "representation: collocated"),
-    (mutate(setter("limits", "pitch_acceleration", value=3000.0)), "kinematics.limits.pitch_acceleration",
-     "only with representation: collocated, not fourier", "representation: collocated"),
+    (_collocated(flap={"sin": [0.3]}), "kinematics.flap",
+     "not used by representation: collocated (its motion is free at every collocation point)",
+     "kinematics.trajectory, kinematics.limits"),
+    (_collocated(harmonics=3), "kinematics.harmonics", "not used by representation: collocated",
+     "representation: fourier"),
+    (_collocated(trajectory=_trajectory(3)), "kinematics.trajectory", "has 3 nodes, discretization.intervals is 40",
+     "40 entries per list (one per interval)"),
+    (_collocated(trajectory={**_trajectory(40), "pitch_rate": [0.0] * 39}), "kinematics.trajectory",
+     "its lists have different lengths (40, 40, 40, 40, 39, 40)", "one entry per interval in every list"),
+    (_collocated(trajectory={**_trajectory(40), "flap_acceleration": [1.0] + [0.0] * 39}),
+     "kinematics.trajectory.flap_acceleration", "must sum to 0 over the cycle (the rate returns to its start), sums "
+     "to 1", "accelerations with a zero sum"),
+    (_collocated(trajectory={k: v for k, v in _trajectory(40).items() if k != "pitch_rate"}),
+     "kinematics.trajectory.pitch_rate", "is missing: a trajectory lists all six quantities",
+     "flap_angle, flap_rate, flap_acceleration, pitch_angle, pitch_rate, pitch_acceleration"),
+    (_collocated(trajectory={**_trajectory(40), "pitch_angle": [2.0] * 40}), "kinematics.trajectory.pitch_angle.0",
+     "must be in [-pi/2, pi/2], got 2", "[-pi/2, pi/2]"),
+    ({**_collocated(), "constraints": {"spectral_radius": {"max": 1.0}}}, "constraints.spectral_radius",
+     "is not available with kinematics.representation: collocated (the multipliers are reported, not constrained)",
+     "kinematics.representation: fourier"),
     (mutate(setter("limits", "yaw_angle", value=1)), "kinematics.limits.yaw_angle", "unknown key",
      "flap_angle, pitch_angle, flap_rate, pitch_rate, flap_acceleration, pitch_acceleration"),
-    (mutate(setter("representation", value="collocated")), "kinematics.representation",
-     "collocated is not implemented yet", "fourier"),
     (mutate(setter("representation", value="spline")), "kinematics.representation", "unknown value 'spline'",
      "fourier, collocated"),
     (mutate(setter("guess_from_harmonic", value="yes")), "kinematics.guess_from_harmonic",
@@ -304,9 +333,10 @@ def test_errors(data: dict, key_path: str, message: str, allowed: str) -> None:
     (lambda: Kinematics(type="free", pitch=FourierSeries(sin="0.1")), free(pitch={"sin": "0.1"})),
     (lambda: Kinematics(type="free", limits=AngleLimits(pitch_angle=(0.9, -0.6))),
      free(limits={"pitch_angle": [0.9, -0.6]})),
-    (lambda: Kinematics(type="free", limits=AngleLimits(flap_acceleration=3000.0)),
-     free(limits={"flap_acceleration": 3000.0})),
-    (lambda: Kinematics(type="free", representation="collocated"), free(representation="collocated")),
+    (lambda: Kinematics(type="free", limits=AngleLimits(flap_acceleration=-3000.0)),
+     free(limits={"flap_acceleration": -3000.0})),
+    (lambda: Kinematics(type="free", representation="collocated", harmonics=3),
+     free(representation="collocated", harmonics=3)),
     (lambda: Kinematics(type="free", phase=1.0), free(phase=1.0)),
     (lambda: Kinematics(type="harmonic", harmonics=3), {"kinematics": {"harmonics": 3}}),
     (lambda: Kinematics(type="heave", limits=AngleLimits(flap_angle=0.5)),
@@ -325,7 +355,7 @@ def test_python_errors_equal_the_yaml_ones(build, data: dict) -> None:
     (["kinematics.harmonics=0"], "kinematics.harmonics"),
     (["kinematics.harmonics=21"], "kinematics.harmonics"),
     (["kinematics.flap.cos=[0.3]"], "kinematics.flap.cos.1"),
-    (["kinematics.representation=collocated"], "kinematics.representation"),
+    (["kinematics.representation=collocated"], "kinematics.flap"),
     (["kinematics.limits.pitch_angle=[0.5, -0.5]"], "kinematics.limits.pitch_angle"),
     (["kinematics.phase=1.0"], "kinematics.phase"),
     (["kinematics.flap.sin.9=0.1"], "kinematics.flap.sin.9"),
@@ -335,3 +365,22 @@ def test_cli_exit_2_one_line(overrides: list[str], key_path: str, capsys: pytest
     assert cli_main(["evaluate", "bird_scale_free_max_efficiency", *args]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and f"bird_scale_free_max_efficiency.yaml: {key_path}: " in err
+
+
+def test_the_collocated_example_of_the_reference_is_valid_and_consistent() -> None:
+    """docs/problem-file.md's collocated example parses, and its nodes follow from the accelerations
+    (each angle and rate at tau_{k+1} is the interval's quadratic at its end)."""
+    import yaml
+
+    from flapocp.spec.reference import COLLOCATED_EXAMPLE
+
+    data = yaml.safe_load(COLLOCATED_EXAMPLE)
+    problem = parse_problem({**data, "name": "c", "discretization": {"intervals": 4}}, "c.yaml")
+    t = problem.kinematics.trajectory
+    step = 1.0 / (t.nodes * 5.0)
+    for angle in ("flap", "pitch"):
+        value, rate, acceleration = (getattr(t, f"{angle}_{part}") for part in ("angle", "rate", "acceleration"))
+        for k in range(t.nodes):
+            nxt = (k + 1) % t.nodes
+            assert value[k] + rate[k] * step + 0.5 * acceleration[k] * step**2 == pytest.approx(value[nxt], abs=1e-12)
+            assert rate[k] + acceleration[k] * step == pytest.approx(rate[nxt], abs=1e-12)

@@ -20,7 +20,7 @@ from flapocp.spec.reference import EXAMPLE, FLIGHT_EXAMPLE, FREE_EXAMPLE, main, 
 REPO = Path(__file__).resolve().parents[2]
 DOCUMENTED = (Wing, Structure, Aero, Kinematics, Flight, Discretization, Solver, Problem, Objective, Bound,
               Bounded, FourierSeries, AngleLimits)
-SECTION_KINDS = {"float", "value", "int", "bool", "enum", "options", "series", "limits"}
+SECTION_KINDS = {"float", "value", "int", "bool", "enum", "options", "series", "limits", "trajectory"}
 RECORD_KINDS = {"float", "value", "coefficients", "interval", "optional"}
 
 
@@ -90,7 +90,7 @@ def test_reference_covers_every_key() -> None:
     for rule in ("`kinematics.flap.sin.K`, `kinematics.flap.cos.K`, `kinematics.pitch.mean`, "
                  "`kinematics.pitch.sin.K`, `kinematics.pitch.cos.K`, with K the harmonic number",
                  "Phase anchor: `flap.cos` entry 1 is always 0", "Padding: a list shorter than `harmonics`",
-                 "`representation: collocated` is not implemented yet", "`guess_from_harmonic: true` solves"):
+                 "`representation: collocated` makes the motion free at every collocation point", "`guess_from_harmonic: true` solves"):
         assert rule in words, rule
     assert "| `harmonics` | integer | - | 1..20 | `5` |" in text
     assert "| `pitch_angle` | list `[lo, hi]` | rad | `lo < hi`, both in `[-pi/2, pi/2]` | `[-pi/2, pi/2]` |" in text

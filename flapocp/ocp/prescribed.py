@@ -1,0 +1,156 @@
+"""Collocated free kinematics in the NLP: the root-motion states' rows and bounds.
+
+The model (:func:`flapocp.model.kinematics.collocated_root_motion`) appends six states
+``(phi, phi', a_phi, theta, theta', a_theta)`` (``' = d/dtau``) whose equations ``phi'' = a`` and
+``a' = 0`` the collocation integrates exactly (piecewise-quadratic angles for degree >= 2). What
+makes them a free trajectory is here, as bounds of rows and unknowns of the transcription:
+
+- the continuity rows of the two ``a`` states are free (``-inf..inf``): ``a`` at the start of
+  interval ``k`` is interval ``k``'s acceleration, a control;
+- optimisation: the phase anchor ``phi(0) = 0``, ``phi'(0) >= 0`` fixes the time origin;
+- the square orbit system (``evaluate``, the guess orbit, the check at the optimum): the
+  accelerations and ``phi(0)``, ``theta(0)`` are fixed to a given trajectory; the two rate
+  periodicity rows are then implied by the accelerations' zero sum, so they are freed (otherwise the
+  system would be singular). The orbit's other kinematic unknowns follow from linear equations.
+
+A trajectory here is a :class:`~flapocp.spec.NodeTrajectory`: angles (rad), rates (rad/s) and
+accelerations (rad/s^2) at the interval starts ``tau_k = k / N``, physical units.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import casadi as ca
+import numpy as np
+
+from flapocp.model.dynamics import WingModel
+from flapocp.ocp.collocation import Transcription
+from flapocp.spec import TRAJECTORY_KEYS, NodeTrajectory, Problem
+
+#: Offsets of the angle, tau-rate and control states of each angle among the six prescribed states.
+_ANGLE, _RATE, _CONTROL = 0, 1, 2
+_FLAP, _PITCH = 0, 3
+
+
+def _first(model: WingModel) -> int:
+    """Index of the first prescribed state (the kinematic flap angle)."""
+    return model.state_count - model.prescribed_states
+
+
+def _continuity_row(transcription: Transcription, interval: int, state: int) -> int:
+    """Residual row of interval ``interval``'s continuity condition of ``state``."""
+    layout = transcription.layout
+    nx, d, nq = layout.state_count, layout.degree, layout.quad_count
+    return interval * (d * nx + nx + nq) + d * nx + state
+
+
+def _start_entry(transcription: Transcription, interval: int, state: int) -> int:
+    """Index in ``w`` of ``state`` at the start of interval ``interval``."""
+    return interval * transcription.layout.block + state
+
+
+def prescribed_row_bounds(model: WingModel, transcription: Transcription, lbg: np.ndarray, ubg: np.ndarray,
+                          square: bool) -> None:
+    """Free the controls' continuity rows (and, for the square system, the rate periodicity rows)
+    in place."""
+    if not model.prescribed_states:
+        return
+    n, first = transcription.layout.intervals, _first(model)
+    rows = [_continuity_row(transcription, k, i) for k in range(n) for i in model.control_states]
+    if square:
+        rows += [_continuity_row(transcription, n - 1, first + angle + _RATE) for angle in (_FLAP, _PITCH)]
+    lbg[rows], ubg[rows] = -np.inf, np.inf
+
+
+def anchor_bounds(model: WingModel, transcription: Transcription, lbv: np.ndarray, ubv: np.ndarray) -> None:
+    """The phase anchor ``phi(0) = 0``, ``phi'(0) >= 0`` as bounds on ``w`` (in place)."""
+    if not model.prescribed_states:
+        return
+    first = _first(model)
+    angle, rate = _start_entry(transcription, 0, first + _FLAP + _ANGLE), _start_entry(transcription, 0, first + _FLAP + _RATE)
+    lbv[angle] = ubv[angle] = 0.0
+    lbv[rate] = 0.0
+
+
+def default_trajectory(problem: Problem) -> NodeTrajectory:
+    """The start of a collocated problem without a trajectory: flap ``L/2 sin(2 pi tau)`` (``L`` the
+    flap limit), pitch at the middle of its interval leading by a quarter cycle with a quarter of
+    its width, at the guessed frequency; accelerations are each interval's mean (rates periodic)."""
+    limits, n = problem.kinematics.limits, problem.discretization.intervals
+    lo, hi = limits.pitch_angle
+    return sampled_trajectory(n, problem.value("kinematics.frequency"),
+                              lambda tau: 0.5 * limits.flap_angle * np.sin(2 * np.pi * tau),
+                              lambda tau: 0.5 * (lo + hi) + 0.25 * (hi - lo) * np.cos(2 * np.pi * tau))
+
+
+def sampled_trajectory(intervals: int, frequency: float, flap, pitch, step: float = 1e-6) -> NodeTrajectory:
+    """A trajectory from two periodic functions of ``tau`` (numpy-vectorised): angles and rates at the
+    nodes, each interval's acceleration its mean, ``(rate(tau_{k+1}) - rate(tau_k)) / h`` (so they sum
+    to zero); rates by central differences of ``step`` in ``tau``."""
+    tau = np.arange(intervals + 1) / intervals
+    out: dict[str, tuple[float, ...]] = {}
+    for name, angle in (("flap", flap), ("pitch", pitch)):
+        rate = frequency * (angle(tau + step) - angle(tau - step)) / (2 * step)
+        rate[-1] = rate[0]
+        acceleration = np.diff(rate) * intervals * frequency
+        acceleration -= acceleration.mean()  # round-off: the zero sum exactly
+        out[f"{name}_angle"] = tuple(float(x) for x in angle(tau[:-1]))
+        out[f"{name}_rate"] = tuple(float(x) for x in rate[:-1])
+        out[f"{name}_acceleration"] = tuple(float(x) for x in acceleration)
+    return NodeTrajectory(**out)
+
+
+def trajectory_of(problem: Problem) -> NodeTrajectory:
+    """The problem's trajectory, or :func:`default_trajectory` when it gives none."""
+    given = problem.kinematics.trajectory
+    return given if given.given else default_trajectory(problem)
+
+
+def fixed_motion_bounds(model: WingModel, transcription: Transcription, lbv: np.ndarray, ubv: np.ndarray,
+                        trajectory: NodeTrajectory, frequency: float) -> None:
+    """Fix the accelerations and ``phi(0)``, ``theta(0)`` of ``trajectory`` on ``w``'s bounds (in place;
+    scaled like the transcription's unknowns)."""
+    first, scale = _first(model), transcription.state_scale
+    for angle, name in ((_FLAP, "flap"), (_PITCH, "pitch")):
+        start = first + angle + _ANGLE
+        entry = _start_entry(transcription, 0, start)
+        lbv[entry] = ubv[entry] = getattr(trajectory, f"{name}_angle")[0] / scale[start]
+        control = first + angle + _CONTROL
+        for k, value in enumerate(getattr(trajectory, f"{name}_acceleration")):
+            entry = _start_entry(transcription, k, control)
+            lbv[entry] = ubv[entry] = value / frequency**2 / scale[control]
+
+
+def trajectory_from_w(model: WingModel, transcription: Transcription, w: np.ndarray, frequency: float) -> NodeTrajectory:
+    """The collocated trajectory (physical units) at the interval starts of a solved ``w``."""
+    starts, _ = transcription.states(w)
+    first = _first(model)
+    values = {}
+    for angle, name in ((_FLAP, "flap"), (_PITCH, "pitch")):
+        values[f"{name}_angle"] = starts[:, first + angle + _ANGLE]
+        values[f"{name}_rate"] = frequency * starts[:, first + angle + _RATE]
+        acceleration = frequency**2 * starts[:, first + angle + _CONTROL]
+        values[f"{name}_acceleration"] = acceleration - acceleration.mean()  # the zero sum to round-off
+    return NodeTrajectory(**{key: tuple(float(x) for x in values[key]) for key in TRAJECTORY_KEYS})
+
+
+def with_trajectory(problem: Problem, trajectory: NodeTrajectory) -> Problem:
+    """``problem`` carrying ``trajectory`` (its kinematics replaced; the problem re-validated)."""
+    return replace(problem, kinematics=replace(problem.kinematics, trajectory=trajectory))
+
+
+def first_harmonic_amplitude(model: WingModel, transcription: Transcription) -> ca.MX:
+    """``sqrt(s_1^2 + c_1^2)`` of the collocated flap angle, ``s_1 = 2 int phi sin(2 pi tau) dtau``
+    by the collocation quadrature (what the Fourier representation's ``flap.sin.1`` is under its
+    anchor), as an expression of ``w``: the amplitude of the Strouhal numbers."""
+    layout, scheme = transcription.layout, transcription.scheme
+    state = _first(model) + _FLAP + _ANGLE
+    blocks = ca.reshape(transcription.w, layout.block, layout.intervals)
+    rows = [layout.state_count * (j + 1) + state for j in range(layout.degree)]
+    phi = blocks[rows, :] * transcription.state_scale[state]  # (d, N)
+    tau = transcription.collocation_times().T  # (d, N)
+    weight = 2.0 * np.repeat(scheme.quadrature[:, None], layout.intervals, axis=1) / layout.intervals
+    s_1 = ca.sum2(ca.sum1(phi * ca.DM(weight * np.sin(2 * np.pi * tau))))
+    c_1 = ca.sum2(ca.sum1(phi * ca.DM(weight * np.cos(2 * np.pi * tau))))
+    return ca.sqrt(s_1**2 + c_1**2)

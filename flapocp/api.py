@@ -44,6 +44,7 @@ def solve(
     *,
     warm_start_source: str = PYTHON_SOURCE,
     checked: Callable[[], None] | None = None,
+    compare_harmonic: bool = False,
 ) -> Solution:
     """Optimise ``problem`` exactly as ``flapocp solve`` does.
 
@@ -55,6 +56,9 @@ def solve(
     must fit the problem (the same decision variables, grid and model) and a single start.
     ``report`` (e.g. ``print``) is told each phase as it starts; ``checked`` is called once the
     arguments are checked, before any solve (the CLI prints its start line then).
+    ``compare_harmonic`` (free kinematics only) makes sure the solution carries the best
+    one-harmonic solution under the same limits (``harmonic_reference``), solving it if the solve
+    did not start from it.
 
     Raises
     ------
@@ -67,6 +71,9 @@ def solve(
     count = default_workers() if workers is None else workers
     if count < 1:
         raise ProblemError("--workers", str(count), "must be >= 1")
+    if compare_harmonic and problem.kinematics.type != "free":
+        raise ProblemError("--compare", "harmonic", "needs kinematics.type: free (the problem's motion is "
+                           f"{problem.kinematics.type} already)", "a problem with kinematics.type: free")
     ocps = OCPCache()
     if warm_start is not None:
         if (starts or problem.solver.starts) > 1:
@@ -78,4 +85,5 @@ def solve(
                                "a solution.json of this problem (flapocp solve --out)")
     if checked is not None:
         checked()
-    return strategy.solve(problem, starts, count, dask_address, warm_start, ocps=ocps, report=report)
+    return strategy.solve(problem, starts, count, dask_address, warm_start, ocps=ocps, report=report,
+                          compare_harmonic=compare_harmonic)

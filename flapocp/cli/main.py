@@ -85,6 +85,9 @@ def _parser() -> argparse.ArgumentParser:
     solve.add_argument("--verify-uvlm", action="store_true",
                        help="re-evaluate the optimum with PteraSoftware's UVLM: the uvlm block and its gap (docs/uvlm.md)")
     solve.add_argument("--warm-start", type=Path, metavar="FILE", help="start from a previous solution.json")
+    solve.add_argument("--compare", choices=("harmonic",), default=None,
+                       help="free kinematics: also solve the best one-harmonic motion under the same limits and "
+                            "draw it in cycle.png (automatic when the solve starts from it)")
     solve.add_argument("--starts", type=int, metavar="K", help="multi-start: the guess plus K-1 space-filling starts (default: solver.starts)")
     solve.add_argument("--workers", type=int, default=None, metavar="N", help=f"{workers_help}, for the starts")
     solve.add_argument("--dask", metavar="ADDRESS", help="run the starts on a dask.distributed scheduler")
@@ -290,12 +293,14 @@ def _solve(problem: Any, args: argparse.Namespace) -> int:
 
         require_pterasoftware()  # a missing extra is exit 2 before the solve, not after it
     solution = solve(problem, args.starts, workers, args.dask, warm, report=_progress,
-                     warm_start_source=str(args.warm_start), checked=lambda: _start_line(problem, starts, workers))
+                     warm_start_source=str(args.warm_start), checked=lambda: _start_line(problem, starts, workers),
+                     compare_harmonic=args.compare == "harmonic")
     if args.verify_uvlm and solution.success:
         from flapocp.studies.uvlm_check import uvlm_report
 
         _progress("verifying the optimum with the UVLM")
-        solution.uvlm = uvlm_report(problem, solution.variables, report=_progress)
+        solution.uvlm = uvlm_report(problem, solution.variables, report=_progress,
+                                    trajectory=(solution.kinematics or {}).get("trajectory"))
     return _report_solution(problem, solution, args)
 
 

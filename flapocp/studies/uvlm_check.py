@@ -23,12 +23,16 @@ from flapocp.uvlm.errors import require_pterasoftware
 RIGID_REPLAY = "rigid wing with the same root motion (the UVLM flies rigid wings only)"
 
 
-def uvlm_replay(problem: Problem, variables: Mapping[str, float] | None = None) -> tuple[Problem, str]:
-    """``problem`` with its decision variables fixed (to ``variables``, else their guesses) and
-    a rigid wing, without constraints or objective (only the orbit is evaluated); and what
+def uvlm_replay(problem: Problem, variables: Mapping[str, float] | None = None,
+                trajectory: Mapping[str, Any] | None = None) -> tuple[Problem, str]:
+    """``problem`` with its decision variables fixed (to ``variables``, else their guesses), its
+    collocated motion set to ``trajectory`` (solution.json's ``kinematics.trajectory``) when given,
+    and a rigid wing, without constraints or objective (only the orbit is evaluated); and what
     ``replay`` says about it."""
     fixed = problem.with_values({**{k: v.guess for k, v in problem.free_variables().items()}, **(variables or {})})
     overrides: dict[str, Any] = {f"constraints.{metric}": None for metric, _ in fixed.constraints}
+    if trajectory is not None:
+        overrides["kinematics.trajectory"] = dict(trajectory)
     if fixed.trim:
         overrides["constraints.trim"] = None
     replay = "the problem's own wing"
@@ -43,6 +47,7 @@ def uvlm_report(
     variables: Mapping[str, float] | None = None,
     *,
     report: Callable[[str], None] | None = None,
+    trajectory: Mapping[str, Any] | None = None,
     **uvlm_settings: Any,
 ) -> dict[str, Any]:
     """The UVLM re-evaluation document (the ``uvlm`` block of solution.json, docs/uvlm.md).
@@ -57,7 +62,7 @@ def uvlm_report(
         PteraSoftware is not installed (a ProblemError: one line, exit 2 on the CLI).
     """
     require_pterasoftware()  # a missing extra is said before any work
-    replay_problem, replay = uvlm_replay(problem, variables)
+    replay_problem, replay = uvlm_replay(problem, variables, trajectory)
     # the strip model first: a bad problem fails in seconds, not after the UVLM's minutes
     strip = evaluate(override_problem(replay_problem, INVISCID_STRIP_OVERRIDES))
     result = evaluate_uvlm(replay_problem, report=report, **uvlm_settings)

@@ -28,13 +28,15 @@ from math import pi
 
 import numpy as np
 
-from flapocp.model import fourier
+from flapocp.model import fourier, piecewise
 from flapocp.spec import Problem, ProblemError
 
 __all__ = ["RootKinematics", "AngleMotion", "root_kinematics", "ptera_motions", "SUPPORTED_TYPES"]
 
 #: Kinematics types the UVLM evaluates (heave has no flapping hinge and is left out).
 SUPPORTED_TYPES: tuple[str, ...] = ("harmonic", "free")
+#: Harmonics that carry a collocated (piecewise-quadratic) motion into the UVLM.
+COLLOCATED_HARMONICS = 48
 
 
 @dataclass(frozen=True)
@@ -63,6 +65,8 @@ class RootKinematics:
     pitch_sin: np.ndarray
     pitch_cos: np.ndarray
     harmonic: tuple[float, float, float, float] | None = None
+    #: φ's mean (rad): 0 by the Fourier anchor, a collocated motion's may differ
+    flap_mean: float = 0.0
 
     @property
     def period(self) -> float:
@@ -72,7 +76,7 @@ class RootKinematics:
     def angles(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``(φ(t), θ(t))`` in rad at times ``t`` (s)."""
         tau = self.frequency * np.atleast_1d(np.asarray(t, dtype=float))
-        return (fourier.series(0.0, self.flap_sin, self.flap_cos, tau),
+        return (fourier.series(self.flap_mean, self.flap_sin, self.flap_cos, tau),
                 fourier.series(self.pitch_mean, self.pitch_sin, self.pitch_cos, tau))
 
     def rates(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -112,6 +116,15 @@ def root_kinematics(problem: Problem) -> RootKinematics:
             frequency, np.array([flap_amplitude]), np.array([0.0]), pitch_mean,
             np.array([pitch_amplitude * np.cos(phase)]), np.array([pitch_amplitude * np.sin(phase)]),
             harmonic=(flap_amplitude, pitch_mean, pitch_amplitude, phase))
+    if kin.representation == "collocated":
+        # the exact piecewise-quadratic motion as a Fourier series (coefficients fall as k^-3)
+        if not kin.trajectory.given:
+            raise ProblemError(problem.error_file, "kinematics.trajectory", "the UVLM flies a given collocated "
+                               "motion: this problem has none", "a trajectory (solution.json's kinematics block)")
+        series = piecewise.fourier_coefficients(kin.trajectory, frequency, COLLOCATED_HARMONICS)
+        flap_mean = series.pop("flap_mean")
+        return RootKinematics(frequency, series["flap_sin"], series["flap_cos"], series["pitch_mean"],
+                              series["pitch_sin"], series["pitch_cos"], flap_mean=flap_mean)
     harmonics = kin.harmonics
     flap_sin, flap_cos = fourier.coefficients(value, "flap", harmonics)
     pitch_sin, pitch_cos = fourier.coefficients(value, "pitch", harmonics)
@@ -177,7 +190,7 @@ def ptera_motions(kinematics: RootKinematics) -> tuple[AngleMotion, AngleMotion]
     k = kinematics
 
     def flap(tau: np.ndarray) -> np.ndarray:
-        return -np.degrees(fourier.series(0.0, k.flap_sin, k.flap_cos, tau))
+        return -np.degrees(fourier.series(k.flap_mean, k.flap_sin, k.flap_cos, tau))
 
     def pitch(tau: np.ndarray) -> np.ndarray:
         return np.degrees(fourier.series(k.pitch_mean, k.pitch_sin, k.pitch_cos, tau))

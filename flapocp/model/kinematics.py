@@ -157,7 +157,6 @@ def prescribed_root_motion(kin: Kinematics, par: dict, tau: ca.SX, plunge_shape:
     )
 
 
-
 def is_collocated(kin: Kinematics) -> bool:
     """Free kinematics whose root motion is states of the model (``representation: collocated``)."""
     return kin.type == "free" and kin.representation == "collocated"

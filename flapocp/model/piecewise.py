@@ -3,7 +3,10 @@ trajectory, their limits between the collocation points, and how far from a sinu
 
 On interval ``k`` (``tau_k = k / N``, length ``h = 1 / N``) the acceleration ``a_k`` is constant,
 so with ``s = t - t_k`` the angle is exactly ``phi_k + rate_k s + a_k s^2 / 2`` and the rate
-``rate_k + a_k s`` (:class:`~flapocp.spec.NodeTrajectory`, physical units). Extremes are therefore
+``rate_k + a_k s`` (:class:`~flapocp.spec.NodeTrajectory`, physical units). Every function works
+on the motion the solver flies (:func:`flown`: the nodes rebuilt from the angles at ``tau = 0``
+and the accelerations), so a hand-written trajectory whose lists disagree is read as evaluate
+reads it. Extremes are therefore
 known in closed form: rates at the nodes, angles at the nodes or at a vertex ``s* = -rate_k / a_k``
 inside the interval, so :func:`limit_excess` is exact, not sampled.
 ``harmonic_content`` is defined as for the Fourier representation (:mod:`flapocp.model.fourier`):
@@ -24,8 +27,33 @@ def _arrays(trajectory: NodeTrajectory, angle: str) -> tuple[np.ndarray, np.ndar
             np.asarray(getattr(trajectory, f"{angle}_acceleration")))
 
 
+def flown(trajectory: NodeTrajectory, frequency: float) -> NodeTrajectory:
+    """The motion the solver flies at ``frequency``: the trajectory's shape in ``tau`` (its rates and
+    accelerations written at its own ``frequency``, else at this one) rebuilt from the angles at
+    ``tau = 0`` and the accelerations, the rates at the start by periodicity (what the square orbit
+    system solves, ``ocp.prescribed``). A trajectory read from a solution is returned as it is, to
+    round-off."""
+    n = trajectory.nodes
+    scale = frequency / (trajectory.frequency or frequency)
+    step = 1.0 / (n * frequency)
+    out: dict[str, tuple[float, ...]] = {}
+    for angle in ("flap", "pitch"):
+        start, _, acceleration = _arrays(trajectory, angle)
+        acceleration = acceleration * scale**2
+        climb = step * np.concatenate([[0.0], np.cumsum(acceleration)[:-1]])  # rate_k - rate_0
+        rate_0 = -(step * climb.sum() + 0.5 * step**2 * acceleration.sum()) / (n * step)
+        rate = rate_0 + climb
+        value = start[0] + np.concatenate([[0.0], np.cumsum(rate * step + 0.5 * acceleration * step**2)[:-1]])
+        out[f"{angle}_angle"] = tuple(float(x) for x in value)
+        out[f"{angle}_rate"] = tuple(float(x) for x in rate)
+        out[f"{angle}_acceleration"] = tuple(float(x) for x in acceleration)
+    return NodeTrajectory(**out, frequency=frequency)
+
+
 def sample(trajectory: NodeTrajectory, frequency: float, tau: np.ndarray) -> dict[str, np.ndarray]:
-    """Angles, rates and accelerations at ``tau`` in [0, 1), keyed as ``kinematics.limits`` keys them."""
+    """Angles, rates and accelerations at ``tau`` in [0, 1) of the motion flown at ``frequency``
+    (:func:`flown`), keyed as ``kinematics.limits`` keys them."""
+    trajectory = flown(trajectory, frequency)
     n = trajectory.nodes
     tau = np.asarray(tau, dtype=float) % 1.0
     k = np.minimum((tau * n).astype(int), n - 1)
@@ -40,7 +68,9 @@ def sample(trajectory: NodeTrajectory, frequency: float, tau: np.ndarray) -> dic
 
 
 def _extremes(trajectory: NodeTrajectory, frequency: float, angle: str) -> tuple[np.ndarray, np.ndarray]:
-    """Per interval, the exact minimum and maximum of the angle (nodes and vertex)."""
+    """Per interval, the exact minimum and maximum of the angle (nodes and vertex) of the motion
+    flown at ``frequency``."""
+    trajectory = flown(trajectory, frequency)
     value, rate, acceleration = _arrays(trajectory, angle)
     dt = 1.0 / (trajectory.nodes * frequency)
     end = value + rate * dt + 0.5 * acceleration * dt**2
@@ -57,6 +87,7 @@ def limit_excess(trajectory: NodeTrajectory, frequency: float, limits: dict[str,
     """Largest violation of ``limits`` (``{key: (lower, upper)}`` as in ``kinematics.limits``)
     anywhere in the cycle, exactly, in the limit's unit (<= 0 when they hold)."""
     excess = []
+    trajectory = flown(trajectory, frequency)
     for key, (lower, upper) in limits.items():
         angle, kind = key.split("_", 1)
         value, rate, acceleration = _arrays(trajectory, angle)
@@ -92,6 +123,7 @@ def collocated_metrics(trajectory: NodeTrajectory, frequency: float) -> dict[str
 def resampled(trajectory: NodeTrajectory, frequency: float, intervals: int) -> NodeTrajectory:
     """The same motion at ``intervals`` nodes: angles and rates sampled exactly, each new interval's
     acceleration its mean (exact when ``intervals`` is a multiple of the nodes, as for the 2N check)."""
+    trajectory = flown(trajectory, frequency)
     if intervals == trajectory.nodes:
         return trajectory
     tau = np.arange(intervals + 1) / intervals
@@ -103,7 +135,7 @@ def resampled(trajectory: NodeTrajectory, frequency: float, intervals: int) -> N
         out[f"{angle}_angle"] = tuple(float(x) for x in exact[f"{angle}_angle"])
         out[f"{angle}_rate"] = tuple(float(x) for x in rate[:-1])
         out[f"{angle}_acceleration"] = tuple(float(x) for x in acceleration - acceleration.mean())
-    return NodeTrajectory(**out)
+    return NodeTrajectory(**out, frequency=frequency)
 
 
 def fourier_coefficients(trajectory: NodeTrajectory, frequency: float, harmonics: int) -> dict[str, np.ndarray | float]:

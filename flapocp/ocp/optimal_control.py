@@ -230,7 +230,7 @@ class OCP:
             self.spectral_builds += built
         optimum = nlp.full_parameters(outcome.v, parameters)
         w_optimum = nlp.layout.orbit_part(outcome.v)  # empty for the explicit averages: from zero
-        if self.model.prescribed_states:
+        if self.model.prescribed_states and np.all(np.isfinite(w_optimum)):
             # collocated kinematics: the evaluate path flies the optimal trajectory
             frequency = float(optimum[PARAMETER_NAMES.index("kinematics.frequency")])
             flown = with_trajectory(problem, trajectory_from_w(self.model, nlp.transcription, w_optimum, frequency))

@@ -25,6 +25,7 @@ import casadi as ca
 import numpy as np
 
 from flapocp.model.dynamics import WingModel
+from flapocp.model.piecewise import flown
 from flapocp.ocp.collocation import Transcription
 from flapocp.spec import TRAJECTORY_KEYS, NodeTrajectory, Problem
 
@@ -85,9 +86,11 @@ def default_trajectory(problem: Problem) -> NodeTrajectory:
 
 
 def sampled_trajectory(intervals: int, frequency: float, flap, pitch, step: float = 1e-6) -> NodeTrajectory:
-    """A trajectory from two periodic functions of ``tau`` (numpy-vectorised): angles and rates at the
-    nodes, each interval's acceleration its mean, ``(rate(tau_{k+1}) - rate(tau_k)) / h`` (so they sum
-    to zero); rates by central differences of ``step`` in ``tau``."""
+    """A trajectory from two periodic functions of ``tau`` (numpy-vectorised): each interval's
+    acceleration the mean of the function's, ``(rate(tau_{k+1}) - rate(tau_k)) / h`` (rates by central
+    differences of ``step`` in ``tau``; they sum to zero), the angle at ``tau = 0`` the function's, and
+    the other nodes as that motion flies them (:func:`~flapocp.model.piecewise.flown`: within O(h^2)
+    of the function's)."""
     tau = np.arange(intervals + 1) / intervals
     out: dict[str, tuple[float, ...]] = {}
     for name, angle in (("flap", flap), ("pitch", pitch)):
@@ -98,7 +101,7 @@ def sampled_trajectory(intervals: int, frequency: float, flap, pitch, step: floa
         out[f"{name}_angle"] = tuple(float(x) for x in angle(tau[:-1]))
         out[f"{name}_rate"] = tuple(float(x) for x in rate[:-1])
         out[f"{name}_acceleration"] = tuple(float(x) for x in acceleration)
-    return NodeTrajectory(**out)
+    return flown(NodeTrajectory(**out, frequency=frequency), frequency)
 
 
 def trajectory_of(problem: Problem) -> NodeTrajectory:
@@ -110,8 +113,10 @@ def trajectory_of(problem: Problem) -> NodeTrajectory:
 def fixed_motion_bounds(model: WingModel, transcription: Transcription, lbv: np.ndarray, ubv: np.ndarray,
                         trajectory: NodeTrajectory, frequency: float) -> None:
     """Fix the accelerations and ``phi(0)``, ``theta(0)`` of ``trajectory`` on ``w``'s bounds (in place;
-    scaled like the transcription's unknowns)."""
+    scaled like the transcription's unknowns). The accelerations are per unit ``tau`` at the
+    trajectory's own frequency (else ``frequency``): its shape in ``tau`` is what is flown."""
     first, scale = _first(model), transcription.state_scale
+    frequency = trajectory.frequency or frequency
     for angle, name in ((_FLAP, "flap"), (_PITCH, "pitch")):
         start = first + angle + _ANGLE
         entry = _start_entry(transcription, 0, start)
@@ -128,11 +133,13 @@ def trajectory_from_w(model: WingModel, transcription: Transcription, w: np.ndar
     first = _first(model)
     values = {}
     for angle, name in ((_FLAP, "flap"), (_PITCH, "pitch")):
-        values[f"{name}_angle"] = starts[:, first + angle + _ANGLE]
+        # IPOPT may end an active +-pi/2 limit a hair outside: the spec's range is closed there
+        values[f"{name}_angle"] = np.clip(starts[:, first + angle + _ANGLE], -np.pi / 2, np.pi / 2)
         values[f"{name}_rate"] = frequency * starts[:, first + angle + _RATE]
         acceleration = frequency**2 * starts[:, first + angle + _CONTROL]
         values[f"{name}_acceleration"] = acceleration - acceleration.mean()  # the zero sum to round-off
-    return NodeTrajectory(**{key: tuple(float(x) for x in values[key]) for key in TRAJECTORY_KEYS})
+    return NodeTrajectory(**{key: tuple(float(x) for x in values[key]) for key in TRAJECTORY_KEYS},
+                          frequency=frequency)
 
 
 def with_trajectory(problem: Problem, trajectory: NodeTrajectory) -> Problem:

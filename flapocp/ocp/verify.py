@@ -133,7 +133,10 @@ def verified_solution(
     transcription = nlp.transcription
     w = nlp.layout.orbit_part(outcome.v)
     x_start, x_colloc = transcription.states(w)
-    amplitude = float(np.max(np.abs(x_colloc))) if x_colloc.size else 0.0
+    # the defect's scale: the largest state but the controls (collocated kinematics' accelerations
+    # per unit tau are large numbers that would hide the wing's own defect)
+    kept = np.setdiff1d(np.arange(x_colloc.shape[-1]), nlp.model.control_states) if x_colloc.size else []
+    amplitude = float(np.max(np.abs(x_colloc[..., kept]))) if x_colloc.size else 0.0
     controls = x_start[:, list(nlp.model.control_states)] if nlp.model.control_states else None
     sim = resimulate(nlp, x_start[0] if x_start.size else np.zeros(0), p_full, amplitude, controls)
     verification = {"periodicity_defect": sim.periodicity_defect}
@@ -225,7 +228,8 @@ def _free_kinematics(nlp: PeriodicNLP, w: np.ndarray, p_full: np.ndarray, metric
         # exact between the points: the angles are piecewise quadratic
         verification["limit_excess_between_points"] = piecewise_limit_excess(trajectory, frequency, limits)
         return {"type": "free", "representation": "collocated", "frequency": frequency,
-                "trajectory": {key: list(getattr(trajectory, key)) for key in TRAJECTORY_KEYS}}
+                "trajectory": {**{key: list(getattr(trajectory, key)) for key in TRAJECTORY_KEYS},
+                               "frequency": frequency}}
     value = dict(zip(PARAMETER_NAMES, p_full)).__getitem__
     metrics.update(free_kinematics_metrics(value, problem.kinematics.harmonics))
     verification["limit_excess_between_points"] = limit_excess(value, problem.kinematics.harmonics, limits)

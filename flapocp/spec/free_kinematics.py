@@ -119,9 +119,12 @@ class NodeTrajectory:
     """Collocated root motion at the interval starts ``tau_k = k / N`` (``N`` =
     ``discretization.intervals``): angle, rate and the acceleration held on interval ``k``.
 
-    With piecewise-constant accelerations the angles are piecewise quadratic and C1: the nodes
-    define the whole motion (``flap_angle[0]``, ``pitch_angle[0]`` and the accelerations fix it;
-    the other entries start the solver). Empty lists: no trajectory given.
+    With piecewise-constant accelerations the angles are piecewise quadratic and C1:
+    ``flap_angle[0]``, ``pitch_angle[0]`` and the accelerations fix the motion (the rates and
+    the later angles follow, by periodicity; the listed ones start the solver). ``frequency``
+    (Hz) is the frequency the rates and accelerations were written at (None: the problem's): the
+    motion's shape in ``tau`` is kept when it is flown at another frequency. Empty lists: no
+    trajectory given.
     """
 
     flap_angle: tuple[float, ...] = ()
@@ -130,6 +133,7 @@ class NodeTrajectory:
     pitch_angle: tuple[float, ...] = ()
     pitch_rate: tuple[float, ...] = ()
     pitch_acceleration: tuple[float, ...] = ()
+    frequency: float | None = None
 
     @property
     def given(self) -> bool:
@@ -215,10 +219,13 @@ def _check_trajectory(v: object, path: str) -> NodeTrajectory:
     to zero (periodic rates)."""
     if v is None or (isinstance(v, dict) and not v):
         return NodeTrajectory()
-    raw: dict = ({k: getattr(v, k) for k in TRAJECTORY_KEYS} if isinstance(v, NodeTrajectory)
-                 else _mapping(v, path, TRAJECTORY_KEYS))
-    if isinstance(v, NodeTrajectory) and not v.given and not any(raw.values()):
+    keys = (*TRAJECTORY_KEYS, "frequency")
+    raw: dict = ({k: getattr(v, k) for k in keys} if isinstance(v, NodeTrajectory) else _mapping(v, path, keys))
+    if isinstance(v, NodeTrajectory) and not v.given and not any(raw[k] for k in TRAJECTORY_KEYS):
         return v
+    frequency = raw.pop("frequency", None)
+    if frequency is not None:
+        frequency = _ranged(frequency, f"{path}.frequency", _Range("(0, 1000]", 0.0, 1000.0))
     missing = [k for k in TRAJECTORY_KEYS if k not in raw]
     if missing:
         raise _Invalid(f"{path}.{missing[0]}", "is missing: a trajectory lists all six quantities",
@@ -229,7 +236,11 @@ def _check_trajectory(v: object, path: str) -> NodeTrajectory:
         if not isinstance(entries, (list, tuple)) or len(entries) < 2:
             raise _Invalid(f"{path}.{key}", f"must be a list of at least 2 numbers, got {_show(entries)}")
         rng = _PITCH_ANGLE if key.endswith("_angle") else _Range("(-inf, inf)", -inf, inf)
-        out[key] = tuple(_ranged(x, f"{path}.{key}.{k}", rng) for k, x in enumerate(entries))
+        # an angle a rounding error past +-pi/2 (an active default limit) is snapped onto it
+        out[key] = tuple(rng.snap(_ranged(x, f"{path}.{key}.{k}", _Range("(-inf, inf)", -inf, inf)))
+                         for k, x in enumerate(entries))
+        for k, x in enumerate(out[key]):
+            _ranged(x, f"{path}.{key}.{k}", rng)
     lengths = {len(x) for x in out.values()}
     if len(lengths) > 1:
         raise _Invalid(path, f"its lists have different lengths ({', '.join(str(len(out[k])) for k in TRAJECTORY_KEYS)})",
@@ -239,7 +250,7 @@ def _check_trajectory(v: object, path: str) -> NodeTrajectory:
         if abs(total) > TRAJECTORY_PERIODICITY * max(size, 1e-300) and size > 0:
             raise _Invalid(f"{path}.{key}", f"must sum to 0 over the cycle (the rate returns to its start), "
                            f"sums to {total:.3g}", "accelerations with a zero sum")
-    return NodeTrajectory(**out)
+    return NodeTrajectory(**out, frequency=frequency)
 
 
 # ---------------------------------------------------------------- rules of kinematics.type: free
@@ -404,9 +415,12 @@ def _series_dict(s: FourierSeries, series: str, limits: AngleLimits) -> dict[str
     return out
 
 
-def _trajectory_dict(trajectory: NodeTrajectory) -> dict[str, list[float]]:
+def _trajectory_dict(trajectory: NodeTrajectory) -> dict[str, Any]:
     """Plain form of a trajectory."""
-    return {key: list(getattr(trajectory, key)) for key in TRAJECTORY_KEYS}
+    out: dict[str, Any] = {key: list(getattr(trajectory, key)) for key in TRAJECTORY_KEYS}
+    if trajectory.frequency is not None:
+        out["frequency"] = trajectory.frequency
+    return out
 
 
 def _limits_dict(limits: AngleLimits) -> dict[str, Any]:

@@ -122,11 +122,18 @@ def _check_needs(structure: Structure, kinematics: Kinematics, flight: Flight | 
                            _FLIGHT_TEXT)
 
 
-def _check_collocated(kinematics: Kinematics, intervals: int, constraints: Sequence[tuple[str, Bound]]) -> None:
-    """A collocated trajectory has one node per interval; its prescribed angle states have no
-    Floquet meaning, so the spectral-radius constraint is not available with it."""
+def _check_collocated(kinematics: Kinematics, grid: Discretization, constraints: Sequence[tuple[str, Bound]]) -> None:
+    """A collocated trajectory has one node per interval; Radau of degree >= 2 (it integrates the
+    piecewise-quadratic angles exactly and has a point at each interval's end, so the rate limits
+    hold everywhere); its prescribed angle states have no Floquet meaning, so the spectral-radius
+    constraint is not available with it."""
     if kinematics.type != "free" or kinematics.representation != "collocated":
         return
+    if grid.scheme != "radau" or grid.degree < 2:
+        key = "discretization.scheme" if grid.scheme != "radau" else "discretization.degree"
+        raise _Invalid(key, f"kinematics.representation: collocated needs Radau collocation of degree >= 2, got "
+                       f"{grid.scheme} of degree {grid.degree}", "scheme: radau, degree >= 2")
+    intervals = grid.intervals
     nodes = kinematics.trajectory.nodes
     if nodes and nodes != intervals:
         raise _Invalid("kinematics.trajectory", f"has {nodes} nodes, discretization.intervals is {intervals}",
@@ -242,7 +249,7 @@ class Problem:
             object.__setattr__(self, "constraints", _check_constraints(self.constraints))
             _check_trim_value(self.trim)
             _check_needs(self.structure, self.kinematics, self.flight, self.constraints)
-            _check_collocated(self.kinematics, self.discretization.intervals, self.constraints)
+            _check_collocated(self.kinematics, self.discretization, self.constraints)
             _check_trim(self.flight, self.trim, self.constraints)
             _choice(self.power_model, "power_model", POWER_MODELS)
             if self.objective is not None:

@@ -296,10 +296,14 @@ def _collocated_lines() -> list[str]:
         "linear and accelerations constant on an interval, so their limits hold between the "
         "collocation points exactly; an angle can pass its limit between points by at most "
         "`|a| (dt/2)^2 / 2` (`verification.limit_excess_between_points` reports the exact excess).",
+        "Needs `discretization.scheme: radau` with `degree >= 2` (exact piecewise quadratics, a point "
+        "at each interval's end).",
         "`trajectory` (optional): lists `flap_angle`, `flap_rate`, `flap_acceleration`, "
         "`pitch_angle`, `pitch_rate`, `pitch_acceleration` (rad, rad/s, rad/s^2) at the interval "
         "starts `tau_k = k / N`, `N = discretization.intervals` entries each; accelerations sum to "
-        "0 (periodic rates). `evaluate` flies it (it is fixed by the angles at `tau = 0` and the "
+        "0 (periodic rates); optional `frequency` (Hz), the frequency the rates and accelerations "
+        "are written at (default: the problem's): flown at another frequency the motion keeps its "
+        "shape in `tau`. `evaluate` flies it (it is fixed by the angles at `tau = 0` and the "
         "accelerations; the other entries start the solver); `solve` starts from it. "
         "`solution.json`'s `kinematics` block holds the optimum in this form, so pasting it back "
         "replays it.",

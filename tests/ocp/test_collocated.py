@@ -2,9 +2,9 @@
 accelerations held on each collocation interval.
 
 References, not earlier outputs: the Fourier representation of the same limits (the collocated
-motion includes every truncated series, so it may only be better), the Fourier evaluation of a
-sinusoid the collocated grid approximates to O(h^2), CVODES re-simulation, closed-form extremes
-of the piecewise-quadratic angles.
+motion approximates any truncated series to O(h^2) and has more freedom, so it should not be
+worse by more than that), the Fourier evaluation of a sinusoid the collocated grid approximates to
+O(h^2), CVODES re-simulation, closed-form extremes of the piecewise-quadratic angles.
 """
 
 from __future__ import annotations
@@ -86,7 +86,8 @@ def test_evaluate_replays_the_solution(collocated: flapocp.Solution, tmp_path) -
     collocated_problem = flapocp.load(COLLOCATED, NO_REFINE)
     document = collocated.to_json()
     block = document["kinematics"]
-    assert set(block["trajectory"]) == set(TRAJECTORY_KEYS) and block["representation"] == "collocated"
+    assert set(block["trajectory"]) == {*TRAJECTORY_KEYS, "frequency"} and block["representation"] == "collocated"
+    assert block["trajectory"]["frequency"] == block["frequency"]
     replay = flapocp.load(collocated_problem.source, {**NO_REFINE, "kinematics": block})
     evaluated = flapocp.evaluate(replay)
     for name, value in collocated.metrics.items():
@@ -144,12 +145,13 @@ def test_piecewise_numbers_against_closed_forms() -> None:
     trajectory = sampled_trajectory(40, 5.0, lambda t: 0.6 * np.sin(2 * np.pi * t),
                                     lambda t: 0.1 + 0.4 * np.cos(2 * np.pi * t))
     metrics = collocated_metrics(trajectory, 5.0)
-    assert metrics["peak_flap_angle"] == pytest.approx(0.6, rel=2e-3)
-    assert metrics["pitch_range"] == pytest.approx(0.8, rel=2e-3)
+    # interval-mean accelerations fly the sine's amplitude short by (pi / N)^2 / 3 of it
+    assert metrics["peak_flap_angle"] == pytest.approx(0.6 * (1 - (np.pi / 40) ** 2 / 3), rel=1e-5)
+    assert metrics["pitch_range"] == pytest.approx(0.8, rel=5e-3)
     assert metrics["harmonic_content"] < 1e-4
     assert sum(trajectory.flap_acceleration) == pytest.approx(0.0, abs=1e-9)
     # one interval's vertex: phi = 0.1 + 2 s - 100 s^2 / 2 peaks at s = 0.02 s with 0.12
-    two = NodeTrajectory(flap_angle=(0.1, 0.0), flap_rate=(2.0, -2.0), flap_acceleration=(-100.0, 100.0),
+    two = NodeTrajectory(flap_angle=(0.1, 0.1), flap_rate=(2.0, -2.0), flap_acceleration=(-100.0, 100.0),
                          pitch_angle=(0.0, 0.0), pitch_rate=(0.0, 0.0), pitch_acceleration=(0.0, 0.0))
     assert limit_excess(two, 12.5, {"flap_angle": (-1.0, 0.11)}) == pytest.approx(0.01, abs=1e-12)
     fine = resampled(trajectory, 5.0, 80)
@@ -191,3 +193,34 @@ def test_the_uvlm_flies_the_collocated_motion_as_a_series(collocated: flapocp.So
     assert np.max(np.abs(pitch - exact["pitch_angle"])) < 2e-4
     with pytest.raises(flapocp.ProblemError, match="kinematics.trajectory: the UVLM flies a given collocated motion"):
         root_kinematics(flapocp.load(COLLOCATED))
+
+
+def test_a_trajectory_keeps_its_shape_at_another_frequency() -> None:
+    """A trajectory's rates and accelerations are written at its own frequency: flown at another
+    one (a multi-start guess, --set kinematics.frequency) its shape in tau stays, so the angles do."""
+    problem = flapocp.load(COLLOCATED, NO_REFINE)
+    sine = sampled_trajectory(40, 5.0, lambda t: 0.5 * np.sin(2 * np.pi * t), lambda t: 0.2 + 0.3 * np.cos(2 * np.pi * t))
+    peaks = []
+    for frequency in (5.0, 2.5):
+        flown = flapocp.evaluate(with_trajectory(problem.with_values({"kinematics.frequency": frequency}), sine))
+        peaks.append(flown.metrics["peak_flap_angle"])
+        assert flown.verification["limit_excess_between_points"] < 0
+    assert peaks[1] == pytest.approx(peaks[0], rel=1e-9)
+
+
+@pytest.mark.parametrize("overrides, key", [
+    ({"discretization.degree": 1}, "discretization.degree"),
+    ({"discretization.scheme": "legendre"}, "discretization.scheme"),
+])
+def test_collocated_needs_radau_of_degree_two(overrides: dict, key: str) -> None:
+    with pytest.raises(flapocp.ProblemError, match=f"{key}: kinematics.representation: collocated needs Radau"):
+        flapocp.load(COLLOCATED, overrides)
+
+
+def test_an_angle_a_hair_past_pi_over_2_is_snapped() -> None:
+    nodes = 40
+    angles = [np.pi / 2 * (1 + 1e-9)] + [0.0] * (nodes - 1)
+    trajectory = {"flap_angle": [0.0] * nodes, "flap_rate": [0.0] * nodes, "flap_acceleration": [0.0] * nodes,
+                  "pitch_angle": angles, "pitch_rate": [0.0] * nodes, "pitch_acceleration": [0.0] * nodes}
+    problem = flapocp.load(COLLOCATED, {"kinematics.trajectory": trajectory})
+    assert problem.kinematics.trajectory.pitch_angle[0] == np.pi / 2

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -70,12 +71,33 @@ def start_guesses(problem: Problem, starts: int) -> list[dict[str, float]]:
     return [own] + latin_hypercube(free, starts - 1) if starts > 1 else [own]
 
 
-def with_guesses(problem: Problem, guesses: dict[str, float]) -> Problem:
-    """``problem`` with each variable's guess moved (clipped into its box)."""
+#: The key of a guesses mapping that carries a collocated trajectory (solution.json's form).
+TRAJECTORY_GUESS = "kinematics.trajectory"
+
+
+def with_guesses(problem: Problem, guesses: dict[str, Any]) -> Problem:
+    """``problem`` with each variable's guess moved (clipped into its box); a
+    :data:`TRAJECTORY_GUESS` entry (collocated kinematics) becomes its start trajectory."""
     free = problem.free_variables()
-    return override_problem(problem, {
+    moved = override_problem(problem, {
         f"{path}.guess": min(max(value, free[path].min), free[path].max) for path, value in guesses.items() if path in free
     })
+    trajectory = guesses.get(TRAJECTORY_GUESS)
+    if trajectory is None or not is_collocated(problem.kinematics):
+        return moved
+    nodes = NodeTrajectory(**trajectory)
+    return with_trajectory(moved, resampled(nodes, nodes.frequency or moved.value("kinematics.frequency"),
+                                            moved.discretization.intervals))
+
+
+def start_of(solution: Solution) -> dict[str, Any]:
+    """What starts another solve at ``solution``: its variables and, for collocated kinematics,
+    its trajectory (under :data:`TRAJECTORY_GUESS`)."""
+    start: dict[str, Any] = dict(solution.variables)
+    block = solution.kinematics or {}
+    if "trajectory" in block:
+        start[TRAJECTORY_GUESS] = dict(block["trajectory"])
+    return start
 
 
 @dataclass(frozen=True)
@@ -146,12 +168,7 @@ def _refined(problem: Problem, solution: Solution, intervals: int, ocps: OCPCach
 def started_from(problem: Problem, solution: Solution) -> Problem:
     """``problem`` started at ``solution``: its variables' guesses moved there and, for collocated
     kinematics, the solution's trajectory (resampled to the problem's intervals) as its start."""
-    start = with_guesses(problem, solution.variables)
-    block = solution.kinematics or {}
-    if not (is_collocated(problem.kinematics) and "trajectory" in block):
-        return start
-    trajectory = resampled(NodeTrajectory(**block["trajectory"]), block["frequency"], start.discretization.intervals)
-    return with_trajectory(start, trajectory)
+    return with_guesses(problem, start_of(solution))
 
 
 def solve(

@@ -32,6 +32,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -86,7 +87,7 @@ class FrontChunk:
     first_index: int
     #: per point: the variables it starts from when it has no solved neighbour in the chunk
     #: (the anchors interpolated at its eps)
-    starts: tuple[tuple[tuple[str, float], ...], ...]
+    starts: tuple[tuple[tuple[str, Any], ...], ...]
     #: points on the whole front (the last one starts from the second anchor)
     points: int = 0
 
@@ -103,14 +104,14 @@ def run_front_chunk(chunk: FrontChunk, ocps: OCPCache | None = None) -> list[dic
         row = solve_point(chunk.problem, chunk.key, value, index, ocps, begin)
         solution = row["_solution"]
         if solution is not None and solution.success:
-            neighbour = dict(solution.variables)
+            neighbour = strategy.start_of(solution)
         report_item(public(row))
         rows.append(row)
     return rows
 
 
 def solve_point(
-    problem: Problem, key: str, value: float, index: int, ocps: OCPCache, start: dict[str, float] | None = None,
+    problem: Problem, key: str, value: float, index: int, ocps: OCPCache, start: dict[str, Any] | None = None,
     overrides: dict | None = None,
 ) -> dict:
     """One front point from the variables ``start``: its row, with the Solution
@@ -123,7 +124,7 @@ def solve_point(
     except ProblemError:
         point = None  # the row says why
     if point is not None and solution is not None and solution.success:
-        point = strategy.with_guesses(point, solution.variables)
+        point = strategy.with_guesses(point, strategy.start_of(solution))
     row["_problem"] = point
     return row
 
@@ -191,7 +192,7 @@ def front(
     return rows
 
 
-def _starts(values: Sequence[float], anchors: Sequence[Solution]) -> list[tuple[tuple[str, float], ...]]:
+def _starts(values: Sequence[float], anchors: Sequence[Solution]) -> list[tuple[tuple[str, Any], ...]]:
     """Per point, the variables interpolated between the two anchors at its eps (the anchors'
     own at the ends)."""
     low, high = values[0], values[-1]
@@ -199,7 +200,12 @@ def _starts(values: Sequence[float], anchors: Sequence[Solution]) -> list[tuple[
     starts = []
     for value in values:
         t = 0.0 if high == low else (value - low) / (high - low)
-        starts.append(tuple((path, (1 - t) * one[path] + t * two.get(path, one[path])) for path in one))
+        start = [(path, (1 - t) * one[path] + t * two.get(path, one[path])) for path in one]
+        # a collocated trajectory is not interpolated: the nearer anchor's
+        nearer = strategy.start_of(anchors[0] if t < 0.5 else anchors[1])
+        if strategy.TRAJECTORY_GUESS in nearer:
+            start.append((strategy.TRAJECTORY_GUESS, nearer[strategy.TRAJECTORY_GUESS]))
+        starts.append(tuple(start))
     return starts
 
 
@@ -212,8 +218,8 @@ def _repair(rows: list[dict], problem: Problem, key: str, anchors: Sequence[Solu
             continue
         far = next((rows[j] for j in range(i + 1, len(rows)) if rows[j].get("success")), None)
         near = next((rows[j] for j in reversed(range(i)) if rows[j].get("success")), None)
-        tries = [("restart from the other end", _variables(far) if far else anchors[1].variables, None),
-                 (f"{RETRY_ITERATIONS}x iterations from the neighbour", _variables(near) if near else anchors[0].variables,
+        tries = [("restart from the other end", _variables(far) if far else strategy.start_of(anchors[1]), None),
+                 (f"{RETRY_ITERATIONS}x iterations from the neighbour", _variables(near) if near else strategy.start_of(anchors[0]),
                   {"solver.ipopt.max_iter": RETRY_ITERATIONS * max_iter})]
         notes = [f"first attempt: {rows[i]['status']}"]
         for label, start, overrides in tries:
@@ -228,9 +234,9 @@ def _repair(rows: list[dict], problem: Problem, key: str, anchors: Sequence[Solu
                 break
 
 
-def _variables(row: dict) -> dict[str, float]:
-    """The decision variables of a solved row."""
-    return dict(row["_solution"].variables)
+def _variables(row: dict) -> dict[str, Any]:
+    """The decision variables of a solved row (and a collocated trajectory)."""
+    return strategy.start_of(row["_solution"])
 
 
 def mark_front(rows: list[dict], first: Objective, second: Objective) -> None:

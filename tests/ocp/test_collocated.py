@@ -224,3 +224,14 @@ def test_an_angle_a_hair_past_pi_over_2_is_snapped() -> None:
                   "pitch_angle": angles, "pitch_rate": [0.0] * nodes, "pitch_acceleration": [0.0] * nodes}
     problem = flapocp.load(COLLOCATED, {"kinematics.trajectory": trajectory})
     assert problem.kinematics.trajectory.pitch_angle[0] == np.pi / 2
+
+
+def test_a_front_carries_the_trajectory_between_points() -> None:
+    """Pareto points start from their neighbour's (or the nearer anchor's) trajectory, not only its
+    frequency: before, the net-thrust end of a 4-point front ended infeasible twice."""
+    from flapocp.spec import Objective
+    from flapocp.studies.pareto import front
+
+    rows = front(flapocp.load(COLLOCATED, NO_REFINE), Objective("efficiency", "maximize"),
+                 Objective("net_thrust", "maximize"), 4)
+    assert [row["status"] for row in rows] == ["optimal"] * 4

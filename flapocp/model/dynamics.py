@@ -385,7 +385,9 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
     angle of :mod:`flapocp.model.lifting_line`).
 
     States ``x = (q, q_dot, lag, induced)``: the lag states follow the elastic ones,
-    ``aero.lag_states`` per strip; ``finite_span`` adds one induced-angle state per strip. The acceleration-proportional (added-mass) part of the aerodynamic loads is the
+    ``aero.lag_states`` per strip; ``finite_span`` adds one induced-angle state per strip. Only
+    the power model's own power integrand is formed (the others' smoothings are zero: unread,
+    they coupled all strips in the Lagrangian Hessian). The acceleration-proportional (added-mass) part of the aerodynamic loads is the
     constant matrix ``rho A`` (``unsteady.added_mass_matrix``) and joins the structural mass:
     ``(M_ee + rho A_ee) q_ddot = Q_e' - C q_dot - K q - (M_eR + rho A_eR) r_R_ddot`` with ``Q'``
     the loads without it. ``(mu M_ee + rho A_ee)^-1 = G diag(1 / (mu + rho lambda)) G^T`` from the
@@ -441,6 +443,13 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
     generalised = generalised_partial - rho * ca.mtimes(added, accel)
     root_loads = mu * ca.mtimes(mass[:2, :], accel) - generalised[:2]
     ode, outputs = _functions(x, p, tau, xdot, root, root_loads, loads, w_strip, coeffs, wing, mats, q, plunge_shape, par)
+    # only this power model's power integrand is read (metrics, verification); the smoothed
+    # max(P, 0) and |P| of the others couple every state of the wing in the Lagrangian
+    # Hessian (P sums all strips), which made MUMPS' fronts dense: they are zero here
+    xdot_sx, quad_sx = ode(x, p, tau)
+    unused = {"power_positive", "power_absolute"} - {f"power_{problem.power_model}"}
+    quad_sx = ca.vertcat(*(ca.SX(0) if name in unused else quad_sx[i] for i, name in enumerate(QUADRATURE_NAMES)))
+    ode = ca.Function("ode", [x, p, tau], [xdot_sx, quad_sx], ["x", "p", "tau"], ["xdot", "quad"])
     lag_scale = _lag_state_scale(problem, y_strip, approx.states)
     scale = [_state_scale(mats, problem), lag_scale]
     names = elastic_state_names(mats.bending_modes, mats.torsion_modes) + lag_state_names(aero.strips, approx.states)

@@ -42,9 +42,12 @@ from flapocp.model.kinematics import FourierCoefficients, RootMotion, fourier_ro
 from flapocp.model.lifting_line import lifting_line
 from flapocp.model.section import section_properties, thickness_scales
 from flapocp.model.unsteady import (
+    LagNodes,
     added_mass_matrix,
+    lagrange_matrix,
     pitch_axis_position,
     rational_approximation,
+    three_quarter_chord_inflow,
     unsteady_loads,
     with_added_mass,
 )
@@ -374,9 +377,11 @@ def _state_scale(mats: StructuralMatrices, problem: Problem) -> np.ndarray:
     return np.concatenate([amplitude, omega * amplitude])
 
 
-def lag_state_names(strips: int, lag_states: int) -> tuple[str, ...]:
-    """Physics names of the aerodynamic lag states, strip by strip (``theodorsen``, ``finite_span``)."""
-    return tuple(f"strip {s + 1} aero lag {i + 1}" for s in range(strips) for i in range(lag_states))
+def lag_state_names(strips: int, lag_states: int, nodes: bool = False) -> tuple[str, ...]:
+    """Physics names of the aerodynamic lag states, strip by strip (``theodorsen``, ``finite_span``),
+    or node by node with ``nodes`` (``aero.lag_nodes``: ``"lag node m aero lag i"``)."""
+    where = "lag node" if nodes else "strip"
+    return tuple(f"{where} {s + 1} aero lag {i + 1}" for s in range(strips) for i in range(lag_states))
 
 
 def _build_unsteady_model(problem: Problem) -> WingModel:
@@ -385,9 +390,11 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
     angle of :mod:`flapocp.model.lifting_line`).
 
     States ``x = (q, q_dot, lag, induced)``: the lag states follow the elastic ones,
-    ``aero.lag_states`` per strip; ``finite_span`` adds one induced-angle state per strip. Only
-    the power model's own power integrand is formed (the others' smoothings are zero: unread,
-    they coupled all strips in the Lagrangian Hessian). The acceleration-proportional (added-mass) part of the aerodynamic loads is the
+    ``aero.lag_states`` per strip (with ``0 < aero.lag_nodes < aero.strips``: per Gauss node of
+    the span, filtering the quasi-steady angle there, and interpolated to the strips,
+    ``unsteady.LagNodes``); ``finite_span`` adds one induced-angle state per strip. Only the
+    power model's own power integrand is formed (the others' smoothings are zero: unread, they
+    coupled all strips in the Lagrangian Hessian). The acceleration-proportional (added-mass) part of the aerodynamic loads is the
     constant matrix ``rho A`` (``unsteady.added_mass_matrix``) and joins the structural mass:
     ``(M_ee + rho A_ee) q_ddot = Q_e' - C q_dot - K q - (M_eR + rho A_eR) r_R_ddot`` with ``Q'``
     the loads without it. ``(mu M_ee + rho A_ee)^-1 = G diag(1 / (mu + rho lambda)) G^T`` from the
@@ -397,7 +404,8 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
     """
     aero = problem.aero
     approx = rational_approximation(aero.lag_states)
-    n_lag = approx.states * aero.strips
+    lag_nodes = aero.lag_nodes if 0 < aero.lag_nodes < aero.strips else aero.strips
+    n_lag = approx.states * lag_nodes
     finite_span = aero.model == "finite_span"
     n_induced = aero.strips if finite_span else 0
     setup = _wing_setup(problem, extra_states=n_lag + n_induced)
@@ -411,7 +419,21 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
     rho = coeffs.air_density
     a = pitch_axis_position(wing.pitch_axis)
     lifting = lifting_line(y_strip, w_strip, wing.chord) if finite_span else None
-    partial = unsteady_loads(plunge_rate, pitch, pitch_rate, lag, coeffs, approx, a, lifting, induced)
+    nodes = None
+    if lag_nodes != aero.strips:
+        # the lag states at lag_nodes Gauss nodes of the span, interpolated to the strips
+        y_nodes = gauss_points(lag_nodes, wing.semi_span)[0]
+        at_nodes = shape_functions(y_nodes, wing.semi_span, mats.bending_modes, mats.torsion_modes, plunge_shape)
+        node_pitch = ca.mtimes(at_nodes.pitch.T, ca.vertcat(root.position, q))
+        _, node_gamma = three_quarter_chord_inflow(
+            ca.mtimes(at_nodes.plunge.T, setup.rates), ca.mtimes(at_nodes.pitch.T, setup.rates),
+            coeffs.airspeed, wing.chord, a,
+        )
+        node_input = node_pitch + node_gamma
+        if finite_span:
+            node_input = node_input - ca.mtimes(ca.DM(lagrange_matrix(y_strip, y_nodes)), induced)
+        nodes = LagNodes(filter_input=node_input, interpolation=lagrange_matrix(y_nodes, y_strip))
+    partial = unsteady_loads(plunge_rate, pitch, pitch_rate, lag, coeffs, approx, a, lifting, induced, nodes)
     generalised_partial = _generalised_forces(shapes, partial.normal, partial.moment, w_strip)
     added = added_mass_matrix(shapes.plunge, shapes.pitch, w_strip, wing.chord, a)
 
@@ -450,12 +472,14 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
     unused = {"power_positive", "power_absolute"} - {f"power_{problem.power_model}"}
     quad_sx = ca.vertcat(*(ca.SX(0) if name in unused else quad_sx[i] for i, name in enumerate(QUADRATURE_NAMES)))
     ode = ca.Function("ode", [x, p, tau], [xdot_sx, quad_sx], ["x", "p", "tau"], ["xdot", "quad"])
-    lag_scale = _lag_state_scale(problem, y_strip, approx.states)
+    lag_scale = _lag_state_scale(problem, y_strip if nodes is None else y_nodes, approx.states)
     scale = [_state_scale(mats, problem), lag_scale]
-    names = elastic_state_names(mats.bending_modes, mats.torsion_modes) + lag_state_names(aero.strips, approx.states)
+    names = elastic_state_names(mats.bending_modes, mats.torsion_modes)
+    names += lag_state_names(lag_nodes, approx.states, nodes is not None)
     if finite_span:
         # induced angle ~ K a0 alpha: the lifting line's row sums times the strip's angle scale
-        scale.append(np.maximum(lag_scale[:: approx.states] * lifting.influence.sum(axis=1) * 2 * np.pi, 1e-8))
+        strip_scale = _lag_state_scale(problem, y_strip, 1)
+        scale.append(np.maximum(strip_scale * lifting.influence.sum(axis=1) * 2 * np.pi, 1e-8))
         names += tuple(f"strip {s + 1} induced angle" for s in range(aero.strips))
     return WingModel(
         ode=ode,

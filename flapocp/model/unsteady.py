@@ -24,7 +24,8 @@ Time domain. ``C(k)`` is realised by a rational approximation in ``s = i k`` (re
 ``alpha_e = (1 - sum A_i) alpha_qs + sum A_i x_i`` — a low-pass filter of the quasi-steady
 3/4-chord angle ``alpha_qs`` whose frequency response is exactly the rational function. With two
 states these are R. T. Jones' constants; 4, 6 and 8 states use :data:`RATIONAL_APPROXIMATIONS`
-fitted here (see there for the fit and its error).
+fitted here (see there for the fit and its error). With ``aero.lag_nodes`` the lag states sit at
+fewer spanwise nodes than strips and the strips interpolate them (:class:`LagNodes`).
 
 Nonlinear strip model (bird-scale flapping, large plunge velocities), chosen so that it is the
 seed's quasi-steady model at low frequency and exactly linear Theodorsen/Garrick at small
@@ -253,8 +254,45 @@ def lag_filter(alpha_qs: ca.SX, lag: ca.SX, airspeed: ca.SX, semi_chord: float, 
     return alpha_e, rate
 
 
+@dataclass(frozen=True)
+class LagNodes:
+    """Lag states at spanwise nodes other than the strips (``aero.lag_nodes``).
+
+    The filter is linear and time-invariant, so lagging the quasi-steady angle at ``M`` nodes and
+    interpolating the lag states to the strips (``interpolation``, Lagrange through the nodes) is
+    exact whenever the filter input is a polynomial of degree ``< M`` in ``y``; otherwise its error
+    is the interpolation error of the input (through ``atan2`` it is not a polynomial).
+    """
+
+    #: the filter input at the nodes (rad), shape (M, 1)
+    filter_input: ca.SX
+    #: lag state at strip s = sum_m interpolation[s, m] * lag state at node m
+    interpolation: np.ndarray
+
+
+def three_quarter_chord_inflow(
+    plunge_rate: ca.SX, pitch_rate: ca.SX, airspeed: ca.SX, chord: float, a: float
+) -> tuple[ca.SX, ca.SX]:
+    """``(w, gamma)``: the 3/4-chord inflow ``w = xi_dot + b (1/2 - a) theta_dot`` and its angle
+    ``gamma = atan2(w, U)``; the quasi-steady angle is ``alpha_qs = theta + gamma``."""
+    w34 = plunge_rate + 0.5 * chord * (0.5 - a) * pitch_rate
+    return w34, ca.atan2(w34, airspeed)
+
+
+def lagrange_matrix(nodes: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """``L[s, m]``: the Lagrange basis polynomial of ``nodes[m]`` at ``points[s]``."""
+    nodes, points = np.asarray(nodes, float), np.asarray(points, float)
+    matrix = np.ones((points.size, nodes.size))
+    for m in range(nodes.size):
+        for k in range(nodes.size):
+            if k != m:
+                matrix[:, m] *= (points - nodes[k]) / (nodes[m] - nodes[k])
+    return matrix
+
+
 def _lagged_angles(
     alpha_qs: ca.SX, lag: ca.SX, coeffs: AeroCoefficients, approx: RationalApproximation, induced: ca.SX | None,
+    nodes: LagNodes | None = None,
 ) -> tuple[ca.SX, ca.SX]:
     """Effective angles and lag-state rates of all strips.
 
@@ -267,6 +305,13 @@ def _lagged_angles(
     n_lag = approx.states
     b = 0.5 * coeffs.chord
     filter_input = alpha_qs if induced is None else alpha_qs - induced
+    if nodes is not None:
+        gains, poles = np.array(approx.gains), np.array(approx.poles)
+        n_nodes = nodes.interpolation.shape[1]
+        lag_nodes = ca.reshape(lag, n_lag, n_nodes)  # column m: node m's states
+        rate = ca.DM(poles) * (coeffs.airspeed / b) * (ca.repmat(nodes.filter_input.T, n_lag, 1) - lag_nodes)
+        lagged = ca.mtimes(ca.mtimes(ca.DM(gains).T, lag_nodes), ca.DM(nodes.interpolation.T)).T
+        return (1.0 - float(gains.sum())) * filter_input + lagged, ca.vec(rate)
     alpha_e_list, rate_list = [], []
     for s in range(n_strips):
         alpha_e_s, rate_s = lag_filter(filter_input[s], lag[s * n_lag : (s + 1) * n_lag], coeffs.airspeed, b, approx)
@@ -285,6 +330,7 @@ def unsteady_loads(
     a: float,
     lifting: LiftingLine | None = None,
     induced: ca.SX | None = None,
+    nodes: LagNodes | None = None,
 ) -> UnsteadyLoads:
     """Strip loads of the nonlinear Theodorsen model (module docstring) *without* the
     acceleration (added-mass) part, which :func:`with_added_mass` adds.
@@ -297,11 +343,10 @@ def unsteady_loads(
     """
     b = 0.5 * coeffs.chord
     rho, u = coeffs.air_density, coeffs.airspeed
-    w34 = plunge_rate + b * (0.5 - a) * pitch_rate
-    gamma = ca.atan2(w34, u)
+    w34, gamma = three_quarter_chord_inflow(plunge_rate, pitch_rate, u, coeffs.chord, a)
     speed_sq = u**2 + w34**2
     alpha_qs = pitch + gamma
-    alpha_e, lag_rate = _lagged_angles(alpha_qs, lag, coeffs, approx, induced)
+    alpha_e, lag_rate = _lagged_angles(alpha_qs, lag, coeffs, approx, induced, nodes)
     cl = sinusoidal_lift_coefficient(alpha_e, coeffs)
     # the induced angles relax towards the lifting line's K c_l of the same lift coefficients
     induced_rate = ca.SX(0, 1) if lifting is None else lifting.induced_angle_rate(induced, cl, u)

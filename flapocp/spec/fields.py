@@ -40,10 +40,12 @@ def _value(default: float, label: str, lo: float, hi: float, *, unit: str, doc: 
 
 
 def _int(default: int, lo: int = 0, hi: int = 0, choices: tuple[int, ...] = (), *,
-         unit: str, doc: str) -> Any:
-    """An integer field, either in ``lo..hi`` or one of ``choices``."""
+         unit: str, doc: str, hashed_default: bool = True) -> Any:
+    """An integer field, either in ``lo..hi`` or one of ``choices`` (``hashed_default``: as
+    :func:`_real`)."""
     return field(default=default, metadata={
-        "kind": "int", "lo": lo, "hi": hi, "choices": choices, "unit": unit, "doc": doc})
+        "kind": "int", "lo": lo, "hi": hi, "choices": choices, "unit": unit, "doc": doc,
+        "hashed_default": hashed_default})
 
 
 def _bool(default: bool, *, unit: str = "", doc: str) -> Any:

@@ -224,6 +224,11 @@ class Aero(_Section):
     strips: int = _int(10, 1, 200, unit="", doc="Number of spanwise strips (Gauss points).")
     lag_states: int = _int(2, choices=(2, 4, 6, 8), unit="", doc=(
         "Aerodynamic lag states per strip (theodorsen, finite_span; accepted for any model)."))
+    lag_nodes: int = _int(0, 0, 200, unit="", doc=(
+        "Spanwise Gauss nodes that carry the lag states, interpolated to the strips (theodorsen, "
+        "finite_span); 0 or >= strips: one set per strip. Fewer states, a cheaper NLP: 5 nodes moved "
+        "the flagship's theodorsen optimum by < 1e-6 (finite_span: 4e-3, see docs/performance.md)."),
+        hashed_default=False)
 
 
 @dataclass(frozen=True)

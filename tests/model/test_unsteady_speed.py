@@ -121,3 +121,79 @@ def test_unsteady_named_problem_matches_its_reference() -> None:
     changes = _relative_changes(solution.metrics, _reference_metrics("bird_scale_max_efficiency_unsteady"))
     assert max(changes.values()) < METRIC_TOLERANCE, changes
 
+
+# ------------------------------------------------------------------ aero.lag_nodes
+
+
+def test_lag_nodes_at_the_strips_are_the_strip_model() -> None:
+    """The node path with the strips as nodes (identity interpolation) is the strip model."""
+    from flapocp.model.aero import AeroCoefficients
+    from flapocp.model.unsteady import LagNodes, lagrange_matrix, rational_approximation, unsteady_loads
+
+    strips, approx = 4, rational_approximation(2)
+    rng = np.random.default_rng(1)
+    plunge_rate, pitch, pitch_rate = (ca.DM(rng.normal(size=strips)) for _ in range(3))
+    lag = ca.DM(rng.normal(size=2 * strips) * 0.1)
+    coeffs = AeroCoefficients(air_density=1.2, airspeed=6.0, stall_angle=0.7, lift_slope=2 * np.pi, cd0=0.02,
+                              cd_max=1.0, cm_ac=0.0, quarter_chord_offset=0.0, chord=0.12)
+    y = np.linspace(0.1, 0.4, strips)
+    plain = unsteady_loads(plunge_rate, pitch, pitch_rate, lag, coeffs, approx, -0.5)
+    nodes = LagNodes(filter_input=plain.alpha_quasi_steady, interpolation=lagrange_matrix(y, y))
+    noded = unsteady_loads(plunge_rate, pitch, pitch_rate, lag, coeffs, approx, -0.5, nodes=nodes)
+    for name in ("normal", "thrust", "moment", "alpha_effective", "lag_rate"):
+        np.testing.assert_allclose(np.array(ca.evalf(getattr(noded, name))), np.array(ca.evalf(getattr(plain, name))),
+                                   rtol=1e-15, atol=1e-15)
+
+
+def test_lagrange_matrix_reproduces_polynomials() -> None:
+    from flapocp.model.structure import gauss_points
+    from flapocp.model.unsteady import lagrange_matrix
+
+    nodes = gauss_points(5, 0.5)[0]
+    points = gauss_points(10, 0.5)[0]
+    matrix = lagrange_matrix(nodes, points)
+    for degree in range(5):
+        np.testing.assert_allclose(matrix @ nodes**degree, points**degree, rtol=1e-12, atol=1e-14)
+
+
+def test_lag_nodes_states_and_caps() -> None:
+    """``lag_nodes`` nodes carry the lag states; 0, or as many nodes as strips, is the strip model."""
+    problem = _problem("theodorsen")
+    strip_model = build_model(problem)
+    for nodes in (0, 10, 12):
+        model = build_model(flapocp.load(FLAGSHIP, {"aero.model": "theodorsen", "aero.lag_nodes": nodes}))
+        assert model.state_names == strip_model.state_names
+    model = build_model(flapocp.load(FLAGSHIP, {"aero.model": "theodorsen", "aero.lag_nodes": 5}))
+    assert model.state_count == 12 + 2 * 5
+    assert model.state_names[12] == "lag node 1 aero lag 1" and model.state_names[-1] == "lag node 5 aero lag 2"
+    finite = build_model(flapocp.load(FLAGSHIP, {"aero.model": "finite_span", "aero.lag_nodes": 5}))
+    assert finite.state_count == 12 + 2 * 5 + 10
+    # the Garrick case has one strip: nothing to interpolate
+    garrick = build_model(flapocp.load("garrick_heave", {"aero.lag_nodes": 5}))
+    assert garrick.state_names == ("strip 1 aero lag 1", "strip 1 aero lag 2")
+    # a default lag_nodes leaves the problem's hash (and its stored references) alone
+    assert "lag_nodes" not in problem.to_dict()["aero"]
+
+
+def test_five_lag_nodes_change_the_orbit_metrics_by_little() -> None:
+    """The flagship's periodic orbit at its guess, Theodorsen strips, 10 strips against 5 lag
+    nodes: every cycle average within 1e-4 (measured: 1e-6 at the optimum, docs/performance.md)."""
+    metrics = {}
+    for nodes in (0, 5):
+        solution = OCP(flapocp.load(FLAGSHIP, {"aero.model": "theodorsen", "aero.lag_nodes": nodes})).evaluate()
+        assert solution.success
+        metrics[nodes] = solution.metrics
+    changes = _relative_changes(metrics[5], metrics[0])
+    for name in ("mean_lift", "mean_thrust", "mean_drag", "mean_power", "efficiency", "net_thrust"):
+        assert changes[name] < METRIC_TOLERANCE, changes
+
+
+@pytest.mark.slow
+def test_unsteady_named_problem_with_five_lag_nodes() -> None:
+    """bird_scale_max_efficiency_unsteady with ``aero.lag_nodes: 5``: the optimum's metrics within
+    1e-4 (relative) of the strip model's reference in results/."""
+    problem = flapocp.load("bird_scale_max_efficiency_unsteady", {"aero.lag_nodes": 5})
+    solution = strategy.solve(problem, workers=1, refine=False)
+    assert solution.success
+    changes = _relative_changes(solution.metrics, _reference_metrics("bird_scale_max_efficiency_unsteady"))
+    assert max(changes.values()) < METRIC_TOLERANCE, changes

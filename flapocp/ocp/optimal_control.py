@@ -236,7 +236,7 @@ class OCP:
             flown = with_trajectory(problem, trajectory_from_w(self.model, nlp.transcription, w_optimum, frequency))
             orbit_nlp = orbit_nlp.rebound(flown.with_values({"kinematics.frequency": frequency})
                                           if "kinematics.frequency" in problem.free_variables() else flown)
-        check = solve_orbit(orbit_nlp, optimum, w_optimum if w_optimum.size else None)
+        check = solve_orbit(orbit_nlp, optimum, _rescaled(nlp, orbit_nlp, w_optimum) if w_optimum.size else None)
         solution = verified_solution(nlp, outcome, parameters, check.outcome, time.perf_counter() - start, orbit_nlp)
         solution.warm_start["layout"] = warm_start_layout(nlp, self._metric_scale)
         return solution
@@ -305,6 +305,15 @@ class OCP:
         if nlp.problem.objective is not None:
             references[nlp.problem.objective.metric] = nlp.objective_reference
         return references
+
+
+def _rescaled(source: PeriodicNLP, target: PeriodicNLP, w: np.ndarray) -> np.ndarray:
+    """``source``'s collocation unknowns ``w`` in ``target``'s scaling (the two NLPs scale the
+    states and averages differently: handed over unscaled, the finite-span check orbit at the
+    optimum ran 500 iterations instead of none)."""
+    starts, colloc = source.transcription.states(w)
+    quads = np.array(source.layout.orbit.split(w)[2]) * source.transcription.quad_scale
+    return target.transcription.initial_w(starts, colloc, quads.reshape(len(starts), -1))
 
 
 def _warm_vectors(

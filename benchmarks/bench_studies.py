@@ -9,7 +9,8 @@ The base is ``flapocp.solve`` of the flagship in process (one start, one worker,
   workers): target <= 2.5x;
 - a 20-point efficiency / net-thrust Pareto front of the flagship (``flapocp.studies.pareto.front``,
   2 workers): target <= 5x;
-- the flagship with ``aero.model=theodorsen`` (target <= 2.5x) and with ``finite_span``;
+- the flagship with ``aero.model=theodorsen`` (target <= 2.5x; also with ``aero.lag_nodes=5``) and with
+  ``finite_span``;
 - the 20-point rigid front (bird_scale_max_efficiency, in process) on the explicit averages and,
   for comparison in the same run, on the collocation NLP.
 
@@ -103,9 +104,14 @@ def study_rows(flagship_s: float, repeats: int, quick: bool, rigid: tuple[float,
     front = pareto.front(problem, *FRONT_OBJECTIVES, sizes["front"], workers=2)
     add(ratio_row("studies", f"flagship: {sizes['front']}-point efficiency/net_thrust front, 2 workers",
                   time.perf_counter() - start, flagship_s, target(5.0), **_front_figures(front)))
-    for model, goal in (("theodorsen", 2.5), ("finite_span", None)):
-        row = median_solve(FLAGSHIP, {"aero.model": model}, repeats)
-        add(ratio_row("studies", f"flagship: aero.model={model}", row.pop("median_s"), flagship_s,
+    # the Theodorsen flagship as the default (lag states per strip) and with lag states at 5 span
+    # nodes (aero.lag_nodes, metrics within 1.1e-6 on the flagship, docs/performance.md)
+    for label, overrides, goal in (("aero.model=theodorsen", {"aero.model": "theodorsen"}, 2.5),
+                                   ("aero.model=theodorsen, aero.lag_nodes=5",
+                                    {"aero.model": "theodorsen", "aero.lag_nodes": 5}, 2.5),
+                                   ("aero.model=finite_span", {"aero.model": "finite_span"}, None)):
+        row = median_solve(FLAGSHIP, overrides, repeats)
+        add(ratio_row("studies", f"flagship: {label}", row.pop("median_s"), flagship_s,
                       target(goal) if goal else None, **row))
     explicit_s, explicit_rows = rigid if rigid is not None else rigid_front(sizes["front"])
     add(ratio_row("studies", f"rigid: {sizes['front']}-point front, explicit averages, in process", explicit_s,

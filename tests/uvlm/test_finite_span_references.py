@@ -11,6 +11,7 @@ fails; docs/uvlm.md gives the whole table.
 from __future__ import annotations
 
 import csv
+import functools
 import json
 from pathlib import Path
 
@@ -35,9 +36,17 @@ def _moderate(case: dict) -> bool:
 
 
 def _gaps(case: dict, model: str) -> dict[str, float]:
+    return dict(_evaluated_gaps(json.dumps(case, sort_keys=True), model))
+
+
+@functools.lru_cache(maxsize=None)
+def _evaluated_gaps(case_json: str, model: str) -> tuple[tuple[str, float], ...]:
+    """The gaps of one case, evaluated once per session (the fast cases' evaluations serve the
+    slow test too)."""
+    case = json.loads(case_json)
     problem = flapocp.load(case["problem"], {**case["overrides"], "aero.model": model})
     metrics = flapocp.evaluate(problem).metrics
-    return {name: metrics[name] / case["uvlm"][name] - 1 for name in TOLERANCE}
+    return tuple((name, metrics[name] / case["uvlm"][name] - 1) for name in TOLERANCE)
 
 
 def test_references_cover_the_issue_range() -> None:

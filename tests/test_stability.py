@@ -397,13 +397,11 @@ def test_custom_derivatives_match_casadi() -> None:
     assert float(ca.mmax(ca.fabs(hess - hess_ref))) < 1e-9 * float(ca.mmax(ca.fabs(hess_ref)))
 
 
-def test_flagship_with_inactive_bound() -> None:
+def test_flagship_with_inactive_bound(named_ocp_optimum) -> None:
     """The flagship plus spectral_radius <= 0.98: the optimum is the flagship's (radius 0.019),
     found without the variational rows, confirmed by CVODES."""
-    from flapocp import OCP
-    from flapocp.spec import load_problem
-
-    solution = OCP(load_problem("bird_scale_flexible_stable_max_efficiency")).solve()
+    # OCP(load_problem(name)).solve(), shared with tests/studies/test_check.py (tests/conftest.py)
+    solution = named_ocp_optimum("bird_scale_flexible_stable_max_efficiency")
     assert solution.success
     assert solution.stability["spectral_radius_check"] < 0.05
     assert solution.verification["spectral_radius_check_margin"] > 0.9
@@ -412,13 +410,11 @@ def test_flagship_with_inactive_bound() -> None:
 
 
 @pytest.mark.slow
-def test_soft_wing_bound_is_active() -> None:
+def test_soft_wing_bound_is_active(named_ocp_optimum) -> None:
     """bird_scale_soft_stable_max_efficiency: the unconstrained optimum is unstable (radius 1.26,
     torsion 1); the constrained one ends on the bound and CVODES confirms it."""
-    from flapocp import OCP
-    from flapocp.spec import load_problem
-
-    solution = OCP(load_problem("bird_scale_soft_stable_max_efficiency")).solve()
+    # OCP(load_problem(name)).solve(), shared with tests/studies/test_check.py (tests/conftest.py)
+    solution = named_ocp_optimum("bird_scale_soft_stable_max_efficiency")
     assert solution.success, solution.status
     check = solution.stability["spectral_radius_check"]
     assert 0.95 < check <= 0.98 * (1 + 1e-6)

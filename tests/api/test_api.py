@@ -114,12 +114,14 @@ def test_evaluate_equals_the_cli(capsys: pytest.CaptureFixture) -> None:
 @pytest.mark.slow
 # the soft-spar stability demonstration (37 s here) is left out: tests/test_stability.py solves it
 @pytest.mark.parametrize("name", [name for name, _ in problem_names() if name != "bird_scale_soft_stable_max_efficiency"])
-def test_the_api_and_the_cli_give_the_same_solution(name: str, capsys: pytest.CaptureFixture) -> None:
+def test_the_api_and_the_cli_give_the_same_solution(name: str, capsys: pytest.CaptureFixture, named_optimum) -> None:
     # the 2N check is the same code on both sides (tests/ocp/test_strategy.py covers it): off here
     problem = flapocp.load(name, {"discretization.refinement_check": False})
     if problem.objective is None:
         pytest.skip("evaluate-only problem (test_evaluate_equals_the_cli)")
-    solution = flapocp.solve(problem, workers=1)
+    # flapocp.solve(problem, workers=1), solved once per session (tests/conftest.py: other tests
+    # use the same optimum)
+    solution = named_optimum(name)
     code = main(["solve", name, "--json", "--workers", "1", "--set", "discretization.refinement_check=false"])
     document = json.loads(capsys.readouterr().out)
     assert code == (0 if solution.success else 1)

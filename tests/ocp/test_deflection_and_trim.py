@@ -45,10 +45,10 @@ def test_doubling_the_thickness_multiplies_ei_by_8_and_mass_by_2() -> None:
 
 
 @pytest.fixture(scope="module")
-def flagship_pair() -> tuple[flapocp.Solution, flapocp.Solution]:
-    bounded = flapocp.load("bird_scale_flexible_max_efficiency", NO_REFINE)
+def flagship_pair(named_ocp_optimum) -> tuple[flapocp.Solution, flapocp.Solution]:
+    # the bounded one is OCP(load(flagship, NO_REFINE)).solve(), shared (tests/conftest.py)
     free = flapocp.load("bird_scale_flexible_max_efficiency", {**NO_REFINE, "constraints.peak_tip_deflection": None})
-    return flapocp.OCP(bounded).solve(), flapocp.OCP(free).solve()
+    return named_ocp_optimum("bird_scale_flexible_max_efficiency"), flapocp.OCP(free).solve()
 
 
 def test_the_deflection_bound_binds_and_holds_at_every_point(flagship_pair) -> None:
@@ -63,8 +63,9 @@ def test_the_deflection_bound_binds_and_holds_at_every_point(flagship_pair) -> N
 
 
 @pytest.fixture(scope="module")
-def pigeon() -> flapocp.Solution:
-    return flapocp.solve(flapocp.load("pigeon_cruise_min_power", NO_REFINE), workers=1)
+def pigeon(named_optimum) -> flapocp.Solution:
+    # flapocp.solve(flapocp.load("pigeon_cruise_min_power", NO_REFINE), workers=1), shared (tests/conftest.py)
+    return named_optimum("pigeon_cruise_min_power")
 
 
 def test_the_pigeon_trims(pigeon: flapocp.Solution) -> None:
@@ -88,8 +89,9 @@ def test_strouhal_conventions(pigeon: flapocp.Solution) -> None:
 
 
 @pytest.mark.slow
-def test_the_flexible_pigeon_trims_within_its_deflection_bound() -> None:
-    solution = flapocp.solve(flapocp.load("pigeon_flexible_cruise_min_power", NO_REFINE), workers=1)
+def test_the_flexible_pigeon_trims_within_its_deflection_bound(named_optimum) -> None:
+    # flapocp.solve(flapocp.load(name, NO_REFINE), workers=1), shared (tests/conftest.py)
+    solution = named_optimum("pigeon_flexible_cruise_min_power")
     problem = flapocp.load("pigeon_flexible_cruise_min_power")
     limit = dict(problem.constraints)["peak_tip_deflection"].max
     assert solution.success, solution.status

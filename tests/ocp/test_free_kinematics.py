@@ -35,8 +35,9 @@ REPLAY_TOLERANCE = 1e-6
 
 
 @pytest.fixture(scope="module")
-def rigid_free() -> flapocp.Solution:
-    return flapocp.solve(flapocp.load(RIGID, NO_REFINE), workers=1)
+def rigid_free(named_optimum) -> flapocp.Solution:
+    # flapocp.solve(flapocp.load(RIGID, NO_REFINE), workers=1), shared (tests/conftest.py)
+    return named_optimum(RIGID)
 
 
 def test_one_harmonic_reproduces_the_harmonic_template() -> None:
@@ -60,13 +61,13 @@ def test_one_harmonic_reproduces_the_harmonic_template() -> None:
     assert free.metrics["harmonic_content"] == 0.0
 
 
-def test_the_free_optimum_is_not_worse_than_the_harmonic_ones(rigid_free: flapocp.Solution) -> None:
+def test_the_free_optimum_is_not_worse_than_the_harmonic_ones(rigid_free: flapocp.Solution, named_ocp_optimum) -> None:
     assert rigid_free.success, rigid_free.status
     reference = rigid_free.harmonic_reference
     assert reference is not None and reference.success
     assert rigid_free.objective["value"] >= reference.objective["value"] - NOT_WORSE_TOLERANCE
     assert rigid_free.verification["gain_over_harmonic"] >= -NOT_WORSE_TOLERANCE
-    template = flapocp.OCP(flapocp.load("bird_scale_max_efficiency", NO_REFINE)).solve()
+    template = named_ocp_optimum("bird_scale_max_efficiency")  # OCP(load(name, NO_REFINE)).solve(), shared
     assert rigid_free.objective["value"] >= template.objective["value"] - NOT_WORSE_TOLERANCE
     assert 0.0 < rigid_free.metrics["harmonic_content"] < 1.0
     assert rigid_free.metrics["peak_flap_angle"] <= 0.8 + LIMIT_INTERPOLATION
@@ -139,11 +140,13 @@ def test_a_time_shifted_guess_reaches_the_same_optimum(rigid_free: flapocp.Solut
 
 
 @pytest.mark.slow
-def test_the_flexible_free_optimum_is_not_worse_than_its_harmonic_one() -> None:
-    solution = flapocp.solve(flapocp.load(FLEXIBLE, NO_REFINE), workers=1)
+def test_the_flexible_free_optimum_is_not_worse_than_its_harmonic_one(named_optimum, named_ocp_optimum) -> None:
+    # flapocp.solve(flapocp.load(FLEXIBLE, NO_REFINE), workers=1) and the flagship's
+    # OCP(load(name, NO_REFINE)).solve(), shared with tests/api and tests/studies (tests/conftest.py)
+    solution = named_optimum(FLEXIBLE)
     assert solution.success, solution.status
     assert solution.objective["value"] >= solution.harmonic_reference.objective["value"] - NOT_WORSE_TOLERANCE
-    flagship = flapocp.OCP(flapocp.load("bird_scale_flexible_max_efficiency", NO_REFINE)).solve()
+    flagship = named_ocp_optimum("bird_scale_flexible_max_efficiency")
     assert solution.objective["value"] >= flagship.objective["value"] - NOT_WORSE_TOLERANCE
     assert solution.verification["periodicity_defect"] < PERIODICITY_TOLERANCE
     assert solution.verification["limit_excess_between_points"] <= LIMIT_INTERPOLATION

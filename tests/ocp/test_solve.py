@@ -38,9 +38,9 @@ def _restore_lift(evaluator: OrbitEvaluator, values: dict, target: float, knob: 
 
 
 @pytest.fixture(scope="module")
-def rigid_optimum():
+def rigid_optimum(named_ocp_optimum):
     problem = load_problem("bird_scale_max_efficiency")
-    solution = OCP(problem).solve()
+    solution = named_ocp_optimum("bird_scale_max_efficiency")  # OCP(problem).solve(), shared (tests/conftest.py)
     assert solution.status == "optimal"
     return problem, solution
 
@@ -125,10 +125,12 @@ def test_warm_start_converges_in_a_few_iterations(tmp_path: Path) -> None:
 
 
 @pytest.mark.slow
-def test_flexible_flagship_degree_and_scheme_agree() -> None:
+def test_flexible_flagship_degree_and_scheme_agree(named_ocp_optimum) -> None:
     results = {}
     for overrides in ([], ["discretization.degree=5"], ["discretization.scheme=legendre"]):
-        solution = OCP(load_problem("bird_scale_flexible_max_efficiency", overrides)).solve()
+        # the file's own grid: OCP(load_problem(name)).solve(), shared (tests/conftest.py)
+        solution = (OCP(load_problem("bird_scale_flexible_max_efficiency", overrides)).solve() if overrides
+                    else named_ocp_optimum("bird_scale_flexible_max_efficiency"))
         assert solution.success, overrides
         results[tuple(overrides)] = solution
     values = [s.objective["value"] for s in results.values()]

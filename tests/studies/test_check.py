@@ -7,7 +7,9 @@ from pathlib import Path
 
 import pytest
 
+import flapocp.studies.check as check_module
 from flapocp.results import Tolerances, compare_solutions
+from flapocp.spec import load_problem
 from flapocp.studies.check import check, reference_path
 
 REFERENCES = Path(__file__).resolve().parents[2] / "results"
@@ -30,10 +32,28 @@ def test_every_named_problem_has_a_reference() -> None:
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", _referenced_problems())
-def test_named_problem_matches_reference(name: str) -> None:
+def test_named_problem_matches_reference(name: str, named_optimum, monkeypatch: pytest.MonkeyPatch) -> None:
+    # check re-solves with run_problem, strategy.solve without the 2N check: the session's shared
+    # optimum (tests/conftest.py) is that very solve (test_run_problem_is_the_shared_solve), so
+    # check compares it instead of solving each problem once more
+    real_run_problem = check_module.run_problem
+    monkeypatch.setattr(check_module, "run_problem",
+                        lambda n: named_optimum(n) if load_problem(n).objective is not None else real_run_problem(n))
     (row,) = check([name], REFERENCES)
     assert row.comparison is not None
     assert row.passed, row.comparison.failures
+
+
+def test_run_problem_is_the_shared_solve(named_optimum) -> None:
+    """run_problem of a problem with an objective is flapocp.solve with the 2N check off: the same
+    optimum, to the last digit, as the session's shared solve the reference test compares."""
+    name = "bird_scale_max_efficiency"
+    solution, shared = check_module.run_problem(name), named_optimum(name)
+    assert "refinement_change" not in solution.verification and "refinement_change" not in shared.verification
+    assert solution.meta["spec_sha256"] == load_problem(name).sha256()
+    assert solution.status == shared.status == "optimal"
+    assert solution.objective == shared.objective and solution.variables == shared.variables
+    assert solution.metrics == shared.metrics and solution.stability == shared.stability
 
 
 def test_comparison_flags_a_changed_metric() -> None:

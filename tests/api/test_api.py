@@ -71,11 +71,16 @@ def test_one_built_ocp_equals_fresh_solves_and_never_rebuilds(key: str, values: 
 
 @pytest.mark.slow
 def test_the_flagship_ocp_reused_over_airspeeds_and_lift_bounds() -> None:
-    base = flapocp.load("bird_scale_flexible_max_efficiency")
+    # Reuse against fresh solves is a property of the built NLP, not of the grid: both sides on
+    # 20 intervals instead of the file's 40 (measured worst gaps: 3.1e-8 of the objective and
+    # 1.7e-5 of a variable's scale; 8.1e-8 and 7.5e-5 on 40 intervals)
+    grid = {"discretization.intervals": 20}
+    base = flapocp.load("bird_scale_flexible_max_efficiency", grid)
     ocp = flapocp.OCP(base)
     for airspeed, lift in zip(AIRSPEEDS, LIFT_BOUNDS):
         reused = ocp.solve(values={"aero.airspeed": airspeed}, bounds={"mean_lift": {"min": lift}})
-        fresh_problem = flapocp.load(base.source, overrides={"aero.airspeed": airspeed, "constraints.mean_lift.min": lift})
+        fresh_problem = flapocp.load(base.source, overrides={**grid, "aero.airspeed": airspeed,
+                                                             "constraints.mean_lift.min": lift})
         _agree(reused, flapocp.OCP(fresh_problem).solve(), fresh_problem)
     assert ocp.builds == 1
 

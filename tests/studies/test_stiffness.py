@@ -1,8 +1,11 @@
 """The stiffness study (issue #13): the grid over E and the E-free optimum agree."""
 
+from dataclasses import dataclass
+
 import numpy as np
 import pytest
 
+from flapocp.spec import Problem, override_problem
 from flapocp.studies.stiffness import YOUNGS_GRID, Configuration, run_configuration
 
 #: Ratio of neighbouring grid moduli: the E-free optimum lies within one step of the best grid point.
@@ -11,12 +14,25 @@ GRID_STEP = YOUNGS_GRID[1] / YOUNGS_GRID[0]
 NO_FEASIBLE_POINT = ("infeasible", "max_iter", "restoration_failed")
 #: The E-free optimum is at least as good as every grid point (it may choose any of them).
 NOT_WORSE = 1e-7
+#: Intervals of the test's solves. Where the optimum lies against a grid step of x1.63 in E does
+#: not depend on the time grid: on 20 intervals E* = 3.419e8 Pa, on the flagship's 40 3.429e8
+#: (results/stiffness.csv), the grid points' efficiencies within 6e-4 of each other, the same
+#: points infeasible (0.07 and 0.115 GPa); 15 s of solves instead of 55 s.
+INTERVALS = 20
+
+
+@dataclass(frozen=True)
+class CoarseConfiguration(Configuration):
+    """A configuration of the study solved on ``INTERVALS`` intervals."""
+
+    def problem(self, youngs: float | None = None) -> Problem:
+        return override_problem(super().problem(youngs), {"discretization.intervals": INTERVALS})
 
 
 @pytest.mark.slow
 def test_positive_power_best_grid_point_agrees_with_the_free_modulus() -> None:
     # the stiff half of the grid (0.07-0.5 GPa; the soft end is infeasible under the bound)
-    rows = run_configuration(Configuration("positive", "quasi_steady", True, YOUNGS_GRID[4:]))
+    rows = run_configuration(CoarseConfiguration("positive", "quasi_steady", True, YOUNGS_GRID[4:]))
     grid = [row for row in rows if not row["E_free"]]
     (free,) = [row for row in rows if row["E_free"]]
     # below ~0.15 GPa no kinematics carries 0.8 N within the 0.05 m tip bound (measured: IPOPT

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import pytest
 
+import flapocp.studies.stiffness_claim as stiffness_claim
 from flapocp.studies.stiffness_claim import STIFFER, configurations, solve_one
 
 #: E* with GJ made 10x stiffer against E* as is (measured 3.43e8 and 3.43e8 Pa, positive power,
@@ -11,6 +12,10 @@ from flapocp.studies.stiffness_claim import STIFFER, configurations, solve_one
 TORSION_SHIFT_TOLERANCE = 0.02
 #: EI* with EI made 10x stiffer against EI* as is (measured 1.74 and 1.76 N m^2): bending does.
 BENDING_STIFFNESS_TOLERANCE = 0.03
+#: Intervals of the test's solves: the optima do not depend on the time grid at these tolerances
+#: (on 20 intervals E* = 3.420e8 and 3.415e7 Pa, EI* = 1.751 and 1.749 N m^2: within 0.5 % of the
+#: flagship's 40 intervals, results/stiffness_claim.csv); 9 s of solves instead of 54 s.
+INTERVALS = 20
 
 
 def test_every_configuration_is_solved_three_ways() -> None:
@@ -20,9 +25,12 @@ def test_every_configuration_is_solved_three_ways() -> None:
 
 
 @pytest.mark.slow
-def test_optimal_elasticity_follows_the_bending_stiffness() -> None:
+def test_optimal_elasticity_follows_the_bending_stiffness(monkeypatch: pytest.MonkeyPatch) -> None:
     """GJ x10 against EI x10 (two solves; 'as is' is in results/stiffness_claim.csv): the optimal
     bending stiffness EI* is the same, while E* differs by the factor 10."""
+    load_problem = stiffness_claim.load_problem
+    monkeypatch.setattr(stiffness_claim, "load_problem",
+                        lambda name, overrides: load_problem(name, {**overrides, "discretization.intervals": INTERVALS}))
     rows = {label: solve_one(("positive", "quasi_steady", True, label, bending, torsion))
             for label, bending, torsion in STIFFER if label != "as is"}
     assert all(row["success"] for row in rows.values())

@@ -83,10 +83,12 @@ def test_a_warm_start_replays_its_optimum_even_with_other_guesses(rigid_solution
 def test_a_flexible_warm_start_replays_with_moved_guesses(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
     """The flexible wing's NLP is scaled by the orbit at the guess: with other guesses the old
     code took the warm start's numbers in other units (22 iterations); now 0."""
+    # the scaling by the orbit at the guess is the same on any grid: both solves on 20 intervals
+    grid = ["--set", "discretization.intervals=20"]
     out = tmp_path / "a"
-    assert main(["solve", "bird_scale_flexible_max_efficiency", "--out", str(out), *FAST]) == 0
+    assert main(["solve", "bird_scale_flexible_max_efficiency", "--out", str(out), *grid, *FAST]) == 0
     capsys.readouterr()
     code, stdout, _ = run_main(["solve", "bird_scale_flexible_max_efficiency", "--set", "structure.youngs_modulus.guess=3e8",
                                 "--set", "kinematics.frequency.guess=3.4", "--warm-start", str(out / "solution.json"),
-                                "--json", *FAST], capsys)
+                                "--json", *grid, *FAST], capsys)
     assert code == 0 and json.loads(stdout)["solver"]["iterations"] <= 2

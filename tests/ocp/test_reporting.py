@@ -11,8 +11,9 @@ NO_REFINE = {"discretization.refinement_check": False}
 INTEGRAL_TOLERANCE = 2e-3
 
 
-def test_a_variable_on_its_bound_is_listed_with_its_price() -> None:
-    solution = flapocp.OCP(flapocp.load("bird_scale_flexible_max_efficiency", NO_REFINE)).solve()
+def test_a_variable_on_its_bound_is_listed_with_its_price(named_ocp_optimum) -> None:
+    # OCP(load(flagship, NO_REFINE)).solve(), shared (tests/conftest.py)
+    solution = named_ocp_optimum("bird_scale_flexible_max_efficiency")
     entry = solution.at_bound["structure.youngs_modulus"]
     assert entry["bound"] == "max" and entry["bound_value"] == 5e8
     assert entry["price"] > 0  # a stiffer wing allowed would be more efficient

@@ -115,9 +115,11 @@ def test_unreachable_lift_is_infeasible_exit_1(tmp_path: Path) -> None:
 
 
 def test_warm_start_converges_in_a_few_iterations(tmp_path: Path) -> None:
-    first = _cli("solve", "bird_scale_max_efficiency", "--out", str(tmp_path / "a"), "--json")
+    no_refine = ("--set", "discretization.refinement_check=false")  # the 2N check: tests/ocp/test_strategy.py
+    first = _cli("solve", "bird_scale_max_efficiency", "--out", str(tmp_path / "a"), "--json", *no_refine)
     assert first.returncode == 0, first.stderr[-1000:]
-    second = _cli("solve", "bird_scale_max_efficiency", "--warm-start", str(tmp_path / "a" / "solution.json"), "--json")
+    second = _cli("solve", "bird_scale_max_efficiency", "--warm-start", str(tmp_path / "a" / "solution.json"), "--json",
+                  *no_refine)
     assert second.returncode == 0
     cold, warm = json.loads(first.stdout), json.loads(second.stdout)
     assert warm["solver"]["iterations"] <= WARM_START_ITERATIONS < cold["solver"]["iterations"]

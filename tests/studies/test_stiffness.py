@@ -16,7 +16,7 @@ NO_FEASIBLE_POINT = ("infeasible", "max_iter", "restoration_failed")
 NOT_WORSE = 1e-7
 #: Intervals of the test's solves. Where the optimum lies against a grid step of x1.63 in E does
 #: not depend on the time grid: on 20 intervals E* = 3.419e8 Pa, on the flagship's 40 3.429e8
-#: (results/stiffness.csv), the grid points' efficiencies within 6e-4 of each other, the same
+#: (results/stiffness.csv), every point's efficiency within 6e-4 of its value there, the same
 #: points infeasible (0.07 and 0.115 GPa); 15 s of solves instead of 55 s.
 INTERVALS = 20
 

@@ -71,11 +71,16 @@ def test_one_built_ocp_equals_fresh_solves_and_never_rebuilds(key: str, values: 
 
 @pytest.mark.slow
 def test_the_flagship_ocp_reused_over_airspeeds_and_lift_bounds() -> None:
-    base = flapocp.load("bird_scale_flexible_max_efficiency")
+    # Reuse against fresh solves is a property of the built NLP, not of the grid: both sides on
+    # 20 intervals instead of the file's 40 (measured worst gaps: 3.1e-8 of the objective and
+    # 1.7e-5 of a variable's scale; 8.1e-8 and 7.5e-5 on 40 intervals)
+    grid = {"discretization.intervals": 20}
+    base = flapocp.load("bird_scale_flexible_max_efficiency", grid)
     ocp = flapocp.OCP(base)
     for airspeed, lift in zip(AIRSPEEDS, LIFT_BOUNDS):
         reused = ocp.solve(values={"aero.airspeed": airspeed}, bounds={"mean_lift": {"min": lift}})
-        fresh_problem = flapocp.load(base.source, overrides={"aero.airspeed": airspeed, "constraints.mean_lift.min": lift})
+        fresh_problem = flapocp.load(base.source, overrides={**grid, "aero.airspeed": airspeed,
+                                                             "constraints.mean_lift.min": lift})
         _agree(reused, flapocp.OCP(fresh_problem).solve(), fresh_problem)
     assert ocp.builds == 1
 
@@ -114,12 +119,14 @@ def test_evaluate_equals_the_cli(capsys: pytest.CaptureFixture) -> None:
 @pytest.mark.slow
 # the soft-spar stability demonstration (37 s here) is left out: tests/test_stability.py solves it
 @pytest.mark.parametrize("name", [name for name, _ in problem_names() if name != "bird_scale_soft_stable_max_efficiency"])
-def test_the_api_and_the_cli_give_the_same_solution(name: str, capsys: pytest.CaptureFixture) -> None:
+def test_the_api_and_the_cli_give_the_same_solution(name: str, capsys: pytest.CaptureFixture, named_optimum) -> None:
     # the 2N check is the same code on both sides (tests/ocp/test_strategy.py covers it): off here
     problem = flapocp.load(name, {"discretization.refinement_check": False})
     if problem.objective is None:
         pytest.skip("evaluate-only problem (test_evaluate_equals_the_cli)")
-    solution = flapocp.solve(problem, workers=1)
+    # flapocp.solve(problem, workers=1), solved once per session (tests/conftest.py: other tests
+    # use the same optimum)
+    solution = named_optimum(name)
     code = main(["solve", name, "--json", "--workers", "1", "--set", "discretization.refinement_check=false"])
     document = json.loads(capsys.readouterr().out)
     assert code == (0 if solution.success else 1)

@@ -16,6 +16,8 @@ the share of both angles' variance in harmonics k >= 2, here from the FFT of the
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from flapocp.model.fourier import FINE_GRID
@@ -68,9 +70,8 @@ def sample(trajectory: NodeTrajectory, frequency: float, tau: np.ndarray) -> dic
 
 
 def _extremes(trajectory: NodeTrajectory, frequency: float, angle: str) -> tuple[np.ndarray, np.ndarray]:
-    """Per interval, the exact minimum and maximum of the angle (nodes and vertex) of the motion
-    flown at ``frequency``."""
-    trajectory = flown(trajectory, frequency)
+    """Per interval, the exact minimum and maximum of the angle (nodes and vertex) of a trajectory
+    already :func:`flown` at ``frequency``."""
     value, rate, acceleration = _arrays(trajectory, angle)
     dt = 1.0 / (trajectory.nodes * frequency)
     end = value + rate * dt + 0.5 * acceleration * dt**2
@@ -105,13 +106,11 @@ def limit_excess(trajectory: NodeTrajectory, frequency: float, limits: dict[str,
 def collocated_metrics(trajectory: NodeTrajectory, frequency: float) -> dict[str, float]:
     """``peak_flap_angle`` (rad), ``pitch_range`` (rad) and ``harmonic_content`` (-), as
     :func:`flapocp.model.fourier.free_kinematics_metrics` defines them."""
+    trajectory = flown(trajectory, frequency)
     flap_low, flap_high = _extremes(trajectory, frequency, "flap")
     pitch_low, pitch_high = _extremes(trajectory, frequency, "pitch")
-    samples = sample(trajectory, frequency, np.arange(FINE_GRID) / FINE_GRID)
-    power = np.zeros(FINE_GRID // 2)
-    for angle in ("flap", "pitch"):
-        spectrum = np.fft.rfft(samples[f"{angle}_angle"]) / FINE_GRID
-        power += np.abs(spectrum[1 : FINE_GRID // 2 + 1]) ** 2  # harmonic k: (s_k^2 + c_k^2) / 4
+    series = fourier_coefficients(trajectory, frequency, FINE_GRID // 2)
+    power = sum(series[f"{angle}_{part}"] ** 2 for angle in ("flap", "pitch") for part in ("sin", "cos"))
     total = float(power.sum())
     return {
         "peak_flap_angle": float(max(-flap_low.min(), flap_high.max())),
@@ -120,22 +119,43 @@ def collocated_metrics(trajectory: NodeTrajectory, frequency: float) -> dict[str
     }
 
 
+def _from_node_rates(starts: dict[str, float], rates: dict[str, np.ndarray], frequency: float) -> NodeTrajectory:
+    """The motion with each angle's value ``starts[angle]`` at ``tau = 0`` and each interval's
+    acceleration the mean ``(rate_{k+1} - rate_k) / dt`` of the periodic node rates ``rates[angle]``
+    (``N`` entries), as it flies (:func:`flown`)."""
+    out: dict[str, tuple[float, ...]] = {}
+    for angle in ("flap", "pitch"):
+        rate = np.asarray(rates[angle], dtype=float)
+        acceleration = (np.roll(rate, -1) - rate) * rate.size * frequency
+        out[f"{angle}_angle"] = (float(starts[angle]),) + (0.0,) * (rate.size - 1)  # rebuilt by flown
+        out[f"{angle}_rate"] = tuple(float(x) for x in rate)
+        out[f"{angle}_acceleration"] = tuple(float(x) for x in acceleration - acceleration.mean())
+    return flown(NodeTrajectory(**out, frequency=frequency), frequency)
+
+
 def resampled(trajectory: NodeTrajectory, frequency: float, intervals: int) -> NodeTrajectory:
-    """The same motion at ``intervals`` nodes: angles and rates sampled exactly, each new interval's
-    acceleration its mean (exact when ``intervals`` is a multiple of the nodes, as for the 2N check)."""
+    """The same motion at ``intervals`` nodes: the rates sampled exactly at the new nodes, each new
+    interval's acceleration their mean (exact when ``intervals`` is a multiple of the nodes, as for
+    the 2N check)."""
     trajectory = flown(trajectory, frequency)
     if intervals == trajectory.nodes:
         return trajectory
-    tau = np.arange(intervals + 1) / intervals
-    exact = sample(trajectory, frequency, tau[:-1])
-    out = {}
-    for angle in ("flap", "pitch"):
-        rate = np.append(exact[f"{angle}_rate"], exact[f"{angle}_rate"][0])
-        acceleration = np.diff(rate) * intervals * frequency
-        out[f"{angle}_angle"] = tuple(float(x) for x in exact[f"{angle}_angle"])
-        out[f"{angle}_rate"] = tuple(float(x) for x in rate[:-1])
-        out[f"{angle}_acceleration"] = tuple(float(x) for x in acceleration - acceleration.mean())
-    return NodeTrajectory(**out, frequency=frequency)
+    exact = sample(trajectory, frequency, np.arange(intervals) / intervals)
+    return _from_node_rates({angle: exact[f"{angle}_angle"][0] for angle in ("flap", "pitch")},
+                            {angle: exact[f"{angle}_rate"] for angle in ("flap", "pitch")}, frequency)
+
+
+def sampled_trajectory(intervals: int, frequency: float, flap: Callable[[np.ndarray], np.ndarray],
+                       pitch: Callable[[np.ndarray], np.ndarray], step: float = 1e-6) -> NodeTrajectory:
+    """A trajectory from two periodic functions of ``tau`` (numpy-vectorised): the angle at ``tau = 0``
+    the function's, each interval's acceleration the mean of the function's (node rates by central
+    differences of ``step`` in ``tau``), the other nodes as that motion flies them (within O(h^2) of
+    the function's)."""
+    tau = np.arange(intervals) / intervals
+    angles = {"flap": flap, "pitch": pitch}
+    return _from_node_rates({name: float(angle(np.zeros(1))[0]) for name, angle in angles.items()},
+                            {name: frequency * (angle(tau + step) - angle(tau - step)) / (2 * step)
+                             for name, angle in angles.items()}, frequency)
 
 
 def fourier_coefficients(trajectory: NodeTrajectory, frequency: float, harmonics: int) -> dict[str, np.ndarray | float]:

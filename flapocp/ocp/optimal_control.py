@@ -232,10 +232,10 @@ class OCP:
         w_optimum = nlp.layout.orbit_part(outcome.v)  # empty for the explicit averages: from zero
         if self.model.prescribed_states and np.all(np.isfinite(w_optimum)):
             # collocated kinematics: the evaluate path flies the optimal trajectory
+            # (the trajectory carries the optimum's frequency: its accelerations are fixed per unit tau)
             frequency = float(optimum[PARAMETER_NAMES.index("kinematics.frequency")])
-            flown = with_trajectory(problem, trajectory_from_w(self.model, nlp.transcription, w_optimum, frequency))
-            orbit_nlp = orbit_nlp.rebound(flown.with_values({"kinematics.frequency": frequency})
-                                          if "kinematics.frequency" in problem.free_variables() else flown)
+            orbit_nlp = orbit_nlp.rebound(with_trajectory(problem, trajectory_from_w(self.model, nlp.transcription,
+                                                                                     w_optimum, frequency)))
         check = solve_orbit(orbit_nlp, optimum, _rescaled(nlp, orbit_nlp, w_optimum) if w_optimum.size else None)
         solution = verified_solution(nlp, outcome, parameters, check.outcome, time.perf_counter() - start, orbit_nlp)
         solution.warm_start["layout"] = warm_start_layout(nlp, self._metric_scale)

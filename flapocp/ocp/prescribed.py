@@ -25,7 +25,7 @@ import casadi as ca
 import numpy as np
 
 from flapocp.model.dynamics import WingModel
-from flapocp.model.piecewise import flown
+from flapocp.model.piecewise import sampled_trajectory
 from flapocp.ocp.collocation import Transcription
 from flapocp.spec import TRAJECTORY_KEYS, NodeTrajectory, Problem
 
@@ -83,25 +83,6 @@ def default_trajectory(problem: Problem) -> NodeTrajectory:
     return sampled_trajectory(n, problem.value("kinematics.frequency"),
                               lambda tau: 0.5 * limits.flap_angle * np.sin(2 * np.pi * tau),
                               lambda tau: 0.5 * (lo + hi) + 0.25 * (hi - lo) * np.cos(2 * np.pi * tau))
-
-
-def sampled_trajectory(intervals: int, frequency: float, flap, pitch, step: float = 1e-6) -> NodeTrajectory:
-    """A trajectory from two periodic functions of ``tau`` (numpy-vectorised): each interval's
-    acceleration the mean of the function's, ``(rate(tau_{k+1}) - rate(tau_k)) / h`` (rates by central
-    differences of ``step`` in ``tau``; they sum to zero), the angle at ``tau = 0`` the function's, and
-    the other nodes as that motion flies them (:func:`~flapocp.model.piecewise.flown`: within O(h^2)
-    of the function's)."""
-    tau = np.arange(intervals + 1) / intervals
-    out: dict[str, tuple[float, ...]] = {}
-    for name, angle in (("flap", flap), ("pitch", pitch)):
-        rate = frequency * (angle(tau + step) - angle(tau - step)) / (2 * step)
-        rate[-1] = rate[0]
-        acceleration = np.diff(rate) * intervals * frequency
-        acceleration -= acceleration.mean()  # round-off: the zero sum exactly
-        out[f"{name}_angle"] = tuple(float(x) for x in angle(tau[:-1]))
-        out[f"{name}_rate"] = tuple(float(x) for x in rate[:-1])
-        out[f"{name}_acceleration"] = tuple(float(x) for x in acceleration)
-    return flown(NodeTrajectory(**out, frequency=frequency), frequency)
 
 
 def trajectory_of(problem: Problem) -> NodeTrajectory:

@@ -31,10 +31,11 @@ from typing import Any
 import numpy as np
 
 from flapocp.executors import run_chunks, split_chunks
+from flapocp.model import fourier
 from flapocp.model.kinematics import is_collocated
-from flapocp.model.piecewise import resampled
+from flapocp.model.piecewise import resampled, sampled_trajectory
 from flapocp.ocp.optimal_control import OCPCache
-from flapocp.ocp.prescribed import sampled_trajectory, with_trajectory
+from flapocp.ocp.prescribed import with_trajectory
 from flapocp.results import Solution, error_summary
 from flapocp.spec import Bounded, NodeTrajectory, Problem, override_problem
 
@@ -158,10 +159,10 @@ def refinement_changes(coarse: Solution, fine: Solution, problem: Problem) -> tu
 
 
 def _refined(problem: Problem, solution: Solution, intervals: int, ocps: OCPCache) -> tuple[Problem, Solution]:
-    coarse = problem.kinematics.trajectory
-    fine = override_problem(problem, {"discretization.intervals": intervals, "kinematics.trajectory": None}
-                            if coarse.given else {"discretization.intervals": intervals})
-    fine = started_from(fine, solution)
+    overrides: dict[str, Any] = {"discretization.intervals": intervals}
+    if problem.kinematics.trajectory.given:
+        overrides["kinematics.trajectory"] = None  # its N nodes do not fit 2N: started_from resamples
+    fine = started_from(override_problem(problem, overrides), solution)
     return fine, ocps.for_problem(fine).solve_problem(fine)
 
 
@@ -286,13 +287,10 @@ def harmonic_start(problem: Problem, ocps: OCPCache) -> tuple[Solution, Problem]
     if is_collocated(problem.kinematics):
         block = harmonic.kinematics
         flap, pitch = block["flap"], block["pitch"]
-
-        def series(mean: float, sin: list, cos: list):
-            return lambda tau: mean + sin[0] * np.sin(2 * np.pi * tau) + cos[0] * np.cos(2 * np.pi * tau)
-
         start = with_trajectory(start, sampled_trajectory(
             problem.discretization.intervals, block["frequency"],
-            series(0.0, flap["sin"], flap["cos"]), series(pitch["mean"], pitch["sin"], pitch["cos"])))
+            lambda tau: fourier.series(0.0, np.array(flap["sin"]), np.array(flap["cos"]), tau),
+            lambda tau: fourier.series(pitch["mean"], np.array(pitch["sin"]), np.array(pitch["cos"]), tau)))
     return harmonic, start
 
 

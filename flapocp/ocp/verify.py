@@ -31,7 +31,7 @@ from flapocp.ocp.metric_rows import angle_limits, constraint_label
 from flapocp.ocp.nlp import PeriodicNLP
 from flapocp.ocp.prescribed import trajectory_from_w
 from flapocp.results import Solution, error_summary
-from flapocp.spec import METRIC_UNITS, TRAJECTORY_KEYS, Problem
+from flapocp.spec import METRIC_UNITS, Problem
 from flapocp.stdio import stdout_to_stderr
 from flapocp.version import __version__
 
@@ -228,8 +228,7 @@ def _free_kinematics(nlp: PeriodicNLP, w: np.ndarray, p_full: np.ndarray, metric
         # exact between the points: the angles are piecewise quadratic
         verification["limit_excess_between_points"] = piecewise_limit_excess(trajectory, frequency, limits)
         return {"type": "free", "representation": "collocated", "frequency": frequency,
-                "trajectory": {**{key: list(getattr(trajectory, key)) for key in TRAJECTORY_KEYS},
-                               "frequency": frequency}}
+                "trajectory": trajectory.as_dict()}
     value = dict(zip(PARAMETER_NAMES, p_full)).__getitem__
     metrics.update(free_kinematics_metrics(value, problem.kinematics.harmonics))
     verification["limit_excess_between_points"] = limit_excess(value, problem.kinematics.harmonics, limits)

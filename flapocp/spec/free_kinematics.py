@@ -18,7 +18,7 @@ from dataclasses import MISSING, dataclass, field, fields, replace
 from math import inf, pi
 from typing import Any
 
-from flapocp.spec.checks import _fmt, _mapping, _Range, _ranged, _show
+from flapocp.spec.checks import _fmt, _mapping, _number, _Range, _ranged, _show
 from flapocp.spec.errors import _Invalid
 from flapocp.spec.fields import Bounded, Value, _plain_variable, _value_leaf
 
@@ -145,6 +145,13 @@ class NodeTrajectory:
         """Number of nodes (intervals) of the trajectory, 0 when none is given."""
         return len(self.flap_angle)
 
+    def as_dict(self) -> dict[str, Any]:
+        """The plain form a problem file (and solution.json's ``kinematics`` block) writes."""
+        out: dict[str, Any] = {key: list(getattr(self, key)) for key in TRAJECTORY_KEYS}
+        if self.frequency is not None:
+            out["frequency"] = self.frequency
+        return out
+
 
 def _series_field(*, mean: bool, doc: str) -> Any:
     """A :class:`FourierSeries` field of :class:`~flapocp.spec.schema.Kinematics`."""
@@ -237,10 +244,8 @@ def _check_trajectory(v: object, path: str) -> NodeTrajectory:
             raise _Invalid(f"{path}.{key}", f"must be a list of at least 2 numbers, got {_show(entries)}")
         rng = _PITCH_ANGLE if key.endswith("_angle") else _Range("(-inf, inf)", -inf, inf)
         # an angle a rounding error past +-pi/2 (an active default limit) is snapped onto it
-        out[key] = tuple(rng.snap(_ranged(x, f"{path}.{key}.{k}", _Range("(-inf, inf)", -inf, inf)))
+        out[key] = tuple(_ranged(rng.snap(_number(x, f"{path}.{key}.{k}")), f"{path}.{key}.{k}", rng)
                          for k, x in enumerate(entries))
-        for k, x in enumerate(out[key]):
-            _ranged(x, f"{path}.{key}.{k}", rng)
     lengths = {len(x) for x in out.values()}
     if len(lengths) > 1:
         raise _Invalid(path, f"its lists have different lengths ({', '.join(str(len(out[k])) for k in TRAJECTORY_KEYS)})",
@@ -412,14 +417,6 @@ def _series_dict(s: FourierSeries, series: str, limits: AngleLimits) -> dict[str
         while entries and entries[-1] == _padding(series, part, len(entries), limits):
             entries.pop()
         out[part] = [_plain(x) for x in entries]
-    return out
-
-
-def _trajectory_dict(trajectory: NodeTrajectory) -> dict[str, Any]:
-    """Plain form of a trajectory."""
-    out: dict[str, Any] = {key: list(getattr(trajectory, key)) for key in TRAJECTORY_KEYS}
-    if trajectory.frequency is not None:
-        out["frequency"] = trajectory.frequency
     return out
 
 

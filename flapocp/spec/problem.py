@@ -26,7 +26,6 @@ from flapocp.spec.errors import PYTHON_SOURCE, ProblemError, _filed, _Invalid, _
 from flapocp.spec.fields import _plain_variable
 from flapocp.spec.free_kinematics import (
     _FOURIER_INDEX, _FREE_ONLY, _HARMONIC_ONLY, FOURIER_PATHS, _entry, _limits_dict, _series_dict,
-    _trajectory_dict,
     _with_entries,
 )
 from flapocp.spec.schema import (
@@ -404,7 +403,7 @@ def _kinematics_dict(kin: Kinematics) -> dict[str, Any]:
         out["pitch"] = _series_dict(kin.pitch, "pitch", kin.limits)
     out["limits"] = _limits_dict(kin.limits)
     if kin.trajectory.given:
-        out["trajectory"] = _trajectory_dict(kin.trajectory)
+        out["trajectory"] = kin.trajectory.as_dict()
     return out
 
 

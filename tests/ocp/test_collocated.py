@@ -14,9 +14,9 @@ import pytest
 
 import flapocp
 from flapocp.cli.main import main as cli_main
-from flapocp.model.piecewise import collocated_metrics, limit_excess, resampled, sample
+from flapocp.model.piecewise import collocated_metrics, limit_excess, resampled, sample, sampled_trajectory
 from flapocp.ocp.optimal_control import OCP
-from flapocp.ocp.prescribed import sampled_trajectory, with_trajectory
+from flapocp.ocp.prescribed import with_trajectory
 from flapocp.results import read_solution
 from flapocp.spec import TRAJECTORY_KEYS, NodeTrajectory
 

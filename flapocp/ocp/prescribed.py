@@ -76,13 +76,22 @@ def anchor_bounds(model: WingModel, transcription: Transcription, lbv: np.ndarra
 
 def default_trajectory(problem: Problem) -> NodeTrajectory:
     """The start of a collocated problem without a trajectory: flap ``L/2 sin(2 pi tau)`` (``L`` the
-    flap limit), pitch at the middle of its interval leading by a quarter cycle with a quarter of
-    its width, at the guessed frequency; accelerations are each interval's mean (rates periodic)."""
+    flap limit), pitch about ``kinematics.pitch.mean`` when the file gives one (else the middle of
+    its interval) leading by a quarter cycle with a quarter of the interval's width, at the guessed
+    frequency; accelerations are each interval's mean (rates periodic)."""
     limits, n = problem.kinematics.limits, problem.discretization.intervals
     lo, hi = limits.pitch_angle
+    mean = pitch_mean_guess(problem)
     return sampled_trajectory(n, problem.value("kinematics.frequency"),
                               lambda tau: 0.5 * limits.flap_angle * np.sin(2 * np.pi * tau),
-                              lambda tau: 0.5 * (lo + hi) + 0.25 * (hi - lo) * np.cos(2 * np.pi * tau))
+                              lambda tau: mean + 0.25 * (hi - lo) * np.cos(2 * np.pi * tau))
+
+
+def pitch_mean_guess(problem: Problem) -> float:
+    """The pitch mean a collocated problem's start flies: ``kinematics.pitch.mean`` (a guess) when
+    the file gives a nonzero one, else (0, the default) the middle of the pitch limits."""
+    lo, hi = problem.kinematics.limits.pitch_angle
+    return float(problem.kinematics.pitch.mean) if problem.kinematics.pitch.mean != 0.0 else 0.5 * (lo + hi)
 
 
 def trajectory_of(problem: Problem) -> NodeTrajectory:

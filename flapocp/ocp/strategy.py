@@ -35,7 +35,7 @@ from flapocp.model import fourier
 from flapocp.model.kinematics import is_collocated
 from flapocp.model.piecewise import resampled, sampled_trajectory
 from flapocp.ocp.optimal_control import OCPCache
-from flapocp.ocp.prescribed import with_trajectory
+from flapocp.ocp.prescribed import pitch_mean_guess, with_trajectory
 from flapocp.results import Solution, error_summary
 from flapocp.spec import Bounded, NodeTrajectory, Problem, override_problem
 
@@ -267,7 +267,7 @@ def one_harmonic_problem(problem: Problem) -> Problem:
     if is_collocated(problem.kinematics):
         lo, hi = problem.kinematics.limits.pitch_angle
         first = {"kinematics.representation": "fourier", "kinematics.trajectory": None,
-                 "kinematics.pitch.mean": {"min": lo, "max": hi, "guess": 0.5 * (lo + hi)}}
+                 "kinematics.pitch.mean": {"min": lo, "max": hi, "guess": pitch_mean_guess(problem)}}
     else:
         kinematics = problem.to_dict()["kinematics"]
         first = {f"kinematics.{angle}.{part}": kinematics[angle][part][:1]

@@ -337,11 +337,17 @@ def _check_free(kin: Any) -> dict[str, FourierSeries]:
         raise _Invalid("kinematics.representation", f"{kin.representation} is not implemented yet",
                        ", ".join(_IMPLEMENTED))
     if kin.representation == "collocated":
-        # the collocated motion is the trajectory: the Fourier keys would be ignored
-        for name in ("flap", "pitch"):
-            if getattr(kin, name) != FourierSeries():
-                raise _Invalid(f"kinematics.{name}", "not used by representation: collocated (its motion is "
-                               "free at every collocation point)", "kinematics.trajectory, kinematics.limits")
+        # the collocated motion is the trajectory: the Fourier keys would be ignored, except the
+        # pitch mean as a number, the centre of the guess motion (DESIGN.md: "pitch.mean optional (a guess)")
+        if kin.flap != FourierSeries():
+            raise _Invalid("kinematics.flap", "not used by representation: collocated (its motion is "
+                           "free at every collocation point)", "kinematics.trajectory, kinematics.limits")
+        if kin.pitch.sin or kin.pitch.cos:
+            raise _Invalid("kinematics.pitch", "not used by representation: collocated but for pitch.mean, "
+                           "a number: the guess's mean", "kinematics.pitch.mean, kinematics.trajectory")
+        if isinstance(kin.pitch.mean, Bounded):
+            raise _Invalid("kinematics.pitch.mean", "is a guess with representation: collocated, a number, not "
+                           "a {min, max, guess} variable (the motion itself is free)", "a number in [-pi/2, pi/2]")
         if kin.harmonics != 5:
             raise _Invalid("kinematics.harmonics", "not used by representation: collocated",
                            "representation: fourier")

@@ -398,6 +398,8 @@ def _kinematics_dict(kin: Kinematics) -> dict[str, Any]:
     out = _section_dict(kin, ("flap", "pitch", "limits", "trajectory", *_HARMONIC_ONLY))
     if kin.representation == "collocated":
         out.pop("harmonics", None)
+        if kin.pitch.mean != 0.0:
+            out["pitch"] = {"mean": kin.pitch.mean}  # the guess's pitch mean
     else:
         out["flap"] = _series_dict(kin.flap, "flap", kin.limits)
         out["pitch"] = _series_dict(kin.pitch, "pitch", kin.limits)

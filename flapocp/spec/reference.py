@@ -291,7 +291,9 @@ def _collocated_lines() -> list[str]:
         "variables. The angles are piecewise quadratic and C1: any periodic motion, to the grid's "
         "resolution.",
         "Phase anchor: `phi(0) = 0` and `dphi/dt(0) >= 0`.",
-        "`flap`, `pitch` and `harmonics` are not used (writing them is an error); `limits` works as "
+        "`flap` and `harmonics` are not used (writing them is an error), nor `pitch` but for "
+        "`pitch.mean`, a number: the mean of the start motion (0, the default: the middle of "
+        "`limits.pitch_angle`); `limits` works as "
         "for Fourier kinematics, including `flap_acceleration` and `pitch_acceleration`. Rates are "
         "linear and accelerations constant on an interval, so their limits hold between the "
         "collocation points exactly; an angle can pass its limit between points by at most "

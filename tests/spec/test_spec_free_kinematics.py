@@ -266,6 +266,12 @@ FREE_ERRORS = [
      "must be in (0, inf), got -3000", "(0, inf)"),
     (mutate(setter("trajectory", value=_trajectory(2))), "kinematics.trajectory",
      "only with representation: collocated, not fourier", "representation: collocated"),
+    (_collocated(pitch={"sin": [0.3]}), "kinematics.pitch",
+     "not used by representation: collocated but for pitch.mean, a number: the guess's mean",
+     "kinematics.pitch.mean, kinematics.trajectory"),
+    (_collocated(pitch={"mean": {"min": 0.0, "max": 0.5}}), "kinematics.pitch.mean",
+     "is a guess with representation: collocated, a number, not a {min, max, guess} variable (the motion itself is "
+     "free)", "a number in [-pi/2, pi/2]"),
     (_collocated(flap={"sin": [0.3]}), "kinematics.flap",
      "not used by representation: collocated (its motion is free at every collocation point)",
      "kinematics.trajectory, kinematics.limits"),
@@ -384,3 +390,16 @@ def test_the_collocated_example_of_the_reference_is_valid_and_consistent() -> No
             nxt = (k + 1) % t.nodes
             assert value[k] + rate[k] * step + 0.5 * acceleration[k] * step**2 == pytest.approx(value[nxt], abs=1e-12)
             assert rate[k] + acceleration[k] * step == pytest.approx(rate[nxt], abs=1e-12)
+
+
+def test_collocated_takes_a_pitch_mean_as_the_guess() -> None:
+    """DESIGN.md: with collocated kinematics ``pitch.mean`` is optional, a guess: it centres the
+    start motion, is kept by the plain form, and is not a decision variable."""
+    from flapocp.ocp.prescribed import default_trajectory
+
+    problem = parse_problem(_collocated(pitch={"mean": 0.3}), "c.yaml")
+    assert problem.to_dict()["kinematics"]["pitch"] == {"mean": 0.3}
+    assert set(problem.free_variables()) <= {"kinematics.frequency"}
+    pitch = default_trajectory(problem).pitch_angle
+    # the node mean of the flown cosine (pinned at its peak at tau = 0): 0.3016 at N = 40
+    assert sum(pitch) / len(pitch) == pytest.approx(0.3, abs=5e-3)

@@ -9,12 +9,15 @@ any, is replaced by the eps constraint; its other constraints stay.
 How the points are reached, so that the front reaches both ends:
 
 1. **Continuation.** Each worker takes a contiguous run of eps values. Its first point starts
-   from the variables interpolated between the anchors at that eps, each later one from its
-   solved neighbour's variables (a fresh periodic orbit there, IPOPT started cold: a primal-dual
-   warm start across a step of eps ended at ``max_iter`` on a pigeon-sized flexible wing where
-   this took 20 iterations). A point at an anchor's eps starts from that anchor: at the far end
-   the eps constraint admits only the anchor's M2, and a start from the neighbour wandered
-   (``max_iter`` there too).
+   from the variables interpolated between the anchors at that eps (IPOPT started cold, from the
+   periodic orbit there), each later one from its solved neighbour's primal-dual solution, with
+   a moderate barrier (``WARM_IPOPT``) and at most ``WARM_MAX_ITER`` iterations; a warm start
+   that fails is re-run cold from the neighbour's variables. On the flagship's 20-point
+   efficiency / net-thrust front the warm points took 7-19 iterations (cold: 19-24); with
+   IPOPT's warm-start default of a barrier of 1e-8 most took 4-5 but one 158, because the eps
+   step moves the active set. A point at an anchor's eps starts from that anchor: at the far
+   end the eps constraint admits only the anchor's M2, and a start from the neighbour wandered
+   (``max_iter``).
 2. **Repair.** Every failed point is retried, from the far end inwards: first from the nearest
    solved point on the far side (or the second anchor), then from the nearest solved point on
    the near side with ``RETRY_ITERATIONS`` times IPOPT's ``max_iter``. The row's ``retry``
@@ -54,6 +57,17 @@ DOMINANCE_TOLERANCE = 1e-7
 RETRY_ITERATIONS = 4
 #: IPOPT's own default of max_iter (``ocp.ipopt.DEFAULT_IPOPT_OPTIONS``), when the file sets none.
 DEFAULT_MAX_ITER = 500
+#: IPOPT options of a point warm-started from its neighbour's primal-dual solution (over the
+#: sweep's 1e-8 barrier of ``ocp.ipopt.WARM_START_OPTIONS``): 247 instead of 389 iterations
+#: on the flagship's 20-point front, same optima to 1e-8 (1e-6: 254, 1e-4: 290).
+WARM_IPOPT = {
+    "solver.ipopt.mu_init": 1e-5,
+    "solver.ipopt.warm_start_bound_push": 1e-5,
+    "solver.ipopt.warm_start_slack_bound_push": 1e-5,
+    "solver.ipopt.warm_start_mult_bound_push": 1e-5,
+}
+#: A warm-started point that needs more iterations than this is re-run cold.
+WARM_MAX_ITER = 60
 
 
 def parse_objectives(text: str) -> tuple[Objective, Objective]:
@@ -96,15 +110,20 @@ def run_front_chunk(chunk: FrontChunk, ocps: OCPCache | None = None) -> list[dic
     """Solve the chunk's points in order, each from its given start or its solved neighbour's
     variables (else the given start)."""
     ocps = ocps or OCPCache()
-    rows, neighbour = [], None
+    rows, neighbour, warm = [], None, None
     for offset, (value, start) in enumerate(zip(chunk.values, chunk.starts)):
         index = chunk.first_index + offset
         at_anchor = index in (0, chunk.points - 1)
-        begin = dict(start) if neighbour is None or offset == 0 or at_anchor else neighbour
-        row = solve_point(chunk.problem, chunk.key, value, index, ocps, begin)
+        from_neighbour = neighbour is not None and offset > 0 and not at_anchor
+        begin = neighbour if from_neighbour else dict(start)
+        row = solve_point(chunk.problem, chunk.key, value, index, ocps, begin, warm=warm if from_neighbour else None)
+        if from_neighbour and not row.get("success"):
+            note = f"warm start from the neighbour: {row['status']}; cold from its variables"
+            row = solve_point(chunk.problem, chunk.key, value, index, ocps, begin)
+            row["retry"] = f"{note}: {row['status']}"
         solution = row["_solution"]
         if solution is not None and solution.success:
-            neighbour = strategy.start_of(solution)
+            neighbour, warm = strategy.start_of(solution), solution
         report_item(public(row))
         rows.append(row)
     return rows
@@ -112,12 +131,17 @@ def run_front_chunk(chunk: FrontChunk, ocps: OCPCache | None = None) -> list[dic
 
 def solve_point(
     problem: Problem, key: str, value: float, index: int, ocps: OCPCache, start: dict[str, Any] | None = None,
-    overrides: dict | None = None,
+    overrides: dict | None = None, warm: Solution | None = None,
 ) -> dict:
-    """One front point from the variables ``start``: its row, with the Solution
-    (``_solution``) and the problem with its guesses at the optimum (``_problem``)."""
+    """One front point from the variables ``start`` (and the primal-dual solution ``warm``, with
+    ``WARM_IPOPT`` and ``WARM_MAX_ITER``): its row, with the Solution (``_solution``) and the
+    problem with its guesses at the optimum (``_problem``)."""
     base = strategy.with_guesses(problem, start) if start else problem
-    row, solution = point_row(base, key, value, index, ocps, None, overrides)
+    solve_overrides = dict(overrides or {})
+    if warm is not None:
+        max_iter = int(dict(problem.solver.ipopt).get("max_iter", DEFAULT_MAX_ITER))
+        solve_overrides.update({**WARM_IPOPT, "solver.ipopt.max_iter": min(WARM_MAX_ITER, max_iter)})
+    row, solution = point_row(base, key, value, index, ocps, warm, solve_overrides)
     row["_solution"] = solution
     try:
         point = override_problem(problem, {key: value, **(overrides or {})})
@@ -153,17 +177,13 @@ def front(
                                           f"constraints.{second.metric}": {bound: 0.0}})
     ocps = OCPCache()
     ocps.for_problem(eps_problem)  # the first anchor and the in-process points share this build
-    anchors = []
-    for number, (objective, anchor_problem) in enumerate((
-            (first, override_problem(eps_problem, {f"constraints.{second.metric}": None})),
-            (second, override_problem(base, {f"objective.{second.sense}": second.metric}))), start=1):
-        say(f"anchor {number}/2: {objective.sense} {objective.metric}")
-        anchor = strategy.solve(anchor_problem, starts=1, workers=workers, dask_address=dask_address, ocps=ocps,
-                                refine=False, report=say)
+    anchor_problems = (override_problem(eps_problem, {f"constraints.{second.metric}": None}),
+                       override_problem(base, {f"objective.{second.sense}": second.metric}))
+    anchors = _anchors(anchor_problems, workers, dask_address, ocps, say)
+    for objective, anchor in zip((first, second), anchors):
         if not anchor.success:
             raise RuntimeError(f"an anchor of the front did not solve: {objective.sense} {objective.metric}: "
                                f"{anchor.status} ({anchor.solver['return_status']})")
-        anchors.append(anchor)
     low, high = (anchor.metrics[second.metric] for anchor in anchors)
     values = np.linspace(low, high, points).tolist()
     starts = _starts(values, anchors)
@@ -190,6 +210,36 @@ def front(
         row.setdefault("retry", "")
     mark_front(rows, first, second)
     return rows
+
+
+@dataclass(frozen=True)
+class AnchorChunk:
+    """One anchor of the front for a worker (picklable)."""
+
+    problem: Problem
+    number: int
+
+
+def solve_anchor(chunk: AnchorChunk, ocps: OCPCache | None = None,
+                 report: Callable[[str], None] | None = None) -> list[Solution]:
+    """The anchor's optimum as ``flapocp solve`` finds it (its fallbacks, no 2N check)."""
+    objective = chunk.problem.objective
+    say = report or (lambda message: report_item({"message": message}))
+    say(f"anchor {chunk.number}/2: {objective.sense} {objective.metric}")
+    return [strategy.solve(chunk.problem, starts=1, workers=1, ocps=ocps or OCPCache(), refine=False, report=say)]
+
+
+def _anchors(problems: Sequence[Problem], workers: int, dask_address: str | None, ocps: OCPCache,
+             say: Callable[[str], None]) -> list[Solution]:
+    """Both anchors, side by side when there are workers for them (each worker builds its OCP;
+    in this process the first shares ``ocps``)."""
+    chunks = [AnchorChunk(problem, number) for number, problem in enumerate(problems, start=1)]
+    solved: dict[int, Solution] = {}
+    for index, (solution,) in run_chunks(solve_anchor, chunks, workers, dask_address,
+                                         local=lambda chunk: solve_anchor(chunk, ocps, say),
+                                         on_item=lambda item: say(item["message"])):
+        solved[index] = solution
+    return [solved[index] for index in range(len(chunks))]
 
 
 def _starts(values: Sequence[float], anchors: Sequence[Solution]) -> list[tuple[tuple[str, Any], ...]]:

@@ -23,29 +23,39 @@ def _failing(monkeypatch: pytest.MonkeyPatch, index: int, attempts: int) -> list
     """Make the first ``attempts`` solves of point ``index`` stop after one IPOPT iteration."""
     real, calls = pareto.solve_point, []
 
-    def solve_point(problem, key, value, i, ocps, start=None, overrides=None):  # noqa: ANN001, ANN202
+    def solve_point(problem, key, value, i, ocps, start=None, overrides=None, warm=None):  # noqa: ANN001, ANN202
         if i == index:
-            calls.append(i)
+            calls.append("warm" if warm is not None else "cold")
             if len(calls) <= attempts:
                 overrides = {**(overrides or {}), "solver.ipopt.max_iter": 1}
-        return real(problem, key, value, i, ocps, start, overrides)
+                warm = None
+        return real(problem, key, value, i, ocps, start, overrides, warm)
 
     monkeypatch.setattr(pareto, "solve_point", solve_point)
     return calls
 
 
-def test_a_failed_point_is_repaired_from_the_other_end(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_a_failed_warm_start_is_re_run_cold(monkeypatch: pytest.MonkeyPatch) -> None:
     calls = _failing(monkeypatch, 2, attempts=1)
     first, second = pareto.parse_objectives("efficiency,net_thrust")
     rows = pareto.front(load_problem("bird_scale_max_efficiency"), first, second, 4, workers=1)
-    assert len(calls) == 2 and all(row["success"] for row in rows)
+    assert calls == ["warm", "cold"] and all(row["success"] for row in rows)
+    assert rows[2]["retry"] == "warm start from the neighbour: max_iter; cold from its variables: optimal"
+    assert [row["retry"] for row in rows[:2] + rows[3:]] == ["", "", ""]
+
+
+def test_a_failed_point_is_repaired_from_the_other_end(monkeypatch: pytest.MonkeyPatch) -> None:
+    calls = _failing(monkeypatch, 2, attempts=2)
+    first, second = pareto.parse_objectives("efficiency,net_thrust")
+    rows = pareto.front(load_problem("bird_scale_max_efficiency"), first, second, 4, workers=1)
+    assert calls == ["warm", "cold", "cold"] and all(row["success"] for row in rows)
     assert rows[2]["retry"] == "first attempt: max_iter; restart from the other end: optimal"
     assert [row["retry"] for row in rows[:2] + rows[3:]] == ["", "", ""]
     assert rows[2]["net_thrust"] >= rows[2]["eps"] - 1e-7
 
 
 def test_a_point_that_stays_failed_keeps_the_rest(monkeypatch: pytest.MonkeyPatch) -> None:
-    _failing(monkeypatch, 1, attempts=3)
+    _failing(monkeypatch, 1, attempts=4)
     first, second = pareto.parse_objectives("efficiency,net_thrust")
     rows = pareto.front(load_problem("bird_scale_max_efficiency"), first, second, 4, workers=1)
     assert [row["success"] for row in rows] == [True, False, True, True]

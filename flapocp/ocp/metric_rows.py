@@ -34,6 +34,9 @@ from flapocp.spec import METRIC_UNITS, Bound, Problem
 
 #: Metrics that are maxima over the collocation grid: a {max} constraint on one is pointwise rows.
 POINTWISE_METRICS = ("peak_root_stress", "peak_tip_deflection", "peak_tip_twist")
+#: On the collocation NLP an efficiency objective keeps the mean power above this fraction of
+#: its reference (the guess's); see :func:`add_power_floor_row`.
+POWER_FLOOR_FRACTION = 0.01
 
 
 @dataclass(frozen=True)
@@ -150,6 +153,30 @@ def add_metric_rows(rows: ConstraintRows, metrics: dict[str, Any], problem: Prob
         lift_residual, thrust_residual, trim_labels = trim_rows(metrics, p_expr, problem.flight)
         for residual, metric, label in zip((lift_residual, thrust_residual), ("mean_lift", "net_thrust"), trim_labels):
             rows.add(residual / metric_reference(scale, metric), [0.0], [0.0], [label])
+
+
+def add_power_floor_row(rows: ConstraintRows, metrics: dict[str, Any], problem: Problem,
+                        scale: dict[str, float]) -> None:
+    """``<P> / r >= POWER_FLOOR_FRACTION`` under an efficiency objective of an unsteady model
+    whose power has no lower bound of the problem's own.
+
+    eta = V (T - D) / <P> is defined for positive power only. On the collocation NLP the power
+    average is a quadrature state, which infeasible iterates (collocation residuals ~80) can drive
+    toward zero: on the flagship with Theodorsen strips the ratio went to -2e7 and IPOPT into
+    restoration, 109 iterations instead of 46 with this row, the same optimum (power 25 % of the
+    guess's). Only the unsteady models take it, because an inactive row still moves IPOPT's path:
+    on the explicit NLP of a rigid wing it moved bird_scale_free_max_efficiency to another local
+    optimum (0.8201 or 0.8165 for 0.8225), on the quasi-steady soft stable wing the metrics by
+    1.7e-5 along a flat direction of its optimum (objective within 2e-8); the quasi-steady named
+    problems did not show the blow-up.
+    """
+    bounded = any(metric == "mean_power" and (bound.min is not None or bound.equal is not None)
+                  for metric, bound in problem.constraints)
+    unsteady = problem.aero.model != "quasi_steady"
+    if problem.objective is None or problem.objective.metric != "efficiency" or bounded or not unsteady:
+        return
+    rows.add(metrics["mean_power"] / metric_reference(scale, "mean_power"), [POWER_FLOOR_FRACTION], [np.inf],
+             [f"mean_power >= {POWER_FLOOR_FRACTION:g} of the guess's (efficiency needs positive power)"])
 
 
 def objective_expression(problem: Problem, metrics: dict[str, Any], scale: dict[str, float]) -> tuple[Any, float, float]:

@@ -41,6 +41,7 @@ from flapocp.ocp.metric_rows import (
     BoundedRows,
     ConstraintRows,
     add_metric_rows,
+    add_power_floor_row,
     add_pointwise_rows,
     bound_interval,
     constraint_label,
@@ -293,6 +294,7 @@ def build_nlp(
                 leading=leading,
             )
         add_metric_rows(rows, metrics, problem, p_expr, scale)
+        add_power_floor_row(rows, metrics, problem, scale)
     n_w = transcription.layout.size
     lbv = np.concatenate([np.full(n_w, -np.inf), np.tile([d.lower / d.scale for d in decisions], copies)])
     ubv = np.concatenate([np.full(n_w, np.inf), np.tile([d.upper / d.scale for d in decisions], copies)])

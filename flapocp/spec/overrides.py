@@ -19,7 +19,7 @@ from flapocp.spec.checks import VARIABLE_KEYS, _integer, _key, _number, _show
 from flapocp.spec.errors import ProblemError, _filed, _Invalid
 from flapocp.spec.fields import _plain_variable
 from flapocp.spec.free_kinematics import (
-    _FREE_ONLY, _HARMONIC_ONLY, _PARTS, AngleLimits, FourierSeries, _check_limits, _padding,
+    _FREE_ONLY, _HARMONIC_ONLY, _PARTS, AngleLimits, FourierSeries, NodeTrajectory, _check_limits, _padding,
     _plain as _plain_entry,
 )
 from flapocp.spec.parse import parse_problem
@@ -180,7 +180,8 @@ def apply_value(data: dict, key: str, value: Any, source: str, *, origin: str = 
     * ``kinematics.flap.sin.K`` (``flap.cos.K``, ``pitch.sin.K``, ``pitch.cos.K``, ``K`` the
       harmonic number, 1-based) and ``kinematics.pitch.mean`` are such leaves too; a ``K`` past
       the written list (``K <= harmonics``) first pads the list up to ``K`` as the parser would.
-      ``kinematics.flap.sin`` sets the whole list, ``kinematics.limits.flap_angle`` one limit.
+      ``kinematics.flap.sin`` sets the whole list, ``kinematics.limits.flap_angle`` one limit,
+      ``kinematics.trajectory.flap_angle`` one list of a collocated trajectory (the others kept).
     * ``kinematics.type``: switching to or from ``free`` drops the keys the new type does not
       use (``flap_amplitude`` ... ``phase``, or ``representation`` ... ``guess_from_harmonic``).
     * ``objective.maximize`` replaces the objective; ``objective`` = None removes it.
@@ -247,6 +248,16 @@ def apply_value(data: dict, key: str, value: Any, source: str, *, origin: str = 
             if len(parts) > 3:
                 raise fail(4, f"{'.'.join(parts[:3])} is a single value, it has no sub-keys")
             child(sec, 2)[parts[2]] = value
+        elif kind == "trajectory":
+            # one list (or the frequency) of a collocated trajectory; the others stay as written
+            names = [f.name for f in fields(NodeTrajectory)]
+            if parts[2] not in names:
+                raise fail(3, "unknown key", names)
+            if len(parts) > 3:
+                raise fail(4, f"{'.'.join(parts[:3])} is a whole list, it has no sub-keys")
+            trajectory = sec.get(parts[1])
+            sec[parts[1]] = {**(_plain(trajectory.as_dict()) if isinstance(trajectory, NodeTrajectory)
+                                else dict(trajectory or {})), parts[2]: value}
         elif kind in ("float", "int"):
             raise fail(2, "cannot be a decision variable", (_FREE_TEXT,))
         elif kind in ("enum", "bool"):

@@ -308,7 +308,8 @@ def _collocated_lines() -> list[str]:
         "shape in `tau`. `evaluate` flies it (it is fixed by the angles at `tau = 0` and the "
         "accelerations; the other entries start the solver); `solve` starts from it. "
         "`solution.json`'s `kinematics` block holds the optimum in this form, so pasting it back "
-        "replays it.",
+        "replays it. `--set kinematics.trajectory={...}` replaces the whole mapping, "
+        "`--set kinematics.trajectory.pitch_acceleration=[...]` one list (the others kept).",
         "Without a trajectory, `solve` starts from the one-harmonic optimum under the same limits "
         "(`guess_from_harmonic: true`, the Fourier representation with every coefficient free), or "
         "from `phi = L/2 sin(2 pi tau)`, `theta` at the middle of its interval leading by a quarter "

@@ -403,3 +403,20 @@ def test_collocated_takes_a_pitch_mean_as_the_guess() -> None:
     pitch = default_trajectory(problem).pitch_angle
     # the node mean of the flown cosine (pinned at its peak at tau = 0): 0.3016 at N = 40
     assert sum(pitch) / len(pitch) == pytest.approx(0.3, abs=5e-3)
+
+
+def test_set_replaces_one_list_of_a_collocated_trajectory() -> None:
+    """``--set kinematics.trajectory.LIST=[...]`` changes that list and keeps the other five; an
+    unknown list or a sub-key is one line naming the key."""
+    from flapocp.spec import override_problem
+
+    rest = _trajectory(40)
+    problem = parse_problem(_collocated(trajectory=rest), "c.yaml")
+    swing = [0.5 * (-1) ** k for k in range(40)]
+    changed = override_problem(problem, [f"kinematics.trajectory.pitch_acceleration={swing}"])
+    assert list(changed.kinematics.trajectory.pitch_acceleration) == swing
+    assert changed.kinematics.trajectory.flap_angle == problem.kinematics.trajectory.flap_angle
+    for key, message in (("kinematics.trajectory.pitch_jerk=[0]", "unknown key"),
+                         ("kinematics.trajectory.flap_angle.1=0", "is a whole list, it has no sub-keys")):
+        with pytest.raises(ProblemError, match=message):
+            override_problem(problem, [key])

@@ -20,19 +20,20 @@ from __future__ import annotations
 import json
 import time
 from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from flapocp.model.dynamics import PARAMETER_NAMES, build_model
 from flapocp.ocp.explicit import build_explicit_nlp, explicit_applies
-from flapocp.ocp.ipopt import run_ipopt
+from flapocp.ocp.ipopt import IpoptOutcome, run_ipopt
 from flapocp.ocp.layout import VectorLayout
 from flapocp.ocp.nlp import PeriodicNLP, build_nlp
 from flapocp.ocp.orbit import metric_scale, orbit_state_scale, solve_orbit
 from flapocp.ocp.prescribed import trajectory_from_w, with_trajectory
 from flapocp.ocp.spectral_rounds import spectral_rounds
-from flapocp.ocp.verify import spectral_radius_limit, verified_solution
+from flapocp.ocp.verify import spectral_radius_limit, unverified_solution, verified_solution
 from flapocp.results import Solution
 from flapocp.spec import FREE_ALLOWED, Problem, ProblemError, override_problem
 
@@ -203,6 +204,12 @@ class OCP:
 
     def solve_problem(self, problem: Problem, warm_start: Solution | Mapping[str, Any] | None = None) -> Solution:
         """:meth:`solve` of an explicit problem (rebuilt only if its graph differs)."""
+        return self.verify(self.optimize(problem, warm_start))
+
+    def optimize(self, problem: Problem, warm_start: Solution | Mapping[str, Any] | None = None) -> Optimum:
+        """IPOPT's optimum of ``problem`` (and its spectral rounds), not yet verified: what
+        :meth:`solve_problem` hands to :meth:`verify`. A multi-start verifies only the optima it
+        reports as answers (``ocp.strategy``)."""
         if problem.objective is None:
             raise ProblemError(problem.error_file, "objective", "solve needs an objective (use evaluate otherwise)",
                                "maximize: METRIC or minimize: METRIC")
@@ -228,6 +235,14 @@ class OCP:
         if limit is not None:
             nlp, outcome, built = spectral_rounds(nlp, outcome, parameters, limit, self._references_of(nlp), self._built)
             self.spectral_builds += built
+        return Optimum(problem, nlp, orbit_nlp, outcome, parameters, time.perf_counter() - start)
+
+    def verify(self, found: Optimum) -> Solution:
+        """The Solution of :meth:`optimize`'s optimum with its verification (``ocp.verify``): the
+        evaluate path's orbit at the optimal variables, CVODES, Floquet."""
+        start = time.perf_counter()
+        problem, nlp, orbit_nlp, outcome, parameters = (found.problem, found.nlp, found.orbit_nlp, found.outcome,
+                                                        found.parameters)
         optimum = nlp.full_parameters(outcome.v, parameters)
         w_optimum = nlp.layout.orbit_part(outcome.v)  # empty for the explicit averages: from zero
         if self.model.prescribed_states and np.all(np.isfinite(w_optimum)):
@@ -237,7 +252,8 @@ class OCP:
             orbit_nlp = orbit_nlp.rebound(with_trajectory(problem, trajectory_from_w(self.model, nlp.transcription,
                                                                                      w_optimum, frequency)))
         check = solve_orbit(orbit_nlp, optimum, _rescaled(nlp, orbit_nlp, w_optimum) if w_optimum.size else None)
-        solution = verified_solution(nlp, outcome, parameters, check.outcome, time.perf_counter() - start, orbit_nlp)
+        elapsed = found.elapsed_s + time.perf_counter() - start
+        solution = verified_solution(nlp, outcome, parameters, check.outcome, elapsed, orbit_nlp)
         solution.warm_start["layout"] = warm_start_layout(nlp, self._metric_scale)
         return solution
 
@@ -305,6 +321,24 @@ class OCP:
         if nlp.problem.objective is not None:
             references[nlp.problem.objective.metric] = nlp.objective_reference
         return references
+
+
+@dataclass(frozen=True)
+class Optimum:
+    """An optimum of :meth:`OCP.optimize` before its verification."""
+
+    problem: Problem
+    nlp: PeriodicNLP
+    #: the square orbit system of ``problem`` (the evaluate path the verification re-solves)
+    orbit_nlp: PeriodicNLP
+    outcome: IpoptOutcome
+    parameters: np.ndarray
+    #: wall time of the optimisation (construction and IPOPT)
+    elapsed_s: float
+
+    def unverified(self) -> Solution:
+        """The optimum as a Solution without its verification (:func:`ocp.verify.unverified_solution`)."""
+        return unverified_solution(self.nlp, self.outcome, self.parameters, self.elapsed_s)
 
 
 def _rescaled(source: PeriodicNLP, target: PeriodicNLP, w: np.ndarray) -> np.ndarray:

@@ -110,17 +110,32 @@ class StartChunk:
 
 
 def _solve_starts(chunk: StartChunk, ocps: OCPCache | None = None) -> list[dict]:
-    """Solve a worker's starts on one built OCP."""
+    """Solve a worker's starts on one built OCP. Only the worker's best optimum is verified (the
+    answer is among the workers' best; a failed start is verified as every failure is): the
+    other converged starts are IPOPT's optima with the NLP's metrics (``metrics_verified``
+    False), which is all the ``starts`` block reports of them. Should the verification fail the
+    best (a CVODES stability check), the next best is verified."""
     ocps = ocps or OCPCache()
-    rows = []
+    rows, found = [], {}
     for index, guesses in chunk.starts:
         problem = with_guesses(chunk.problem, dict(guesses))
         try:
-            solution = ocps.for_problem(problem).solve_problem(problem)
+            ocp = ocps.for_problem(problem)
+            optimum = ocp.optimize(problem)
+            solution = optimum.unverified() if optimum.outcome.success else ocp.verify(optimum)
         except RuntimeError as error:  # a failing start never fails the solve
             rows.append({"index": index, "solution": None, "status": f"error: {error_summary(error)}"})
             continue
+        if optimum.outcome.success:
+            found[index] = (ocp, optimum)
         rows.append({"index": index, "solution": solution, "status": solution.status})
+    sign = chunk.problem.objective.sign
+    for row in sorted((row for row in rows if row["index"] in found), key=lambda r: sign * r["solution"].objective["value"]):
+        ocp, optimum = found[row["index"]]
+        row["solution"] = ocp.verify(optimum)
+        row["status"] = row["solution"].status
+        if row["solution"].success:
+            break
     return rows
 
 
@@ -357,7 +372,8 @@ def _best_of_starts(problem: Problem, count: int, workers: int, dask: str | None
     good = [row["solution"] for row in rows if row["solution"] is not None and row["solution"].success]
     sign = problem.objective.sign
     if good:
-        best = min(good, key=lambda s: sign * s.objective["value"])
+        # (a tie goes to a verified one: each worker verified its best)
+        best = min(good, key=lambda s: (sign * s.objective["value"], not s.metrics_verified))
     else:  # nothing converged: report the first start's failure honestly
         best = next((row["solution"] for row in rows if row["solution"] is not None), None)
         if best is None:

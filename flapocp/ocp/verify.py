@@ -215,6 +215,27 @@ def verified_solution(
     )
 
 
+def unverified_solution(nlp: PeriodicNLP, outcome: IpoptOutcome, p_value: np.ndarray, elapsed_s: float) -> Solution:
+    """IPOPT's optimum with the NLP's own metrics and no independent check (``metrics_verified``
+    False, no trajectories): what a multi-start keeps of the starts it does not answer with."""
+    problem = nlp.problem
+    metrics = nlp.metrics(outcome.v, p_value)
+    objective = None
+    if problem.objective is not None:
+        objective = {"metric": problem.objective.metric, "sense": problem.objective.sense,
+                     "value": metrics[problem.objective.metric]}
+    return Solution(
+        problem=problem.name, status=outcome.status, success=outcome.success, metrics=metrics,
+        variables=nlp.unscale_decisions(outcome.v), objective=objective, stability={}, verification={},
+        solver={"return_status": outcome.return_status, "iterations": outcome.iterations, "wall_time_s": elapsed_s,
+                "ipopt_time_s": outcome.wall_time_s, "function_evaluation_s": outcome.function_time_s,
+                "construction_s": max(elapsed_s - outcome.wall_time_s, 0.0), "verification_s": 0.0},
+        meta=_meta(problem), violations=[f"{label} (violated by {amount:.3g})" for label, amount in outcome.violations],
+        warm_start={"v": outcome.v.tolist(), "lam_g": outcome.lam_g.tolist(), "lam_x": outcome.lam_x.tolist()},
+        metrics_verified=False,
+    )
+
+
 def _free_kinematics(nlp: PeriodicNLP, w: np.ndarray, p_full: np.ndarray, metrics: dict[str, float],
                      verification: dict[str, float]) -> dict:
     """Free kinematics: its metrics and limit check into ``metrics`` and ``verification``, and the

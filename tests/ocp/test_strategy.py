@@ -7,7 +7,7 @@ import pytest
 import flapocp
 from flapocp.ocp import strategy
 from flapocp.ocp.optimal_control import OCP, OCPCache
-from flapocp.ocp.strategy import latin_hypercube
+from flapocp.ocp.strategy import latin_hypercube, start_guesses, with_guesses
 from flapocp.spec import load_problem
 
 
@@ -20,6 +20,8 @@ GRID_AGREEMENT = 1e-3
 #: A refinement change above this flags an under-resolved grid.
 UNDER_RESOLVED = 1e-3
 NO_REFINE = ["discretization.refinement_check=false"]
+#: A start re-solved alone (its own NLP scaling) reaches the multi-start's optimum within this.
+SAME_OPTIMUM = 1e-7
 # From this start the rigid problem converges to the no-pitching stationary point (eta = 0.7297,
 # thetaA -> 0) while the feathering optimum (psi = 3 pi / 2, thetaA = 0.6) has eta = 0.8116.
 # (Measured on the explicit-averages NLP, ocp.explicit; from phase 0.3 it now finds 0.8116.)
@@ -50,19 +52,34 @@ def test_more_starts_find_the_better_optimum() -> None:
 
 def test_a_failing_start_does_not_fail_the_solve(monkeypatch: pytest.MonkeyPatch) -> None:
     calls = {"count": 0}
-    real_solve = OCP.solve_problem
+    real_optimize = OCP.optimize
 
     def flaky(self, problem, warm_start=None):
         calls["count"] += 1
         if calls["count"] == 2:
             raise RuntimeError("simulated CasADi failure")
-        return real_solve(self, problem, warm_start=warm_start)
+        return real_optimize(self, problem, warm_start=warm_start)
 
-    monkeypatch.setattr(OCP, "solve_problem", flaky)
+    monkeypatch.setattr(OCP, "optimize", flaky)
     solution = solve_problem("bird_scale_max_efficiency", NO_REFINE, starts=3, workers=1)
     assert solution.success
     assert solution.starts["converged"] == 2
     assert any(status.startswith("error: simulated") for status in solution.starts["statuses"])
+
+
+def test_a_multi_start_verifies_its_answer() -> None:
+    """Each worker verifies its best start only; the answer is a verified optimum (CVODES, the
+    evaluate path), equal to the single solve of the start it came from."""
+    solution = solve_problem("bird_scale_max_efficiency", NO_REFINE, starts=4, workers=1)
+    assert solution.success and solution.metrics_verified
+    assert {"periodicity_defect", "evaluate_mismatch"} <= set(solution.verification)
+    assert solution.trajectories and solution.solver["verification_s"] > 0
+    problem = load_problem("bird_scale_max_efficiency", NO_REFINE)
+    start = start_guesses(problem, 4)[solution.starts["best_start"]]
+    single = flapocp.solve(with_guesses(problem, start), workers=1)
+    assert solution.objective["value"] == pytest.approx(single.objective["value"], rel=SAME_OPTIMUM)
+    assert solution.verification["evaluate_mismatch"] == pytest.approx(single.verification["evaluate_mismatch"],
+                                                                       abs=SAME_OPTIMUM)
 
 
 def test_refinement_flags_an_under_resolved_grid() -> None:

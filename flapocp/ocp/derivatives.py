@@ -11,7 +11,9 @@ global sparse matrices. Rows outside the interval blocks (parameter-copy chain, 
 the objective) are few and touch few unknowns: they keep CasADi's MX derivatives.
 
 The result is a pair of Functions for ``nlpsol``'s ``jac_g`` and ``hess_lag`` options; a test
-compares both with CasADi's own derivatives of the same NLP.
+compares both with CasADi's own derivatives of the same NLP. With ``compile_code``
+(``solver.compile``) the interval Jacobian and Hessian are compiled C from the disk cache of
+``ocp.compiled`` instead of CasADi's virtual machine: the same matrices up to round-off.
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ from typing import Sequence
 import casadi as ca
 import numpy as np
 
+from flapocp.ocp.compiled import compiled
 
 @dataclass(frozen=True)
 class IntervalRows:
@@ -87,8 +90,14 @@ def place(values: ca.MX, pattern: ca.Sparsity, gather: ca.DM) -> ca.MX:
     return ca.MX(pattern, ca.mtimes(gather, ca.vec(values.nz[:])))
 
 
-def family_derivatives(blocks: IntervalRows, n_v: int) -> tuple[ca.Function, ca.Function, tuple, tuple]:
-    """One family's interval Jacobian and Hessian Functions and their global placements."""
+def family_derivatives(
+    blocks: IntervalRows, n_v: int, compile_code: bool = False
+) -> tuple[ca.Function, ca.Function, tuple, tuple]:
+    """One family's interval Jacobian and Hessian Functions and their global placements.
+
+    With ``compile_code`` both Functions are compiled libraries (``ocp.compiled.compiled``;
+    the VM Functions if that is not possible).
+    """
     z = ca.SX.sym("z", blocks.function.size1_in(0))
     p_sx = ca.SX.sym("p", blocks.function.size1_in(1))
     c = ca.SX.sym("c", blocks.function.size1_in(2))
@@ -98,6 +107,8 @@ def family_derivatives(blocks: IntervalRows, n_v: int) -> tuple[ca.Function, ca.
     hess_local = ca.hessian(ca.dot(lam, residual), z)[0]
     jac_fn = ca.Function("interval_jacobian", [z, p_sx, c], [jac_local])
     hess_fn = ca.Function("interval_hessian", [z, p_sx, c, lam], [hess_local])
+    if compile_code:
+        jac_fn, hess_fn = compiled(jac_fn), compiled(hess_fn)
     rows_per = blocks.rows_per_interval
     count = blocks.intervals * rows_per
     index = np.array([[-1 if i is None else i for i in cols] for cols in blocks.index], dtype=int)
@@ -116,6 +127,7 @@ def assembled_derivatives(
     p: ca.MX,
     g_other: ca.MX,
     objective: ca.MX,
+    compile_code: bool = False,
 ) -> dict[str, ca.Function]:
     """``jac_g`` and ``hess_lag`` Functions for ``nlpsol`` of ``g = [g_1; ...; g_F; g_other]``.
 
@@ -123,7 +135,8 @@ def assembled_derivatives(
     ``blocks.function``; their derivatives come from that function); ``g_other`` are the
     remaining rows, which with the objective keep CasADi's MX derivatives. They must be
     separate expressions: MX reverse mode through a row selection of ``g`` would still sweep
-    the whole map (16 ms per Hessian on the flagship).
+    the whole map (16 ms per Hessian on the flagship). ``compile_code``: the interval
+    derivatives are compiled (:func:`family_derivatives`).
     """
     n_v = v.numel()
     counts = [blocks.intervals * blocks.rows_per_interval for blocks, _ in families]
@@ -138,7 +151,9 @@ def assembled_derivatives(
     jac_parts, hess = [], ca.MX(n_v, n_v)
     first = 0
     for (blocks, _), count in zip(families, counts):
-        jac_fn, hess_fn, (jac_pattern, jac_gather), (hess_pattern, hess_gather) = family_derivatives(blocks, n_v)
+        jac_fn, hess_fn, (jac_pattern, jac_gather), (hess_pattern, hess_gather) = family_derivatives(
+            blocks, n_v, compile_code
+        )
         local_in = interval_inputs(blocks, x)
         p_all = ca.repmat(p, 1, blocks.intervals)
         constants = ca.DM(blocks.constants)

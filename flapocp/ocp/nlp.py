@@ -298,12 +298,16 @@ def build_nlp(
     ubv = np.concatenate([np.full(n_w, np.inf), np.tile([d.upper / d.scale for d in decisions], copies)])
     # the collocation blocks' derivatives from one interval's SX derivatives (ocp.derivatives)
     other = ca.vertcat(*rows.expressions[len(rows.families):])
-    derivatives = assembled_derivatives(rows.families, v, p_nlp, other, objective)
+    # solver.compile: the optimisation NLP only; the square orbit system converges in a few
+    # iterations, too few to win back even a warm cache's key (docs/performance.md)
+    compile_code = free and problem.solver.compile
+    derivatives = assembled_derivatives(rows.families, v, p_nlp, other, objective, compile_code)
     variational_count = 0
     if stability is not None:
         # appended last: v = [w; u_0..u_{N-1}; variational unknowns], g = [...; rows]
         derivatives = stability_derivatives(
-            model, transcription, decisions, stability, v, ca.vertcat(*rows.expressions), p_nlp, derivatives
+            model, transcription, decisions, stability, v, ca.vertcat(*rows.expressions), p_nlp, derivatives,
+            compile_code,
         )
         v = ca.vertcat(v, stability.unknowns)
         variational_count = stability.unknowns.numel()

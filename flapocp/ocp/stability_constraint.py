@@ -27,6 +27,7 @@ import numpy as np
 
 from flapocp.model.dynamics import PARAMETER_NAMES, WingModel
 from flapocp.ocp.collocation import CollocationScheme, Transcription, as_mx
+from flapocp.ocp.compiled import compiled
 from flapocp.ocp.interval_rows import decision_columns, local_parameters
 from flapocp.ocp.layout import DecisionParameter
 from flapocp.ocp.floquet import CollocationGrid, interval_sensitivities
@@ -351,6 +352,7 @@ def stability_derivatives(
     g_orbit: ca.MX,
     p_nlp: ca.MX,
     orbit_derivatives: dict[str, ca.Function],
+    compile_code: bool = False,
 ) -> dict[str, ca.Function]:
     """``jac_g`` and ``hess_lag`` of the NLP with the spectral-radius rows, assembled by hand.
 
@@ -362,7 +364,8 @@ def stability_derivatives(
     placed into the global sparse matrices by a constant permutation. The bound row's gradient
     and Hessian are an SX Function of ``Y_N``. Measured on the flagship at N = 10: CasADi's
     own derivatives of the same rows took 12.9 s to generate and 0.52 s per Hessian; these
-    take well under a second and about a millisecond per interval.
+    take well under a second and about a millisecond per interval. ``compile_code``: the
+    interval Functions are compiled (``ocp.compiled``).
     """
     layout = transcription.layout
     n, d, nx = layout.intervals, layout.degree, layout.state_count
@@ -381,6 +384,8 @@ def stability_derivatives(
     hess_local = ca.hessian(ca.dot(lam, residual), local)[0]
     jac_fn = ca.Function("variational_jacobian", [local, y, p_sym, tau0], [jac_local])
     hess_fn = ca.Function("variational_hessian", [local, p_sym, tau0, lam], [hess_local])
+    if compile_code:
+        jac_fn, hess_fn = compiled(jac_fn), compiled(hess_fn)
     # global indices of each interval's local unknowns
     var_offset = n_orbit
     index = []

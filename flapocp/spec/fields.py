@@ -48,9 +48,10 @@ def _int(default: int, lo: int = 0, hi: int = 0, choices: tuple[int, ...] = (), 
         "hashed_default": hashed_default})
 
 
-def _bool(default: bool, *, unit: str = "", doc: str) -> Any:
-    """A true/false field."""
-    return field(default=default, metadata={"kind": "bool", "unit": unit, "doc": doc})
+def _bool(default: bool, *, unit: str = "", doc: str, hashed_default: bool = True) -> Any:
+    """A true/false field (``hashed_default``: as :func:`_real`)."""
+    return field(default=default, metadata={
+        "kind": "bool", "unit": unit, "doc": doc, "hashed_default": hashed_default})
 
 
 def _enum(default: str, *choices: str, unit: str = "", doc: str) -> Any:

@@ -394,6 +394,10 @@ class Solver(_Section):
         "IPOPT options passed through (names [a-z_0-9]+, scalar values; YAML booleans become "
         "IPOPT's yes/no; IPOPT checks each); read-only."))
     starts: int = _int(1, 1, 1000, unit="", doc="Number of multi-start solves.")
+    compile: bool = _bool(False, doc=(
+        "Compile the optimisation NLP's interval Jacobian and Hessian to C with the system compiler, "
+        "cached on disk per model ($FLAPOCP_CACHE_DIR, else ~/.cache/flapocp); CasADi's VM if that fails."),
+        hashed_default=False)
 
 
 _SECTIONS: dict[str, type] = {cls.key: cls for cls in (Wing, Structure, Aero, Kinematics, Discretization, Solver)}

@@ -160,3 +160,26 @@ def test_compiled_solve_reaches_the_same_optimum(cache_dir: Path, monkeypatch, c
     assert "solver.compile" in capsys.readouterr().err
     assert fallback.objective["value"] == pytest.approx(expected, rel=OBJECTIVE_TOLERANCE)
     assert fallback.solver["iterations"] == reference.solver["iterations"]
+
+
+@pytest.mark.slow
+def test_compiled_nlp_derivatives_equal_the_vm_ones(cache_dir: Path) -> None:
+    """The whole jac_g / hess_lag with ``solver.compile``, spectral-radius rows included."""
+    overrides = SMALL[1]
+    rng = np.random.default_rng(5)
+    values = {}
+    for compile_code in (False, True):
+        problem = load_problem("bird_scale_flexible_stable_max_efficiency",
+                               {**overrides, "discretization.intervals": 3, "solver.compile": compile_code})
+        model = build_model(problem)
+        nlp = build_nlp(problem, model)
+        assert nlp.stability_rows is not None
+        if not values:
+            v = 0.1 * rng.normal(size=nlp.v.numel())
+            v[nlp.layout.decision_offset : nlp.layout.variational_offset] = 0.5
+            lam = rng.normal(size=nlp.constraints.numel())
+        p = model.parameter_values(problem)
+        values[compile_code] = [*nlp.derivatives["jac_g"](v, p), nlp.derivatives["hess_lag"](v, p, 0.7, lam)]
+    assert sum(1 for path in cache_dir.iterdir()) >= 4  # interval and variational Jacobian and Hessian
+    for vm, c in zip(values[False], values[True]):
+        assert _largest(vm - c) <= EVALUATION_TOLERANCE * max(_largest(vm), 1.0)

@@ -28,8 +28,8 @@ import casadi as ca
 #: Environment variable naming the cache directory (else ``$XDG_CACHE_HOME/flapocp``, else
 #: ``~/.cache/flapocp``).
 CACHE_ENV = "FLAPOCP_CACHE_DIR"
-#: -O1: on the flagship's interval Hessian -O0 kept most of the VM's cost and -O2 took over four
-#: times -O1's compile time for the same speed (docs/performance.md)
+#: -O1: on the flagship's interval Hessian -O0 kept half the VM's cost and -O2 took six times
+#: -O1's compile time for little more speed (docs/performance.md)
 FLAGS: tuple[str, ...] = ("-O1", "-fPIC", "-shared")
 #: C compilers tried in order (``shutil.which``)
 COMPILERS: tuple[str, ...] = ("cc", "gcc")
@@ -87,7 +87,7 @@ def compiled(fn: ca.Function) -> ca.Function:
         if path.exists():
             try:
                 loaded = ca.external(fn.name(), str(path))
-            except RuntimeError:  # a damaged entry (not ours if half-written: see build): rebuild it
+            except RuntimeError:  # a damaged entry (build never leaves a partial one): rebuild it
                 loaded = _load(fn, compiler, path)
         else:
             loaded = _load(fn, compiler, path)

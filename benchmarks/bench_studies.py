@@ -3,7 +3,8 @@
 The base is ``flapocp.solve`` of the flagship in process (one start, one worker, 2N check off;
 ``bench_common.flagship_row``). Against it, with issue #14's targets where it sets one:
 
-- the flagship as a whole ``flapocp solve`` process (CLI, 2N check off): target <= 1.3 s;
+- the flagship as a whole ``flapocp solve`` process (CLI, 2N check off): target <= 1.3 s; and
+  with ``solver.compile`` once on an empty cache (it compiles) and on the filled cache;
 - 8 starts, ``flapocp.solve(problem, starts=8, workers=2)``: target <= 3x;
 - a 10-point airspeed sweep of the flagship, 5-7 m/s (``flapocp.studies.sweep.sweep``, 2
   workers): target <= 2.5x;
@@ -19,8 +20,10 @@ Every study runs once (``--quick``: 3 starts, 4 sweep points, 6 front points, no
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
+import tempfile
 import time
 from collections.abc import Callable
 from functools import partial
@@ -31,6 +34,7 @@ import numpy as np
 import flapocp.studies.pareto as pareto
 from bench_common import FLAGSHIP, NO_REFINE, median_solve, median_time, ratio_row
 from flapocp.api import solve
+from flapocp.ocp.compiled import CACHE_ENV
 from flapocp.ocp.optimal_control import OCPCache
 from flapocp.spec import Objective, load_problem
 from flapocp.studies.sweep import sweep
@@ -65,12 +69,30 @@ def _front_figures(rows: list[dict]) -> dict:
             "iterations": sum(int(row.get("iterations") or 0) for row in rows)}
 
 
-def _cli_flagship(repeats: int) -> float:
+def _cli_flagship(repeats: int, extra: tuple[str, ...] = (), env: dict[str, str] | None = None) -> float:
     """Median wall time of the whole ``flapocp solve`` process of the flagship (2N check off)."""
     command = [sys.executable, "-m", "flapocp", "solve", FLAGSHIP, "--set", "discretization.refinement_check=false",
-               "--workers", "1"]
-    seconds, _ = median_time(lambda: subprocess.run(command, check=True, capture_output=True), repeats)
+               "--workers", "1", *extra]
+    environment = {**os.environ, **(env or {})}
+    seconds, _ = median_time(lambda: subprocess.run(command, check=True, capture_output=True, env=environment),
+                             repeats)
     return seconds
+
+
+def _compiled_flagship_rows(repeats: int, quick: bool) -> list[dict]:
+    """The whole process with ``solver.compile`` (docs/performance.md): once on an empty cache
+    (the compiler runs: the build cost), then the median on the filled cache (the reuse)."""
+    extra = ("--set", "solver.compile=true")
+    with tempfile.TemporaryDirectory() as cache:
+        env = {CACHE_ENV: cache}
+        cold = _cli_flagship(1, extra, env)
+        warm = _cli_flagship(repeats, extra, env)
+    return [
+        {"section": "studies", "case": "flagship: whole process, solver.compile, empty cache (compiles)",
+         "median_s": cold},
+        {"section": "studies", "case": "flagship: whole process, solver.compile, filled cache", "median_s": warm,
+         **({} if quick else {"target": "<= 1.3 s", "met": warm <= 1.3})},
+    ]
 
 
 def study_rows(flagship_s: float, repeats: int, quick: bool, rigid: tuple[float, list[dict]] | None = None,
@@ -90,6 +112,8 @@ def study_rows(flagship_s: float, repeats: int, quick: bool, rigid: tuple[float,
     seconds = _cli_flagship(repeats)
     add({"section": "studies", "case": "flagship: whole flapocp solve process", "median_s": seconds,
          "ratio": seconds / flagship_s, **({} if quick else {"target": "<= 1.3 s", "met": seconds <= 1.3})})
+    for row in _compiled_flagship_rows(repeats, quick):
+        add({**row, "ratio": row["median_s"] / flagship_s})
     problem = load_problem(FLAGSHIP, NO_REFINE)
     start = time.perf_counter()
     multi = solve(problem, starts=sizes["starts"], workers=2)

@@ -241,23 +241,15 @@ def apply_value(data: dict, key: str, value: Any, source: str, *, origin: str = 
             child(sec, 2)[parts[2]] = value
         elif kind == "series":
             _set_series(sec, parts, value, source, fail)
-        elif kind == "limits":
-            names = [f.name for f in fields(AngleLimits)]
+        elif kind in ("limits", "trajectory"):
+            # one limit, or one list (or the frequency) of a collocated trajectory: the rest stays
+            names = [f.name for f in fields(AngleLimits if kind == "limits" else NodeTrajectory)]
             if parts[2] not in names:
                 raise fail(3, "unknown key", names)
             if len(parts) > 3:
-                raise fail(4, f"{'.'.join(parts[:3])} is a single value, it has no sub-keys")
+                what = "a single value" if kind == "limits" else "a whole list"
+                raise fail(4, f"{'.'.join(parts[:3])} is {what}, it has no sub-keys")
             child(sec, 2)[parts[2]] = value
-        elif kind == "trajectory":
-            # one list (or the frequency) of a collocated trajectory; the others stay as written
-            names = [f.name for f in fields(NodeTrajectory)]
-            if parts[2] not in names:
-                raise fail(3, "unknown key", names)
-            if len(parts) > 3:
-                raise fail(4, f"{'.'.join(parts[:3])} is a whole list, it has no sub-keys")
-            trajectory = sec.get(parts[1])
-            sec[parts[1]] = {**(_plain(trajectory.as_dict()) if isinstance(trajectory, NodeTrajectory)
-                                else dict(trajectory or {})), parts[2]: value}
         elif kind in ("float", "int"):
             raise fail(2, "cannot be a decision variable", (_FREE_TEXT,))
         elif kind in ("enum", "bool"):

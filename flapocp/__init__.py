@@ -16,17 +16,9 @@ The Python API (docs/python-api.md)::
 from __future__ import annotations
 
 import importlib
-import os
 from typing import Any
 
 from flapocp.version import __version__
-
-# IPOPT's linear solver (MUMPS) calls the OpenBLAS bundled with CasADi, which by default runs
-# one thread per core. On the 2-core machine that bought no wall time in a single solve (same
-# time, twice the CPU, most of it spinning in the kernel) and slowed every study whose workers
-# share the cores (a 20-point front on 2 workers: 16.5 s instead of 19.4 s with one thread).
-# Set before CasADi loads its BLAS (at the first IPOPT solve); a user's own setting wins.
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 __all__ = ["load", "evaluate", "solve", "OCP", "Problem", "ProblemError", "Solution", "__version__"]
 

@@ -1,22 +1,37 @@
-"""flapocp/__init__.py: CasADi's OpenBLAS runs one thread unless the user chose (docs/performance.md)."""
+"""ocp.ipopt.single_blas_thread: CasADi's OpenBLAS runs one thread unless the user chose
+(docs/performance.md, session 6)."""
 
 import os
 import subprocess
 import sys
 
+import pytest
 
-def _threads_after_import(env_value: str | None) -> str:
-    env = {key: value for key, value in os.environ.items() if key != "OPENBLAS_NUM_THREADS"}
+from flapocp.ocp.ipopt import casadi_blas
+
+CODE = """
+import flapocp
+from flapocp.ocp.ipopt import casadi_blas
+flapocp.solve(flapocp.load("rigid_seed_max_thrust", {"discretization.refinement_check": False}))
+print(casadi_blas().openblas_get_num_threads())
+"""
+
+
+def _threads_after_a_solve(env_value: str | None) -> int:
+    env = {key: value for key, value in os.environ.items() if key not in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS")}
     if env_value is not None:
         env["OPENBLAS_NUM_THREADS"] = env_value
-    code = "import os, flapocp; print(os.environ['OPENBLAS_NUM_THREADS'])"
-    return subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
-                          check=True).stdout.strip()
+    result = subprocess.run([sys.executable, "-c", CODE], env=env, capture_output=True, text=True, check=True)
+    return int(result.stdout.strip().splitlines()[-1])
+
+
+pytestmark = pytest.mark.skipif(casadi_blas() is None or (os.cpu_count() or 1) < 2,
+                                reason="no OpenBLAS of CasADi's, or one core (one thread anyway)")
 
 
 def test_one_blas_thread_by_default() -> None:
-    assert _threads_after_import(None) == "1"
+    assert _threads_after_a_solve(None) == 1
 
 
 def test_the_users_setting_wins() -> None:
-    assert _threads_after_import("2") == "2"
+    assert _threads_after_a_solve("2") == 2

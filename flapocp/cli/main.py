@@ -15,6 +15,7 @@ import contextlib
 import json
 import math
 import sys
+import warnings
 from pathlib import Path
 from typing import Any, Sequence
 
@@ -132,6 +133,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     prints a traceback, and neither leaves a half-written result (see :func:`_staged`).
     """
     ctrl_c = _CtrlC()
+    shown = warnings.showwarning
+    warnings.showwarning = _warning_line
     try:
         with ctrl_c:
             code = _run(argv, ctrl_c)
@@ -145,6 +148,15 @@ def main(argv: Sequence[str] | None = None) -> int:
             sys.stderr.write("interrupted\n")
             sys.stderr.flush()
         return EXIT_INTERRUPTED
+    finally:
+        warnings.showwarning = shown
+
+
+def _warning_line(message: Warning | str, category: type[Warning], filename: str, lineno: int,
+                  file: Any = None, line: str | None = None) -> None:
+    """A library warning (e.g. ``solver.compile`` falling back) as one ``warning:`` line on stderr."""
+    with contextlib.suppress(OSError, ValueError):
+        sys.stderr.write(f"warning: {message}\n")
 
 
 def _run(argv: Sequence[str] | None, ctrl_c: "_CtrlC | None" = None) -> int:

@@ -7,7 +7,7 @@ version, the compiler and its flags, so another model (modes, strips, aero model
 collocation degree) gets its own entry and the same model re-uses it in every later process.
 
 The cache never fails a solve: with no compiler, or when compiling or loading fails, the VM
-Function is returned and the reason is said once on stderr. Libraries are written atomically
+Function is returned with a :class:`CompileFallbackWarning` (once per reason). Libraries are written atomically
 (compiled to a temporary name in the cache directory, then ``os.replace``): two processes
 building the same entry at once each load a complete file. Build and reuse costs are in
 docs/performance.md ("Compiled interval derivatives").
@@ -19,8 +19,8 @@ import hashlib
 import os
 import shutil
 import subprocess
-import sys
 import tempfile
+import warnings
 from pathlib import Path
 
 import casadi as ca
@@ -38,8 +38,6 @@ _CODEGEN_OPTIONS = {"with_header": False}
 
 #: Functions loaded in this process, by cache key (a rebuilt NLP does not reload the library)
 _loaded: dict[str, ca.Function] = {}
-#: fallback messages already printed in this process
-_said: set[str] = set()
 
 
 def cache_dir() -> Path:
@@ -136,8 +134,11 @@ def _first_line(error: BaseException) -> str:
     return lines[0] if lines else type(error).__name__
 
 
+class CompileFallbackWarning(RuntimeWarning):
+    """``solver.compile`` could not compile: CasADi's virtual machine runs the Functions."""
+
+
 def _say(reason: str) -> None:
-    """Print a fallback reason on stderr, once per process."""
-    if reason not in _said:
-        _said.add(reason)
-        print(f"flapocp: solver.compile: {reason}; using CasADi's virtual machine", file=sys.stderr)
+    """Warn of a fallback (Python shows each distinct reason once; the CLI prints it as one
+    ``warning:`` line on stderr)."""
+    warnings.warn(f"solver.compile: {reason}; using CasADi's virtual machine", CompileFallbackWarning, stacklevel=3)

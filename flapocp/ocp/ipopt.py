@@ -8,8 +8,11 @@ named in physics terms. The IPOPT Function is built once per NLP and option set.
 
 from __future__ import annotations
 
+import ctypes
+import os
 import time
 from dataclasses import dataclass
+from pathlib import Path
 
 import casadi as ca
 import numpy as np
@@ -91,7 +94,37 @@ def solver_for(nlp: PeriodicNLP, options: dict) -> ca.Function:
         opts = {"print_time": False, "ipopt": dict(options), **nlp.derivatives}
         with stdout_to_stderr():
             nlp.solver_cache[key] = ca.nlpsol("flapocp", "ipopt", prob, opts)
+        single_blas_thread()
     return nlp.solver_cache[key]
+
+
+def casadi_blas() -> ctypes.CDLL | None:
+    """CasADi's own OpenBLAS (the one MUMPS calls; loaded with the IPOPT plugin), or None when
+    this CasADi build has none."""
+    for path in sorted(Path(ca.__file__).parent.glob("libcasadi-tp-openblas*")):
+        try:
+            library = ctypes.CDLL(str(path))  # the loaded library itself (same file)
+        except OSError:
+            continue
+        if hasattr(library, "openblas_set_num_threads"):
+            return library
+    return None
+
+
+def single_blas_thread() -> None:
+    """One thread for CasADi's OpenBLAS unless ``OPENBLAS_NUM_THREADS`` is set.
+
+    By default it runs one thread per core. On the 2-core machine a second thread bought no wall
+    time in a single flagship solve (the same time, twice the CPU, mostly spinning in the kernel)
+    and slowed every study whose workers share the cores (a 20-point front on 2 workers 19.4 ->
+    16.5 s, the same iterations). Only CasADi's copy is set: numpy's BLAS is the user's. Forked
+    workers inherit the setting; other processes set it at their first IPOPT build.
+    """
+    if os.environ.get("OPENBLAS_NUM_THREADS"):
+        return
+    library = casadi_blas()
+    if library is not None:
+        library.openblas_set_num_threads(1)
 
 
 def ipopt_options(nlp: PeriodicNLP, overrides: dict | None = None) -> dict:

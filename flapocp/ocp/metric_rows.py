@@ -35,8 +35,10 @@ from flapocp.spec import METRIC_UNITS, Bound, Problem
 #: Metrics that are maxima over the collocation grid: a {max} constraint on one is pointwise rows.
 POINTWISE_METRICS = ("peak_root_stress", "peak_tip_deflection", "peak_tip_twist")
 #: On the collocation NLP an efficiency objective keeps the mean power above this fraction of
-#: its reference (the guess's); see :func:`add_power_floor_row`.
+#: its reference (the guess's power, floored by the physical scale); see :func:`add_power_floor_row`.
 POWER_FLOOR_FRACTION = 0.01
+POWER_FLOOR_LABEL = (f"mean_power >= {POWER_FLOOR_FRACTION:g} of its reference (the guess's, floored by the "
+                     "physical power scale): efficiency needs positive power")
 
 
 @dataclass(frozen=True)
@@ -157,8 +159,8 @@ def add_metric_rows(rows: ConstraintRows, metrics: dict[str, Any], problem: Prob
 
 def add_power_floor_row(rows: ConstraintRows, metrics: dict[str, Any], problem: Problem,
                         scale: dict[str, float]) -> None:
-    """``<P> / r >= POWER_FLOOR_FRACTION`` under an efficiency objective of an unsteady model
-    whose power has no lower bound of the problem's own.
+    """``<P> / r_P >= POWER_FLOOR_FRACTION`` when :func:`needs_power_floor` (``r_P``: the power's
+    reference, the guess's mean power floored by the physical power scale).
 
     eta = V (T - D) / <P> is defined for positive power only. On the collocation NLP the power
     average is a quadrature state, which infeasible iterates (collocation residuals ~80) can drive
@@ -170,13 +172,20 @@ def add_power_floor_row(rows: ConstraintRows, metrics: dict[str, Any], problem: 
     1.7e-5 along a flat direction of its optimum (objective within 2e-8); the quasi-steady named
     problems did not show the blow-up.
     """
-    bounded = any(metric == "mean_power" and (bound.min is not None or bound.equal is not None)
-                  for metric, bound in problem.constraints)
-    unsteady = problem.aero.model != "quasi_steady"
-    if problem.objective is None or problem.objective.metric != "efficiency" or bounded or not unsteady:
+    if not needs_power_floor(problem):
         return
     rows.add(metrics["mean_power"] / metric_reference(scale, "mean_power"), [POWER_FLOOR_FRACTION], [np.inf],
-             [f"mean_power >= {POWER_FLOOR_FRACTION:g} of the guess's (efficiency needs positive power)"])
+             [POWER_FLOOR_LABEL])
+
+
+def needs_power_floor(problem: Problem) -> bool:
+    """Whether the collocation NLP of ``problem`` has the power floor: an efficiency objective,
+    unsteady aerodynamics, and no lower (``min`` or ``equal``) bound of its own on mean_power.
+    Part of the NLP's structure (``optimal_control.structure_signature``)."""
+    bounded = any(metric == "mean_power" and (bound.min is not None or bound.equal is not None)
+                  for metric, bound in problem.constraints)
+    efficiency = problem.objective is not None and problem.objective.metric == "efficiency"
+    return efficiency and problem.aero.model != "quasi_steady" and not bounded
 
 
 def objective_expression(problem: Problem, metrics: dict[str, Any], scale: dict[str, float]) -> tuple[Any, float, float]:

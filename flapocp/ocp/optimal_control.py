@@ -29,6 +29,7 @@ from flapocp.model.dynamics import PARAMETER_NAMES, build_model
 from flapocp.ocp.explicit import build_explicit_nlp, explicit_applies
 from flapocp.ocp.ipopt import IpoptOutcome, run_ipopt
 from flapocp.ocp.layout import VectorLayout
+from flapocp.ocp.metric_rows import needs_power_floor
 from flapocp.ocp.nlp import PeriodicNLP, build_nlp
 from flapocp.ocp.orbit import metric_scale, orbit_state_scale, solve_orbit
 from flapocp.ocp.prescribed import trajectory_from_w, with_trajectory
@@ -50,8 +51,9 @@ def structure_signature(problem: Problem) -> str:
     """What fixes the CasADi graph of ``problem``'s NLP, as text: equal text, same graph.
 
     Everything but the values of the model parameters (``FREE_ALLOWED``, fixed or free), the
-    bounds of metric constraints (the spectral-radius bound and trim are in the graph), the solver
-    options, the refinement settings, the name and the description.
+    bounds of metric constraints (the spectral-radius bound, trim and whether the power floor is
+    there are in the graph), the solver options but ``solver.compile``, the refinement settings,
+    the name and the description.
     """
     data = problem.to_dict()
     for key in ("name", "description", "solver"):
@@ -59,8 +61,11 @@ def structure_signature(problem: Problem) -> str:
     for path in (*FREE_ALLOWED, *_NUMERIC_OUTSIDE_GRAPH):
         section, name = path.split(".", 1)
         data.get(section, {}).pop(name, None)
-    # the spectral-radius bound and the trim rows are built into the graph
+    # the spectral-radius bound and the trim rows are built into the graph, and so are the
+    # power floor (ocp.metric_rows) and compiled derivatives (solver.compile)
     data["constraints"] = {m: b for m, b in data.get("constraints", {}).items() if m in ("spectral_radius", "trim")}
+    data["power_floor"] = needs_power_floor(problem)
+    data["compiled"] = problem.solver.compile
     return json.dumps(data, sort_keys=True, default=str)
 
 
@@ -233,7 +238,9 @@ class OCP:
         outcome = run_ipopt(nlp, v0, parameters, lam_g0, lam_x0)
         limit = spectral_radius_limit(problem)
         if limit is not None:
-            nlp, outcome, built = spectral_rounds(nlp, outcome, parameters, limit, self._references_of(nlp), self._built)
+            # (the power floor's reference too: it is no bounded metric)
+            references = {**self._metric_scale, **self._references_of(nlp)}
+            nlp, outcome, built = spectral_rounds(nlp, outcome, parameters, limit, references, self._built)
             self.spectral_builds += built
         return Optimum(problem, nlp, orbit_nlp, outcome, parameters, time.perf_counter() - start)
 

@@ -132,7 +132,11 @@ def _solve_starts(chunk: StartChunk, ocps: OCPCache | None = None) -> list[dict]
     sign = chunk.problem.objective.sign
     for row in sorted((row for row in rows if row["index"] in found), key=lambda r: sign * r["solution"].objective["value"]):
         ocp, optimum = found[row["index"]]
-        row["solution"] = ocp.verify(optimum)
+        try:
+            row["solution"] = ocp.verify(optimum)
+        except RuntimeError as error:  # as in a start's solve: this start fails, the next is verified
+            row.update(solution=None, status=f"error: {error_summary(error)}")
+            continue
         row["status"] = row["solution"].status
         if row["solution"].success:
             break

@@ -247,7 +247,7 @@ def apply_value(data: dict, key: str, value: Any, source: str, *, origin: str = 
             if parts[2] not in names:
                 raise fail(3, "unknown key", names)
             if len(parts) > 3:
-                what = "a single value" if kind == "limits" else "a whole list"
+                what = "a single value" if kind == "limits" or parts[2] == "frequency" else "a whole list"
                 raise fail(4, f"{'.'.join(parts[:3])} is {what}, it has no sub-keys")
             child(sec, 2)[parts[2]] = value
         elif kind in ("float", "int"):

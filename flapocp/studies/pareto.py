@@ -118,9 +118,12 @@ def run_front_chunk(chunk: FrontChunk, ocps: OCPCache | None = None) -> list[dic
         begin = neighbour if from_neighbour else dict(start)
         row = solve_point(chunk.problem, chunk.key, value, index, ocps, begin, warm=warm if from_neighbour else None)
         if from_neighbour and not row.get("success"):
-            note = f"warm start from the neighbour: {row['status']}; cold from its variables"
+            warm_row = row
             row = solve_point(chunk.problem, chunk.key, value, index, ocps, begin)
-            row["retry"] = f"{note}: {row['status']}"
+            row["retry"] = f"warm start from the neighbour: {warm_row['status']}; cold from its variables: {row['status']}"
+            # the row's cost is both attempts'
+            row["iterations"] = (row.get("iterations") or 0) + (warm_row.get("iterations") or 0)
+            row["wall_time_s"] = row["wall_time_s"] + warm_row["wall_time_s"]
         solution = row["_solution"]
         if solution is not None and solution.success:
             neighbour, warm = strategy.start_of(solution), solution
@@ -139,7 +142,8 @@ def solve_point(
     base = strategy.with_guesses(problem, start) if start else problem
     solve_overrides = dict(overrides or {})
     if warm is not None:
-        max_iter = int(dict(problem.solver.ipopt).get("max_iter", DEFAULT_MAX_ITER))
+        max_iter = int(solve_overrides.get("solver.ipopt.max_iter",
+                                           dict(problem.solver.ipopt).get("max_iter", DEFAULT_MAX_ITER)))
         solve_overrides.update({**WARM_IPOPT, "solver.ipopt.max_iter": min(WARM_MAX_ITER, max_iter)})
     row, solution = point_row(base, key, value, index, ocps, warm, solve_overrides)
     row["_solution"] = solution
@@ -271,7 +275,7 @@ def _repair(rows: list[dict], problem: Problem, key: str, anchors: Sequence[Solu
         tries = [("restart from the other end", _variables(far) if far else strategy.start_of(anchors[1]), None),
                  (f"{RETRY_ITERATIONS}x iterations from the neighbour", _variables(near) if near else strategy.start_of(anchors[0]),
                   {"solver.ipopt.max_iter": RETRY_ITERATIONS * max_iter})]
-        notes = [f"first attempt: {rows[i]['status']}"]
+        notes = [rows[i].get("retry") or f"first attempt: {rows[i]['status']}"]
         for label, start, overrides in tries:
             say(f"retry {second.metric} bound {rows[i]['value']:.6g} ({rows[i]['status']}): {label}")
             row = solve_point(problem, key, rows[i]["value"], rows[i]["index"], ocps, start, overrides=overrides)

@@ -39,7 +39,6 @@ def cache_dir(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
     """An empty cache directory, and no library loaded or message said by earlier tests."""
     monkeypatch.setenv(cache.CACHE_ENV, str(tmp_path / "cache"))
     monkeypatch.setattr(cache, "_loaded", {})
-    monkeypatch.setattr(cache, "_said", set())
     return tmp_path / "cache"
 
 
@@ -131,18 +130,16 @@ def test_broken_compiler_falls_back_to_the_vm(
 ) -> None:
     monkeypatch.setattr(cache, "find_compiler", lambda: broken)
     fn = _small_function()
-    assert cache.compiled(fn) is fn
-    assert cache.compiled(fn) is fn
-    message = capsys.readouterr().err
-    assert message.count("solver.compile: compiling small failed") == 1 and "virtual machine" in message
+    with pytest.warns(cache.CompileFallbackWarning, match="solver.compile: compiling small failed.*virtual machine"):
+        assert cache.compiled(fn) is fn
     assert not cache_dir.exists() or not any(cache_dir.iterdir())
 
 
 def test_no_compiler_falls_back_to_the_vm(cache_dir: Path, monkeypatch, capsys) -> None:
     monkeypatch.setattr(cache.shutil, "which", lambda name: None)
     fn = _small_function()
-    assert cache.compiled(fn) is fn
-    assert "no C compiler" in capsys.readouterr().err
+    with pytest.warns(cache.CompileFallbackWarning, match="no C compiler"):
+        assert cache.compiled(fn) is fn
 
 
 def test_compiled_solve_reaches_the_same_optimum(cache_dir: Path, monkeypatch, capsys) -> None:
@@ -156,8 +153,8 @@ def test_compiled_solve_reaches_the_same_optimum(cache_dir: Path, monkeypatch, c
     # a broken compiler: the VM derivatives, the same solve, and a message
     monkeypatch.setattr(cache, "_loaded", {})
     monkeypatch.setattr(cache, "find_compiler", lambda: "/nonexistent/cc")
-    fallback = solve(load_problem(name, with_compile), workers=1)
-    assert "solver.compile" in capsys.readouterr().err
+    with pytest.warns(cache.CompileFallbackWarning, match="solver.compile"):
+        fallback = solve(load_problem(name, with_compile), workers=1)
     assert fallback.objective["value"] == pytest.approx(expected, rel=OBJECTIVE_TOLERANCE)
     assert fallback.solver["iterations"] == reference.solver["iterations"]
 

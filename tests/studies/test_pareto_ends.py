@@ -26,9 +26,8 @@ def _failing(monkeypatch: pytest.MonkeyPatch, index: int, attempts: int) -> list
     def solve_point(problem, key, value, i, ocps, start=None, overrides=None, warm=None):  # noqa: ANN001, ANN202
         if i == index:
             calls.append("warm" if warm is not None else "cold")
-            if len(calls) <= attempts:
+            if len(calls) <= attempts:  # a real attempt (warm-started too), cut to one iteration
                 overrides = {**(overrides or {}), "solver.ipopt.max_iter": 1}
-                warm = None
         return real(problem, key, value, i, ocps, start, overrides, warm)
 
     monkeypatch.setattr(pareto, "solve_point", solve_point)
@@ -41,6 +40,7 @@ def test_a_failed_warm_start_is_re_run_cold(monkeypatch: pytest.MonkeyPatch) -> 
     rows = pareto.front(load_problem("bird_scale_max_efficiency"), first, second, 4, workers=1)
     assert calls == ["warm", "cold"] and all(row["success"] for row in rows)
     assert rows[2]["retry"] == "warm start from the neighbour: max_iter; cold from its variables: optimal"
+    assert rows[2]["iterations"] == rows[2]["_solution"].solver["iterations"] + 1  # both attempts counted
     assert [row["retry"] for row in rows[:2] + rows[3:]] == ["", "", ""]
 
 
@@ -49,7 +49,8 @@ def test_a_failed_point_is_repaired_from_the_other_end(monkeypatch: pytest.Monke
     first, second = pareto.parse_objectives("efficiency,net_thrust")
     rows = pareto.front(load_problem("bird_scale_max_efficiency"), first, second, 4, workers=1)
     assert calls == ["warm", "cold", "cold"] and all(row["success"] for row in rows)
-    assert rows[2]["retry"] == "first attempt: max_iter; restart from the other end: optimal"
+    assert rows[2]["retry"] == ("warm start from the neighbour: max_iter; cold from its variables: max_iter; "
+                                "restart from the other end: optimal")
     assert [row["retry"] for row in rows[:2] + rows[3:]] == ["", "", ""]
     assert rows[2]["net_thrust"] >= rows[2]["eps"] - 1e-7
 
@@ -60,7 +61,8 @@ def test_a_point_that_stays_failed_keeps_the_rest(monkeypatch: pytest.MonkeyPatc
     rows = pareto.front(load_problem("bird_scale_max_efficiency"), first, second, 4, workers=1)
     assert [row["success"] for row in rows] == [True, False, True, True]
     assert rows[1]["status"] == "max_iter" and rows[1]["retry"] == (
-        "first attempt: max_iter; restart from the other end: max_iter; 4x iterations from the neighbour: max_iter")
+        "warm start from the neighbour: max_iter; cold from its variables: max_iter; restart from the other end: "
+        "max_iter; 4x iterations from the neighbour: max_iter")
     assert not rows[1]["dominated"] and not rows[1]["knee"]
 
 

@@ -15,6 +15,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, replace
 from importlib.metadata import PackageNotFoundError, version
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -149,7 +150,7 @@ def verified_solution(
     period = 1.0 / p_full[PARAMETER_NAMES.index("kinematics.frequency")]
     stability = _stability(nlp, w, x_start, p_full, period)
     status, success = outcome.status, outcome.success
-    violations = [f"{label} (violated by {amount:.3g})" for label, amount in outcome.violations]
+    violations = _violation_lines(outcome)
     rows, limit = nlp.stability_rows, spectral_radius_limit(problem)
     if limit is not None and orbit_nlp is not None:
         bound = None
@@ -175,9 +176,7 @@ def verified_solution(
             abs(check_metrics[name] - metrics[name]) / max(abs(metrics[name]), floors.get(name, MISMATCH_FLOOR))
             for name in metrics
         )
-        if problem.objective is not None:
-            metric = problem.objective.metric
-            objective = {"metric": metric, "sense": problem.objective.sense, "value": metrics[metric]}
+        objective = _objective(problem, metrics)
     kinematics = None
     if problem.kinematics.type == "free":
         # how non-sinusoidal the motion is, and the limits between the collocation points
@@ -194,22 +193,12 @@ def verified_solution(
         objective=objective,
         stability=stability,
         verification=verification,
-        solver={
-            "return_status": outcome.return_status,
-            "iterations": outcome.iterations,
-            "wall_time_s": elapsed_s + verification_s,
-            "ipopt_time_s": outcome.wall_time_s,
-            # of ipopt_time_s, CasADi's evaluation of the NLP functions; the rest is IPOPT itself
-            "function_evaluation_s": outcome.function_time_s,
-            # everything before the IPOPT call: model, guess orbit, NLP and solver construction
-            "construction_s": max(elapsed_s - outcome.wall_time_s, 0.0),
-            "verification_s": verification_s,
-        },
+        solver=_solver_block(outcome, elapsed_s, verification_s),
         meta=_meta(problem),
         trajectories=columns,
         violations=violations,
         constraint_prices=nlp.constraint_prices(outcome.lam_g) if outcome.lam_g.size else {},
-        warm_start={"v": outcome.v.tolist(), "lam_g": outcome.lam_g.tolist(), "lam_x": outcome.lam_x.tolist()},
+        warm_start=_warm_start(outcome),
         kinematics=kinematics,
         at_bound=bound_report(nlp, outcome),
     )
@@ -220,20 +209,46 @@ def unverified_solution(nlp: PeriodicNLP, outcome: IpoptOutcome, p_value: np.nda
     False, no trajectories): what a multi-start keeps of the starts it does not answer with."""
     problem = nlp.problem
     metrics = nlp.metrics(outcome.v, p_value)
-    objective = None
-    if problem.objective is not None:
-        objective = {"metric": problem.objective.metric, "sense": problem.objective.sense,
-                     "value": metrics[problem.objective.metric]}
     return Solution(
         problem=problem.name, status=outcome.status, success=outcome.success, metrics=metrics,
-        variables=nlp.unscale_decisions(outcome.v), objective=objective, stability={}, verification={},
-        solver={"return_status": outcome.return_status, "iterations": outcome.iterations, "wall_time_s": elapsed_s,
-                "ipopt_time_s": outcome.wall_time_s, "function_evaluation_s": outcome.function_time_s,
-                "construction_s": max(elapsed_s - outcome.wall_time_s, 0.0), "verification_s": 0.0},
-        meta=_meta(problem), violations=[f"{label} (violated by {amount:.3g})" for label, amount in outcome.violations],
-        warm_start={"v": outcome.v.tolist(), "lam_g": outcome.lam_g.tolist(), "lam_x": outcome.lam_x.tolist()},
-        metrics_verified=False,
+        variables=nlp.unscale_decisions(outcome.v), objective=_objective(problem, metrics), stability={},
+        verification={}, solver=_solver_block(outcome, elapsed_s, 0.0), meta=_meta(problem),
+        violations=_violation_lines(outcome), warm_start=_warm_start(outcome), metrics_verified=False,
     )
+
+
+def _objective(problem: Problem, metrics: dict[str, float]) -> dict[str, Any] | None:
+    """The ``objective`` block: the objective metric's value in ``metrics`` (None without one)."""
+    if problem.objective is None:
+        return None
+    metric = problem.objective.metric
+    return {"metric": metric, "sense": problem.objective.sense, "value": metrics[metric]}
+
+
+def _solver_block(outcome: IpoptOutcome, elapsed_s: float, verification_s: float) -> dict[str, Any]:
+    """The ``solver`` block of a solve that took ``elapsed_s`` to its verification and
+    ``verification_s`` in it."""
+    return {
+        "return_status": outcome.return_status,
+        "iterations": outcome.iterations,
+        "wall_time_s": elapsed_s + verification_s,
+        "ipopt_time_s": outcome.wall_time_s,
+        # of ipopt_time_s, CasADi's evaluation of the NLP functions; the rest is IPOPT itself
+        "function_evaluation_s": outcome.function_time_s,
+        # everything before the IPOPT call: model, guess orbit, NLP and solver construction
+        "construction_s": max(elapsed_s - outcome.wall_time_s, 0.0),
+        "verification_s": verification_s,
+    }
+
+
+def _warm_start(outcome: IpoptOutcome) -> dict[str, list[float]]:
+    """IPOPT's primal and dual vectors, for a later warm start."""
+    return {"v": outcome.v.tolist(), "lam_g": outcome.lam_g.tolist(), "lam_x": outcome.lam_x.tolist()}
+
+
+def _violation_lines(outcome: IpoptOutcome) -> list[str]:
+    """The violated rows IPOPT returned, as report lines."""
+    return [f"{label} (violated by {amount:.3g})" for label, amount in outcome.violations]
 
 
 def _free_kinematics(nlp: PeriodicNLP, w: np.ndarray, p_full: np.ndarray, metrics: dict[str, float],
@@ -314,23 +329,13 @@ def _failed_solution(
         orbit = verified_solution(nlp, replace(outcome, success=True), p_value, outcome, 0.0)
         metrics, verified = orbit.metrics, False
         orbit.verification["metrics_source"] = "unverified: the NLP's last iterate (the orbit there did not converge)"
-    violations = [f"{label} (violated by {amount:.3g})" for label, amount in outcome.violations]
-    violations = unmet_constraints(problem, metrics) + violations
-    objective = None
-    if problem.objective is not None:
-        objective = {"metric": problem.objective.metric, "sense": problem.objective.sense,
-                     "value": metrics[problem.objective.metric]}
+    violations = unmet_constraints(problem, metrics) + _violation_lines(outcome)
     return replace(
-        orbit, status=outcome.status, success=False, variables=nlp.unscale_decisions(outcome.v), objective=objective,
-        violations=violations, metrics_verified=verified,
-        solver={"return_status": outcome.return_status, "iterations": outcome.iterations,
-                "wall_time_s": elapsed_s + orbit.solver["wall_time_s"], "ipopt_time_s": outcome.wall_time_s,
-                "function_evaluation_s": outcome.function_time_s,
-                "construction_s": max(elapsed_s - outcome.wall_time_s, 0.0),
-                # the orbit at the returned variables and its CVODES and Floquet checks
-                "verification_s": orbit.solver["wall_time_s"]},
-        warm_start={"v": outcome.v.tolist(), "lam_g": outcome.lam_g.tolist(), "lam_x": outcome.lam_x.tolist()},
-        at_bound=bound_report(nlp, outcome), constraint_prices={},
+        orbit, status=outcome.status, success=False, variables=nlp.unscale_decisions(outcome.v),
+        objective=_objective(problem, metrics), violations=violations, metrics_verified=verified,
+        # the verification: the orbit at the returned variables and its CVODES and Floquet checks
+        solver=_solver_block(outcome, elapsed_s, orbit.solver["wall_time_s"]),
+        warm_start=_warm_start(outcome), at_bound=bound_report(nlp, outcome), constraint_prices={},
     )
 
 

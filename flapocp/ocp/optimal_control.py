@@ -231,10 +231,7 @@ class OCP:
         if v0 is None:
             # the orbit at the guess starts IPOPT on the dynamics
             guess = guess or solve_orbit(orbit_nlp, parameters)
-            x_start, x_colloc = orbit_nlp.transcription.states(guess.w)
-            quads = np.array(orbit_nlp.layout.orbit.split(guess.w)[2]) * orbit_nlp.transcription.quad_scale
-            w0 = nlp.transcription.initial_w(x_start, x_colloc, quads.reshape(len(x_start), -1))
-            v0 = nlp.initial_v(w0)
+            v0 = nlp.initial_v(_rescaled(orbit_nlp, nlp, guess.w))
         outcome = run_ipopt(nlp, v0, parameters, lam_g0, lam_x0)
         limit = spectral_radius_limit(problem)
         if limit is not None:

@@ -142,8 +142,7 @@ def solve_point(
     base = strategy.with_guesses(problem, start) if start else problem
     solve_overrides = dict(overrides or {})
     if warm is not None:
-        max_iter = int(solve_overrides.get("solver.ipopt.max_iter",
-                                           dict(problem.solver.ipopt).get("max_iter", DEFAULT_MAX_ITER)))
+        max_iter = int(solve_overrides.get("solver.ipopt.max_iter", _max_iter(problem)))
         solve_overrides.update({**WARM_IPOPT, "solver.ipopt.max_iter": min(WARM_MAX_ITER, max_iter)})
     row, solution = point_row(base, key, value, index, ocps, warm, solve_overrides)
     row["_solution"] = solution
@@ -266,7 +265,7 @@ def _starts(values: Sequence[float], anchors: Sequence[Solution]) -> list[tuple[
 def _repair(rows: list[dict], problem: Problem, key: str, anchors: Sequence[Solution], ocps: OCPCache,
             second: Objective, say: Callable[[str], None]) -> None:
     """Retry every failed point, from the far end inwards (module docstring)."""
-    max_iter = int(dict(problem.solver.ipopt).get("max_iter", DEFAULT_MAX_ITER))
+    max_iter = _max_iter(problem)
     for i in reversed(range(len(rows))):
         if rows[i].get("success"):
             continue
@@ -286,6 +285,11 @@ def _repair(rows: list[dict], problem: Problem, key: str, anchors: Sequence[Solu
                 rows[i] = row
             if row.get("success"):
                 break
+
+
+def _max_iter(problem: Problem) -> int:
+    """IPOPT's ``max_iter`` of ``problem`` (its file's, else IPOPT's default)."""
+    return int(dict(problem.solver.ipopt).get("max_iter", DEFAULT_MAX_ITER))
 
 
 def _variables(row: dict) -> dict[str, Any]:

@@ -99,6 +99,9 @@ class PeriodicNLP:
     chain_start: int = 0
     #: IPOPT Functions by option set (``ocp.ipopt.solver_for``), shared by rebound copies
     solver_cache: dict = field(default_factory=dict, repr=False)
+    #: the verification's Functions of this NLP (mapped outputs, the CVODES integrator) by key,
+    #: built at the first verification and shared by rebound copies (``ocp.verify``)
+    function_cache: dict = field(default_factory=dict, repr=False)
     #: ``(v, p) -> cycle averages`` when they are not quadrature states in ``v`` (the explicit
     #: NLP of a wing without states, ``ocp.explicit``); None: they are ``Z_N``
     average_function: ca.Function | None = field(default=None, repr=False)

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, replace
+from functools import lru_cache
 from importlib.metadata import PackageNotFoundError, version
 from typing import Any
 
@@ -95,7 +96,11 @@ def resimulate(nlp: PeriodicNLP, x0: np.ndarray, p_full: np.ndarray, amplitude: 
     state, averages = start.copy(), np.zeros(ode.size1_out(1))
     try:
         with stdout_to_stderr():
-            integrator = ca.integrator("resimulate", "cvodes", dae, 0.0, span, opts)
+            # the integrator depends only on the NLP's model and the span: built once per NLP
+            key = ("resimulate", len(pieces))
+            if key not in nlp.function_cache:
+                nlp.function_cache[key] = ca.integrator("resimulate", "cvodes", dae, 0.0, span, opts)
+            integrator = nlp.function_cache[key]
             for k, values in enumerate(pieces):
                 if values is not None:
                     state[controls] = values
@@ -375,12 +380,18 @@ def _stability(nlp: PeriodicNLP, w: np.ndarray, x_start: np.ndarray, p_full: np.
                 "error": error_summary(error)}
 
 
-def _meta(problem: Problem) -> dict[str, str]:
+@lru_cache(maxsize=1)
+def installed_version() -> str:
+    """flapocp's installed version (the package metadata; the source's without one). Read once:
+    the metadata lookup costs more than a rigid wing's whole verification otherwise."""
     try:
-        package_version = version("flapocp")
+        return version("flapocp")
     except PackageNotFoundError:
-        package_version = __version__
-    return {"flapocp_version": package_version, "casadi_version": ca.__version__, "spec_sha256": problem.sha256()}
+        return __version__
+
+
+def _meta(problem: Problem) -> dict[str, str]:
+    return {"flapocp_version": installed_version(), "casadi_version": ca.__version__, "spec_sha256": problem.sha256()}
 
 
 def trajectories(model: WingModel, nlp: PeriodicNLP, w: np.ndarray, p_full: np.ndarray) -> dict[str, list[float]]:
@@ -399,7 +410,10 @@ def trajectories(model: WingModel, nlp: PeriodicNLP, w: np.ndarray, p_full: np.n
     x_all = x_all[keep][unique_index]
     tau = np.append(tau, 1.0)
     x_all = np.vstack([x_all, x_all[:1]])
-    out = model.outputs.map(tau.size)(x_all.T if nx else ca.DM(0, tau.size), ca.repmat(ca.DM(p_full), 1, tau.size), tau.reshape(1, -1))
+    key = ("outputs", tau.size)
+    if key not in nlp.function_cache:
+        nlp.function_cache[key] = model.outputs.map(tau.size)
+    out = nlp.function_cache[key](x_all.T if nx else ca.DM(0, tau.size), ca.repmat(ca.DM(p_full), 1, tau.size), tau.reshape(1, -1))
     columns: dict[str, list[float]] = {"tau": tau.tolist()}
     for i, name in enumerate(model.state_names[: model.wing_state_count]):  # the root motion has its own columns
         columns[name.replace(" mode ", "_").replace(" ", "_")] = x_all[:, i].tolist()

@@ -13,6 +13,7 @@ import pytest
 
 import flapocp
 import flapocp.ocp.optimal_control as optimal_control
+import flapocp.ocp.verify as verify
 from flapocp import OCP
 from flapocp.model.dynamics import build_model
 from flapocp.ocp.explicit import build_explicit_nlp, explicit_applies
@@ -185,14 +186,22 @@ def test_constructs_once(monkeypatch: pytest.MonkeyPatch) -> None:
         counts["collocation"] += free  # the square orbit system (free=False) is the evaluate path
         return real_collocation(problem, model, free, **kwargs)
 
+    real_integrator = verify.ca.integrator
+
+    def counted_integrator(*args, **kwargs):
+        counts["integrator"] = counts.get("integrator", 0) + 1
+        return real_integrator(*args, **kwargs)
+
     monkeypatch.setattr(optimal_control, "build_explicit_nlp", counted_explicit)
     monkeypatch.setattr(optimal_control, "build_nlp", counted_collocation)
+    monkeypatch.setattr(verify.ca, "integrator", counted_integrator)
     ocp = OCP(load_problem("bird_scale_max_efficiency"))
     first = ocp.solve()
     again = ocp.solve(values={"aero.airspeed": 6.5}, bounds={"mean_lift": {"min": 0.7}}, warm_start=first)
     fixed = ocp.solve(values={"kinematics.frequency": 5.0})
     assert first.success and again.success and fixed.success
-    assert ocp.builds == 1 and counts == {"explicit": 1, "collocation": 0}
+    # the verification's CVODES integrator too is built once for all three solves
+    assert ocp.builds == 1 and counts == {"explicit": 1, "collocation": 0, "integrator": 1}
     assert again.solver["iterations"] < first.solver["iterations"]
     assert "kinematics.frequency" not in fixed.variables
     fresh = OCP(load_problem("bird_scale_max_efficiency", {"aero.airspeed": 6.5, "constraints.mean_lift.min": 0.7})).solve()

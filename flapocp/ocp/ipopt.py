@@ -11,12 +11,13 @@ from __future__ import annotations
 import ctypes
 import os
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import casadi as ca
 import numpy as np
 
+from flapocp.ocp.metric_rows import POWER_FLOOR_FRACTION, POWER_FLOOR_LABEL
 from flapocp.ocp.nlp import PeriodicNLP
 from flapocp.stdio import stdout_to_stderr
 
@@ -63,6 +64,9 @@ WARM_START_OPTIONS = {
 }
 #: A constraint row counts as violated above this (scaled residual).
 VIOLATION_THRESHOLD = 1e-6
+#: The power floor (``metric_rows.add_power_floor_row``) counts as active at an optimum whose
+#: floor row is below this multiple of the floor: the solve is then repeated without it.
+FLOOR_RELEASE_MARGIN = 1.1
 
 
 @dataclass(frozen=True)
@@ -82,6 +86,9 @@ class IpoptOutcome:
     function_time_s: float
     #: physics names and scaled residuals of the worst violated rows, worst first
     violations: tuple[tuple[str, float], ...]
+    #: the power floor was active at the first optimum and this is the re-solve without it
+    #: (:func:`without_active_floor`)
+    floor_released: bool = False
 
 
 def solver_for(nlp: PeriodicNLP, options: dict) -> ca.Function:
@@ -187,3 +194,25 @@ def violated_rows(nlp: PeriodicNLP, g: np.ndarray, most: int = 5) -> tuple[tuple
     order = np.argsort(-excess)
     rows = [(nlp.constraint_labels[i], float(excess[i])) for i in order[:most] if excess[i] > VIOLATION_THRESHOLD]
     return tuple(rows)
+
+
+def without_active_floor(nlp: PeriodicNLP, outcome: IpoptOutcome, p_value: np.ndarray) -> IpoptOutcome:
+    """``outcome``, or, when the power floor binds at it, the re-solve without the floor.
+
+    The floor is a guard of the iterates, not a constraint of the problem: an optimum on it (or
+    within :data:`FLOOR_RELEASE_MARGIN` of it) would be the floor's, so IPOPT starts again from
+    that primal-dual point with the row free, and the result says so (``floor_released``).
+    """
+    if not outcome.success or POWER_FLOOR_LABEL not in nlp.constraint_labels:
+        return outcome
+    row = nlp.constraint_labels.index(POWER_FLOOR_LABEL)
+    value = float(ca.Function("floor", [nlp.v, nlp.p_nlp], [nlp.constraints[row]])(outcome.v, p_value))
+    if value > FLOOR_RELEASE_MARGIN * POWER_FLOOR_FRACTION:
+        return outcome
+    lbg = nlp.lbg.copy()
+    lbg[row] = -np.inf
+    free = replace(nlp, lbg=lbg)
+    released = run_ipopt(free, outcome.v, p_value, outcome.lam_g, outcome.lam_x)
+    return replace(released, iterations=outcome.iterations + released.iterations,
+                   wall_time_s=outcome.wall_time_s + released.wall_time_s,
+                   function_time_s=outcome.function_time_s + released.function_time_s, floor_released=True)

@@ -36,7 +36,7 @@ from flapocp.spec import METRIC_UNITS, Bound, Problem
 POINTWISE_METRICS = ("peak_root_stress", "peak_tip_deflection", "peak_tip_twist")
 #: On the collocation NLP an efficiency objective keeps the mean power above this fraction of
 #: its reference (the guess's power, floored by the physical scale); see :func:`add_power_floor_row`.
-POWER_FLOOR_FRACTION = 0.01
+POWER_FLOOR_FRACTION = 0.1
 POWER_FLOOR_LABEL = (f"mean_power >= {POWER_FLOOR_FRACTION:g} of its reference (the guess's, floored by the "
                      "physical power scale): efficiency needs positive power")
 
@@ -165,8 +165,9 @@ def add_power_floor_row(rows: ConstraintRows, metrics: dict[str, Any], problem: 
     eta = V (T - D) / <P> is defined for positive power only. On the collocation NLP the power
     average is a quadrature state, which infeasible iterates (collocation residuals ~80) can drive
     toward zero: on the flagship with Theodorsen strips the ratio went to -2e7 and IPOPT into
-    restoration, 109 iterations instead of 46 with this row, the same optimum (power 25 % of the
-    guess's). Only the unsteady models take it, because an inactive row still moves IPOPT's path:
+    restoration, 109 iterations instead of 36 with this row, the same optimum (power 25 % of the
+    guess's). Where the row binds at IPOPT's optimum, ``ocp.ipopt.without_active_floor`` solves
+    again without it, so the floor never decides an answer. Only the unsteady models take it, because an inactive row still moves IPOPT's path:
     on the explicit NLP of a rigid wing it moved bird_scale_free_max_efficiency to another local
     optimum (0.8201 or 0.8165 for 0.8225), on the quasi-steady soft stable wing the metrics by
     1.7e-5 along a flat direction of its optimum (objective within 2e-8); the quasi-steady named

@@ -27,7 +27,7 @@ import numpy as np
 
 from flapocp.model.dynamics import PARAMETER_NAMES, build_model
 from flapocp.ocp.explicit import build_explicit_nlp, explicit_applies
-from flapocp.ocp.ipopt import IpoptOutcome, run_ipopt
+from flapocp.ocp.ipopt import IpoptOutcome, run_ipopt, without_active_floor
 from flapocp.ocp.layout import VectorLayout
 from flapocp.ocp.metric_rows import needs_power_floor
 from flapocp.ocp.nlp import PeriodicNLP, build_nlp
@@ -232,7 +232,7 @@ class OCP:
             # the orbit at the guess starts IPOPT on the dynamics
             guess = guess or solve_orbit(orbit_nlp, parameters)
             v0 = nlp.initial_v(_rescaled(orbit_nlp, nlp, guess.w))
-        outcome = run_ipopt(nlp, v0, parameters, lam_g0, lam_x0)
+        outcome = without_active_floor(nlp, run_ipopt(nlp, v0, parameters, lam_g0, lam_x0), parameters)
         limit = spectral_radius_limit(problem)
         if limit is not None:
             # (the power floor's reference too: it is no bounded metric)

@@ -243,6 +243,8 @@ def _solver_block(outcome: IpoptOutcome, elapsed_s: float, verification_s: float
         # everything before the IPOPT call: model, guess orbit, NLP and solver construction
         "construction_s": max(elapsed_s - outcome.wall_time_s, 0.0),
         "verification_s": verification_s,
+        # the power floor bound the first optimum; the reported one is the re-solve without it
+        **({"power_floor_released": True} if outcome.floor_released else {}),
     }
 
 

@@ -63,6 +63,15 @@ def rigid_front(points: int, explicit: bool = True) -> tuple[float, list[dict]]:
         return time.perf_counter() - start, rows
 
 
+def flexible_front(points: int) -> tuple[float, list[dict]]:
+    """Wall time and rows of the flagship's efficiency / net-thrust front (2 workers, 2N check
+    off): a row of this section and the front of ``bench_nsga_flexible``."""
+    problem = load_problem(FLAGSHIP, NO_REFINE)
+    start = time.perf_counter()
+    rows = pareto.front(problem, *FRONT_OBJECTIVES, points, workers=2)
+    return time.perf_counter() - start, rows
+
+
 def _front_figures(rows: list[dict]) -> dict:
     solved = [row for row in rows if row.get("success")]
     return {"status": f"{len(solved)}/{len(rows)} points solved",
@@ -96,8 +105,10 @@ def _compiled_flagship_rows(repeats: int, quick: bool) -> list[dict]:
 
 
 def study_rows(flagship_s: float, repeats: int, quick: bool, rigid: tuple[float, list[dict]] | None = None,
-               report: Callable[[dict], None] = lambda row: None) -> list[dict]:
-    """The section's rows (module docstring); ``rigid``: the explicit rigid front if already run."""
+               report: Callable[[dict], None] = lambda row: None,
+               flexible: tuple[float, list[dict]] | None = None) -> list[dict]:
+    """The section's rows (module docstring); ``rigid``, ``flexible``: the explicit rigid front
+    and the flagship's front (``flexible_front``) if already run."""
     sizes = full_sizes(quick)
 
     def target(value: float, sense: str = "<=") -> tuple[str, float] | None:
@@ -124,10 +135,9 @@ def study_rows(flagship_s: float, repeats: int, quick: bool, rigid: tuple[float,
     points = sweep(problem, "aero.airspeed", values, workers=2)
     add(ratio_row("studies", f"flagship: {sizes['sweep']}-point airspeed sweep, 2 workers", time.perf_counter() - start,
                   flagship_s, target(2.5), **_front_figures(points)))
-    start = time.perf_counter()
-    front = pareto.front(problem, *FRONT_OBJECTIVES, sizes["front"], workers=2)
+    front_s, front = flexible if flexible is not None else flexible_front(sizes["front"])
     add(ratio_row("studies", f"flagship: {sizes['front']}-point efficiency/net_thrust front, 2 workers",
-                  time.perf_counter() - start, flagship_s, target(5.0), **_front_figures(front)))
+                  front_s, flagship_s, target(5.0), **_front_figures(front)))
     # the Theodorsen flagship as the default (lag states per strip) and with lag states at 5 span
     # nodes (aero.lag_nodes, metrics within 1.1e-6 on the flagship, docs/performance.md)
     for label, overrides, goal in (("aero.model=theodorsen", {"aero.model": "theodorsen"}, 2.5),

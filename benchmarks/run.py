@@ -20,6 +20,9 @@ docs/performance.md):
   the rigid front, as ratios to one flagship solve (``bench_studies``).
 - ``nsga``: pymoo's NSGA-II over a vectorised black box against flapocp's rigid front
   (``bench_nsga``; skipped without pymoo).
+- ``nsga_flexible``: pymoo's NSGA-II over a Newton periodic-orbit black box against flapocp's
+  flexible flagship front, 2 workers each, a wall-time budget a seed (``bench_nsga_flexible``;
+  skipped without pymoo).
 
 Medians over ``--repeats`` runs; all numbers of one run come from the same machine state: measure
 on an otherwise idle machine.
@@ -37,14 +40,15 @@ import numpy as np
 from bench_baseline import BASELINE_PROBLEMS, slsqp_baseline
 from bench_common import COLUMNS, FLAGSHIP, flagship_row, median_solve, say
 from bench_nsga import nsga_rows
+from bench_nsga_flexible import nsga_flexible_rows
 from bench_rigid import accuracy_rows, rigid_rows
-from bench_studies import full_sizes, rigid_front, study_rows
+from bench_studies import flexible_front, full_sizes, rigid_front, study_rows
 from flapocp.api import OCP
 from flapocp.plots import plt, save_figure
 from flapocp.results import atomic_write_text, csv_text
 from flapocp.spec import load_problem, problem_names
 
-SECTIONS = ("problems", "split", "intervals", "modes", "baseline", "rigid", "studies", "nsga")
+SECTIONS = ("problems", "split", "intervals", "modes", "baseline", "rigid", "studies", "nsga", "nsga_flexible")
 
 
 def split(repeats: int) -> list[dict]:
@@ -133,13 +137,17 @@ def main(argv: list[str] | None = None) -> int:
         add(accuracy_rows())
     # the rigid front serves both sections
     rigid = rigid_front(full_sizes(args.quick)["front"]) if sections & {"studies", "nsga"} else None
+    # and the flagship's front the studies and nsga_flexible sections
+    flexible = flexible_front(full_sizes(args.quick)["front"]) if sections & {"studies", "nsga_flexible"} else None
     if "studies" in sections:
         # every study ratio divides by this run's flagship solve
         base = flagship_row(args.repeats)
         add([base])
-        rows.extend(study_rows(base["median_s"], args.repeats, args.quick, rigid, report=say))
+        rows.extend(study_rows(base["median_s"], args.repeats, args.quick, rigid, report=say, flexible=flexible))
     if "nsga" in sections:
         add(nsga_rows(*rigid, quick=args.quick))
+    if "nsga_flexible" in sections:
+        add(nsga_flexible_rows(*flexible, quick=args.quick))
     columns = {key: [row.get(key, "") for row in rows] for key in COLUMNS}
     atomic_write_text(args.out / "benchmarks.csv", csv_text(columns))
     if n_rows and m_rows:

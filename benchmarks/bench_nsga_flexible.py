@@ -281,10 +281,10 @@ def nsga_flexible_rows(front_s: float, front_rows: list[dict], quick: bool) -> l
     return [
         {"section": SECTION, "case": "black box: build (square collocation NLP, Newton)", "median_s": box.build_s},
         {"section": SECTION, "case": f"black box vs flapocp's {len(front_seconds)} front points: largest rel. diff",
-         "median_s": relative, "unit": "(relative)",
+         "median_s": relative, "unit": "relative",
          "status": "largest |diff|: " + "; ".join(f"{m} {d:.1e}" for m, d in differences.items())},
         {"section": SECTION, "case": f"black box vs solve_orbit (IPOPT) at {ORBIT_CHECKS} random designs",
-         "median_s": against_ipopt, "unit": "(relative)", "status": "largest relative metric difference"},
+         "median_s": against_ipopt, "unit": "relative", "status": "largest relative metric difference"},
         {"section": SECTION, "case": f"black box: one design from a zero orbit (median of {len(cold)})",
          "median_s": statistics.median(cold), "evaluations": len(cold)},
         {"section": SECTION, "case": "black box: one design in the race (median, nearest orbit's start)",

@@ -45,9 +45,11 @@ from flapocp.ocp.orbit import solve_orbit
 from newton_orbits import METRICS, NewtonOrbits
 
 SECTION = "nsga_flexible"
-#: Seeds and each seed's wall-time budget on the race's clock (s).
+#: Seeds and each seed's wall-time budget on the race's clock (s). 120 s keeps the section at ~7
+#: min and still bounds the ratio from below by ~13 on the idle machine (the front ~9 s); a
+#: 300 s run on a loaded machine reached at most 94 % of the hypervolume (docs/performance.md).
 SEEDS, QUICK_SEEDS = (0, 1, 2), (0,)
-BUDGET_S, QUICK_BUDGET_S = 300.0, 20.0
+BUDGET_S, QUICK_BUDGET_S = 120.0, 20.0
 #: Processes evaluating a population (flapocp's front runs on 2 workers).
 WORKERS = 2
 #: The flagship's constraints besides the eps bound: lift >= 0.8 N, |w(b, t)| <= 0.05 m.

@@ -8,16 +8,21 @@ any, is replaced by the eps constraint; its other constraints stay.
 
 How the points are reached, so that the front reaches both ends:
 
-1. **Continuation.** Each worker takes a contiguous run of eps values. Its first point starts
-   from the variables interpolated between the anchors at that eps (IPOPT started cold, from the
-   periodic orbit there), each later one from its solved neighbour's primal-dual solution, with
+1. **Continuation.** Each worker takes a contiguous run of eps values; the last worker's run
+   is taken in reverse, so that the first and the last worker each start at an anchor and
+   march inwards. A point at an anchor's eps starts from that anchor's optimum: the first
+   anchor's primal-dual solution (it solves the same NLP, without the eps row), the second's
+   variables alone (its multipliers belong to the other objective). At the far end the eps
+   constraint admits only the anchor's M2, and a start from the neighbour wandered
+   (``max_iter``). A run's first point elsewhere (three or more workers) starts from the
+   variables interpolated between the anchors at its eps (IPOPT started cold, from the periodic
+   orbit there). Each later point starts from its solved neighbour's primal-dual solution, with
    a moderate barrier (``WARM_IPOPT``) and at most ``WARM_MAX_ITER`` iterations; a warm start
-   that fails is re-run cold from the neighbour's variables. On the flagship's 20-point
-   efficiency / net-thrust front the warm points took 7-19 iterations (cold: 19-24); with
-   IPOPT's warm-start default of a barrier of 1e-8 most took 4-5 but one 158, because the eps
-   step moves the active set. A point at an anchor's eps starts from that anchor: at the far
-   end the eps constraint admits only the anchor's M2, and a start from the neighbour wandered
-   (``max_iter``).
+   that fails is re-run cold from the neighbour's (or the anchor's) variables. On the
+   flagship's 20-point efficiency / net-thrust front on 2 workers: 178 IPOPT iterations, 92 and
+   86 a worker (246, 120 and 126, when both ends started cold and the second run forwards);
+   with IPOPT's warm-start default of a barrier of 1e-8 most points took 4-5 iterations but one
+   158, because the eps step moves the active set.
 2. **Repair.** Every failed point is retried, from the far end inwards: first from the nearest
    solved point on the far side (or the second anchor), then from the nearest solved point on
    the near side with ``RETRY_ITERATIONS`` times IPOPT's ``max_iter``. The row's ``retry``
@@ -93,17 +98,21 @@ def parse_objectives(text: str) -> tuple[Objective, Objective]:
 
 @dataclass(frozen=True)
 class FrontChunk:
-    """A contiguous run of front points for one worker (picklable)."""
+    """A contiguous run of front points for one worker, in the order it solves them (picklable)."""
 
     problem: Problem
     key: str
     values: tuple[float, ...]
-    first_index: int
+    #: the points' indices on the front, in solve order (the last chunk runs from the second
+    #: anchor inwards)
+    indices: tuple[int, ...]
     #: per point: the variables it starts from when it has no solved neighbour in the chunk
     #: (the anchors interpolated at its eps)
     starts: tuple[tuple[tuple[str, Any], ...], ...]
     #: points on the whole front (the last one starts from the second anchor)
     points: int = 0
+    #: the anchors' warm starts for the points at their eps (:func:`anchor_warm_starts`)
+    anchor_warm: tuple[dict | None, dict | None] = (None, None)
 
 
 def run_front_chunk(chunk: FrontChunk, ocps: OCPCache | None = None) -> list[dict]:
@@ -111,16 +120,19 @@ def run_front_chunk(chunk: FrontChunk, ocps: OCPCache | None = None) -> list[dic
     variables (else the given start)."""
     ocps = ocps or OCPCache()
     rows, neighbour, warm = [], None, None
-    for offset, (value, start) in enumerate(zip(chunk.values, chunk.starts)):
-        index = chunk.first_index + offset
+    for offset, (index, value, start) in enumerate(zip(chunk.indices, chunk.values, chunk.starts)):
         at_anchor = index in (0, chunk.points - 1)
         from_neighbour = neighbour is not None and offset > 0 and not at_anchor
         begin = neighbour if from_neighbour else dict(start)
-        row = solve_point(chunk.problem, chunk.key, value, index, ocps, begin, warm=warm if from_neighbour else None)
-        if from_neighbour and not row.get("success"):
+        # a point at an anchor's eps starts from that anchor's own optimum (module docstring)
+        first = chunk.anchor_warm[0 if index == 0 else 1] if at_anchor else None
+        point_warm = warm if from_neighbour else first
+        row = solve_point(chunk.problem, chunk.key, value, index, ocps, begin, warm=point_warm)
+        if point_warm is not None and not row.get("success"):
             warm_row = row
             row = solve_point(chunk.problem, chunk.key, value, index, ocps, begin)
-            row["retry"] = f"warm start from the neighbour: {warm_row['status']}; cold from its variables: {row['status']}"
+            source = "the neighbour" if from_neighbour else "the anchor"
+            row["retry"] = f"warm start from {source}: {warm_row['status']}; cold from its variables: {row['status']}"
             # the row's cost is both attempts'
             row["iterations"] = (row.get("iterations") or 0) + (warm_row.get("iterations") or 0)
             row["wall_time_s"] = row["wall_time_s"] + warm_row["wall_time_s"]
@@ -134,7 +146,7 @@ def run_front_chunk(chunk: FrontChunk, ocps: OCPCache | None = None) -> list[dic
 
 def solve_point(
     problem: Problem, key: str, value: float, index: int, ocps: OCPCache, start: dict[str, Any] | None = None,
-    overrides: dict | None = None, warm: Solution | None = None,
+    overrides: dict | None = None, warm: Solution | dict | None = None,
 ) -> dict:
     """One front point from the variables ``start`` (and the primal-dual solution ``warm``, with
     ``WARM_IPOPT`` and ``WARM_MAX_ITER``): its row, with the Solution (``_solution``) and the
@@ -189,9 +201,7 @@ def front(
                                f"{anchor.status} ({anchor.solver['return_status']})")
     low, high = (anchor.metrics[second.metric] for anchor in anchors)
     values = np.linspace(low, high, points).tolist()
-    starts = _starts(values, anchors)
-    chunks = [FrontChunk(eps_problem, key, tuple(values[i] for i in part), part[0], tuple(starts[i] for i in part),
-                         points) for part in split_chunks(list(range(points)), workers)]
+    chunks = front_chunks(eps_problem, key, values, _starts(values, anchors), anchors, workers)
     rows: list[dict] = []
     seen: set[int] = set()
 
@@ -213,6 +223,28 @@ def front(
         row.setdefault("retry", "")
     mark_front(rows, first, second)
     return rows
+
+
+def anchor_warm_starts(anchors: Sequence[Solution]) -> tuple[dict | None, dict | None]:
+    """Warm starts of the front's end points from the anchors: the first anchor's primal-dual
+    solution (it is the eps problem without its eps row, one NLP), the second's variables alone
+    (its multipliers belong to the other objective)."""
+    first, second = (anchor.warm_start if anchor.success else None for anchor in anchors)
+    if second is not None:
+        second = {key: value for key, value in second.items() if key not in ("lam_g", "lam_x")}
+    return first, second
+
+
+def front_chunks(problem: Problem, key: str, values: Sequence[float], starts: Sequence[tuple], anchors: Sequence[Solution],
+                 workers: int) -> list[FrontChunk]:
+    """The eps values split into contiguous runs, one per worker; the last run (of two or more)
+    in reverse, so that it too starts at an anchor and marches inwards."""
+    parts = split_chunks(list(range(len(values))), workers)
+    if len(parts) > 1:
+        parts[-1] = parts[-1][::-1]
+    ends = anchor_warm_starts(anchors)
+    return [FrontChunk(problem, key, tuple(values[i] for i in part), tuple(part), tuple(starts[i] for i in part),
+                       len(values), ends) for part in parts]
 
 
 @dataclass(frozen=True)

@@ -93,3 +93,24 @@ def test_a_pigeon_sized_flexible_front_reaches_both_ends(tmp_path: Path, capsys:
     again = json.loads(again)
     assert code == 0 and again["solver"]["iterations"] <= 2
     assert again["objective"]["value"] == pytest.approx(rows[1]["efficiency"], rel=1e-8)
+
+
+def test_both_ends_start_from_their_anchors(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A front's end points are warm-started from the anchors' optima (the first's primal-dual
+    solution, the second's variables), and with two workers the second runs from its anchor in."""
+    real, warm_of = pareto.solve_point, {}
+
+    def solve_point(problem, key, value, i, ocps, start=None, overrides=None, warm=None):  # noqa: ANN001, ANN202
+        warm_of.setdefault(i, warm)
+        return real(problem, key, value, i, ocps, start, overrides, warm)
+
+    monkeypatch.setattr(pareto, "solve_point", solve_point)
+    first, second = pareto.parse_objectives("efficiency,net_thrust")
+    rows = pareto.front(load_problem("bird_scale_max_efficiency"), first, second, 4, workers=1)
+    assert all(row["success"] for row in rows) and [row["retry"] for row in rows] == [""] * 4
+    assert "lam_g" in warm_of[0] and "v" in warm_of[3] and "lam_g" not in warm_of[3]
+    anchors = [row["_solution"] for row in (rows[0], rows[-1])]
+    chunks = pareto.front_chunks(load_problem("bird_scale_max_efficiency"), "constraints.net_thrust.min",
+                                 [0.0, 0.1, 0.2, 0.3, 0.4], [()] * 5, anchors, workers=2)
+    assert [chunk.indices for chunk in chunks] == [(0, 1, 2), (4, 3)]
+    assert chunks[1].values == (0.4, 0.3)

@@ -128,15 +128,17 @@ def build_explicit_nlp(
     def place(blocks: IntervalRows) -> IntervalRows:
         return shared_copy(blocks, n_dec)
 
-    if references is None:
-        # the metrics at the guess; a peak's only when a constraint scales its rows by it
+    if references is None or not set(metrics) <= set(references):
+        # the metrics at the guess; a peak's only when a constraint scales its rows by it (a warm
+        # start's references that lack a metric keep theirs, the guess's fill the rest)
+        given = dict(references or {})
         peaks: dict[str, ca.MX] = {}
         if any(metric in POINTWISE_METRICS for metric, _ in problem.constraints):
             add_pointwise_rows(ConstraintRows(), peaks, problem, model, grid, decisions, v, p_nlp, {}, False, place)
         at = model.parameter_values(problem) if parameters is None else np.asarray(parameters, dtype=float)
         guess = _metric_function(metrics, peaks, z, p_sx, averages, v, p_nlp)
         values = guess(v=[at[d.index] / d.scale for d in decisions], p=at)
-        references = metric_scale({name: float(values[name]) for name in guess.name_out()}, problem)
+        references = {**metric_scale({name: float(values[name]) for name in guess.name_out()}, problem), **given}
     rows, peaks = ConstraintRows(), {}
     add_pointwise_rows(rows, peaks, problem, model, grid, decisions, v, p_nlp, references, True, place)
     families = len(rows.families)
@@ -171,6 +173,7 @@ def build_explicit_nlp(
         # one copy of the decisions: no chain rows
         chain_start=rows.count,
         average_function=ca.Function("averages", [v, p_nlp], [averages], ["v", "p"], ["averages"]),
+        references=dict(references),
     )
 
 

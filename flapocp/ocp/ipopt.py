@@ -17,7 +17,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from flapocp.ocp.metric_rows import POWER_FLOOR_FRACTION, POWER_FLOOR_LABEL
+from flapocp.ocp.metric_rows import POWER_FLOOR_LABEL
 from flapocp.ocp.nlp import PeriodicNLP
 from flapocp.stdio import stdout_to_stderr
 
@@ -86,9 +86,10 @@ class IpoptOutcome:
     function_time_s: float
     #: physics names and scaled residuals of the worst violated rows, worst first
     violations: tuple[tuple[str, float], ...]
-    #: the power floor was active at the first optimum and this is the re-solve without it
-    #: (:func:`without_active_floor`)
-    floor_released: bool = False
+    #: the power floor (:func:`without_active_floor`): "" when it did not bind, "released" when
+    #: this is the re-solve without it, "binding: ..." when that re-solve failed and this is
+    #: the optimum on the floor
+    power_floor: str = ""
 
 
 def solver_for(nlp: PeriodicNLP, options: dict) -> ca.Function:
@@ -201,18 +202,24 @@ def without_active_floor(nlp: PeriodicNLP, outcome: IpoptOutcome, p_value: np.nd
 
     The floor is a guard of the iterates, not a constraint of the problem: an optimum on it (or
     within :data:`FLOOR_RELEASE_MARGIN` of it) would be the floor's, so IPOPT starts again from
-    that primal-dual point with the row free, and the result says so (``floor_released``).
+    that primal-dual point with the row free (``power_floor`` "released"; iterations and times
+    count both calls). Should that re-solve fail, the optimum on the floor is kept, a feasible
+    point of the problem, with ``power_floor`` saying so.
     """
     if not outcome.success or POWER_FLOOR_LABEL not in nlp.constraint_labels:
         return outcome
     row = nlp.constraint_labels.index(POWER_FLOOR_LABEL)
+    floor = float(nlp.lbg[row])
     value = float(ca.Function("floor", [nlp.v, nlp.p_nlp], [nlp.constraints[row]])(outcome.v, p_value))
-    if value > FLOOR_RELEASE_MARGIN * POWER_FLOOR_FRACTION:
+    if not np.isfinite(floor) or value > FLOOR_RELEASE_MARGIN * floor:
         return outcome
     lbg = nlp.lbg.copy()
     lbg[row] = -np.inf
-    free = replace(nlp, lbg=lbg)
-    released = run_ipopt(free, outcome.v, p_value, outcome.lam_g, outcome.lam_x)
-    return replace(released, iterations=outcome.iterations + released.iterations,
-                   wall_time_s=outcome.wall_time_s + released.wall_time_s,
-                   function_time_s=outcome.function_time_s + released.function_time_s, floor_released=True)
+    released = run_ipopt(replace(nlp, lbg=lbg), outcome.v, p_value, outcome.lam_g, outcome.lam_x)
+    costs = dict(iterations=outcome.iterations + released.iterations,
+                 wall_time_s=outcome.wall_time_s + released.wall_time_s,
+                 function_time_s=outcome.function_time_s + released.function_time_s)
+    if not released.success:
+        return replace(outcome, **costs, power_floor=(f"binding: the re-solve without it ended {released.status} "
+                                                      f"({released.return_status}); this is the optimum on the floor"))
+    return replace(released, **costs, power_floor="released")

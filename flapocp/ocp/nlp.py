@@ -99,6 +99,9 @@ class PeriodicNLP:
     chain_start: int = 0
     #: IPOPT Functions by option set (``ocp.ipopt.solver_for``), shared by rebound copies
     solver_cache: dict = field(default_factory=dict, repr=False)
+    #: every metric reference the NLP was scaled with, where its builder knows them all (the
+    #: explicit NLP; empty otherwise: ``OCP`` keeps the collocation NLP's)
+    references: dict = field(default_factory=dict, repr=False)
     #: the verification's Functions of this NLP (mapped outputs, the CVODES integrator) by key,
     #: built at the first verification and shared by rebound copies (``ocp.verify``)
     function_cache: dict = field(default_factory=dict, repr=False)

@@ -94,6 +94,8 @@ def warm_start_layout(nlp: PeriodicNLP, references: Mapping[str, float]) -> dict
         "quad_scale": np.asarray(nlp.transcription.quad_scale, dtype=float).tolist(),
         "decision_scale": [d.scale for d in nlp.decisions],
         "references": {name: float(value) for name, value in references.items()},
+        # the rows of g before the spectral-radius rows: which multipliers another NLP can take
+        "rows": int(nlp.lbg.size - (nlp.stability_rows.lower.size if nlp.stability_rows is not None else 0)),
     }
 
 
@@ -239,6 +241,8 @@ class OCP:
             references = {**self._metric_scale, **self._references_of(nlp)}
             nlp, outcome, built = spectral_rounds(nlp, outcome, parameters, limit, references, self._built)
             self.spectral_builds += built
+            # a round's NLP has the power floor again: it may not decide the answer either
+            outcome = without_active_floor(nlp, outcome, parameters)
         return Optimum(problem, nlp, orbit_nlp, outcome, parameters, time.perf_counter() - start)
 
     def verify(self, found: Optimum) -> Solution:
@@ -271,7 +275,7 @@ class OCP:
             # scaled like the warm start's NLP, else by its own metrics at the guess (ocp.explicit)
             scales = _warm_scales(warm, 0)
             self._nlp = build_explicit_nlp(self._built, self.model, parameters, references=scales[0] if scales else None)
-            self._metric_scale = self._references_of(self._nlp)
+            self._metric_scale = dict(self._nlp.references)
         if self._nlp is None:
             # the first build is scaled like the warm start's NLP (then v and the multipliers carry
             # over as they are), else by the orbit at the guess (state amplitudes, metrics)
@@ -382,7 +386,11 @@ def _warm_vectors(
         if not np.array_equal(old, new):
             v, duals = v * old / new, False
     lam_g, lam_x = warm.get("lam_g", []), warm.get("lam_x", [])
-    rows_fit = len(lam_g) > nlp.lbg.size if stripped else len(lam_g) == nlp.lbg.size
+    if described is not None and "rows" in described:
+        # the same rows before the spectral ones (another graph, e.g. without an eps row, does not fit)
+        rows_fit = described["rows"] == nlp.lbg.size and len(lam_g) >= nlp.lbg.size
+    else:  # a block of an older solution.json
+        rows_fit = len(lam_g) > nlp.lbg.size if stripped else len(lam_g) == nlp.lbg.size
     if duals and rows_fit and len(lam_x) == len(warm["v"]):
         # the spectral-radius rows come last in g as their unknowns do in v
         return v, np.array(lam_g[:nlp.lbg.size], dtype=float), np.array(lam_x[:size], dtype=float)

@@ -243,8 +243,8 @@ def _solver_block(outcome: IpoptOutcome, elapsed_s: float, verification_s: float
         # everything before the IPOPT call: model, guess orbit, NLP and solver construction
         "construction_s": max(elapsed_s - outcome.wall_time_s, 0.0),
         "verification_s": verification_s,
-        # the power floor bound the first optimum; the reported one is the re-solve without it
-        **({"power_floor_released": True} if outcome.floor_released else {}),
+        # the power floor bound IPOPT's optimum (ocp.ipopt.without_active_floor)
+        **({"power_floor": outcome.power_floor} if outcome.power_floor else {}),
     }
 
 
@@ -254,8 +254,12 @@ def _warm_start(outcome: IpoptOutcome) -> dict[str, list[float]]:
 
 
 def _violation_lines(outcome: IpoptOutcome) -> list[str]:
-    """The violated rows IPOPT returned, as report lines."""
-    return [f"{label} (violated by {amount:.3g})" for label, amount in outcome.violations]
+    """The violated rows IPOPT returned, as report lines (and a power floor that decided the
+    optimum: ``ocp.ipopt.without_active_floor``)."""
+    lines = [f"{label} (violated by {amount:.3g})" for label, amount in outcome.violations]
+    if outcome.power_floor.startswith("binding"):
+        lines.append(f"power floor {outcome.power_floor}")
+    return lines
 
 
 def _free_kinematics(nlp: PeriodicNLP, w: np.ndarray, p_full: np.ndarray, metrics: dict[str, float],

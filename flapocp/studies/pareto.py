@@ -194,7 +194,7 @@ def front(
     ocps.for_problem(eps_problem)  # the first anchor and the in-process points share this build
     anchor_problems = (override_problem(eps_problem, {f"constraints.{second.metric}": None}),
                        override_problem(base, {f"objective.{second.sense}": second.metric}))
-    anchors = _anchors(anchor_problems, workers, dask_address, ocps, say)
+    anchors = _anchors(anchor_problems, eps_problem, workers, dask_address, ocps, say)
     for objective, anchor in zip((first, second), anchors):
         if not anchor.success:
             raise RuntimeError(f"an anchor of the front did not solve: {objective.sense} {objective.metric}: "
@@ -253,6 +253,9 @@ class AnchorChunk:
 
     problem: Problem
     number: int
+    #: the problem whose NLP the anchor is solved on when it serves it (the first anchor on the
+    #: eps problem's, so that its multipliers fit the front's end point in any worker)
+    build_for: Problem | None = None
 
 
 def solve_anchor(chunk: AnchorChunk, ocps: OCPCache | None = None,
@@ -261,14 +264,18 @@ def solve_anchor(chunk: AnchorChunk, ocps: OCPCache | None = None,
     objective = chunk.problem.objective
     say = report or (lambda message: report_item({"message": message}))
     say(f"anchor {chunk.number}/2: {objective.sense} {objective.metric}")
-    return [strategy.solve(chunk.problem, starts=1, workers=1, ocps=ocps or OCPCache(), refine=False, report=say)]
+    ocps = ocps or OCPCache()
+    if chunk.build_for is not None:
+        ocps.for_problem(chunk.build_for)
+    return [strategy.solve(chunk.problem, starts=1, workers=1, ocps=ocps, refine=False, report=say)]
 
 
-def _anchors(problems: Sequence[Problem], workers: int, dask_address: str | None, ocps: OCPCache,
-             say: Callable[[str], None]) -> list[Solution]:
-    """Both anchors, side by side when there are workers for them (each worker builds its OCP;
-    in this process the first shares ``ocps``)."""
-    chunks = [AnchorChunk(problem, number) for number, problem in enumerate(problems, start=1)]
+def _anchors(problems: Sequence[Problem], eps_problem: Problem, workers: int, dask_address: str | None,
+             ocps: OCPCache, say: Callable[[str], None]) -> list[Solution]:
+    """Both anchors, side by side when there are workers for them (each worker builds its OCP,
+    the first anchor's for ``eps_problem``; in this process the first shares ``ocps``)."""
+    chunks = [AnchorChunk(problem, number, eps_problem if number == 1 else None)
+              for number, problem in enumerate(problems, start=1)]
     solved: dict[int, Solution] = {}
     for index, (solution,) in run_chunks(solve_anchor, chunks, workers, dask_address,
                                          local=lambda chunk: solve_anchor(chunk, ocps, say),

@@ -2,6 +2,8 @@
 fraction of its reference, a row that is inactive at the optimum (docs/theory.md); where it binds,
 the solve is repeated without it (ocp.ipopt.without_active_floor)."""
 
+import dataclasses
+
 import pytest
 
 import flapocp
@@ -58,17 +60,47 @@ def test_the_floor_is_inactive_at_the_unsteady_optimum(named_optimum) -> None:  
     assert solution.success
     reference = metric_scale(evaluate(guess).metrics, guess)["mean_power"]
     assert solution.metrics["mean_power"] >= INACTIVE_MARGIN * POWER_FLOOR_FRACTION * reference
-    assert "power_floor_released" not in solution.solver
+    assert "power_floor" not in solution.solver
 
 
 def test_a_binding_floor_is_released(monkeypatch: pytest.MonkeyPatch, named_optimum) -> None:  # noqa: ANN001
-    monkeypatch.setattr(metric_rows, "POWER_FLOOR_FRACTION", BINDING_FRACTION)
-    monkeypatch.setattr(ipopt, "POWER_FLOOR_FRACTION", BINDING_FRACTION)
+    _binding_floor(monkeypatch)
     problem = load_problem(NAME)
     solution = flapocp.OCP(problem).solve()
     free = named_optimum(NAME)
-    reference = metric_scale(evaluate(problem).metrics, problem)["mean_power"]
-    assert solution.success and solution.solver["power_floor_released"] is True
+    reference = _power_reference(problem)
+    assert solution.success and solution.solver["power_floor"] == "released"
     # the answer lies below the floor: the problem's optimum, not the floor's
     assert solution.metrics["mean_power"] < BINDING_FRACTION * reference
     assert abs(solution.objective["value"] - free.objective["value"]) <= SAME_OPTIMUM * abs(free.objective["value"])
+
+
+def _binding_floor(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(metric_rows, "POWER_FLOOR_FRACTION", BINDING_FRACTION)
+
+
+def _power_reference(problem) -> float:  # noqa: ANN001
+    return metric_scale(evaluate(problem).metrics, problem)["mean_power"]
+
+
+def test_a_floor_put_back_by_the_spectral_rounds_is_released(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The rows' rounds build their NLP with the floor again: it may not decide their optimum
+    either (found by review: eta 0.5457 on the floor against 0.6898 without it)."""
+    _binding_floor(monkeypatch)
+    problem = load_problem(NAME, {"constraints.spectral_radius": {"max": 0.3}})
+    solution = flapocp.OCP(problem).solve()
+    assert solution.success and solution.solver["power_floor"] == "released"
+    assert solution.metrics["mean_power"] < BINDING_FRACTION * _power_reference(problem)
+    assert solution.stability["spectral_radius_check"] <= 0.3
+
+
+def test_a_failed_release_keeps_the_optimum_on_the_floor(monkeypatch: pytest.MonkeyPatch) -> None:
+    _binding_floor(monkeypatch)
+    real = ipopt.run_ipopt  # only the release calls it through the module (the solve has its own name)
+    monkeypatch.setattr(ipopt, "run_ipopt", lambda *args, **kwargs: dataclasses.replace(
+        real(*args, **kwargs), success=False, status="max_iter", return_status="Maximum_Iterations_Exceeded"))
+    problem = load_problem(NAME)
+    solution = flapocp.OCP(problem).solve()
+    assert solution.success and solution.solver["power_floor"].startswith("binding: the re-solve without it ended max_iter")
+    assert any(line.startswith("power floor binding") for line in solution.violations)
+    assert solution.metrics["mean_power"] == pytest.approx(BINDING_FRACTION * _power_reference(problem), rel=1e-4)

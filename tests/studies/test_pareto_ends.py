@@ -8,7 +8,8 @@ import pytest
 
 import flapocp.studies.pareto as pareto
 from flapocp.cli import main
-from flapocp.spec import load_problem
+from flapocp.ocp.optimal_control import OCPCache, _warm_vectors
+from flapocp.spec import load_problem, override_problem
 
 PIGEON = Path(__file__).with_name("pigeon_like_flexible.yaml")
 
@@ -114,3 +115,18 @@ def test_both_ends_start_from_their_anchors(monkeypatch: pytest.MonkeyPatch) -> 
                                  [0.0, 0.1, 0.2, 0.3, 0.4], [()] * 5, anchors, workers=2)
     assert [chunk.indices for chunk in chunks] == [(0, 1, 2), (4, 3)]
     assert chunks[1].values == (0.4, 0.3)
+
+
+@pytest.mark.parametrize("build_for_eps", [True, False])
+def test_the_first_anchor_fits_the_end_point_in_any_worker(build_for_eps: bool) -> None:
+    """A worker solves the first anchor on a fresh cache: built for the eps problem, its
+    multipliers start the front's first point; built for the anchor's own problem (no eps row,
+    found by review with --workers 2) they do not fit."""
+    eps = load_problem("bird_scale_max_efficiency", {"constraints.net_thrust": {"min": 0.0}})
+    anchor_problem = override_problem(eps, {"constraints.net_thrust": None})
+    chunk = pareto.AnchorChunk(anchor_problem, 1, eps if build_for_eps else None)
+    (anchor,) = pareto.solve_anchor(chunk, OCPCache(), report=lambda message: None)
+    front_ocp = OCPCache().for_problem(eps)
+    assert front_ocp.warm_start_mismatch(eps, anchor.warm_start) is None  # builds its NLP
+    v, lam_g, _ = _warm_vectors(front_ocp._nlp.rebound(eps), anchor.warm_start)
+    assert v is not None and (lam_g is not None) == build_for_eps

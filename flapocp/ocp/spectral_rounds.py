@@ -25,6 +25,17 @@ from flapocp.spec import Problem
 #: solves with ``Q`` refreshed from the last optimum at most.
 SPECTRAL_MODES = DEFAULT_MODES
 SPECTRAL_ROUNDS = 4
+#: IPOPT options of a round with the rows, under the problem file's ``solver.ipopt`` (which wins).
+#: The round starts from the optimum without the rows, a point IPOPT's default barrier (0.1) pushes
+#: far off: measured on bird_scale_soft_stable_max_efficiency (same optimum to 1e-7 in each),
+#: mu_init 0.1 (default) 44 iterations, 1e-2 49, 1e-3 31, 1e-4 (bound_push 1e-6) 200.
+SPECTRAL_ROUND_OPTIONS = {"mu_init": 1e-3}
+
+
+def round_options(problem: Problem) -> dict:
+    """:data:`SPECTRAL_ROUND_OPTIONS` less the options the problem file sets itself."""
+    own = dict(problem.solver.ipopt)
+    return {key: value for key, value in SPECTRAL_ROUND_OPTIONS.items() if key not in own}
 
 
 def spectral_rounds(
@@ -66,6 +77,6 @@ def spectral_rounds(
         ).rebound(problem)
         variational = nlp.stability_rows.initial_unknowns(model.ode, nlp.transcription, w_opt, p_opt, period)
         start = np.concatenate([previous.layout.without_variational(outcome.v), variational])
-        outcome = run_ipopt(nlp, start, parameters)
+        outcome = run_ipopt(nlp, start, parameters, overrides=round_options(problem))
         rounds += 1
     return nlp, outcome, rounds

@@ -4,8 +4,9 @@ The NLP is first solved *without* the spectral-radius rows: if that optimum's sp
 <= r the constraint is inactive and the point is a local optimum of the constrained problem too
 (the flagship: radius 0.019, no extra cost). Otherwise the rows
 (``stability_constraint.spectral_radius_rows``) are added with ``Q`` and the dominant modes of that
-optimum, warm-started there, and re-solved with ``Q`` refreshed up to ``SPECTRAL_ROUNDS`` times
-while the collocation's radius exceeds r. ``ocp.verify`` then asks CVODES to confirm the bound.
+optimum, started there (primal only, at the small barrier of ``SPECTRAL_ROUND_OPTIONS``), and
+re-solved with ``Q`` refreshed up to ``SPECTRAL_ROUNDS`` times while the collocation's radius
+exceeds r. ``ocp.verify`` then asks CVODES to confirm the bound.
 """
 
 from __future__ import annotations
@@ -26,10 +27,13 @@ from flapocp.spec import Problem
 SPECTRAL_MODES = DEFAULT_MODES
 SPECTRAL_ROUNDS = 4
 #: IPOPT options of a round with the rows, under the problem file's ``solver.ipopt`` (which wins).
-#: The round starts from the optimum without the rows, a point IPOPT's default barrier (0.1) pushes
-#: far off: measured on bird_scale_soft_stable_max_efficiency (same optimum to 1e-7 in each),
-#: mu_init 0.1 (default) 44 iterations, 1e-2 49, 1e-3 31, 1e-4 (bound_push 1e-6) 200.
-SPECTRAL_ROUND_OPTIONS = {"mu_init": 1e-3}
+#: The round starts (primal only) from the optimum without the rows, where Young's modulus and the
+#: frequency sit on bounds: IPOPT's default barrier (0.1) and bound push (0.01 of the range) send
+#: it far off first. Measured on bird_scale_soft_stable_max_efficiency, iterations of the round
+#: with CasADi's OpenBLAS on 2 threads / 1 thread (the same optimum to 3e-7 in each): defaults
+#: 44 / -; mu_init 1e-2 49 / -; 3e-3 32 / -; 1e-3 31 / 27; 3e-4 25 / 30; 1e-3 with push 1e-4
+#: 24 / 30; 3e-4 with push 1e-4 25 / 22 (kept); 1e-4 with push 1e-6 200 / -.
+SPECTRAL_ROUND_OPTIONS = {"mu_init": 3e-4, "bound_push": 1e-4, "bound_frac": 1e-4}
 
 
 def round_options(problem: Problem) -> dict:

@@ -29,11 +29,15 @@ SPECTRAL_ROUNDS = 4
 #: IPOPT options of a round with the rows, under the problem file's ``solver.ipopt`` (which wins).
 #: The round starts (primal only) from the optimum without the rows, where Young's modulus and the
 #: frequency sit on bounds: IPOPT's default barrier (0.1) and bound push (0.01 of the range) send
-#: it far off first. Measured on bird_scale_soft_stable_max_efficiency, iterations of the round
-#: with CasADi's OpenBLAS on 2 threads / 1 thread (the same optimum to 3e-7 in each): defaults
-#: 44 / -; mu_init 1e-2 49 / -; 3e-3 32 / -; 1e-3 31 / 27; 3e-4 25 / 30; 1e-3 with push 1e-4
-#: 24 / 30; 3e-4 with push 1e-4 25 / 22 (kept); 1e-4 with push 1e-6 200 / -.
-SPECTRAL_ROUND_OPTIONS = {"mu_init": 3e-4, "bound_push": 1e-4, "bound_frac": 1e-4}
+#: it far off first. A smaller barrier alone cuts iterations but not time: its KKT matrices are
+#: worse scaled and some factorizations delay ~14,000 pivots (3e9 instead of 6e8 flops); MUMPS'
+#: rigorous row/column scaling (``mumps_scaling`` 8) removes those. Measured on
+#: bird_scale_soft_stable_max_efficiency (one BLAS thread; MUMPS' own flop counts; the same
+#: optimum to 3e-7 in each): defaults 43 iterations, 67 factorizations, 41 GFlop; mu_init 1e-3
+#: 27 / 45 / 31; mu_init 3e-4 with push 1e-4 22 / 45 / 41; the same with mumps_scaling 8 26 / 32
+#: / 17 (kept); mumps_scaling 8 alone 46 / 66 / 38; mu_init 1e-3 with mumps_pivtol 1e-8 76 /
+#: 831 / 627; mu_init 1e-4 with push 1e-6 200 iterations.
+SPECTRAL_ROUND_OPTIONS = {"mu_init": 3e-4, "bound_push": 1e-4, "bound_frac": 1e-4, "mumps_scaling": 8}
 
 
 def round_options(problem: Problem) -> dict:

@@ -13,8 +13,8 @@ from flapocp.ocp.spectral_rounds import SPECTRAL_ROUND_OPTIONS, round_options
 from flapocp.results import Tolerances
 from flapocp.spec import load_problem, override_problem
 
-#: The soft stable wing's round with the rows, started at mu_init 3e-4 and a bound push of 1e-4,
-#: took 22-25 iterations (44 at IPOPT's defaults): more than this means the round's start was lost.
+#: The soft stable wing's round with the rows (mu_init 3e-4, bound push 1e-4, MUMPS scaling 8)
+#: took 26 iterations, 43-44 at IPOPT's defaults: more than this means the round's start was lost.
 ROUND_ITERATIONS = 32
 #: The named problem whose round this checks, and its reference (never regenerated here).
 SOFT_STABLE = "bird_scale_soft_stable_max_efficiency"
@@ -28,6 +28,7 @@ def test_round_options_default_barrier():
     assert round_options(problem) == SPECTRAL_ROUND_OPTIONS
     assert SPECTRAL_ROUND_OPTIONS["mu_init"] < 0.1  # below IPOPT's defaults, else they are no change
     assert SPECTRAL_ROUND_OPTIONS["bound_push"] < 0.01
+    assert SPECTRAL_ROUND_OPTIONS["mumps_scaling"] == 8  # 77 (automatic) delays thousands of pivots
 
 
 def test_round_options_problem_file_wins():

@@ -3,12 +3,15 @@
 # stiffest wing, spectral radius 0.019) and the phase to [0, pi]. Measured (N = 40, Radau 3):
 # without the bound (--set constraints.spectral_radius=null) the optimum is E = 10.0 MPa,
 # f = 8.0 Hz, eta 0.5934 with spectral radius 1.261 (torsion 1 pair: unstable, CVODES agrees);
-# with it E = 10.54 MPa, f = 8.0 Hz, eta 0.5812 and spectral radius 0.97855 (CVODES 0.97855) in
-# 54 IPOPT iterations, ~21 s (the constrained re-solve carries 9,600 variational unknowns).
+# with it E = 10.54 MPa, f = 8.0 Hz, eta 0.5812 and spectral radius 0.97855 (CVODES 0.97855); the
+# constrained re-solve (9,600 variational unknowns) takes 26 IPOPT iterations with the round's own
+# options (ocp/spectral_rounds.py; 43 at IPOPT's defaults, docs/performance.md session 7).
 # refinement_check is off: the N = 80 re-solve of the constrained NLP does not converge yet
 # (IPOPT's Hessian regularisation grows to 1e8 after ~12 iterations, 2 s per iteration). With the
-# phase free in [0, 2 pi) the first constrained solve stalls (max_iter, 500 iterations, 400 s) and
-# the stiff-wing continuation fallback finds eta 0.5813 on the bound: a known robustness gap.
+# phase free in [0, 2 pi) the optimum without the bound is another one (f = 2 Hz, E = 12 MPa, eta
+# 0.612, unstable) and the constrained round from it converges (160 iterations) to a poorer local
+# optimum, eta 0.3277 at f = 2.06 Hz (before: max_iter, then the stiff-wing fallback's 0.5813):
+# a known robustness gap.
 name: bird_scale_soft_stable_max_efficiency
 description: "Soft-spar bird-scale wing (E 10-12 MPa, first torsion mode near flutter): max efficiency, lift >= 0.8 N, net thrust >= 0, spectral radius <= 0.98"
 wing: {semi_span: 0.5, chord: 0.12, pitch_axis: 0.25, mass_axis: 0.5, thickness: 0.008, density: 100.0}

@@ -4,8 +4,9 @@ The NLP is first solved *without* the spectral-radius rows: if that optimum's sp
 <= r the constraint is inactive and the point is a local optimum of the constrained problem too
 (the flagship: radius 0.019, no extra cost). Otherwise the rows
 (``stability_constraint.spectral_radius_rows``) are added with ``Q`` and the dominant modes of that
-optimum, warm-started there, and re-solved with ``Q`` refreshed up to ``SPECTRAL_ROUNDS`` times
-while the collocation's radius exceeds r. ``ocp.verify`` then asks CVODES to confirm the bound.
+optimum, started there (primal only, at the small barrier of ``SPECTRAL_ROUND_OPTIONS``), and
+re-solved with ``Q`` refreshed up to ``SPECTRAL_ROUNDS`` times while the collocation's radius
+exceeds r. ``ocp.verify`` then asks CVODES to confirm the bound.
 """
 
 from __future__ import annotations
@@ -25,6 +26,24 @@ from flapocp.spec import Problem
 #: solves with ``Q`` refreshed from the last optimum at most.
 SPECTRAL_MODES = DEFAULT_MODES
 SPECTRAL_ROUNDS = 4
+#: IPOPT options of a round with the rows, under the problem file's ``solver.ipopt`` (which wins).
+#: The round starts (primal only) from the optimum without the rows, where Young's modulus and the
+#: frequency sit on bounds: IPOPT's default barrier (0.1) and bound push (0.01 of the range) send
+#: it far off first. A smaller barrier alone cuts iterations but not time: its KKT matrices are
+#: worse scaled and some factorizations delay ~14,000 pivots (3e9 instead of 6e8 flops); MUMPS'
+#: rigorous row/column scaling (``mumps_scaling`` 8) removes those. Measured on
+#: bird_scale_soft_stable_max_efficiency (one BLAS thread; MUMPS' own flop counts; the same
+#: optimum to 3e-7 in each): defaults 43 iterations, 67 factorizations, 41 GFlop; mu_init 1e-3
+#: 27 / 45 / 31; mu_init 3e-4 with push 1e-4 22 / 45 / 41; the same with mumps_scaling 8 26 / 32
+#: / 17 (kept); mumps_scaling 8 alone 46 / 66 / 38; mu_init 1e-3 with mumps_pivtol 1e-8 76 /
+#: 831 / 627; mu_init 1e-4 with push 1e-6 200 iterations.
+SPECTRAL_ROUND_OPTIONS = {"mu_init": 3e-4, "bound_push": 1e-4, "bound_frac": 1e-4, "mumps_scaling": 8}
+
+
+def round_options(problem: Problem) -> dict:
+    """:data:`SPECTRAL_ROUND_OPTIONS` less the options the problem file sets itself."""
+    own = dict(problem.solver.ipopt)
+    return {key: value for key, value in SPECTRAL_ROUND_OPTIONS.items() if key not in own}
 
 
 def spectral_rounds(
@@ -66,6 +85,6 @@ def spectral_rounds(
         ).rebound(problem)
         variational = nlp.stability_rows.initial_unknowns(model.ode, nlp.transcription, w_opt, p_opt, period)
         start = np.concatenate([previous.layout.without_variational(outcome.v), variational])
-        outcome = run_ipopt(nlp, start, parameters)
+        outcome = run_ipopt(nlp, start, parameters, overrides=round_options(problem))
         rounds += 1
     return nlp, outcome, rounds

@@ -106,17 +106,34 @@ def solver_for(nlp: PeriodicNLP, options: dict) -> ca.Function:
     return nlp.solver_cache[key]
 
 
-def casadi_blas() -> ctypes.CDLL | None:
-    """CasADi's own OpenBLAS (the one MUMPS calls; loaded with the IPOPT plugin), or None when
-    this CasADi build has none."""
-    for path in sorted(Path(ca.__file__).parent.glob("libcasadi-tp-openblas*")):
+#: CasADi's own OpenBLAS, the one MUMPS calls (shipped as copies, not links: .so, .so.0, .so.0.3)
+CASADI_BLAS = "libcasadi-tp-openblas"
+
+
+def casadi_blas() -> list[ctypes.CDLL]:
+    """CasADi's OpenBLAS copies this process has loaded (the IPOPT plugin's, which MUMPS calls,
+    once a solver is built), or, where no copy is loaded yet or ``/proc/self/maps`` cannot be
+    read, the files of this CasADi build; empty when it has none.
+
+    The files are copies: loading one by name where the plugin linked another (``.so`` against
+    the plugin's ``.so.0``) is a second library whose setting MUMPS never sees.
+    """
+    folder = Path(ca.__file__).parent
+    paths = sorted(folder.glob(f"{CASADI_BLAS}*"))
+    try:
+        mapped = {line.split()[-1] for line in Path("/proc/self/maps").read_text().splitlines() if "/" in line}
+    except OSError:
+        mapped = set()
+    loaded = [path for path in paths if str(path.resolve()) in mapped]
+    libraries = []
+    for path in loaded or paths[:1]:
         try:
-            library = ctypes.CDLL(str(path))  # the loaded library itself (same file)
+            library = ctypes.CDLL(str(path))  # a loaded file: the same library, no new copy
         except OSError:
             continue
         if hasattr(library, "openblas_set_num_threads"):
-            return library
-    return None
+            libraries.append(library)
+    return libraries
 
 
 def single_blas_thread() -> None:
@@ -125,13 +142,13 @@ def single_blas_thread() -> None:
     By default it runs one thread per core. On the 2-core machine a second thread bought no wall
     time in a single flagship solve (the same time, twice the CPU, mostly spinning in the kernel)
     and slowed every study whose workers share the cores (a 20-point front on 2 workers 19.4 ->
-    16.5 s, the same iterations). Only CasADi's copy is set: numpy's BLAS is the user's. Forked
-    workers inherit the setting; other processes set it at their first IPOPT build.
+    16.5 s, the same iterations; the soft stable wing's spectral round ~13 s of system time
+    against ~1 s). Only CasADi's copies are set: numpy's BLAS is the user's. Forked workers
+    inherit the setting; other processes set it at their first IPOPT build.
     """
     if os.environ.get("OPENBLAS_NUM_THREADS"):
         return
-    library = casadi_blas()
-    if library is not None:
+    for library in casadi_blas():
         library.openblas_set_num_threads(1)
 
 

@@ -12,6 +12,9 @@ The base is ``flapocp.solve`` of the flagship in process (one start, one worker,
   2 workers): target <= 5x;
 - the flagship with ``aero.model=theodorsen`` (target <= 2.5x; also with ``aero.lag_nodes=5``) and with
   ``finite_span``;
+- the soft stable wing, ``bird_scale_soft_stable_max_efficiency`` (``flapocp.solve`` in process,
+  median): target <= 5 s; and, one run without ``--quick``, its variant with the phase free in
+  [0, 2 pi);
 - the 20-point rigid front (bird_scale_max_efficiency, in process) on the explicit averages and,
   for comparison in the same run, on the collocation NLP.
 
@@ -41,6 +44,9 @@ from flapocp.studies.sweep import sweep
 
 #: The rigid problem of the rigid front (and of the NSGA-II comparison, bench_nsga).
 RIGID = "bird_scale_max_efficiency"
+#: The stability-constrained soft wing (issue #14 item 4) and its variant with the phase free.
+SOFT_STABLE = "bird_scale_soft_stable_max_efficiency"
+PHASE_FREE = {"kinematics.phase.max": 6.28318}
 #: The front's objectives: both maximised; the problem's own net_thrust >= 0 gives way to eps.
 FRONT_OBJECTIVES = (Objective("efficiency", "maximize"), Objective("net_thrust", "maximize"))
 #: Airspeeds of the sweep (m/s).
@@ -147,6 +153,15 @@ def study_rows(flagship_s: float, repeats: int, quick: bool, rigid: tuple[float,
         row = median_solve(FLAGSHIP, overrides, repeats)
         add(ratio_row("studies", f"flagship: {label}", row.pop("median_s"), flagship_s,
                       target(goal) if goal else None, **row))
+    # item 4: the soft stable wing (target 5 s, not a ratio) and, once, its phase-free variant
+    soft = median_solve(SOFT_STABLE, {}, repeats)
+    soft_s = soft.pop("median_s")
+    add({**ratio_row("studies", f"{SOFT_STABLE}: flapocp.solve", soft_s, flagship_s, **soft),
+         **({} if quick else {"target": "<= 5 s", "met": soft_s <= 5.0})})
+    if not quick:
+        free = median_solve(SOFT_STABLE, PHASE_FREE, 1)
+        add(ratio_row("studies", f"{SOFT_STABLE}, phase in [0, 2 pi): one run", free.pop("median_s"), flagship_s,
+                      **free))
     explicit_s, explicit_rows = rigid if rigid is not None else rigid_front(sizes["front"])
     add(ratio_row("studies", f"rigid: {sizes['front']}-point front, explicit averages, in process", explicit_s,
                   flagship_s, **_front_figures(explicit_rows)))

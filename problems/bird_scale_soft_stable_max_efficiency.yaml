@@ -9,9 +9,10 @@
 # refinement_check is off: the N = 80 re-solve of the constrained NLP does not converge yet
 # (IPOPT's Hessian regularisation grows to 1e8 after ~12 iterations, 2 s per iteration). With the
 # phase free in [0, 2 pi) the optimum without the bound is another one (f = 2 Hz, E = 12 MPa, eta
-# 0.612, unstable) and the constrained round from it converges (160 iterations) to a poorer local
-# optimum, eta 0.3277 at f = 2.06 Hz (before: max_iter, then the stiff-wing fallback's 0.5813):
-# a known robustness gap.
+# 0.612, unstable) and the constrained round from it converges (39 iterations, 16 s) to a poorer
+# local optimum, eta 0.3277 at f = 2.06 Hz (before: max_iter, then the stiff-wing fallback's
+# 0.5813 after ~11 min): a known robustness gap. --starts 4 --workers 2 finds eta 0.58124
+# (E = 10.54 MPa, f = 8.0 Hz, phase 2.164) in 100 s, among four distinct optima.
 name: bird_scale_soft_stable_max_efficiency
 description: "Soft-spar bird-scale wing (E 10-12 MPa, first torsion mode near flutter): max efficiency, lift >= 0.8 N, net thrust >= 0, spectral radius <= 0.98"
 wing: {semi_span: 0.5, chord: 0.12, pitch_axis: 0.25, mass_axis: 0.5, thickness: 0.008, density: 100.0}

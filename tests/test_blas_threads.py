@@ -5,10 +5,12 @@ copies, not links)."""
 import os
 import subprocess
 import sys
+from pathlib import Path
 
+import casadi as ca
 import pytest
 
-from flapocp.ocp.ipopt import casadi_blas
+from flapocp.ocp.ipopt import CASADI_BLAS
 
 CODE = """
 import flapocp
@@ -30,7 +32,7 @@ def _threads_after_a_solve(env_value: str | None) -> list[int]:
     return eval(threads)  # a printed list of ints
 
 
-pytestmark = pytest.mark.skipif(not casadi_blas() or (os.cpu_count() or 1) < 2,
+pytestmark = pytest.mark.skipif(not list(Path(ca.__file__).parent.glob(f"{CASADI_BLAS}*")) or (os.cpu_count() or 1) < 2,
                                 reason="no OpenBLAS of CasADi's, or one core (one thread anyway)")
 
 

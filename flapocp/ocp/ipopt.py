@@ -76,6 +76,8 @@ class IpoptOutcome:
     v: np.ndarray
     lam_g: np.ndarray
     lam_x: np.ndarray
+    #: the constraint rows at ``v`` (scaled)
+    g: np.ndarray
     return_status: str
     status: str
     success: bool
@@ -112,21 +114,20 @@ CASADI_BLAS = "libcasadi-tp-openblas"
 
 def casadi_blas() -> list[ctypes.CDLL]:
     """CasADi's OpenBLAS copies this process has loaded (the IPOPT plugin's, which MUMPS calls,
-    once a solver is built), or, where no copy is loaded yet or ``/proc/self/maps`` cannot be
-    read, the files of this CasADi build; empty when it has none.
+    once a solver is built); empty before that, where ``/proc/self/maps`` cannot be read, or in
+    a CasADi build without one.
 
-    The files are copies: loading one by name where the plugin linked another (``.so`` against
-    the plugin's ``.so.0``) is a second library whose setting MUMPS never sees.
+    Only loaded files are opened: they are copies, and opening one the plugin did not link
+    (``.so`` against the plugin's ``.so.0``) loads a second library whose setting MUMPS never sees.
     """
-    folder = Path(ca.__file__).parent
-    paths = sorted(folder.glob(f"{CASADI_BLAS}*"))
     try:
         mapped = {line.split()[-1] for line in Path("/proc/self/maps").read_text().splitlines() if "/" in line}
     except OSError:
-        mapped = set()
-    loaded = [path for path in paths if str(path.resolve()) in mapped]
+        return []
     libraries = []
-    for path in loaded or paths[:1]:
+    for path in sorted(Path(ca.__file__).parent.glob(f"{CASADI_BLAS}*")):
+        if str(path.resolve()) not in mapped:
+            continue
         try:
             library = ctypes.CDLL(str(path))  # a loaded file: the same library, no new copy
         except OSError:
@@ -193,6 +194,7 @@ def run_ipopt(
         v=v,
         lam_g=np.array(result["lam_g"]).ravel(),
         lam_x=np.array(result["lam_x"]).ravel(),
+        g=g,
         return_status=return_status,
         status=status,
         success=status in SUCCESS_STATUSES,
@@ -223,12 +225,12 @@ def without_active_floor(nlp: PeriodicNLP, outcome: IpoptOutcome, p_value: np.nd
     count both calls). Should that re-solve fail, the optimum on the floor is kept, a feasible
     point of the problem, with ``power_floor`` saying so.
     """
-    if not outcome.success or POWER_FLOOR_LABEL not in nlp.constraint_labels:
+    # (an outcome that is already a release, or the floor's own after a failed one, stays)
+    if not outcome.success or outcome.power_floor or POWER_FLOOR_LABEL not in nlp.constraint_labels:
         return outcome
     row = nlp.constraint_labels.index(POWER_FLOOR_LABEL)
     floor = float(nlp.lbg[row])
-    value = float(ca.Function("floor", [nlp.v, nlp.p_nlp], [nlp.constraints[row]])(outcome.v, p_value))
-    if not np.isfinite(floor) or value > FLOOR_RELEASE_MARGIN * floor:
+    if not np.isfinite(floor) or outcome.g[row] > FLOOR_RELEASE_MARGIN * floor:
         return outcome
     lbg = nlp.lbg.copy()
     lbg[row] = -np.inf

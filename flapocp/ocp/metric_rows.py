@@ -167,11 +167,11 @@ def add_power_floor_row(rows: ConstraintRows, metrics: dict[str, Any], problem: 
     toward zero: on the flagship with Theodorsen strips the ratio went to -2e7 and IPOPT into
     restoration, 109 iterations instead of 36 with this row, the same optimum (power 25 % of the
     guess's). Where the row binds at IPOPT's optimum, ``ocp.ipopt.without_active_floor`` solves
-    again without it, so the floor never decides an answer. Only the unsteady models take it, because an inactive row still moves IPOPT's path:
-    on the explicit NLP of a rigid wing it moved bird_scale_free_max_efficiency to another local
-    optimum (0.8201 or 0.8165 for 0.8225), on the quasi-steady soft stable wing the metrics by
-    1.7e-5 along a flat direction of its optimum (objective within 2e-8); the quasi-steady named
-    problems did not show the blow-up.
+    again without it, so the floor never decides an answer. Only the unsteady models take it,
+    because an inactive row still moves IPOPT's path: on the explicit NLP of a rigid wing it moved
+    bird_scale_free_max_efficiency to another local optimum (0.8201 or 0.8165 for 0.8225), on the
+    quasi-steady soft stable wing the metrics by 1.7e-5 along a flat direction of its optimum
+    (objective within 2e-8); the quasi-steady named problems did not show the blow-up.
     """
     if not needs_power_floor(problem):
         return

@@ -104,3 +104,13 @@ def test_a_failed_release_keeps_the_optimum_on_the_floor(monkeypatch: pytest.Mon
     assert solution.success and solution.solver["power_floor"].startswith("binding: the re-solve without it ended max_iter")
     assert any(line.startswith("power floor binding") for line in solution.violations)
     assert solution.metrics["mean_power"] == pytest.approx(BINDING_FRACTION * _power_reference(problem), rel=1e-4)
+
+
+def test_a_released_optimum_is_not_released_again(monkeypatch: pytest.MonkeyPatch) -> None:
+    """With an inactive spectral-radius bound the rounds return the released optimum as it is:
+    it is not re-solved a second time."""
+    _binding_floor(monkeypatch)
+    real, releases = ipopt.run_ipopt, []  # only the release calls it through the module
+    monkeypatch.setattr(ipopt, "run_ipopt", lambda *args, **kwargs: releases.append(1) or real(*args, **kwargs))
+    solution = flapocp.OCP(load_problem(NAME, {"constraints.spectral_radius": {"max": 0.99}})).solve()
+    assert solution.success and solution.solver["power_floor"] == "released" and len(releases) == 1

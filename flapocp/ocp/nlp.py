@@ -27,6 +27,7 @@ stays: it affects IPOPT's path, not the optimum.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 
 import casadi as ca
@@ -111,6 +112,12 @@ class PeriodicNLP:
     #: the square periodic-orbit system (``free=False``): a collocated motion is fixed to the
     #: problem's trajectory, re-fixed by :meth:`rebound`
     square: bool = False
+
+    def cached(self, key: tuple, build: Callable[[], ca.Function]) -> ca.Function:
+        """The Function of :attr:`function_cache` under ``key``, built by ``build`` the first time."""
+        if key not in self.function_cache:
+            self.function_cache[key] = build()
+        return self.function_cache[key]
 
     def cycle_averages(self, v_value: np.ndarray, p_value: np.ndarray) -> np.ndarray:
         """The cycle averages of the quadrature integrands (unscaled) at a point."""

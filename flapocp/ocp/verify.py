@@ -21,7 +21,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from flapocp.model.dynamics import PARAMETER_NAMES, QUADRATURE_NAMES, WingModel
+from flapocp.model.dynamics import PARAMETER_NAMES, QUADRATURE_NAMES
 from flapocp.model.fourier import free_kinematics_metrics, kinematics_document, limit_excess
 from flapocp.model.piecewise import collocated_metrics
 from flapocp.model.piecewise import limit_excess as piecewise_limit_excess
@@ -97,10 +97,8 @@ def resimulate(nlp: PeriodicNLP, x0: np.ndarray, p_full: np.ndarray, amplitude: 
     try:
         with stdout_to_stderr():
             # the integrator depends only on the NLP's model and the span: built once per NLP
-            key = ("resimulate", len(pieces))
-            if key not in nlp.function_cache:
-                nlp.function_cache[key] = ca.integrator("resimulate", "cvodes", dae, 0.0, span, opts)
-            integrator = nlp.function_cache[key]
+            integrator = nlp.cached(("resimulate", len(pieces)),
+                                    lambda: ca.integrator("resimulate", "cvodes", dae, 0.0, span, opts))
             for k, values in enumerate(pieces):
                 if values is not None:
                     state[controls] = values
@@ -187,7 +185,7 @@ def verified_solution(
         # how non-sinusoidal the motion is, and the limits between the collocation points
         kinematics = _free_kinematics(nlp, w, p_full, metrics, verification)
         kinematics["limits"] = problem.to_dict()["kinematics"]["limits"]  # so that a paste-back replays them
-    columns = trajectories(nlp.model, nlp, w, p_full)
+    columns = trajectories(nlp, w, p_full)
     verification_s = time.perf_counter() - verify_start
     return Solution(
         problem=problem.name,
@@ -400,8 +398,9 @@ def _meta(problem: Problem) -> dict[str, str]:
     return {"flapocp_version": installed_version(), "casadi_version": ca.__version__, "spec_sha256": problem.sha256()}
 
 
-def trajectories(model: WingModel, nlp: PeriodicNLP, w: np.ndarray, p_full: np.ndarray) -> dict[str, list[float]]:
+def trajectories(nlp: PeriodicNLP, w: np.ndarray, p_full: np.ndarray) -> dict[str, list[float]]:
     """Columns over one cycle at the interval starts and collocation points."""
+    model = nlp.model
     transcription = nlp.transcription
     x_start, x_colloc = transcription.states(w)
     n, d = transcription.layout.intervals, transcription.layout.degree
@@ -416,10 +415,8 @@ def trajectories(model: WingModel, nlp: PeriodicNLP, w: np.ndarray, p_full: np.n
     x_all = x_all[keep][unique_index]
     tau = np.append(tau, 1.0)
     x_all = np.vstack([x_all, x_all[:1]])
-    key = ("outputs", tau.size)
-    if key not in nlp.function_cache:
-        nlp.function_cache[key] = model.outputs.map(tau.size)
-    out = nlp.function_cache[key](x_all.T if nx else ca.DM(0, tau.size), ca.repmat(ca.DM(p_full), 1, tau.size), tau.reshape(1, -1))
+    outputs = nlp.cached(("outputs", tau.size), lambda: model.outputs.map(tau.size))
+    out = outputs(x_all.T if nx else ca.DM(0, tau.size), ca.repmat(ca.DM(p_full), 1, tau.size), tau.reshape(1, -1))
     columns: dict[str, list[float]] = {"tau": tau.tolist()}
     for i, name in enumerate(model.state_names[: model.wing_state_count]):  # the root motion has its own columns
         columns[name.replace(" mode ", "_").replace(" ", "_")] = x_all[:, i].tolist()

@@ -190,8 +190,7 @@ def front(
     base = override_problem(problem, {f"constraints.{second.metric}": None})
     eps_problem = override_problem(base, {f"objective.{first.sense}": first.metric,
                                           f"constraints.{second.metric}": {bound: 0.0}})
-    ocps = OCPCache()
-    ocps.for_problem(eps_problem)  # the first anchor and the in-process points share this build
+    ocps = OCPCache()  # in this process the first anchor builds it for eps_problem (AnchorChunk.build_for)
     anchor_problems = (override_problem(eps_problem, {f"constraints.{second.metric}": None}),
                        override_problem(base, {f"objective.{second.sense}": second.metric}))
     anchors = _anchors(anchor_problems, eps_problem, workers, dask_address, ocps, say)

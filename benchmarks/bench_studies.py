@@ -78,6 +78,12 @@ def flexible_front(points: int) -> tuple[float, list[dict]]:
     return time.perf_counter() - start, rows
 
 
+def _seconds_target(seconds: float, limit_s: float, quick: bool) -> dict:
+    """The ``target`` and ``met`` cells of a row whose target is a time, not a ratio (none with
+    ``--quick``)."""
+    return {} if quick else {"target": f"<= {limit_s:g} s", "met": seconds <= limit_s}
+
+
 def _front_figures(rows: list[dict]) -> dict:
     solved = [row for row in rows if row.get("success")]
     return {"status": f"{len(solved)}/{len(rows)} points solved",
@@ -106,7 +112,7 @@ def _compiled_flagship_rows(repeats: int, quick: bool) -> list[dict]:
         {"section": "studies", "case": "flagship: whole process, solver.compile, empty cache (compiles)",
          "median_s": cold},
         {"section": "studies", "case": "flagship: whole process, solver.compile, filled cache", "median_s": warm,
-         **({} if quick else {"target": "<= 1.3 s", "met": warm <= 1.3})},
+         **_seconds_target(warm, 1.3, quick)},
     ]
 
 
@@ -128,7 +134,7 @@ def study_rows(flagship_s: float, repeats: int, quick: bool, rigid: tuple[float,
 
     seconds = _cli_flagship(repeats)
     add({"section": "studies", "case": "flagship: whole flapocp solve process", "median_s": seconds,
-         "ratio": seconds / flagship_s, **({} if quick else {"target": "<= 1.3 s", "met": seconds <= 1.3})})
+         "ratio": seconds / flagship_s, **_seconds_target(seconds, 1.3, quick)})
     for row in _compiled_flagship_rows(repeats, quick):
         add({**row, "ratio": row["median_s"] / flagship_s})
     problem = load_problem(FLAGSHIP, NO_REFINE)
@@ -157,7 +163,7 @@ def study_rows(flagship_s: float, repeats: int, quick: bool, rigid: tuple[float,
     soft = median_solve(SOFT_STABLE, {}, repeats)
     soft_s = soft.pop("median_s")
     add({**ratio_row("studies", f"{SOFT_STABLE}: flapocp.solve", soft_s, flagship_s, **soft),
-         **({} if quick else {"target": "<= 5 s", "met": soft_s <= 5.0})})
+         **_seconds_target(soft_s, 5.0, quick)})
     if not quick:
         free = median_solve(SOFT_STABLE, PHASE_FREE, 1)
         add(ratio_row("studies", f"{SOFT_STABLE}, phase in [0, 2 pi): one run", free.pop("median_s"), flagship_s,

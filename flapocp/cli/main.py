@@ -2,7 +2,8 @@
 
 Exit codes: 0 done; 1 the solver did not reach an optimal/feasible point (results are still
 written, with their status), or stdout was closed early (a broken pipe); 2 bad input (one line
-``error: FILE: key.path: ...`` on stderr); 130 interrupted (Ctrl-C).
+``error: FILE: key.path: ...`` on stderr); 3 an internal error (a bug: one line saying so, the
+traceback only with ``FLAPOCP_TRACEBACK=1``); 130 interrupted (Ctrl-C).
 
 stdout carries the result only (a table, or one JSON document with ``--json``); progress and
 messages go to stderr.
@@ -14,7 +15,9 @@ import argparse
 import contextlib
 import json
 import math
+import os
 import sys
+import traceback
 import warnings
 from pathlib import Path
 from typing import Any, Sequence
@@ -25,7 +28,9 @@ from flapocp.cli.output import _check_out, _print_solution, _print_uvlm, _staged
 from flapocp.cli.study import PARETO_FILES, SWEEP_FILES, run_pareto, run_sweep
 from flapocp.version import __version__
 
-EXIT_OK, EXIT_SOLVER_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+EXIT_OK, EXIT_SOLVER_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL_ERROR = 0, 1, 2, 3
+#: set to 1 to see the traceback of an internal error (exit 3) instead of its one line
+TRACEBACK_VARIABLE = "FLAPOCP_TRACEBACK"
 #: stdout closed by its reader (``flapocp list | head -1``): Python's documented recipe, exit 1
 EXIT_BROKEN_PIPE = 1
 #: Ctrl-C: 128 + SIGINT, as shells report a process killed by SIGINT
@@ -148,8 +153,24 @@ def main(argv: Sequence[str] | None = None) -> int:
             sys.stderr.write("interrupted\n")
             sys.stderr.flush()
         return EXIT_INTERRUPTED
+    except Exception as error:  # noqa: BLE001 (any other exception is a bug: say so in one line)
+        if os.environ.get(TRACEBACK_VARIABLE) == "1":
+            traceback.print_exc()
+        with contextlib.suppress(OSError, ValueError):
+            sys.stderr.write(internal_error_line(error) + "\n")
+        return EXIT_INTERNAL_ERROR
     finally:
         warnings.showwarning = shown
+
+
+def internal_error_line(error: BaseException) -> str:
+    """The one line of an internal error: what failed, where, and that it is a bug to report."""
+    frames = traceback.extract_tb(error.__traceback__)
+    where = f" at {Path(frames[-1].filename).name}:{frames[-1].lineno}" if frames else ""
+    message = str(error).splitlines()[0] if str(error).strip() else ""
+    return (f"internal error: {error.__class__.__name__}{where}{': ' + message if message else ''} "
+            f"(a bug in flapocp {__version__}, not in your input: please report it with the command line; "
+            f"{TRACEBACK_VARIABLE}=1 shows the traceback)")
 
 
 def _warning_line(message: Warning | str, category: type[Warning], filename: str, lineno: int,

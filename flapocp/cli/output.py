@@ -145,8 +145,14 @@ _VERIFICATION_UNITS = {"spectral_radius_check_margin": METRIC_UNITS["spectral_ra
 
 
 def _number(value: Any, spec: str) -> str:
-    """A table cell: ``nan`` for a failed check (None in JSON), else ``value`` formatted."""
-    return f"{'nan':>{spec.split('.')[0]}}" if value is None else format(value, spec)
+    """A table cell: ``nan`` for a failed check (None in JSON), a word as it is (right-aligned
+    to the number's width), else ``value`` formatted."""
+    width = spec.split(".")[0]
+    if value is None:
+        return f"{'nan':>{width}}"
+    if isinstance(value, str):
+        return f" {value}" if not width else f"{value:>{width}}"
+    return format(value, spec)
 
 
 #: A bound "sets the optimum" when the objective's elasticity to it, |price * bound| / |objective|,
@@ -198,6 +204,9 @@ def _print_solution(doc: dict[str, Any]) -> None:
         print(f"stability spectral radius {_number(radius, '.6g')} (check {_number(check, '.6g')})")
     print("verification")
     for key, value in doc["verification"].items():  # a failed check is NaN, None in JSON
+        if isinstance(value, str):  # a note such as metrics_source: words, not a number
+            print(f"  {key:<28}{value}")
+            continue
         unit = _VERIFICATION_UNITS.get(key, "")
         print(f"  {key:<28}{_number(value, '14.3g')} {'' if unit is None else unit or '-'}".rstrip())
     if "starts" in doc:

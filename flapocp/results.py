@@ -48,8 +48,9 @@ class Solution:
     warm_start: dict[str, Any] = field(default_factory=dict)
     #: multi-start summary (``ocp.strategy``), None for a single start
     starts: dict[str, Any] | None = None
-    #: d(objective)/d(bound) of each metric constraint (label -> price), from the multipliers
-    constraint_prices: dict[str, float] = field(default_factory=dict)
+    #: d(objective)/d(bound) of each metric constraint, from the multipliers, by constraint and
+    #: side (``mean_lift.min``): {"metric", "side", "bound", "price", "unit", "active"}
+    constraint_prices: dict[str, dict[str, Any]] = field(default_factory=dict)
     #: free kinematics: the optimum in the problem file's form (replayable by ``evaluate``)
     kinematics: dict[str, Any] | None = None
     #: free kinematics: the one-harmonic optimum the solve started from (objective, metrics,
@@ -204,16 +205,39 @@ def read_solution(path: Path) -> dict[str, Any]:
 
 @dataclass(frozen=True)
 class Tolerances:
-    """Named tolerances of a regression comparison (relative unless named absolute)."""
+    """Named tolerances of a regression comparison (relative unless named absolute).
+
+    A solve is compared in what the problem determines (docs/regression.md). The new code
+    evaluated at the reference's decision variables must give the reference's metrics (the
+    model did not change) and be no better and no worse than the new optimum, to first order
+    in the metric constraints: the Lagrangian loss
+    ``|J(v_ref) - J* - sum_c price_c (m_c(v_ref) - m_c*)| / |J*|`` is at most
+    ``variable_loss_rtol`` (the optimiser finds the same optimum). The loss is second order in
+    the variables' difference, weighted by the reduced Hessian: sharp where the optimum is sharp,
+    loose along a flat direction. The new optimum's objective and the metrics of its active
+    constraints keep ``metric_rtol``. Without that evaluation (two documents only) every metric
+    keeps ``metric_rtol`` and each variable ``variable_rtol``.
+    """
 
     #: objective and every metric, relative
     metric_rtol: float = 1e-5
     #: floor under which a metric is compared absolutely (N, W or dimensionless)
     metric_atol: float = 1e-9
-    #: decision variables, relative ...
+    #: a metric of the new optimum that neither the objective nor an active constraint pins (it
+    #: moves with the optimum's flat directions), relative, when the variables are judged by
+    #: their Lagrangian loss; at the reference's variables every metric keeps ``metric_rtol``
+    metric_backstop_rtol: float = 1e-3
+    #: decision variables by value when no evaluation at the reference's variables is given,
+    #: relative ...
     variable_rtol: float = 1e-4
     #: ... or absolute (angles near zero, rad)
     variable_atol: float = 1e-6
+    #: the Lagrangian loss of the reference's variables under the new code, relative to |J*|
+    variable_loss_rtol: float = 1e-6
+    #: however flat the optimum, no variable may move by more than this fraction of its value ...
+    variable_backstop_rtol: float = 0.05
+    #: ... or this much in its own unit near zero (rad for angles)
+    variable_backstop_atol: float = 0.01
     #: spectral radius, absolute
     spectral_radius_atol: float = 1e-6
 
@@ -238,8 +262,29 @@ def _relative(reference: float, new: float, atol: float) -> float:
     return abs(new - reference) / max(abs(reference), atol)
 
 
-def compare_solutions(reference: dict[str, Any], new: dict[str, Any], tolerances: Tolerances = Tolerances()) -> Comparison:
-    """Compare two solution documents (DESIGN.md §5) with named tolerances."""
+def lagrangian_loss(new: dict[str, Any], at_reference: dict[str, Any]) -> float:
+    """``|J(v_ref) - J* - sum_c price_c (m_c(v_ref) - m_c*)| / |J*|``: how much better or worse
+    the reference's variables (``at_reference``, evaluated by the new code) are than the new
+    optimum ``new``, with the first-order effect of the metric constraints (their prices, d J* /
+    d bound) taken out; second order in the variables' difference (:class:`Tolerances`)."""
+    metric = new["objective"]["metric"]
+    optimum, metrics, moved = float(new["objective"]["value"]), new["metrics"], at_reference["metrics"]
+    loss = float(moved[metric]) - optimum
+    for entry in (new.get("constraint_prices") or {}).values():
+        name = entry.get("metric")
+        if name in metrics and name in moved and metrics[name] is not None and moved[name] is not None:
+            loss -= float(entry["price"]) * (float(moved[name]) - float(metrics[name]))
+    return abs(loss) / max(abs(optimum), 1e-12)
+
+
+def compare_solutions(reference: dict[str, Any], new: dict[str, Any], tolerances: Tolerances = Tolerances(),
+                      at_reference: dict[str, Any] | None = None) -> Comparison:
+    """Compare two solution documents (DESIGN.md §5) with named tolerances.
+
+    ``at_reference``: the new code's evaluation at the reference's decision variables; with it
+    the variables are compared by :func:`lagrangian_loss` (and a loose backstop per variable),
+    without it each to ``variable_rtol``.
+    """
     failures: list[str] = []
     worst, worst_key = 0.0, ""
 
@@ -261,10 +306,40 @@ def compare_solutions(reference: dict[str, Any], new: dict[str, Any], tolerances
     new_objective = (new.get("objective") or {}).get("value")
     if "objective" in reference or "objective" in new:
         check("objective", ref_objective, new_objective, tolerances.metric_rtol, tolerances.metric_atol)
+    variables = reference.get("variables", {})
+    judged = at_reference is not None and bool(variables) and new.get("objective") is not None
+    # what the optimum determines: its objective and the metrics its active constraints pin
+    pinned = {entry.get("metric") for entry in (new.get("constraint_prices") or {}).values() if entry.get("active")}
     for key, ref in reference.get("metrics", {}).items():
-        check(f"metrics.{key}", ref, new.get("metrics", {}).get(key), tolerances.metric_rtol, tolerances.metric_atol)
-    for key, ref in reference.get("variables", {}).items():
-        check(f"variables.{key}", ref, new.get("variables", {}).get(key), tolerances.variable_rtol, tolerances.variable_atol)
+        rtol = tolerances.metric_rtol if not judged or key in pinned else tolerances.metric_backstop_rtol
+        check(f"metrics.{key}", ref, new.get("metrics", {}).get(key), rtol, tolerances.metric_atol)
+    if judged and at_reference.get("success"):
+        # the same variables, the same model: every metric as the reference had it
+        for key, ref in reference.get("metrics", {}).items():
+            check(f"at the reference's variables: metrics.{key}", ref, at_reference.get("metrics", {}).get(key),
+                  tolerances.metric_rtol, tolerances.metric_atol)
+    if not judged:
+        for key, ref in variables.items():
+            check(f"variables.{key}", ref, new.get("variables", {}).get(key), tolerances.variable_rtol, tolerances.variable_atol)
+    elif not at_reference.get("success"):
+        failures.append(f"variables: the reference's variables give no periodic orbit under the new code "
+                        f"({at_reference.get('status')})")
+    else:
+        loss = lagrangian_loss(new, at_reference)
+        if loss > worst:
+            worst, worst_key = loss, "variables (Lagrangian loss)"
+        if loss > tolerances.variable_loss_rtol:
+            failures.append(f"variables: the reference's variables are {loss:.3g} of the objective away from the new "
+                            f"optimum (Lagrangian loss; allowed {tolerances.variable_loss_rtol:g})")
+        for key, ref in variables.items():
+            value = new.get("variables", {}).get(key)
+            if value is None or ref is None:
+                if value != ref:
+                    failures.append(f"variables.{key}: reference {ref}, new {value}")
+            elif abs(float(value) - float(ref)) > max(tolerances.variable_backstop_rtol * abs(float(ref)),
+                                                      tolerances.variable_backstop_atol):
+                failures.append(f"variables.{key}: reference {float(ref):.9g}, new {float(value):.9g} "
+                                f"(beyond the backstop {tolerances.variable_backstop_rtol:g})")
     ref_radius = reference.get("stability", {}).get("spectral_radius")
     if ref_radius is not None:
         new_radius = new.get("stability", {}).get("spectral_radius")

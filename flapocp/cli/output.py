@@ -15,7 +15,7 @@ from typing import Any, Iterator, Sequence
 
 from flapocp.cli.interrupt import _CtrlC
 from flapocp.results import with_unit
-from flapocp.spec import METRIC_UNITS, REPORTED_METRIC_UNITS, ProblemError
+from flapocp.spec import METRIC_UNITS, REPORTED_METRIC_UNITS, ProblemError, price_unit  # noqa: F401 (re-exported)
 from flapocp.spec.schema import _field
 
 
@@ -114,19 +114,6 @@ def _column_unit(name: str) -> str | None:
     return None
 
 
-def price_unit(objective: str | None, metric: str) -> str | None:
-    """The unit of d objective / d bound of ``metric``: ``1/N`` for efficiency per newton,
-    ``W/N``, ``""`` when both share a unit; None when either metric is unknown."""
-    if objective not in METRIC_UNITS or metric not in METRIC_UNITS:
-        return None
-    top, bottom = METRIC_UNITS[objective], METRIC_UNITS[metric]
-    if top == bottom:
-        return ""
-    if not bottom:
-        return top
-    return f"{top or '1'}/{f'({bottom})' if ' ' in bottom else bottom}"
-
-
 def unit_headers(columns: dict[str, list], extra: dict[str, str | None] | None = None) -> dict[str, list]:
     """``columns`` with a unit appended to every metric and variable header, ``[-]`` when
     dimensionless: ``mean_lift [N]``, ``efficiency [-]``; ``extra`` gives other columns' units."""
@@ -176,6 +163,24 @@ def _print_bounds(doc: dict[str, Any]) -> None:
               "moving it moves the answer")
 
 
+#: how a constraint's side reads in the table
+_SIDE_SIGNS = {"min": ">=", "max": "<=", "equal": "="}
+
+
+def _print_active_constraints(doc: dict[str, Any]) -> None:
+    """The metric constraints on their bound, each with its price d objective / d bound and unit."""
+    metric = (doc.get("objective") or {}).get("metric", "objective")
+    for key, entry in doc.get("constraint_prices", {}).items():
+        if not entry.get("active"):
+            continue
+        unit = METRIC_UNITS.get(entry["metric"]) or ""
+        if entry.get("bound") is None:
+            what = f"{key} (trim target)"
+        else:
+            what = f"{entry['metric']} {_SIDE_SIGNS[entry['side']]} {_number(entry['bound'], '.6g')} {unit}".rstrip()
+        print(f"  active: {what}; d {metric} / d {key} = {_number(entry['price'], '.4g')} {entry.get('unit') or '-'}")
+
+
 def _print_solution(doc: dict[str, Any]) -> None:
     """The table of ``evaluate`` and ``solve``: every number with its unit ("-" dimensionless)."""
     solver = doc["solver"]
@@ -193,6 +198,7 @@ def _print_solution(doc: dict[str, Any]) -> None:
         for key, value in doc["variables"].items():
             unit = _key_unit(key)  # None: not a problem-file key with a known unit
             print(f"  {key:<28}{_number(value, '14.6g')} {'-' if unit == '' else unit or ''}".rstrip())
+        _print_active_constraints(doc)
         _print_bounds(doc)
     print("metrics" if doc.get("metrics_verified", True) else
           "metrics   UNVERIFIED: the NLP's last iterate (the periodic orbit there did not converge)")

@@ -155,7 +155,7 @@ def _frequency(solution: Any, problem: Any) -> float | None:
 def _price_units(columns: dict[str, list], problem: Any) -> dict[str, str | None]:
     """``price.METRIC`` -> d objective / d bound's unit (objective unit over the metric's)."""
     objective = problem.objective.metric if problem.objective is not None else None
-    return {name: price_unit(objective, name[len("price."):]) for name in columns
+    return {name: price_unit(objective, name.rsplit(".", 1)[-1]) for name in columns
             if name.startswith("price.") and objective is not None}
 
 

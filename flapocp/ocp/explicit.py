@@ -168,6 +168,7 @@ def build_explicit_nlp(
         metric_names=tuple(metric_function.name_out()),
         derivatives=explicit_derivatives([blocks for blocks, _ in rows.families], shares, outer, v, p_nlp),
         bounded_rows=tuple(rows.bounded),
+        trim_rows=tuple(rows.trim),
         objective_sign=sign,
         objective_reference=objective_reference,
         # one copy of the decisions: no chain rows

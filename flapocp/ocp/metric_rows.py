@@ -69,6 +69,8 @@ class ConstraintRows:
     families: list[tuple[IntervalRows, ca.MX]] = field(default_factory=list)
     #: the rows of each metric constraint (re-targeted by ``PeriodicNLP.rebound``)
     bounded: list[BoundedRows] = field(default_factory=list)
+    #: the trim rows (``metric - target = 0``), priced like the metric constraints
+    trim: list[BoundedRows] = field(default_factory=list)
 
     @property
     def count(self) -> int:
@@ -154,6 +156,7 @@ def add_metric_rows(rows: ConstraintRows, metrics: dict[str, Any], problem: Prob
         # trimmed level flight: the weight and the body's drag shared by the two wings
         lift_residual, thrust_residual, trim_labels = trim_rows(metrics, p_expr, problem.flight)
         for residual, metric, label in zip((lift_residual, thrust_residual), ("mean_lift", "net_thrust"), trim_labels):
+            rows.trim.append(BoundedRows(metric, rows.count, 1, metric_reference(scale, metric)))
             rows.add(residual / metric_reference(scale, metric), [0.0], [0.0], [label])
 
 

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -58,7 +59,7 @@ from flapocp.ocp.prescribed import (
     trajectory_of,
 )
 from flapocp.ocp.stability_constraint import SpectralRadiusRows, spectral_radius_rows, stability_derivatives
-from flapocp.spec import Bound, Problem
+from flapocp.spec import Bound, Problem, price_unit
 
 
 @dataclass
@@ -93,6 +94,8 @@ class PeriodicNLP:
     derivatives: dict = field(default_factory=dict, repr=False)
     #: the rows of every metric constraint (cycle averages and pointwise root stress)
     bounded_rows: tuple[BoundedRows, ...] = ()
+    #: the trim rows (``constraints.trim``), one per trimmed metric
+    trim_rows: tuple[BoundedRows, ...] = ()
     #: the objective is ``objective_sign * metric / objective_reference``
     objective_sign: float = 1.0
     objective_reference: float = 1.0
@@ -125,23 +128,41 @@ class PeriodicNLP:
             return np.array(self.average_function(v_value, p_value)).ravel()
         return self.transcription.cycle_averages(self.layout.orbit_part(v_value))
 
-    def constraint_prices(self, lam_g: np.ndarray) -> dict[str, float]:
-        """d(objective metric)/d(bound) of every bounded cycle-average constraint, from IPOPT's
-        multipliers.
+    def constraint_prices(self, lam_g: np.ndarray) -> dict[str, dict[str, Any]]:
+        """d(objective metric)/d(bound) of every metric constraint, from IPOPT's multipliers,
+        keyed by constraint and side (``mean_lift.min``, ``peak_tip_deflection.max``,
+        ``trim.mean_lift``): ``{"metric", "side", "bound", "price", "unit"}``.
 
         IPOPT minimises ``f = s M / r_f`` subject to ``g = M_i / r_i``; the sensitivity of the
         optimum to an active bound ``b`` of ``g`` is ``-lambda``, so
-        ``dM/dM_i = -s lambda r_f / r_i`` (zero for an inactive constraint).
+        ``dM/dM_i = -s lambda r_f / r_i`` (zero for an inactive constraint). The ``N d``
+        pointwise rows of ``|q| <= x`` move together with ``x`` (the upper bounds up, the lower
+        ones down), so their price is ``-s r_f sum |lambda_k| / r``. A trim row prices its
+        target (the weight share, the body-drag share).
         """
         lam = np.asarray(lam_g).ravel()
-        return {
-            self.constraint_labels[rows.start]: float(
-                -self.objective_sign * lam[rows.start] * self.objective_reference / rows.reference
-            )
-            for rows in self.bounded_rows
-            # a constraint dropped by rebound (both bounds infinite) has no price
-            if rows.count == 1 and (np.isfinite(self.lbg[rows.start]) or np.isfinite(self.ubg[rows.start]))
-        }
+        objective = self.problem.objective.metric if self.problem.objective is not None else None
+        scale = -self.objective_sign * self.objective_reference
+        prices: dict[str, dict[str, Any]] = {}
+        for rows in self.bounded_rows:
+            lower, upper = self.lbg[rows.start], self.ubg[rows.start]
+            if not (np.isfinite(lower) or np.isfinite(upper)):
+                continue  # a constraint dropped by rebound (both bounds infinite) has no price
+            block = lam[rows.start : rows.start + rows.count]
+            if rows.count > 1:  # pointwise |q| <= x
+                side, bound, price = "max", float(upper * rows.reference), float(scale * np.sum(np.abs(block)) / rows.reference)
+            else:
+                side = "equal" if lower == upper else "min" if not np.isfinite(upper) else (
+                    "max" if not np.isfinite(lower) or block[0] > 0 else "min")
+                bound = float((upper if side == "max" else lower) * rows.reference)
+                price = float(scale * block[0] / rows.reference)
+            prices[f"{rows.metric}.{side}"] = {"metric": rows.metric, "side": side, "bound": bound, "price": price,
+                                               "unit": price_unit(objective, rows.metric)}
+        for rows in self.trim_rows:
+            prices[f"trim.{rows.metric}"] = {"metric": rows.metric, "side": "equal", "bound": None,
+                                             "price": float(scale * lam[rows.start] / rows.reference),
+                                             "unit": price_unit(objective, rows.metric)}
+        return prices
 
     def unscale_decisions(self, v_value: np.ndarray) -> dict[str, float]:
         """Free parameters (physical units) by dotted path, clipped to their bounds.
@@ -359,6 +380,7 @@ def build_nlp(
         stability_rows=stability,
         derivatives=derivatives,
         bounded_rows=tuple(rows.bounded),
+        trim_rows=tuple(rows.trim),
         objective_sign=sign,
         objective_reference=objective_reference,
         chain_start=chain_start,

@@ -42,6 +42,9 @@ AT_BOUND = 1e-4
 #: Relative floor of the evaluate-path mismatch in each metric's own scale (``metric_floors``);
 #: dimensionless metrics use it as an absolute floor.
 MISMATCH_FLOOR = 1e-6
+#: A metric constraint is active (listed with its price in the solve table) when its metric is
+#: within this fraction of its bound (of the metric's floor for a bound near zero).
+ACTIVE_RTOL = 1e-5
 #: Relative/absolute tolerance of the CVODES re-simulation.
 RESIMULATION_TOLERANCE = 1e-11
 #: Relative slack allowed between the CVODES spectral radius (method b) and a
@@ -200,11 +203,24 @@ def verified_solution(
         meta=_meta(problem),
         trajectories=columns,
         violations=violations,
-        constraint_prices=nlp.constraint_prices(outcome.lam_g) if outcome.lam_g.size else {},
+        constraint_prices=_constraint_prices(nlp, outcome, metrics),
         warm_start=_warm_start(outcome),
         kinematics=kinematics,
         at_bound=bound_report(nlp, outcome),
     )
+
+
+def _constraint_prices(nlp: PeriodicNLP, outcome: IpoptOutcome, metrics: dict[str, float]) -> dict[str, dict[str, Any]]:
+    """:meth:`PeriodicNLP.constraint_prices`, each marked ``active`` when its metric sits on its
+    bound (within :data:`ACTIVE_RTOL` of the bound, or of the metric's floor near zero)."""
+    if not outcome.lam_g.size:
+        return {}
+    prices, floors = nlp.constraint_prices(outcome.lam_g), metric_floors(nlp.problem)
+    for entry in prices.values():
+        value, bound = metrics.get(entry["metric"]), entry["bound"]
+        entry["active"] = bound is None or (value is not None and abs(value - bound) <= ACTIVE_RTOL * max(
+            abs(bound), floors.get(entry["metric"], MISMATCH_FLOOR)))
+    return prices
 
 
 def unverified_solution(nlp: PeriodicNLP, outcome: IpoptOutcome, p_value: np.ndarray, elapsed_s: float) -> Solution:

@@ -57,6 +57,21 @@ METRIC_UNITS: dict[str, str] = {
     "spectral_radius": "", "strouhal_peak_to_peak": "", "peak_tip_deflection": "m",
     "peak_tip_twist": "rad", "cost_of_transport": "", "body_drag_power": "W",
 }
+
+
+def price_unit(objective: str | None, metric: str) -> str | None:
+    """The unit of d objective / d bound of ``metric``: ``1/N`` for efficiency per newton,
+    ``W/N``, ``""`` when both share a unit; None when either metric is unknown."""
+    if objective not in METRIC_UNITS or metric not in METRIC_UNITS:
+        return None
+    top, bottom = METRIC_UNITS[objective], METRIC_UNITS[metric]
+    if top == bottom:
+        return ""
+    if not bottom:
+        return top
+    return f"{top or '1'}/{f'({bottom})' if ' ' in bottom else bottom}"
+
+
 #: Units of every reported metric: :data:`METRIC_UNITS` and those of free kinematics (reported
 #: only, never objectives or constraints: kinematics.limits bounds them).
 REPORTED_METRIC_UNITS: dict[str, str] = {**METRIC_UNITS, "peak_flap_angle": "rad", "pitch_range": "rad",

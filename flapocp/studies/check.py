@@ -13,11 +13,12 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from flapocp.api import OCP
 from flapocp.ocp import strategy
 from flapocp.results import Comparison, Solution, Tolerances, atomic_write_text, compare_solutions, read_solution
-from flapocp.spec import load_problem, problem_names, problems_dir
+from flapocp.spec import Problem, ProblemError, load_problem, override_problem, problem_names, problems_dir
 
 #: The folder of the references, beside the named problems' ``problems/``.
 REFERENCES_FOLDER = "results"
@@ -62,6 +63,33 @@ def run_problem(name: str) -> Solution:
     return strategy.solve(problem, workers=1, refine=False)
 
 
+def at_reference_variables(problem: Problem, reference: dict[str, Any]) -> dict[str, Any] | None:
+    """The new code's evaluation of ``problem`` with every decision variable fixed at the
+    reference's value (a collocated free motion replayed from the reference's ``kinematics``
+    block), as a solution document; None when the reference has no variables."""
+    variables = reference.get("variables") or {}
+    if not variables or reference.get("objective") is None:
+        return None
+    overrides: dict[str, Any] = dict(variables)
+    kinematics = reference.get("kinematics") or {}
+    if kinematics.get("representation") == "collocated":
+        overrides["kinematics"] = kinematics  # the grid trajectory is not in ``variables``
+    try:
+        fixed = override_problem(problem, overrides)
+    except ProblemError as error:  # e.g. a variable the new problem no longer has
+        return {"success": False, "status": f"not replayable: {error}"}
+    return OCP(fixed).evaluate().to_json()
+
+
+def compare_with_reference(problem: Problem, solution: Solution, reference: dict[str, Any],
+                           tolerances: Tolerances = Tolerances()) -> Comparison:
+    """``solution`` of ``problem`` against its ``reference`` document, the variables judged by
+    the Lagrangian loss of the reference's variables under the new code (:class:`Tolerances`)."""
+    document = solution.to_json()
+    at_reference = at_reference_variables(problem, reference) if document.get("objective") else None
+    return compare_solutions(reference, document, tolerances, at_reference=at_reference)
+
+
 def check(names: list[str] | None, references: Path, update: bool = False, tolerances: Tolerances = Tolerances()) -> list[CheckRow]:
     """Re-run ``names`` (default: every named problem) and compare or, with ``update``, rewrite."""
     rows = []
@@ -77,6 +105,9 @@ def check(names: list[str] | None, references: Path, update: bool = False, toler
             rows.append(CheckRow(name, solution.status, None, note=f"no reference at {path}"))
             continue
         reference = read_solution(path)
-        changed = reference.get("meta", {}).get("spec_sha256") != document["meta"]["spec_sha256"]
-        rows.append(CheckRow(name, solution.status, compare_solutions(reference, document, tolerances), spec_changed=changed))
+        problem = load_problem(name)
+        # the named problem's own document (a solution solved with overrides carries their hash)
+        changed = reference.get("meta", {}).get("spec_sha256") != problem.sha256()
+        comparison = compare_with_reference(problem, solution, reference, tolerances)
+        rows.append(CheckRow(name, solution.status, comparison, spec_changed=changed))
     return rows

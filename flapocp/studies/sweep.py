@@ -89,9 +89,10 @@ def is_numeric(values: Sequence[Value]) -> bool:
     return all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in values)
 
 
-def constraint_metric(label: str) -> str:
-    """The metric a constraint label names: ``"net_thrust >= 0.5 N"`` -> ``net_thrust``."""
-    return label.split(" ", 1)[0]
+def price_column(key: str, entry: dict) -> str:
+    """The column of a constraint's price: ``price.METRIC`` (one column per constrained metric
+    whatever its bound), ``price.trim.METRIC`` for a trim row."""
+    return f"price.{key}" if key.startswith("trim.") else f"price.{entry['metric']}"
 
 
 def solution_row(solution: Solution, problem: Problem | None = None) -> dict:
@@ -108,7 +109,7 @@ def solution_row(solution: Solution, problem: Problem | None = None) -> dict:
         for side in ("min", "max", "equal"):
             if getattr(bound, side) is not None:
                 row[f"constraints.{metric}.{side}"] = getattr(bound, side)
-    row.update({f"price.{constraint_metric(label)}": value for label, value in solution.constraint_prices.items()})
+    row.update({price_column(key, entry): entry["price"] for key, entry in solution.constraint_prices.items()})
     row["spectral_radius"] = solution.stability.get("spectral_radius")
     row["spectral_radius_check"] = solution.stability.get("spectral_radius_check")
     row.update(solution.verification)

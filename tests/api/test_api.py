@@ -62,10 +62,10 @@ def test_one_built_ocp_equals_fresh_solves_and_never_rebuilds(key: str, values: 
         fresh_problem = flapocp.load("bird_scale_max_efficiency", overrides={key: value})
         fresh = flapocp.OCP(fresh_problem).solve()
         _agree(reused, fresh, fresh_problem)
-        assert reused.constraint_prices.keys() == fresh.constraint_prices.keys() == {"mean_lift >= %g N" % (
-            value if key.startswith("constraints.") else 0.8), "net_thrust >= 0 N"}
-        for label, price in fresh.constraint_prices.items():
-            assert reused.constraint_prices[label] == pytest.approx(price, rel=1e-5, abs=1e-9), label
+        assert reused.constraint_prices.keys() == fresh.constraint_prices.keys() == {"mean_lift.min", "net_thrust.min"}
+        assert fresh.constraint_prices["mean_lift.min"]["bound"] == (value if key.startswith("constraints.") else 0.8)
+        for label, entry in fresh.constraint_prices.items():
+            assert reused.constraint_prices[label]["price"] == pytest.approx(entry["price"], rel=1e-5, abs=1e-9), label
     assert ocp.builds == 1
 
 
@@ -92,7 +92,7 @@ def test_fixing_a_variable_and_dropping_a_constraint_reuse_the_build() -> None:
     fresh_problem = flapocp.load("bird_scale_max_efficiency", overrides={"kinematics.frequency": 4.0, "constraints.net_thrust": None})
     _agree(fixed, flapocp.OCP(fresh_problem).solve(), fresh_problem)
     assert "kinematics.frequency" not in fixed.variables
-    assert list(fixed.constraint_prices) == ["mean_lift >= 0.8 N"]  # the dropped one has no price
+    assert list(fixed.constraint_prices) == ["mean_lift.min"]  # the dropped one has no price
     assert ocp.builds == 1
     # a change of the graph (the number of strips) rebuilds, and says so
     ocp.solve(values={"aero.strips": 6})

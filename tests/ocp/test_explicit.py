@@ -98,8 +98,8 @@ def test_same_optimum_as_collocation_bird_scale_rigid() -> None:
     collocation, explicit = _assert_same_optimum(problem)
     # the prices of the lift bound agree as well
     assert explicit.constraint_prices and explicit.constraint_prices.keys() == collocation.constraint_prices.keys()
-    for label, price in collocation.constraint_prices.items():
-        assert _relative(price, explicit.constraint_prices[label], 1e-6) <= 1e-5, label
+    for label, entry in collocation.constraint_prices.items():
+        assert _relative(entry["price"], explicit.constraint_prices[label]["price"], 1e-6) <= 1e-5, label
 
 
 @pytest.mark.parametrize("name", RIGID)

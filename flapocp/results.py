@@ -63,6 +63,9 @@ class Solution:
     metrics_verified: bool = True
     #: the UVLM re-evaluation of the optimum (``solve --verify-uvlm``, docs/uvlm.md), or None
     uvlm: dict[str, Any] | None = None
+    #: where the orbit leaves the model's range (a tip deflection beyond the linear beam's, strips
+    #: past stall over much of the cycle), one line each
+    warnings: list[str] = field(default_factory=list)
 
     def to_json(self, include_warm_start: bool = False) -> dict[str, Any]:
         """The DESIGN.md §5 document."""
@@ -83,6 +86,8 @@ class Solution:
             doc["starts"] = self.starts
         if self.violations:
             doc["violations"] = self.violations
+        if self.warnings:
+            doc["warnings"] = self.warnings
         if self.kinematics is not None:
             doc["kinematics"] = self.kinematics
         if self.harmonic_reference is not None:
@@ -159,6 +164,38 @@ def csv_text(columns: dict[str, list[float]]) -> str:
 
 #: The physical-time column of trajectories.csv, written right after ``tau``.
 TIME_COLUMN = "t [s]"
+#: Units of the trajectories' named columns ("" dimensionless); the state columns follow
+#: :func:`trajectory_unit`'s rules.
+TRAJECTORY_UNITS: dict[str, str] = {
+    "tau": "", "flap_angle": "rad", "pitch_angle_root": "rad", "heave": "m", "flap_moment": "N m",
+    "feathering_moment": "N m", "heave_force": "N", "power": "W", "lift": "N", "thrust": "N", "drag": "N",
+    "tip_deflection": "m", "tip_twist": "rad", "root_stress": "Pa", "alpha_root": "rad", "alpha_mid": "rad",
+    "alpha_tip": "rad", "stall_margin": "rad",
+}
+
+
+def trajectory_unit(name: str) -> str | None:
+    """The SI unit of a trajectories column: the named ones (:data:`TRAJECTORY_UNITS`); modal
+    amplitudes are their mode's tip deflection (``bending_k``, m) or tip twist (``torsion_k``,
+    rad), ``_rate`` per second; the aerodynamic lag and induced-angle states are angles (rad);
+    None for a column this does not know."""
+    if name in TRAJECTORY_UNITS:
+        return TRAJECTORY_UNITS[name]
+    base, rate = (name[: -len("_rate")], True) if name.endswith("_rate") else (name, False)
+    if base.startswith("bending_"):
+        unit = "m"
+    elif base.startswith("torsion_") or "_aero_lag_" in base or base.endswith("induced_angle"):
+        unit = "rad"
+    else:
+        return None
+    return f"{unit}/s" if rate else unit
+
+
+def trajectory_headers(columns: dict[str, list[float]]) -> dict[str, list[float]]:
+    """``columns`` with every header carrying its unit (``power [W]``, ``tau [-]``); the time
+    column already has its own."""
+    return {name if name == TIME_COLUMN else with_unit(name, trajectory_unit(name)): values
+            for name, values in columns.items()}
 
 
 def write_solution(solution: Solution, out_dir: Path, frequency: float | None = None) -> list[Path]:
@@ -173,7 +210,7 @@ def write_solution(solution: Solution, out_dir: Path, frequency: float | None = 
     paths = [json_path]
     if solution.trajectories:
         csv_path = out_dir / "trajectories.csv"
-        atomic_write_text(csv_path, csv_text(with_time(solution.trajectories, frequency)))
+        atomic_write_text(csv_path, csv_text(trajectory_headers(with_time(solution.trajectories, frequency))))
         paths.append(csv_path)
     return paths
 

@@ -127,4 +127,5 @@ def test_readme_flagship_command_solves(tmp_path: Path) -> None:
     assert SOLUTION_KEYS <= set(doc) and doc["success"]
     assert (tmp_path / "cycle.png").stat().st_size > 10_000
     header = (tmp_path / "trajectories.csv").read_text().splitlines()[0].split(",")
-    assert {"tau", "flap_angle", "pitch_angle_root", "power", "lift", "thrust", "tip_deflection"} <= set(header)
+    assert {"tau [-]", "flap_angle [rad]", "pitch_angle_root [rad]", "power [W]", "lift [N]", "thrust [N]",
+            "tip_deflection [m]", "root_stress [Pa]", "stall_margin [rad]"} <= set(header)

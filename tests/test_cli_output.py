@@ -128,7 +128,7 @@ def test_evaluate_out_writes_the_files_of_solve(tmp_path: Path, capsys: pytest.C
     assert sorted(path.name for path in out.iterdir()) == ["cycle.gif", "cycle.png", "solution.json", "trajectories.csv"]
     doc = json.loads((out / "solution.json").read_text())
     assert doc["problem"] == "bird_scale_rigid" and doc["success"] and "objective" not in doc
-    assert (out / "trajectories.csv").read_text().startswith("tau,")
+    assert (out / "trajectories.csv").read_text().startswith("tau [-],t [s],")
     assert (out / "cycle.png").stat().st_size > 10_000
 
 
@@ -201,8 +201,8 @@ def test_a_failed_write_leaves_no_result(tmp_path: Path, capsys: pytest.CaptureF
 
     monkeypatch.setattr(plots, "plot_cycle", broken_plot)
     out = tmp_path / "new"
-    with pytest.raises(RuntimeError, match="plot failed"):
-        main(["evaluate", "bird_scale_rigid", "--out", str(out)])
+    code, _, err = run_main(["evaluate", "bird_scale_rigid", "--out", str(out)], capsys)
+    assert code == 3 and err.startswith("internal error: RuntimeError at ") and "plot failed" in err
     assert not out.exists()
 
 
@@ -215,9 +215,9 @@ def test_sweep_json_is_one_document_with_rows_and_paths(tmp_path: Path, capsys: 
     assert set(doc) == {"problem", "param", "rows", "written"}
     assert doc["param"] == "kinematics.frequency" and doc["written"] == [str(out / "sweep.csv"), str(out / "sweep.png")]
     assert [row["value"] for row in doc["rows"]] == [2.0, 4.0, 6.0, 8.0]
-    assert all(row["status"] == "optimal" and row["success"] is True for row in doc["rows"])
+    assert all(row["status"] == "converged" and row["success"] is True for row in doc["rows"])
     assert doc["rows"][1]["mean_lift"] == pytest.approx(1.14428722758, rel=1e-6)
-    assert err.count("\n") == 4 and "[4/4] kinematics.frequency=8: optimal" in err  # progress on stderr
+    assert err.count("\n") == 4 and "[4/4] kinematics.frequency=8: converged" in err  # progress on stderr
     header = (out / "sweep.csv").read_text().splitlines()[0].split(",")
     assert header[:2] == ["index", "value [Hz]"]
     assert {"mean_lift [N]", "mean_power [W]", "efficiency [-]", "peak_root_stress [Pa]", "spectral_radius [-]"} <= set(header)

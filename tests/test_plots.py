@@ -2,6 +2,7 @@
 decision variables beside a front; trajectories.csv carries the physical time."""
 
 import csv
+import re
 from pathlib import Path
 
 import pytest
@@ -66,6 +67,9 @@ def test_trajectories_csv_has_the_physical_time(tmp_path: Path, capsys: pytest.C
     capsys.readouterr()
     with open(tmp_path / "trajectories.csv") as stream:
         rows = list(csv.reader(stream))
-    assert rows[0][:2] == ["tau", "t [s]"]
+    assert rows[0][:2] == ["tau [-]", "t [s]"]
+    # every header carries its unit, and the new columns are there
+    assert all(re.fullmatch(r".+ \[[^\]]+\]", name) for name in rows[0]), rows[0]
+    assert {"root_stress [Pa]", "alpha_root [rad]", "alpha_mid [rad]", "alpha_tip [rad]", "stall_margin [rad]"} <= set(rows[0])
     assert all(float(row[1]) == pytest.approx(float(row[0]) / 4.0, rel=1e-10, abs=1e-15) for row in rows[1:])
     assert float(rows[-1][1]) > 0.2  # most of a 0.25 s cycle

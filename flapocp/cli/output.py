@@ -222,6 +222,8 @@ def _print_solution(doc: dict[str, Any]) -> None:
             print(f"  objective {optimum['objective']:.8g} reached by {optimum['starts']} start(s)")
     for line in doc.get("violations", []):
         print(f"  violated: {line}")
+    for line in doc.get("warnings", []):
+        print(f"warning: {line}")
     if "uvlm" in doc:
         _print_uvlm(doc["uvlm"])
 

@@ -5,8 +5,9 @@
 - ``ode(x, p, tau) -> (xdot, quad)``: state derivative (per second) and the integrands of the
   cycle averages (lift, thrust, drag, power and its smoothed positive part and modulus);
 - ``outputs(x, p, tau) -> (root_angles, root_loads, power, lift, thrust, drag, tip_deflection,
-  tip_twist, root_rates, root_stress, root_accelerations)``: what a user plots over a cycle (rates
-  per second, stress in Pa).
+  tip_twist, root_rates, root_stress, root_accelerations, angle_of_attack)``: what a user plots
+  over a cycle (rates per second, stress in Pa; the angle of attack of every strip, root to tip,
+  the one the stall law sees).
 
 ``p`` is the full parameter vector (``PARAMETER_NAMES``): every scalar that may be a decision
 variable, so the same Functions serve evaluation, optimisation and sweeps.
@@ -312,7 +313,8 @@ def build_model(problem: Problem) -> WingModel:
     states = with_collocated_states(problem.kinematics, setup.kinematic_rates, xdot, elastic_state_names(mats.bending_modes, mats.torsion_modes),
                               _state_scale(mats, problem))
     xdot = states.pop("xdot")
-    ode, outputs = _functions(x, p, tau, xdot, root, root_loads, loads, w_strip, coeffs, wing, mats, q, plunge_shape, par)
+    ode, outputs = _functions(x, p, tau, xdot, root, root_loads, loads, w_strip, coeffs, wing, mats, q, plunge_shape, par,
+                             loads.alpha)
     return WingModel(
         ode=ode,
         outputs=outputs,
@@ -339,12 +341,14 @@ def _functions(
     q: ca.SX,
     plunge_shape: str,
     par: dict,
+    alpha: ca.SX,
 ) -> tuple[ca.Function, ca.Function]:
     """The ``ode`` and ``outputs`` Functions from the loads of either aerodynamic model.
 
     Input power ``P = Q_act . r_root_dot``; the quadratures are the vertical force (the normal
     force tilted by the flap angle), thrust, drag, power and its smoothed positive part and
-    modulus (``POWER_SMOOTHING``).
+    modulus (``POWER_SMOOTHING``). ``alpha``: the strips' angle of attack that the stall law sees
+    (the effective, lagged one of the unsteady strips).
     """
     power = ca.dot(root_loads, root.velocity)
     projection = ca.cos(root.position[0]) if plunge_shape == "flap" else 1.0
@@ -369,10 +373,10 @@ def _functions(
         "outputs",
         [x, p, tau],
         [root.position, root_loads, power, lift, thrust, drag, tip_deflection, tip_twist, root.velocity, root_stress,
-         root.acceleration],
+         root.acceleration, alpha],
         ["x", "p", "tau"],
         ["root_angles", "root_loads", "power", "lift", "thrust", "drag", "tip_deflection", "tip_twist", "root_rates",
-         "root_stress", "root_accelerations"],
+         "root_stress", "root_accelerations", "angle_of_attack"],
     )
     return ode, outputs
 
@@ -477,7 +481,8 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
         names += tuple(f"strip {s + 1} induced angle" for s in range(aero.strips))
     states = with_collocated_states(problem.kinematics, setup.kinematic_rates, xdot, names, np.concatenate(scale))
     xdot = states.pop("xdot")
-    ode, outputs = _functions(x, p, tau, xdot, root, root_loads, loads, w_strip, coeffs, wing, mats, q, plunge_shape, par)
+    ode, outputs = _functions(x, p, tau, xdot, root, root_loads, loads, w_strip, coeffs, wing, mats, q, plunge_shape, par,
+                             partial.alpha_effective)
     # only this power model's power integrand is read (metrics, verification); the smoothed
     # max(P, 0) and |P| of the others couple every state of the wing in the Lagrangian
     # Hessian (P sums all strips), which made MUMPS' fronts dense: they are zero here

@@ -144,6 +144,7 @@ class PeriodicNLP:
         objective = self.problem.objective.metric if self.problem.objective is not None else None
         scale = -self.objective_sign * self.objective_reference
         prices: dict[str, dict[str, Any]] = {}
+        written = dict(self.problem.constraints)  # the bounds as the problem file gives them
         for rows in self.bounded_rows:
             lower, upper = self.lbg[rows.start], self.ubg[rows.start]
             if not (np.isfinite(lower) or np.isfinite(upper)):
@@ -156,6 +157,8 @@ class PeriodicNLP:
                     "max" if not np.isfinite(lower) or block[0] > 0 else "min")
                 bound = float((upper if side == "max" else lower) * rows.reference)
                 price = float(scale * block[0] / rows.reference)
+            if rows.metric in written and getattr(written[rows.metric], side) is not None:
+                bound = float(getattr(written[rows.metric], side))
             prices[f"{rows.metric}.{side}"] = {"metric": rows.metric, "side": side, "bound": bound, "price": price,
                                                "unit": price_unit(objective, rows.metric)}
         for rows in self.trim_rows:

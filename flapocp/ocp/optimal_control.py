@@ -34,7 +34,7 @@ from flapocp.ocp.nlp import PeriodicNLP, build_nlp
 from flapocp.ocp.orbit import metric_scale, orbit_state_scale, solve_orbit
 from flapocp.ocp.prescribed import trajectory_from_w, with_trajectory
 from flapocp.ocp.spectral_rounds import spectral_rounds
-from flapocp.ocp.verify import spectral_radius_limit, unverified_solution, verified_solution
+from flapocp.ocp.verify import spectral_radius_limit, unmet_constraints, unverified_solution, verified_solution
 from flapocp.results import Solution
 from flapocp.spec import FREE_ALLOWED, Problem, ProblemError, override_problem
 
@@ -192,7 +192,12 @@ class OCP:
         orbit_nlp = self._orbit_nlp.rebound(problem)
         parameters = self.model.parameter_values(problem)
         orbit = solve_orbit(orbit_nlp, parameters)
-        return verified_solution(orbit_nlp, orbit.outcome, parameters, orbit.outcome, time.perf_counter() - start)
+        solution = verified_solution(orbit_nlp, orbit.outcome, parameters, orbit.outcome, time.perf_counter() - start)
+        # nothing was optimised: the orbit converged, and the problem's constraints may not hold
+        if solution.status == "optimal":
+            solution.status = "converged"
+        solution.violations = [f"at the guess: {line}" for line in unmet_constraints(problem, solution.metrics)]
+        return solution
 
     def solve(
         self,

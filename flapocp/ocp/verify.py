@@ -45,6 +45,10 @@ MISMATCH_FLOOR = 1e-6
 #: A metric constraint is active (listed with its price in the solve table) when its metric is
 #: within this fraction of its bound (of the metric's floor for a bound near zero).
 ACTIVE_RTOL = 1e-5
+#: A tip deflection beyond this fraction of the semi-span is outside the linear beam model.
+LINEAR_BEAM_RANGE = 0.15
+#: Some strip past the stall angle over more than this share of the cycle: outside the strips' range.
+STALL_SHARE = 0.25
 #: Relative/absolute tolerance of the CVODES re-simulation.
 RESIMULATION_TOLERANCE = 1e-11
 #: Relative slack allowed between the CVODES spectral radius (method b) and a
@@ -189,6 +193,7 @@ def verified_solution(
         kinematics = _free_kinematics(nlp, w, p_full, metrics, verification)
         kinematics["limits"] = problem.to_dict()["kinematics"]["limits"]  # so that a paste-back replays them
     columns = trajectories(nlp, w, p_full)
+    warnings = model_range_warnings(problem, metrics, columns)
     verification_s = time.perf_counter() - verify_start
     return Solution(
         problem=problem.name,
@@ -207,6 +212,7 @@ def verified_solution(
         warm_start=_warm_start(outcome),
         kinematics=kinematics,
         at_bound=bound_report(nlp, outcome),
+        warnings=warnings,
     )
 
 
@@ -364,6 +370,27 @@ def _failed_solution(
     )
 
 
+def model_range_warnings(problem: Problem, metrics: dict[str, float], columns: dict[str, list[float]]) -> list[str]:
+    """Where an orbit leaves the range of the model: a tip deflection beyond
+    :data:`LINEAR_BEAM_RANGE` of the semi-span (the beam is linear, the strips see a flat
+    wing), or some strip past the stall angle over more than :data:`STALL_SHARE` of the cycle."""
+    lines = []
+    deflection, semi_span = metrics.get("peak_tip_deflection"), problem.wing.semi_span
+    if deflection is not None and abs(deflection) > LINEAR_BEAM_RANGE * semi_span:
+        lines.append(f"the tip deflects {abs(deflection):.3g} m = {abs(deflection) / semi_span:.0%} of the semi-span: "
+                     f"beyond the linear beam model's range ({LINEAR_BEAM_RANGE:.0%}); bound it with "
+                     "constraints.peak_tip_deflection")
+    margin, tau = columns.get("stall_margin"), columns.get("tau")
+    if margin and tau and len(tau) > 1:
+        spans = np.diff(np.asarray(tau))  # the grid is not uniform: weigh each point by its span
+        stalled = float(np.sum(spans[np.asarray(margin[:-1]) < 0.0]))
+        if stalled > STALL_SHARE:
+            peak = problem.aero.stall_angle - min(margin)
+            lines.append(f"some strip is past the stall angle ({problem.aero.stall_angle:g} rad) over {stalled:.0%} of "
+                         f"the cycle (peak |alpha| {peak:.3g} rad): the strips are outside their attached-flow range")
+    return lines
+
+
 def unmet_constraints(problem: Problem, metrics: dict[str, float]) -> list[str]:
     """The problem's metric constraints that ``metrics`` do not meet, as the user wrote them."""
     lines = []
@@ -443,6 +470,11 @@ def trajectories(nlp: PeriodicNLP, w: np.ndarray, p_full: np.ndarray) -> dict[st
     columns["pitch_angle_root"] = angles[1].tolist()
     columns["heave_force" if plunge == "heave" else "flap_moment"] = loads[0].tolist()
     columns["feathering_moment"] = loads[1].tolist()
-    for key in ("power", "lift", "thrust", "drag", "tip_deflection", "tip_twist"):
+    for key in ("power", "lift", "thrust", "drag", "tip_deflection", "tip_twist", "root_stress"):
         columns[key] = np.array(names[key]).ravel().tolist()
+    alpha = np.array(names["angle_of_attack"]).reshape(-1, tau.size)  # strips x points
+    for station, strip in zip(("root", "mid", "tip"), (0, alpha.shape[0] // 2, alpha.shape[0] - 1)):
+        columns[f"alpha_{station}"] = alpha[strip].tolist()
+    # how far the worst strip is from the stall angle (negative: some strip is past it)
+    columns["stall_margin"] = (nlp.problem.aero.stall_angle - np.max(np.abs(alpha), axis=0)).tolist()
     return columns

@@ -74,6 +74,22 @@ class _CtrlC:
         if self.requested:
             raise KeyboardInterrupt
 
+    def interrupted_by(self, error: BaseException) -> bool:
+        """Whether ``error`` is this Ctrl-C: a KeyboardInterrupt, or any error raised after it
+        (CasADi's C code can turn the interrupt into another exception)."""
+        return isinstance(error, KeyboardInterrupt) or self.requested
+
+    def tell(self, line: str) -> None:
+        """Write ``line`` to the user's stderr even while the Ctrl-C mutes it (what an
+        interrupted study kept, and where)."""
+        with contextlib.suppress(OSError, ValueError):
+            if self._muted is not None and self._muted[1] is not None:
+                os.write(self._muted[1], (line + "\n").encode())  # descriptor 2 as it was before the mute
+                return
+            stream = self._muted[0] if self._muted is not None else sys.stderr
+            stream.write(line + "\n")
+            stream.flush()
+
     def _mute(self) -> None:
         """Send Python's and C's stderr (descriptor 2) to /dev/null until :meth:`_unmute`."""
         with contextlib.suppress(Exception):

@@ -105,12 +105,18 @@ def _parser() -> argparse.ArgumentParser:
     sweep.add_argument("--workers", type=int, default=None, metavar="N", help=workers_help)
     sweep.add_argument("--dask", metavar="ADDRESS", help="run the points on a dask.distributed scheduler")
     out_options(sweep, "folder for sweep.csv and sweep.png (default: sweep-PROBLEM)")
+    sweep.add_argument("--resume", type=Path, metavar="DIR",
+                       help="run only the points of DIR/sweep.csv that did not succeed (same --param and --values); "
+                            "writes DIR")
     pareto = problem_command("pareto", "Pareto front of two metrics by the epsilon-constraint method")
     pareto.add_argument("--objectives", required=True, metavar="M1,M2", help="e.g. efficiency,net_thrust (prefix max:/min: to choose a sense)")
     pareto.add_argument("--points", type=int, default=20, metavar="N", help="points on the front (default 20)")
     pareto.add_argument("--workers", type=int, default=None, metavar="N", help=workers_help)
     pareto.add_argument("--dask", metavar="ADDRESS", help="run the points on a dask.distributed scheduler")
     out_options(pareto, "folder for front.csv, front.png and points/NN/ (default: pareto-PROBLEM)")
+    pareto.add_argument("--resume", type=Path, metavar="DIR",
+                        help="solve only the points of DIR/front.csv that did not succeed (same problem, --objectives "
+                             "and --points); writes DIR")
     check = commands.add_parser("check", help="re-solve named problems and compare with results/")
     check.add_argument("problems", nargs="*", help="names (default: every named problem)")
     check.add_argument("--update", action="store_true", help="rewrite the references deliberately")
@@ -149,11 +155,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         _stdout_to_devnull()
         return EXIT_BROKEN_PIPE
     except KeyboardInterrupt:
-        with contextlib.suppress(OSError, ValueError):
-            sys.stderr.write("interrupted\n")
-            sys.stderr.flush()
-        return EXIT_INTERRUPTED
+        return _interrupted()
     except Exception as error:  # noqa: BLE001 (any other exception is a bug: say so in one line)
+        if ctrl_c.requested:  # a Ctrl-C that surfaced as another error inside CasADi's C code
+            return _interrupted()
         if os.environ.get(TRACEBACK_VARIABLE) == "1":
             traceback.print_exc()
         with contextlib.suppress(OSError, ValueError):
@@ -161,6 +166,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_INTERNAL_ERROR
     finally:
         warnings.showwarning = shown
+
+
+def _interrupted() -> int:
+    """The one line of a Ctrl-C, and its exit code."""
+    with contextlib.suppress(OSError, ValueError):
+        sys.stderr.write("interrupted\n")
+        sys.stderr.flush()
+    return EXIT_INTERRUPTED
 
 
 def internal_error_line(error: BaseException) -> str:

@@ -16,6 +16,8 @@ from flapocp.results import with_unit
 from flapocp.spec import METRIC_UNITS, ProblemError, override_problem
 
 EXIT_OK, EXIT_SOLVER_FAILED = 0, 1
+#: the status of a point that a Ctrl-C stopped before it finished
+INTERRUPTED = "interrupted"
 #: The files each study writes to ``--out``, the main result first (moved in last).
 SWEEP_FILES = ("sweep.csv", "sweep.png")
 PARETO_FILES = ("front.csv", "front.png", "points")
@@ -32,25 +34,51 @@ def run_sweep(problem: Any, args: argparse.Namespace) -> int:
     for value in values:  # a bad key or value stops here, exit 2, naming the key and what it allows
         override_problem(problem, {args.param: value})
     workers = args.workers
+    kept, again = {}, list(range(len(values)))
+    if getattr(args, "resume", None) is not None:
+        from flapocp.cli.resume import resumable
+
+        if args.out is not None and args.out.resolve() != args.resume.resolve():
+            raise ProblemError(str(args.out), "--out", "differs from --resume (a resumed study is written where it was)",
+                               f"--out {args.resume} or no --out")
+        kept, again = resumable(args.resume, SWEEP_FILES[0], "value", values)
+        args.out, args.force = args.resume, True
+        _say(f"resuming {args.resume}: {len(kept)} of {len(values)} points kept, {len(again)} to run")
     out = args.out or Path(f"sweep-{Path(args.problem).stem}")
     _check_out(out, SWEEP_FILES, args.force)
     numeric = is_numeric(values)
-    report = progress(len(values), workers, lambda row: f"{args.param}={_show(row['value'])}")
-    finished: list[dict] = []
+    report = progress(len(again), workers, lambda row: f"{args.param}={_show(row['value'])}")
+    finished: list[dict] = list(kept.values())
 
     def collect(rows: list[dict]) -> None:
+        rows = [{**row, "index": again[row["index"]]} for row in rows]  # back to the whole sweep's indices
         finished.extend(rows)
         report(rows)
 
     try:
-        rows = sweep(problem, args.param, values, workers, args.dask, collect)
-    except KeyboardInterrupt:  # Ctrl-C keeps what finished: those rows, written whole, then exit 130
+        ran = sweep(problem, args.param, [values[index] for index in again], workers, args.dask, collect) if again else []
+        rows = sorted([*kept.values(), *({**row, "index": again[row["index"]]} for row in ran)],
+                      key=lambda row: row["index"])
+    except BaseException as error:  # Ctrl-C keeps what finished: those rows, written whole, then exit 130
+        if not args.ctrl_c.interrupted_by(error):
+            raise
         if finished:
-            _write_sweep(sorted(finished, key=lambda row: row["index"]), problem, args, out, numeric, _UNCHECKED,
-                         summary=False)
-            sys.stderr.write(f"interrupted after {len(finished)} of {len(values)} points: {out}/sweep.csv holds them\n")
-        raise
+            from flapocp.executors import shielded
+
+            with shielded():  # the Ctrl-C's re-deliveries must not stop this write half-way
+                _write_sweep(with_interrupted(finished, values), problem, args, out, numeric, _UNCHECKED, summary=False)
+            args.ctrl_c.tell(f"interrupted after {len(finished)} of {len(values)} points: {out}/sweep.csv holds them "
+                             f"(the others have status interrupted; --resume {out} runs them)")
+        raise KeyboardInterrupt from None
     return _write_sweep(rows, problem, args, out, numeric, args.ctrl_c)
+
+
+def with_interrupted(finished: Sequence[dict], values: Sequence[Any], key: str = "value") -> list[dict]:
+    """The rows of ``finished`` points and, for every other value, a row with status ``interrupted``
+    (its value under ``key``: the swept value, or a front point's index)."""
+    done = {row["index"]: row for row in finished}
+    return [done.get(index, {"index": index, key: value, "status": INTERRUPTED, "success": False})
+            for index, value in enumerate(values)]
 
 
 class _Unchecked:
@@ -92,15 +120,56 @@ def run_pareto(problem: Any, args: argparse.Namespace) -> int:
     if args.points < 2:
         raise ProblemError("--points", str(args.points), "must be >= 2")
     workers = args.workers
+    kept: dict[int, dict] = {}
+    if getattr(args, "resume", None) is not None:
+        from flapocp.cli.resume import resumable
+
+        if args.out is not None and args.out.resolve() != args.resume.resolve():
+            raise ProblemError(str(args.out), "--out", "differs from --resume (a resumed study is written where it was)",
+                               f"--out {args.resume} or no --out")
+        kept, again = resumable(args.resume, PARETO_FILES[0], "index", list(range(args.points)))
+        args.out, args.force = args.resume, True
+        _say(f"resuming {args.resume}: {len(kept)} of {args.points} points kept, {len(again)} to solve")
     out = args.out or Path(f"pareto-{Path(args.problem).stem}")
     _check_out(out, PARETO_FILES, args.force)
-    report = progress(args.points, workers, lambda row: f"{second.metric} bound {row['value']:.6g}")
+    report = progress(args.points - len(kept), workers, lambda row: f"{second.metric} bound {row['value']:.6g}")
+    finished: list[dict] = []
+
+    def collect(rows: list[dict]) -> None:
+        finished.extend(rows)
+        report(rows)
+
     try:
-        rows = front(problem, first, second, args.points, workers, args.dask, report,
-                     report=lambda message: _say(message))
+        rows = front(problem, first, second, args.points, workers, args.dask, collect,
+                     report=lambda message: _say(message), keep=kept)
     except RuntimeError as error:
         sys.stderr.write(f"error: {error}\n")
         return EXIT_SOLVER_FAILED
+    except BaseException as error:  # Ctrl-C keeps the points that finished: written whole, then exit 130
+        if not args.ctrl_c.interrupted_by(error):
+            raise
+        if finished:
+            from flapocp.executors import shielded
+
+            partial = [{**row, "eps": row["value"]} for row in finished]
+            with shielded():
+                _write_front(with_interrupted(partial + list(kept.values()), range(args.points), key="index"),
+                             problem, args, out, first, second, _UNCHECKED, kept_from=args.resume)
+            args.ctrl_c.tell(f"interrupted after {len(finished)} of {args.points - len(kept)} points: {out}/front.csv "
+                             f"holds them (the others have status interrupted; --resume {out} solves them)")
+        raise KeyboardInterrupt from None
+    return _write_front(rows, problem, args, out, first, second, args.ctrl_c, kept_from=args.resume if kept else None,
+                        summary=True)
+
+
+def _write_front(rows: list[dict], problem: Any, args: argparse.Namespace, out: Path, first: Any, second: Any,
+                 ctrl_c: Any, kept_from: Path | None = None, summary: bool = False) -> int:
+    """front.csv, front.png and points/ of ``rows`` (the kept points' folders copied from
+    ``kept_from``), then (``summary``) the summary line or --json; the exit code."""
+    import shutil
+
+    from flapocp.studies.sweep import rows_to_columns
+
     columns = rows_to_columns(rows, first=("index", "eps", "status", "success", first.metric, second.metric, "price",
                                            "dominated", "knee", "retry"))
     eps_problem = override_problem(problem, {f"objective.{first.sense}": first.metric})
@@ -111,11 +180,19 @@ def run_pareto(problem: Any, args: argparse.Namespace) -> int:
     def write(stage: Path) -> None:
         _plots().plot_front(columns_with_units, first.metric, second.metric, f"{stem}: {first.metric} vs {second.metric}",
                             stage / "front.png", bounds=_bounds(problem))
-        _write_points(stage / "points", rows, first, second, stem)
+        width = max(2, len(str(len(rows) - 1)))
+        for row in rows:  # a resumed front's kept points: their folders as the earlier run wrote them
+            source = None if kept_from is None else kept_from / "points" / f"{row['index']:0{width}d}"
+            if row.get("_solution") is None and source is not None and source.is_dir():
+                shutil.copytree(source, stage / "points" / source.name)
+        _write_points(stage / "points", [row for row in rows if row.get("_solution") is not None or
+                                         row.get("_problem") is not None], first, second, stem, width)
 
     columns_with_units = unit_headers(columns, units)
-    _write_files(out, PARETO_FILES, columns_with_units, write, args.ctrl_c)
+    _write_files(out, PARETO_FILES, columns_with_units, write, ctrl_c)
     succeeded = sum(bool(row["success"]) for row in rows)
+    if not summary:
+        return EXIT_SOLVER_FAILED
     if args.json:
         print(json.dumps(_study_document(problem, columns, out, PARETO_FILES,
                                          objectives=[f"{first.sense}:{first.metric}", f"{second.sense}:{second.metric}"])))
@@ -124,13 +201,12 @@ def run_pareto(problem: Any, args: argparse.Namespace) -> int:
     return EXIT_OK if succeeded == len(rows) else EXIT_SOLVER_FAILED
 
 
-def _write_points(folder: Path, rows: Sequence[dict], first: Any, second: Any, stem: str) -> None:
+def _write_points(folder: Path, rows: Sequence[dict], first: Any, second: Any, stem: str, width: int = 2) -> None:
     """``points/NN/``: each point's ``solution.json`` (with its warm start), ``trajectories.csv``
     and ``problem.yaml`` (the point's problem, guesses at its optimum: ``flapocp evaluate``
     replays it, ``flapocp solve ... --warm-start .../solution.json`` re-solves it)."""
     from flapocp.results import atomic_write_text, problem_yaml_text, write_solution
 
-    width = max(2, len(str(len(rows) - 1)))
     for row in rows:
         point = folder / f"{row['index']:0{width}d}"
         point.mkdir(parents=True, exist_ok=True)

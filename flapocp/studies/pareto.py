@@ -139,7 +139,7 @@ def run_front_chunk(chunk: FrontChunk, ocps: OCPCache | None = None) -> list[dic
         solution = row["_solution"]
         if solution is not None and solution.success:
             neighbour, warm = strategy.start_of(solution), solution
-        report_item(public(row))
+        report_item(row)  # whole, so that an interrupted front still writes this point's files
         rows.append(row)
     return rows
 
@@ -177,12 +177,16 @@ def front(
     dask_address: str | None = None,
     on_rows: Callable[[list[dict]], None] | None = None,
     report: Callable[[str], None] | None = None,
+    keep: dict[int, dict] | None = None,
 ) -> list[dict]:
     """The front's rows (eps order), with ``eps``, ``price``, ``dominated``, ``knee`` and ``retry``.
 
-    ``on_rows`` sees each point's row once, as it finishes (its first attempt); ``report`` is
-    told each phase (the anchors, each retry and how it ended). Raises RuntimeError when an
-    anchor cannot be solved (the front has no range then).
+    ``on_rows`` sees each point's row once, as it finishes (its first attempt; with its Solution
+    ``_solution`` and problem ``_problem`` where the point was solved in a process of this
+    machine); ``report`` is told each phase (the anchors, each retry and how it ended). ``keep``:
+    rows of an earlier run of the same front by index (``--resume``), not solved again; their
+    ``eps`` must be this front's. Raises RuntimeError when an anchor cannot be solved (the front
+    has no range then) or a kept row belongs to another front.
     """
     say = report or (lambda message: None)
     bound = "min" if second.sense == "maximize" else "max"
@@ -200,12 +204,13 @@ def front(
                                f"{anchor.status} ({anchor.solver['return_status']})")
     low, high = (anchor.metrics[second.metric] for anchor in anchors)
     values = np.linspace(low, high, points).tolist()
-    chunks = front_chunks(eps_problem, key, values, _starts(values, anchors), anchors, workers)
-    rows: list[dict] = []
-    seen: set[int] = set()
+    kept = _kept_rows(keep or {}, values, second)
+    chunks = front_chunks(eps_problem, key, values, _starts(values, anchors), anchors, workers, skip=set(kept))
+    rows: list[dict] = list(kept.values())
+    seen: set[int] = set(kept)
 
     def tell(finished: list[dict]) -> None:
-        new = [public(row) for row in finished if row["index"] not in seen]
+        new = [row for row in finished if row["index"] not in seen]
         seen.update(row["index"] for row in new)
         if new and on_rows is not None:
             on_rows(new)
@@ -224,6 +229,25 @@ def front(
     return rows
 
 
+#: a kept row's eps and this front's agree to this, relative to the front's range
+KEPT_EPS_RTOL = 1e-6
+
+
+def _kept_rows(keep: dict[int, dict], values: Sequence[float], second: Objective) -> dict[int, dict]:
+    """The rows of an earlier run, checked to be this front's points (same eps), as rows of this
+    run (``value`` = eps)."""
+    span = max(abs(values[-1] - values[0]), 1e-300)
+    kept = {}
+    for index, row in keep.items():
+        eps = row.get("eps")
+        if index >= len(values) or not isinstance(eps, float) or abs(eps - values[index]) > KEPT_EPS_RTOL * span:
+            raise RuntimeError(f"the front being resumed is another one: its point {index} has {second.metric} bound "
+                               f"{eps}, this front's is {values[index] if index < len(values) else 'none'}")
+        kept[index] = {key: value for key, value in row.items() if key not in ("eps", "price", "dominated", "knee")}
+        kept[index]["value"] = eps
+    return kept
+
+
 def anchor_warm_starts(anchors: Sequence[Solution]) -> tuple[dict | None, dict | None]:
     """Warm starts of the front's end points from the anchors: the first anchor's primal-dual
     solution (it is the eps problem without its eps row, one NLP), the second's variables alone
@@ -235,10 +259,11 @@ def anchor_warm_starts(anchors: Sequence[Solution]) -> tuple[dict | None, dict |
 
 
 def front_chunks(problem: Problem, key: str, values: Sequence[float], starts: Sequence[tuple], anchors: Sequence[Solution],
-                 workers: int) -> list[FrontChunk]:
+                 workers: int, skip: set[int] | None = None) -> list[FrontChunk]:
     """The eps values split into contiguous runs, one per worker; the last run (of two or more)
-    in reverse, so that it too starts at an anchor and marches inwards."""
-    parts = split_chunks(list(range(len(values))), workers)
+    in reverse, so that it too starts at an anchor and marches inwards. ``skip``: points already
+    solved (a resumed front)."""
+    parts = [part for part in split_chunks([i for i in range(len(values)) if i not in (skip or set())], workers) if part]
     if len(parts) > 1:
         parts[-1] = parts[-1][::-1]
     ends = anchor_warm_starts(anchors)
@@ -307,8 +332,9 @@ def _repair(rows: list[dict], problem: Problem, key: str, anchors: Sequence[Solu
     for i in reversed(range(len(rows))):
         if rows[i].get("success"):
             continue
-        far = next((rows[j] for j in range(i + 1, len(rows)) if rows[j].get("success")), None)
-        near = next((rows[j] for j in reversed(range(i)) if rows[j].get("success")), None)
+        # neighbours with a Solution to start from (a resumed front's kept rows have none)
+        far = next((rows[j] for j in range(i + 1, len(rows)) if rows[j].get("success") and rows[j].get("_solution")), None)
+        near = next((rows[j] for j in reversed(range(i)) if rows[j].get("success") and rows[j].get("_solution")), None)
         tries = [("restart from the other end", _variables(far) if far else strategy.start_of(anchors[1]), None),
                  (f"{RETRY_ITERATIONS}x iterations from the neighbour", _variables(near) if near else strategy.start_of(anchors[0]),
                   {"solver.ipopt.max_iter": RETRY_ITERATIONS * max_iter})]

@@ -24,6 +24,8 @@ the 2N grid each build once.
 
 from __future__ import annotations
 
+import math
+import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -101,12 +103,48 @@ def start_of(solution: Solution) -> dict[str, Any]:
     return start
 
 
+#: An IPOPT call started close to the deadline still gets this long (s).
+MIN_IPOPT_S = 0.5
+#: The status of a solve that ``solver.time_limit`` stopped.
+TIME_LIMIT = "time_limit"
+
+
+@dataclass(frozen=True)
+class Deadline:
+    """The wall-clock end of a solve (``solver.time_limit``; ``at`` None: no limit). Picklable:
+    the starts' workers read the same clock."""
+
+    at: float | None = None
+
+    @classmethod
+    def of(cls, problem: Problem) -> "Deadline":
+        limit = problem.solver.time_limit
+        return cls(time.time() + limit if limit > 0 else None)
+
+    def left(self) -> float:
+        """Seconds left (infinite without a limit)."""
+        return math.inf if self.at is None else self.at - time.time()
+
+    @property
+    def passed(self) -> bool:
+        return self.left() <= 0.0
+
+    def capped(self, problem: Problem) -> Problem:
+        """``problem`` whose IPOPT stops at the deadline (``max_wall_time``: the time left, never
+        more than the problem's own)."""
+        if self.at is None:
+            return problem
+        own = float(dict(problem.solver.ipopt).get("max_wall_time", math.inf))
+        return override_problem(problem, {"solver.ipopt.max_wall_time": min(own, max(self.left(), MIN_IPOPT_S))})
+
+
 @dataclass(frozen=True)
 class StartChunk:
     """Starts for one worker (picklable)."""
 
     problem: Problem
     starts: tuple[tuple[int, tuple[tuple[str, float], ...]], ...]
+    deadline: Deadline = Deadline()
 
 
 def _solve_starts(chunk: StartChunk, ocps: OCPCache | None = None) -> list[dict]:
@@ -118,7 +156,10 @@ def _solve_starts(chunk: StartChunk, ocps: OCPCache | None = None) -> list[dict]
     ocps = ocps or OCPCache()
     rows, found = [], {}
     for index, guesses in chunk.starts:
-        problem = with_guesses(chunk.problem, dict(guesses))
+        if chunk.deadline.passed:  # solver.time_limit: the starts not begun are not run
+            rows.append({"index": index, "solution": None, "status": TIME_LIMIT})
+            continue
+        problem = chunk.deadline.capped(with_guesses(chunk.problem, dict(guesses)))
         try:
             ocp = ocps.for_problem(problem)
             optimum = ocp.optimize(problem)
@@ -233,29 +274,37 @@ def _solve(
     warm_start: dict | Solution | None, ocps: OCPCache, refine: bool, report: Callable[[str], None],
 ) -> Solution:
     harmonic = None
+    deadline = Deadline.of(problem)
     kin = problem.kinematics
     if kin.type == "free" and kin.guess_from_harmonic and (kin.harmonics > 1 or is_collocated(kin)) \
             and not kin.trajectory.given:
         report("solving the one-harmonic problem under the same limits first (its optimum starts the free one)")
-        harmonic, problem = harmonic_start(problem, ocps)
+        harmonic, problem = harmonic_start(problem, ocps, deadline)
     count = starts or problem.solver.starts
     if count > 1:
         report(f"solving from {count} starts")
-        solution = _best_of_starts(problem, count, workers, dask_address, ocps)
+        solution = _best_of_starts(problem, count, workers, dask_address, ocps, deadline)
     else:
-        solution = ocps.for_problem(problem).solve_problem(problem, warm_start)
-        if not solution.success and problem.free_variables():
+        capped = deadline.capped(problem)
+        solution = ocps.for_problem(capped).solve_problem(capped, warm_start)
+        if not solution.success and problem.free_variables() and not deadline.passed:
             report(f"the solve ended {solution.status} ({solution.solver['return_status']}): trying fallbacks")
-            solution = _rescue(problem, solution, workers, dask_address, ocps, report)
+            solution = _rescue(problem, solution, workers, dask_address, ocps, report, deadline)
     if harmonic is not None:
         _attach_harmonic(solution, harmonic, problem)
+    if not solution.success and deadline.passed:
+        report(f"solver.time_limit ({problem.solver.time_limit:g} s) reached: stopping with what the solve has")
+        solution.status = TIME_LIMIT
     disc = problem.discretization
     if not refine or not (disc.refinement_check or disc.auto_refine) or not solution.success or not problem.free_variables():
         return solution
     intervals = disc.intervals
     while True:
+        if deadline.passed:
+            solution.verification["refinement_skipped"] = f"solver.time_limit ({problem.solver.time_limit:g} s) reached"
+            return solution
         report(f"2N check: re-solving at N = {2 * intervals} from the optimum")
-        fine_problem, fine = _refined(problem, solution, 2 * intervals, ocps)
+        fine_problem, fine = _refined(deadline.capped(problem), solution, 2 * intervals, ocps)
         objective_change, variable_change = refinement_changes(solution, fine, problem)
         change = max(objective_change, variable_change)
         solution.verification["refinement_change"] = change
@@ -294,11 +343,11 @@ def one_harmonic_problem(problem: Problem) -> Problem:
     return override_problem(problem, {**first, "kinematics.harmonics": 1, "kinematics.guess_from_harmonic": False})
 
 
-def harmonic_start(problem: Problem, ocps: OCPCache) -> tuple[Solution, Problem]:
+def harmonic_start(problem: Problem, ocps: OCPCache, deadline: Deadline = Deadline()) -> tuple[Solution, Problem]:
     """The one-harmonic optimum, and ``problem`` started from it (higher harmonics at their
     guesses; a collocated trajectory sampled from it): the free optimum then starts at a feasible
     point at least as good."""
-    one = one_harmonic_problem(problem)
+    one = deadline.capped(one_harmonic_problem(problem))
     harmonic = ocps.for_problem(one).solve_problem(one)
     if not harmonic.success:
         return harmonic, problem
@@ -337,27 +386,36 @@ def fallback_paths(problem: Problem) -> list[tuple[str, dict]]:
 
 def _rescue(
     problem: Problem, failed: Solution, workers: int, dask: str | None, ocps: OCPCache, report: Callable[[str], None],
+    deadline: Deadline = Deadline(),
 ) -> Solution:
-    """Try the fallback paths, then FALLBACK_STARTS starts; record every attempt and what
-    rescued the solve (``solver.fallback_attempts``, ``solver.fallback``)."""
+    """Try the fallback paths, then FALLBACK_STARTS starts, while ``deadline`` allows; record every
+    attempt and what rescued the solve (``solver.fallback_attempts``, ``solver.fallback``)."""
     tried, attempts = [], []
     for label, overrides in fallback_paths(problem):
+        if deadline.passed:
+            failed.solver["fallback"] = "stopped by solver.time_limit after: " + (", ".join(tried) or "none")
+            failed.solver["fallback_attempts"] = attempts
+            return failed
         report(f"fallback: {label}")
-        easier_problem = override_problem(problem, overrides)
+        easier_problem = deadline.capped(override_problem(problem, overrides))
         easier = ocps.for_problem(easier_problem).solve_problem(easier_problem)
         tried.append(label)
         if not easier.success:
             attempts.append({"fallback": label, "easier_problem": easier.status})
             continue
-        start = started_from(problem, easier)
+        start = deadline.capped(started_from(problem, easier))
         rescued = ocps.for_problem(start).solve_problem(start)
         attempts.append({"fallback": label, "easier_problem": easier.status, "status": rescued.status})
         if rescued.success:
             rescued.solver.update(fallback=label, first_attempt_status=failed.status, fallback_attempts=attempts)
             return rescued
+    if deadline.passed:
+        failed.solver["fallback"] = "stopped by solver.time_limit after: " + ", ".join(tried)
+        failed.solver["fallback_attempts"] = attempts
+        return failed
     tried.append(f"{FALLBACK_STARTS} starts")
     report(f"fallback: {FALLBACK_STARTS} starts")
-    best = _best_of_starts(problem, FALLBACK_STARTS, workers, dask, ocps)
+    best = _best_of_starts(problem, FALLBACK_STARTS, workers, dask, ocps, deadline)
     attempts.append({"fallback": f"{FALLBACK_STARTS} starts", "status": best.status})
     best.solver["first_attempt_status"] = failed.status
     best.solver["fallback"] = f"{FALLBACK_STARTS} starts" if best.success else "none succeeded: " + ", ".join(tried)
@@ -365,10 +423,11 @@ def _rescue(
     return best
 
 
-def _best_of_starts(problem: Problem, count: int, workers: int, dask: str | None, ocps: OCPCache) -> Solution:
+def _best_of_starts(problem: Problem, count: int, workers: int, dask: str | None, ocps: OCPCache,
+                    deadline: Deadline = Deadline()) -> Solution:
     guesses = start_guesses(problem, count)
     items = [(i, tuple(g.items())) for i, g in enumerate(guesses)]
-    chunks = [StartChunk(problem, tuple(part)) for part in split_chunks(items, workers)]
+    chunks = [StartChunk(problem, tuple(part), deadline) for part in split_chunks(items, workers)]
     # in this process the caller's built OCPs serve every start
     results = run_chunks(_solve_starts, chunks, workers, dask, local=lambda c: _solve_starts(c, ocps))
     rows = [row for _, part in results for row in part]

@@ -409,6 +409,10 @@ class Solver(_Section):
         "IPOPT options passed through (names [a-z_0-9]+, scalar values; YAML booleans become "
         "IPOPT's yes/no; IPOPT checks each); read-only."))
     starts: int = _int(1, 1, 1000, unit="", doc="Number of multi-start solves.")
+    time_limit: float = _real(0.0, "[0, 1e7]", 0.0, 1e7, unit="s", doc=(
+        "Wall-clock cap of the whole solve: every IPOPT call, the fallbacks, the starts and the 2N check "
+        "(0: none). A solve it stops ends with status time_limit and what it has; a 2N check it stops "
+        "is skipped and says so."), hashed_default=False)
     compile: bool = _bool(False, doc=(
         "Compile the optimisation NLP's interval Jacobian and Hessian to C with the system compiler, "
         "cached on disk per model ($FLAPOCP_CACHE_DIR, else ~/.cache/flapocp); CasADi's VM if that fails."),

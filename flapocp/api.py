@@ -45,6 +45,7 @@ def solve(
     warm_start_source: str = PYTHON_SOURCE,
     checked: Callable[[], None] | None = None,
     compare_harmonic: bool = False,
+    on_start: Callable[[dict], None] | None = None,
 ) -> Solution:
     """Optimise ``problem`` exactly as ``flapocp solve`` does.
 
@@ -58,7 +59,9 @@ def solve(
     arguments are checked, before any solve (the CLI prints its start line then).
     ``compare_harmonic`` (free kinematics only) makes sure the solution carries the best
     one-harmonic solution under the same limits (``harmonic_reference``), solving it if the solve
-    did not start from it.
+    did not start from it. ``on_start`` sees each start of a multi-start as it finishes
+    (``{"index", "status", "solution"}``, the solution unverified), so that an interrupted
+    multi-start keeps them.
 
     Raises
     ------
@@ -86,4 +89,4 @@ def solve(
     if checked is not None:
         checked()
     return strategy.solve(problem, starts, count, dask_address, warm_start, ocps=ocps, report=report,
-                          compare_harmonic=compare_harmonic)
+                          compare_harmonic=compare_harmonic, on_start=on_start)

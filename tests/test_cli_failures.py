@@ -14,7 +14,7 @@ from flapocp.ocp.ipopt import STATUS_NAMES, SUCCESS_STATUSES
 
 #: every failing status a solve can end with: IPOPT's, and the independent stability check's
 FAILING_STATUSES = sorted({name for name in STATUS_NAMES.values() if name not in SUCCESS_STATUSES}
-                          | {"stability_check_failed", "error"})
+                          | {"stability_check_failed", "error", "time_limit", "interrupted"})
 #: a rigid quasi-steady problem: each failing solve below takes about a second
 RIGID = "bird_scale_max_efficiency"
 NO_REFINEMENT = ["--set", "discretization.refinement_check=false", "--set", "solver.starts=1"]

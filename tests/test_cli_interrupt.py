@@ -1,5 +1,7 @@
-"""Ctrl-C: exit code 130, the one line ``interrupted`` on stderr, no traceback, nothing written."""
+"""Ctrl-C: exit code 130, the one line ``interrupted`` on stderr, no traceback, nothing half-written; what finished is kept."""
 
+import csv
+import json
 import os
 import re
 import signal
@@ -36,15 +38,16 @@ def test_interrupted_sweep_is_130_and_keeps_the_finished_point(tmp_path: Path, c
     code, stdout, err = run_main([*SWEEP, "--out", str(out)], capsys)
     assert code == 130 and stdout == ""
     assert re.fullmatch(r"\[1/4\] kinematics\.frequency=2: optimal \(0\.10 s; elapsed 0 s, ETA 0 s\)\n"
-                        r"interrupted after 1 of 4 points: .*sweep\.csv holds them\ninterrupted\n", err), err
+                        r"interrupted after 1 of 4 points: .*sweep\.csv holds them \(the others have status interrupted; --resume .* runs them\)\ninterrupted\n", err), err
     # the finished point is kept, written whole (tests/test_cli_sweep_interrupt.py checks the rows)
-    assert (out / "sweep.csv").read_text().count("\n") == 2
+    assert (out / "sweep.csv").read_text().count("\n") == 5  # the header, the finished row, three interrupted
 
 
-def test_a_swallowed_ctrl_c_still_writes_nothing(tmp_path: Path, capsys: pytest.CaptureFixture,
+def test_a_swallowed_ctrl_c_keeps_only_what_succeeded(tmp_path: Path, capsys: pytest.CaptureFixture,
                                                  monkeypatch: pytest.MonkeyPatch) -> None:
     """CasADi turns a KeyboardInterrupt inside IPOPT into a failed solve; the layers above go
-    on. The command must still end with 130 and write nothing."""
+    on. The command must still end with 130, and keep no point that failed after the Ctrl-C
+    (the failure may be the interrupt's): only optima, the others interrupted."""
     import flapocp.studies.sweep
 
     real_sweep = flapocp.studies.sweep.sweep
@@ -61,7 +64,10 @@ def test_a_swallowed_ctrl_c_still_writes_nothing(tmp_path: Path, capsys: pytest.
     out = tmp_path / "sweep"
     code, stdout, err = run_main([*SWEEP, "--out", str(out), "--json"], capsys)
     assert code == 130 and stdout == "" and err.endswith("interrupted\n") and "Traceback" not in err
-    assert not out.exists()
+    if out.exists():  # a point can succeed before a re-delivered Ctrl-C lands
+        with (out / "sweep.csv").open() as handle:
+            statuses = {row["status"] for row in csv.DictReader(handle)}
+        assert statuses <= {"optimal", "interrupted"} and "interrupted" in statuses
 
 
 def test_interrupted_pareto_and_evaluate_are_130(tmp_path: Path, capsys: pytest.CaptureFixture,
@@ -171,3 +177,31 @@ def test_an_ignored_sigint_stays_ignored() -> None:
     finally:
         signal.signal(signal.SIGINT, previous)
 
+
+
+def test_interrupted_multi_start_keeps_its_best_finished_start(tmp_path: Path, capsys: pytest.CaptureFixture,
+                                                               monkeypatch: pytest.MonkeyPatch) -> None:
+    """Ctrl-C after two of four starts: --out holds the better of the two, status interrupted,
+    with every start's status (issue #24)."""
+    import flapocp.api
+    from flapocp.spec import load_problem
+
+    problem = load_problem("bird_scale_max_efficiency")
+    real = [flapocp.api.solve(problem, starts=1) for _ in range(2)]
+    real[1].objective = {**real[1].objective, "value": real[1].objective["value"] + 0.01}  # the better one
+
+    def two_starts_then_ctrl_c(*_: object, on_start, **__: object) -> None:  # noqa: ANN001
+        for index, solution in enumerate(real):
+            on_start({"index": index, "status": solution.status, "solution": solution})
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(flapocp.api, "solve", two_starts_then_ctrl_c)
+    out = tmp_path / "solve"
+    code, stdout, err = run_main(["solve", "bird_scale_max_efficiency", "--starts", "4", "--out", str(out)], capsys)
+    assert code == 130 and stdout == "" and err.endswith("interrupted\n"), err
+    assert "interrupted after 2 of 4 starts" in err
+    document = json.loads((out / "solution.json").read_text())
+    assert document["status"] == "interrupted" and document["success"] is False
+    assert document["starts"]["statuses"] == ["optimal", "optimal", "interrupted", "interrupted"]
+    assert document["starts"]["best_start"] == 1
+    assert document["objective"]["value"] == pytest.approx(real[1].objective["value"])

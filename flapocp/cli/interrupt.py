@@ -31,6 +31,7 @@ class _CtrlC:
     def __init__(self) -> None:
         self.requested = False
         self.done = False
+        self.landed = False
         self._wake = threading.Event()
         self._thread: threading.Thread | None = None
         self._previous: Any = None
@@ -55,7 +56,7 @@ class _CtrlC:
     def _handler(self, signum: int, frame: FrameType | None) -> None:
         from flapocp.executors import is_shielded
 
-        if self.done:
+        if self.done or self.landed:
             return
         if not self.requested:
             self.requested = True
@@ -74,10 +75,23 @@ class _CtrlC:
         if self.requested:
             raise KeyboardInterrupt
 
+    def passed_on(self, rows: list[dict]) -> list[dict]:
+        """The rows a study reports that can be kept: all of them before a Ctrl-C; after one,
+        those that succeeded (a failure then may be the interrupt, which CasADi turned into a
+        failed solve). A study's progress callback is Python code between CasADi calls: the
+        caller calls :meth:`check` there next, so a swallowed Ctrl-C stops the study at once."""
+        return [row for row in rows if row.get("success")] if self.requested else list(rows)
+
     def interrupted_by(self, error: BaseException) -> bool:
         """Whether ``error`` is this Ctrl-C: a KeyboardInterrupt, or any error raised after it
-        (CasADi's C code can turn the interrupt into another exception)."""
-        return isinstance(error, KeyboardInterrupt) or self.requested
+        (CasADi's C code can turn the interrupt into another exception). If it is, the interrupt
+        has landed where the command handles it: no more re-deliveries, which would otherwise break
+        the write of what finished (the caller raises KeyboardInterrupt itself when done)."""
+        if isinstance(error, KeyboardInterrupt) or self.requested:
+            self.landed = True
+            self._wake.set()
+            return True
+        return False
 
     def tell(self, line: str) -> None:
         """Write ``line`` to the user's stderr even while the Ctrl-C mutes it (what an

@@ -338,9 +338,23 @@ def _solve(problem: Any, args: argparse.Namespace) -> int:
         from flapocp.uvlm.errors import require_pterasoftware
 
         require_pterasoftware()  # a missing extra is exit 2 before the solve, not after it
-    solution = solve(problem, args.starts, workers, args.dask, warm, report=_progress,
-                     warm_start_source=str(args.warm_start), checked=lambda: _start_line(problem, starts, workers),
-                     compare_harmonic=args.compare == "harmonic")
+    finished: list[dict] = []
+
+    def keep(row: dict) -> None:
+        finished.extend(args.ctrl_c.passed_on([{**row, "success": row["solution"] is not None and row["solution"].success}]))
+        args.ctrl_c.check()
+
+    try:
+        solution = solve(problem, args.starts, workers, args.dask, warm, report=_progress,
+                         warm_start_source=str(args.warm_start), checked=lambda: _start_line(problem, starts, workers),
+                         compare_harmonic=args.compare == "harmonic", on_start=keep)
+        args.ctrl_c.check()
+    except BaseException as error:  # Ctrl-C in a multi-start keeps the starts that finished
+        if not args.ctrl_c.interrupted_by(error):
+            raise
+        if finished and args.out is not None:
+            _write_interrupted_starts(problem, finished, starts, args)
+        raise KeyboardInterrupt from None
     if args.verify_uvlm and solution.success:
         from flapocp.studies.uvlm_check import uvlm_report
 
@@ -348,6 +362,38 @@ def _solve(problem: Any, args: argparse.Namespace) -> int:
         solution.uvlm = uvlm_report(problem, solution.variables, report=_progress,
                                     trajectory=(solution.kinematics or {}).get("trajectory"))
     return _report_solution(problem, solution, args)
+
+
+def _write_interrupted_starts(problem: Any, finished: list[dict], count: int, args: argparse.Namespace) -> None:
+    """``--out DIR/solution.json`` of an interrupted multi-start: its best finished start (IPOPT's
+    optimum, not verified), status ``interrupted``, and a ``starts`` block with every start's status."""
+    from flapocp.executors import shielded
+    from flapocp.results import atomic_write_text
+
+    statuses = {row["index"]: row["status"] for row in finished}
+    good = [row["solution"] for row in finished if row["solution"] is not None and row["solution"].success]
+    sign = problem.objective.sign
+    best = min(good, key=lambda s: sign * s.objective["value"]) if good else next(
+        (row["solution"] for row in finished if row["solution"] is not None), None)
+    if best is None:
+        return
+    best.status, best.success = "interrupted", False
+    best.starts = {"count": count, "converged": len(good), "statuses": [statuses.get(i, "interrupted") for i in range(count)],
+                   "best_start": next(row["index"] for row in finished if row["solution"] is best)}
+    best.violations = [*best.violations, f"interrupted after {len(finished)} of {count} starts: the best finished one, "
+                       "not verified (no CVODES or Floquet check)"]
+    with shielded():
+        with _staged(args.out, ("solution.json",), _NoCtrlC()) as stage:
+            atomic_write_text(stage / "solution.json", json.dumps(best.to_json(include_warm_start=True), indent=2) + "\n")
+    args.ctrl_c.tell(f"interrupted after {len(finished)} of {count} starts: {args.out}/solution.json holds the best "
+                     "(status interrupted, unverified)")
+
+
+class _NoCtrlC:
+    """A Ctrl-C flag that lets the write of an interrupted command's partial result finish."""
+
+    def check(self) -> None:
+        """Never raises."""
 
 
 def _start_line(problem: Any, starts: int, workers: int) -> None:

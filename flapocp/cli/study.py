@@ -51,12 +51,14 @@ def run_sweep(problem: Any, args: argparse.Namespace) -> int:
     finished: list[dict] = list(kept.values())
 
     def collect(rows: list[dict]) -> None:
-        rows = [{**row, "index": again[row["index"]]} for row in rows]  # back to the whole sweep's indices
+        rows = [{**row, "index": again[row["index"]]} for row in args.ctrl_c.passed_on(rows)]  # whole sweep's indices
         finished.extend(rows)
         report(rows)
+        args.ctrl_c.check()
 
     try:
         ran = sweep(problem, args.param, [values[index] for index in again], workers, args.dask, collect) if again else []
+        args.ctrl_c.check()
         rows = sorted([*kept.values(), *({**row, "index": again[row["index"]]} for row in ran)],
                       key=lambda row: row["index"])
     except BaseException as error:  # Ctrl-C keeps what finished: those rows, written whole, then exit 130
@@ -136,12 +138,15 @@ def run_pareto(problem: Any, args: argparse.Namespace) -> int:
     finished: list[dict] = []
 
     def collect(rows: list[dict]) -> None:
+        rows = args.ctrl_c.passed_on(rows)
         finished.extend(rows)
         report(rows)
+        args.ctrl_c.check()
 
     try:
         rows = front(problem, first, second, args.points, workers, args.dask, collect,
                      report=lambda message: _say(message), keep=kept)
+        args.ctrl_c.check()
     except RuntimeError as error:
         sys.stderr.write(f"error: {error}\n")
         return EXIT_SOLVER_FAILED

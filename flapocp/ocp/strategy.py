@@ -32,7 +32,7 @@ from typing import Any
 
 import numpy as np
 
-from flapocp.executors import run_chunks, split_chunks
+from flapocp.executors import report_item, run_chunks, split_chunks
 from flapocp.model import fourier
 from flapocp.model.kinematics import is_collocated
 from flapocp.model.piecewise import resampled, sampled_trajectory
@@ -170,6 +170,7 @@ def _solve_starts(chunk: StartChunk, ocps: OCPCache | None = None) -> list[dict]
         if optimum.outcome.success:
             found[index] = (ocp, optimum)
         rows.append({"index": index, "solution": solution, "status": solution.status})
+        report_item(rows[-1])  # each start as it finishes: an interrupted multi-start keeps it
     sign = chunk.problem.objective.sign
     for row in sorted((row for row in rows if row["index"] in found), key=lambda r: sign * r["solution"].objective["value"]):
         ocp, optimum = found[row["index"]]
@@ -242,6 +243,7 @@ def solve(
     refine: bool = True,
     report: Callable[[str], None] | None = None,
     compare_harmonic: bool = False,
+    on_start: Callable[[dict], None] | None = None,
 ) -> Solution:
     """Solve ``problem`` with multi-start, fallbacks and the discretisation check as it asks.
 
@@ -250,12 +252,13 @@ def solve(
     a reference freezes one grid's optimum); ``report`` is told each phase as it starts (the
     one-harmonic pre-solve, starts, each fallback, the 2N check: the CLI prints them on stderr);
     ``compare_harmonic`` (free kinematics) solves the one-harmonic problem under the same limits
-    when the solve did not start from it, so the solution carries it (``harmonic_reference``).
-    Raises ``ProblemError`` for a problem without an objective.
+    when the solve did not start from it, so the solution carries it (``harmonic_reference``);
+    ``on_start`` sees each start of a multi-start as it finishes (``{"index", "status",
+    "solution"}``). Raises ``ProblemError`` for a problem without an objective.
     """
     ocps = ocps or OCPCache()
     report = report or _silent
-    solution = _solve(problem, starts, workers, dask_address, warm_start, ocps, refine, report)
+    solution = _solve(problem, starts, workers, dask_address, warm_start, ocps, refine, report, on_start)
     if compare_harmonic and solution.harmonic_reference is None and problem.kinematics.type == "free":
         report("--compare harmonic: solving the one-harmonic problem under the same limits")
         one = one_harmonic_problem(problem)
@@ -272,6 +275,7 @@ def _silent(message: str) -> None:
 def _solve(
     problem: Problem, starts: int | None, workers: int, dask_address: str | None,
     warm_start: dict | Solution | None, ocps: OCPCache, refine: bool, report: Callable[[str], None],
+    on_start: Callable[[dict], None] | None = None,
 ) -> Solution:
     harmonic = None
     deadline = Deadline.of(problem)
@@ -283,7 +287,7 @@ def _solve(
     count = starts or problem.solver.starts
     if count > 1:
         report(f"solving from {count} starts")
-        solution = _best_of_starts(problem, count, workers, dask_address, ocps, deadline)
+        solution = _best_of_starts(problem, count, workers, dask_address, ocps, deadline, on_start)
     else:
         capped = deadline.capped(problem)
         solution = ocps.for_problem(capped).solve_problem(capped, warm_start)
@@ -424,12 +428,12 @@ def _rescue(
 
 
 def _best_of_starts(problem: Problem, count: int, workers: int, dask: str | None, ocps: OCPCache,
-                    deadline: Deadline = Deadline()) -> Solution:
+                    deadline: Deadline = Deadline(), on_start: Callable[[dict], None] | None = None) -> Solution:
     guesses = start_guesses(problem, count)
     items = [(i, tuple(g.items())) for i, g in enumerate(guesses)]
     chunks = [StartChunk(problem, tuple(part), deadline) for part in split_chunks(items, workers)]
     # in this process the caller's built OCPs serve every start
-    results = run_chunks(_solve_starts, chunks, workers, dask, local=lambda c: _solve_starts(c, ocps))
+    results = run_chunks(_solve_starts, chunks, workers, dask, local=lambda c: _solve_starts(c, ocps), on_item=on_start)
     rows = [row for _, part in results for row in part]
     rows.sort(key=lambda row: row["index"])
     good = [row["solution"] for row in rows if row["solution"] is not None and row["solution"].success]

@@ -15,7 +15,7 @@ from typing import Any, Iterator, Sequence
 
 from flapocp.cli.interrupt import _CtrlC
 from flapocp.results import with_unit
-from flapocp.spec import METRIC_UNITS, REPORTED_METRIC_UNITS, ProblemError, price_unit  # noqa: F401 (re-exported)
+from flapocp.spec import METRIC_UNITS, REPORTED_METRIC_UNITS, ProblemError, efficiency_regime, price_unit  # noqa: F401 (re-exported)
 from flapocp.spec.schema import _field
 
 
@@ -202,8 +202,10 @@ def _print_solution(doc: dict[str, Any]) -> None:
         _print_bounds(doc)
     print("metrics" if doc.get("metrics_verified", True) else
           "metrics   UNVERIFIED: the NLP's last iterate (the periodic orbit there did not converge)")
+    regime = efficiency_regime(doc["metrics"])
     for key, value in doc["metrics"].items():
-        print(f"  {key:<28}{_number(value, '14.6g')} {REPORTED_METRIC_UNITS.get(key) or '-'}")
+        note = f"  (not a propulsive efficiency: {regime})" if key == "efficiency" and regime else ""
+        print(f"  {key:<28}{_number(value, '14.6g')} {REPORTED_METRIC_UNITS.get(key) or '-'}{note}")
     if doc["stability"]:
         stability = doc["stability"]
         radius, check = stability.get("spectral_radius"), stability.get("spectral_radius_check")

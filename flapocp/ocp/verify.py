@@ -33,7 +33,7 @@ from flapocp.ocp.metric_rows import angle_limits, constraint_label
 from flapocp.ocp.nlp import PeriodicNLP
 from flapocp.ocp.prescribed import trajectory_from_w
 from flapocp.results import Solution, error_summary
-from flapocp.spec import METRIC_UNITS, Problem
+from flapocp.spec import METRIC_UNITS, Problem, efficiency_regime
 from flapocp.stdio import stdout_to_stderr
 from flapocp.version import __version__
 
@@ -373,13 +373,18 @@ def _failed_solution(
 def model_range_warnings(problem: Problem, metrics: dict[str, float], columns: dict[str, list[float]]) -> list[str]:
     """Where an orbit leaves the range of the model: a tip deflection beyond
     :data:`LINEAR_BEAM_RANGE` of the semi-span (the beam is linear, the strips see a flat
-    wing), or some strip past the stall angle over more than :data:`STALL_SHARE` of the cycle."""
+    wing), or some strip past the stall angle over more than :data:`STALL_SHARE` of the cycle;
+    and where its efficiency is not a propulsive one (a windmilling or drag-producing wing)."""
     lines = []
     deflection, semi_span = metrics.get("peak_tip_deflection"), problem.wing.semi_span
     if deflection is not None and abs(deflection) > LINEAR_BEAM_RANGE * semi_span:
         lines.append(f"the tip deflects {abs(deflection):.3g} m = {abs(deflection) / semi_span:.0%} of the semi-span: "
                      f"beyond the linear beam model's range ({LINEAR_BEAM_RANGE:.0%}); bound it with "
                      "constraints.peak_tip_deflection")
+    regime = efficiency_regime(metrics)
+    if regime is not None:
+        lines.append(f"mean power {metrics['mean_power']:.4g} W, net thrust {metrics['net_thrust']:.4g} N: {regime}, "
+                     f"so efficiency {metrics['efficiency']:.4g} is not a propulsive efficiency")
     margin, tau = columns.get("stall_margin"), columns.get("tau")
     if margin and tau and len(tau) > 1:
         spans = np.diff(np.asarray(tau))  # the grid is not uniform: weigh each point by its span

@@ -72,6 +72,24 @@ def price_unit(objective: str | None, metric: str) -> str | None:
     return f"{top or '1'}/{f'({bottom})' if ' ' in bottom else bottom}"
 
 
+#: net thrust or mean power counts as negative below this fraction of the forces' or power's own
+#: scale (a net_thrust >= 0 bound ends about 1e-9 N below zero: still a thrusting wing)
+SIGN_RTOL = 1e-6
+
+
+def efficiency_regime(metrics: dict[str, float]) -> str | None:
+    """What a run whose ``efficiency = V (T - D) / <P>`` is not a propulsive efficiency is instead:
+    ``"a windmilling wing"`` (mean power <= 0: the air drives the wing), ``"a drag-producing
+    wing"`` (net thrust < 0 at positive power); None when it is one (or a metric is missing)."""
+    power, net, thrust, drag = (metrics.get(key) for key in ("mean_power", "net_thrust", "mean_thrust", "mean_drag"))
+    if "efficiency" not in metrics or power is None or net is None:
+        return None
+    if power <= 0.0:
+        return "a windmilling wing"
+    forces = abs(thrust or 0.0) + abs(drag or 0.0)
+    return "a drag-producing wing" if net < -SIGN_RTOL * forces else None
+
+
 #: Units of every reported metric: :data:`METRIC_UNITS` and those of free kinematics (reported
 #: only, never objectives or constraints: kinematics.limits bounds them).
 REPORTED_METRIC_UNITS: dict[str, str] = {**METRIC_UNITS, "peak_flap_angle": "rad", "pitch_range": "rad",

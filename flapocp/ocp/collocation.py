@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import Sequence
 
 import casadi as ca
 import numpy as np
@@ -83,8 +84,9 @@ class Transcription:
     averages: ca.MX
     state_scale: np.ndarray
     quad_scale: np.ndarray
-    #: the SX Function of one interval's residuals, ``(X_k, Xc_k, X_{k+1}, Z_{k-1}, Z_k, p, T,
-    #: tau_k) -> r_k`` (mapped over the intervals in ``residuals``; ``ocp.derivatives`` uses it)
+    #: :func:`interval_residual` of this grid, ``(X_k, Xc_k, X_{k+1}, Z_{k-1}, Z_k, p, T, tau_k)
+    #: -> r_k`` (mapped over the intervals in ``residuals``; ``ocp.interval_rows`` differentiates
+    #: it for the NLP, :func:`variational_residual` linearises it for the spectral-radius rows)
     interval: ca.Function | None = None
 
     def collocation_times(self) -> np.ndarray:
@@ -153,7 +155,7 @@ def transcribe(
     quads = blocks[nx * (degree + 1) :, :]
     next_starts = ca.horzcat(starts[:, 1:], starts[:, :1])  # periodic: after the last comes X_0
     previous_quads = ca.horzcat(ca.MX.zeros(nq, 1), quads[:, :-1])
-    interval = _interval_equations(ode, coeffs, intervals, state_scale, quad_scale)
+    interval = interval_residual(ode, coeffs, intervals, state_scale, quad_scale)
     tau_starts = ca.DM(np.arange(intervals).reshape(1, -1) / intervals)
     residuals = interval.map(intervals)(starts, colloc, next_starts, previous_quads, quads, p, period, tau_starts)
     return Transcription(
@@ -177,14 +179,55 @@ def as_mx(value: object) -> ca.MX:
     return ca.MX(ca.DM(value))
 
 
-def _interval_equations(
+def collocation_blocks(
+    nodes: Sequence[ca.SX], rates: Sequence[ca.SX], next_start: ca.SX, coeffs: CollocationScheme
+) -> list[ca.SX]:
+    """The collocation equations of one interval, the only place they are written.
+
+    ``nodes`` are ``[x_0, x_1 .. x_d]`` (the start and the collocation points), ``rates[j]`` is
+    ``h T dx/dt`` at point ``j + 1`` and ``next_start`` is ``X_{k+1}`` (any shape, the same for
+    all). Returns the ``d`` blocks ``sum_r C[r,j] x_r - rates[j]`` and the continuity
+    ``X_{k+1} - sum_r D_r x_r``: with the orbit's states and ``xdot``
+    (:func:`interval_residual`), or with their sensitivities and the linearised ``xdot``
+    (:func:`variational_residual`), they are the orbit's and the variational equations'
+    collocation.
+    """
+    degree = len(rates)
+    rows = [sum(coeffs.derivative[r, j] * nodes[r] for r in range(degree + 1)) - rates[j] for j in range(degree)]
+    rows.append(next_start - sum(coeffs.continuity[r] * nodes[r] for r in range(degree + 1)))
+    return rows
+
+
+def interval_residual(
     ode: ca.Function,
     coeffs: CollocationScheme,
     intervals: int,
     state_scale: np.ndarray,
     quad_scale: np.ndarray,
 ) -> ca.Function:
-    """Residuals of one interval: d collocation blocks, continuity, quadrature (all scaled)."""
+    """The collocation residual of one interval: orbit rows of the NLP, and (in physical units)
+    what ``ocp.floquet`` differentiates.
+
+    Parameters
+    ----------
+    ode : casadi.Function
+        ``(x, p, tau) -> (xdot, integrands)``, ``xdot`` per second.
+    coeffs : CollocationScheme
+        The interval's collocation coefficients.
+    intervals : int
+        ``N``, uniform intervals of ``tau`` (step ``h = 1 / N``).
+    state_scale, quad_scale : numpy.ndarray
+        ``x = state_scale * x_hat``, ``Z = quad_scale * Z_hat``; ones give the residual in physical
+        units (what ``ocp.floquet`` differentiates).
+
+    Returns
+    -------
+    casadi.Function
+        SX ``(x, xc, x_next, z_prev, z, p, T, tau0) -> r`` of the scaled unknowns: ``r`` is the
+        ``d`` collocation blocks ``sum_r C[r,j] x_r - h T xdot(x_j) / S`` (``x_0 = X_k``), the
+        continuity ``X_{k+1} - sum_r D_r x_r`` (both :func:`collocation_blocks`) and the
+        quadrature ``Z_k - Z_{k-1} - h sum_j B_j g_j / quad_scale``: ``nx (d + 1) + nq`` rows.
+    """
     nx, nq, degree = ode.size1_in(0), ode.size1_out(1), coeffs.points.size
     h = 1.0 / intervals
     start = ca.SX.sym("x", nx)
@@ -197,19 +240,72 @@ def _interval_equations(
     tau_start = ca.SX.sym("tau0")
     nodes = [start] + [colloc[j * nx : (j + 1) * nx] for j in range(degree)]
     scale = ca.DM(state_scale) if nx else ca.DM(0, 1)
-    rows = []
+    rates = []
     increment = ca.SX.zeros(nq)
     for j in range(degree):
         xdot, integrand = ode(scale * nodes[j + 1], p, tau_start + h * coeffs.points[j])
         increment += coeffs.quadrature[j] * integrand
         if nx:
-            slope = sum(coeffs.derivative[r, j] * nodes[r] for r in range(degree + 1))
-            rows.append(slope - h * period * xdot / scale)
-    if nx:
-        rows.append(next_start - sum(coeffs.continuity[r] * nodes[r] for r in range(degree + 1)))
+            rates.append(h * period * xdot / scale)
+    rows = collocation_blocks(nodes, rates, next_start, coeffs) if nx else []
     rows.append(quad - previous_quad - h * increment / ca.DM(quad_scale))
     return ca.Function(
         "interval",
         [start, colloc, next_start, previous_quad, quad, p, period, tau_start],
         [ca.vertcat(*rows)],
+        ["x", "xc", "x_next", "z_prev", "z", "p", "T", "tau0"],
+        ["r"],
+    )
+
+
+def collocation_jacobian(residual: ca.Function) -> ca.Function:
+    """``dG/dXc``: the collocation blocks of :func:`interval_residual` differentiated in the
+    collocation states, ``(xc, p, T, tau0) -> (nx d, nx d)`` dense (``ocp.floquet``'s method a).
+
+    The other partials are constants of the scheme (``dG/dX_k = C[0, :] (x) I``, continuity
+    ``D_r I``), which ``ocp.floquet`` uses as numbers."""
+    symbols = [ca.SX.sym(name, residual.sparsity_in(i)) for i, name in enumerate(residual.name_in())]
+    colloc = symbols[1]
+    defects = residual(*symbols)[: colloc.numel()]
+    return ca.Function(
+        "collocation_jacobian", [colloc, *symbols[5:]], [ca.densify(ca.jacobian(defects, colloc))],
+        ["xc", "p", "T", "tau0"], ["dG_dXc"],
+    )
+
+
+def variational_residual(
+    ode: ca.Function, coeffs: CollocationScheme, intervals: int, state_scale: np.ndarray, columns: int
+) -> ca.Function:
+    """The collocated variational equations of ``m = columns`` directions on one interval:
+    :func:`collocation_blocks` of the sensitivities with the linearised scaled rates.
+
+    ``(xc, p, T, tau0, y (nx m), z (d nx m), y_next (nx m)) -> (d + 1) nx m`` rows, block by block
+    (``d`` collocation blocks, then continuity) and each block the column-major ``vec`` of its
+    ``nx x m`` matrix: ``sum_r C[r,j] Z_r - h T J_hat(x_j) Z_j`` (``Z_0 = Y_k``, ``J_hat = S^-1 J
+    S``) and ``Y_{k+1} - sum_r D_r Z_r``. These are :func:`interval_residual`'s state rows
+    linearised in ``(X_k, Xc_k, X_{k+1})`` and applied to ``(Y_k, Z_k, Y_{k+1})`` (collocation and
+    linearisation commute; tests/ocp/test_collocation_once.py checks it against CasADi's Jacobian
+    of that residual), so ``Y_N`` is the collocation monodromy to round-off. They are not formed as
+    that Jacobian times the directions because its round-off differs (``((hT) J S) / S`` against
+    ``(hT) (S^-1 J S)``) and moved the soft stable wing's IPOPT path by an iteration.
+    """
+    nx, degree, m = ode.size1_in(0), coeffs.points.size, columns
+    h = 1.0 / intervals
+    scale = ca.DM(np.asarray(state_scale, dtype=float))
+    x, tau = ca.SX.sym("x_hat", nx), ca.SX.sym("tau")
+    p = ca.SX.sym("p", ode.size1_in(1))
+    xdot = ode(scale * x, p, tau)[0] / scale
+    jacobian = ca.Function("scaled_jacobian", [x, p, tau], [ca.jacobian(xdot, x)])
+    xc, period, tau0 = ca.SX.sym("xc", nx * degree), ca.SX.sym("T"), ca.SX.sym("tau0")
+    size = nx * m
+    y, z, y_next = ca.SX.sym("y", size), ca.SX.sym("z", degree * size), ca.SX.sym("y_next", size)
+    nodes = [ca.reshape(y, nx, m)] + [ca.reshape(z[j * size : (j + 1) * size], nx, m) for j in range(degree)]
+    rates = [
+        h * period * ca.mtimes(jacobian(xc[j * nx : (j + 1) * nx], p, tau0 + h * coeffs.points[j]), nodes[j + 1])
+        for j in range(degree)
+    ]
+    rows = collocation_blocks(nodes, rates, ca.reshape(y_next, nx, m), coeffs)
+    return ca.Function(
+        "variational_interval", [xc, p, period, tau0, y, z, y_next], [ca.vertcat(*[ca.vec(r) for r in rows])],
+        ["xc", "p", "T", "tau0", "y", "z", "y_next"], ["residual"],
     )

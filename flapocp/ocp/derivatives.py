@@ -26,6 +26,7 @@ import numpy as np
 
 from flapocp.ocp.compiled import compiled
 
+
 @dataclass(frozen=True)
 class IntervalRows:
     """``N`` row blocks ``r_k = F(v[index[k]], p, c_k)``: the first rows of an NLP's g, in k order.
@@ -121,6 +122,28 @@ def family_derivatives(
     return jac_fn, hess_fn, jac_placement, hess_placement
 
 
+@dataclass(frozen=True)
+class SliceRows:
+    """Rows of ``g`` that read one contiguous slice ``v[start : start + width]`` only and bring
+    their own SX derivatives: ``function(v_slice, lam) -> (jac (rows x width), lam-weighted
+    Hessian (width x width))``, both placed as dense blocks (the spectral-radius bound on
+    ``Y_N``, ``ocp.stability_constraint``)."""
+
+    rows: ca.MX
+    start: int
+    function: ca.Function
+
+    @property
+    def width(self) -> int:
+        """Length of the slice."""
+        return self.function.size1_in(0)
+
+
+#: A trailing row family of :func:`assembled_derivatives`: interval blocks and their rows, or
+#: rows of one slice of ``v``.
+Trailing = tuple[IntervalRows, ca.MX] | SliceRows
+
+
 def assembled_derivatives(
     families: Sequence[tuple[IntervalRows, ca.MX]],
     v: ca.MX,
@@ -128,51 +151,87 @@ def assembled_derivatives(
     g_other: ca.MX,
     objective: ca.MX,
     compile_code: bool = False,
+    trailing: Sequence[Trailing] = (),
 ) -> dict[str, ca.Function]:
-    """``jac_g`` and ``hess_lag`` Functions for ``nlpsol`` of ``g = [g_1; ...; g_F; g_other]``.
+    """``jac_g`` and ``hess_lag`` Functions for ``nlpsol`` of ``g = [g_1; ...; g_F; g_other;
+    trailing]``.
 
     Each family ``(blocks, g_f)`` is a set of interval blocks and their rows (the mapped
     ``blocks.function``; their derivatives come from that function); ``g_other`` are the
     remaining rows, which with the objective keep CasADi's MX derivatives. They must be
     separate expressions: MX reverse mode through a row selection of ``g`` would still sweep
-    the whole map (16 ms per Hessian on the flagship). ``compile_code``: the interval
-    derivatives are compiled (:func:`family_derivatives`).
+    the whole map (16 ms per Hessian on the flagship). ``trailing`` are families after
+    ``g_other`` (the spectral-radius rows, whose unknowns come last in ``v``): interval
+    families, or :class:`SliceRows`. The Hessian sums the families in ``g``'s order.
+    ``compile_code``: the interval derivatives are compiled (:func:`family_derivatives`).
     """
     n_v = v.numel()
-    counts = [blocks.intervals * blocks.rows_per_interval for blocks, _ in families]
-    for (blocks, rows), count in zip(families, counts):
-        if rows.numel() != count:
-            raise ValueError(f"a family has {rows.numel()} rows, its interval blocks {count}")
-    n_g = sum(counts) + g_other.numel()
+    segments: list[Trailing | None] = [*families, None, *trailing]  # None: g_other
+    counts = [g_other.numel() if seg is None else _rows_of(seg).numel() for seg in segments]
+    for seg, count in zip(segments, counts):
+        if isinstance(seg, tuple) and seg[0].intervals * seg[0].rows_per_interval != count:
+            raise ValueError(f"a family has {count} rows, its interval blocks {seg[0].intervals * seg[0].rows_per_interval}")
     x = ca.MX.sym("x", n_v)
-    lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", n_g)
-    substituted = ca.substitute([rows for _, rows in families] + [g_other, objective], [v], [x])
-    g_families, g_other_x, f_x = substituted[:-2], substituted[-2], substituted[-1]
-    jac_parts, hess = [], ca.MX(n_v, n_v)
-    first = 0
-    for (blocks, _), count in zip(families, counts):
-        jac_fn, hess_fn, (jac_pattern, jac_gather), (hess_pattern, hess_gather) = family_derivatives(
-            blocks, n_v, compile_code
-        )
-        local_in = interval_inputs(blocks, x)
-        p_all = ca.repmat(p, 1, blocks.intervals)
-        constants = ca.DM(blocks.constants)
-        jac_parts.append(place(jac_fn.map(blocks.intervals)(local_in, p_all, constants), jac_pattern, jac_gather))
-        lam_blocks = ca.reshape(lam_g[first : first + count], blocks.rows_per_interval, blocks.intervals)
-        hess_all = hess_fn.map(blocks.intervals)(local_in, p_all, constants, lam_blocks)
-        hess = hess + place(hess_all, hess_pattern, hess_gather)
+    lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", sum(counts))
+    values = ca.substitute([g_other if seg is None else _rows_of(seg) for seg in segments] + [objective], [v], [x])
+    jac_parts, hess, first = [], ca.MX(n_v, n_v), 0
+    for seg, count, g_seg in zip(segments, counts, values):
+        lam = lam_g[first : first + count]
+        if seg is None:
+            jac, hess_seg = ca.jacobian(g_seg, x), ca.hessian(lam_f * values[-1] + ca.dot(lam, g_seg), x)[0]
+        elif isinstance(seg, SliceRows):
+            jac, hess_seg = _slice_derivatives(seg, x, lam)
+        else:
+            jac, hess_seg = _family_derivatives(seg[0], x, p, lam, compile_code)
+        jac_parts.append(jac)
+        hess = hess + hess_seg
         first += count
-    jac = ca.vertcat(*jac_parts, ca.jacobian(g_other_x, x))
-    lagrangian_other = lam_f * f_x + ca.dot(lam_g[first:], g_other_x)
-    hess = hess + ca.hessian(lagrangian_other, x)[0]
     return {
-        "jac_g": ca.Function(
-            "nlp_jac_g", [x, p], [ca.vertcat(*g_families, g_other_x), jac], ["x", "p"], ["g", "jac_g_x"]
-        ),
+        "jac_g": ca.Function("nlp_jac_g", [x, p], [ca.vertcat(*values[:-1]), ca.vertcat(*jac_parts)],
+                             ["x", "p"], ["g", "jac_g_x"]),
         "hess_lag": ca.Function(
             "nlp_hess_l", [x, p, lam_f, lam_g], [ca.triu(hess)], ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"]
         ),
     }
+
+
+def _rows_of(segment: Trailing) -> ca.MX:
+    """The rows (MX) of a family or slice rows."""
+    return segment.rows if isinstance(segment, SliceRows) else segment[1]
+
+
+def _family_derivatives(
+    blocks: IntervalRows, x: ca.MX, p: ca.MX, lam: ca.MX, compile_code: bool
+) -> tuple[ca.MX, ca.MX]:
+    """A family's placed Jacobian rows and ``lam``-weighted Hessian at ``x``."""
+    n_v = x.numel()
+    jac_fn, hess_fn, (jac_pattern, jac_gather), (hess_pattern, hess_gather) = family_derivatives(
+        blocks, n_v, compile_code
+    )
+    local_in = interval_inputs(blocks, x)
+    p_all = ca.repmat(p, 1, blocks.intervals)
+    constants = ca.DM(blocks.constants)
+    jac = place(jac_fn.map(blocks.intervals)(local_in, p_all, constants), jac_pattern, jac_gather)
+    lam_blocks = ca.reshape(lam, blocks.rows_per_interval, blocks.intervals)
+    hess_all = hess_fn.map(blocks.intervals)(local_in, p_all, constants, lam_blocks)
+    return jac, place(hess_all, hess_pattern, hess_gather)
+
+
+def _slice_derivatives(rows: SliceRows, x: ca.MX, lam: ca.MX) -> tuple[ca.MX, ca.MX]:
+    """Slice rows' Jacobian rows and ``lam``-weighted Hessian at ``x``, as dense blocks."""
+    n_v, count, width = x.numel(), rows.rows.numel(), rows.width
+    cols = np.arange(rows.start, rows.start + width)
+    x_slice = x[rows.start : rows.start + width]
+    # column-major triplets: the order of vec(densify(...)) of the dense blocks
+    jac_sp = ca.Sparsity.triplet(count, n_v, np.tile(np.arange(count), width).tolist(), np.repeat(cols, count).tolist())
+    hess_rows, hess_cols = np.meshgrid(cols, cols, indexing="ij")
+    hess_sp = ca.Sparsity.triplet(
+        n_v, n_v, hess_rows.ravel(order="F").tolist(), hess_cols.ravel(order="F").tolist()
+    )
+    # two calls: the Jacobian at no multiplier (jac_g), the Hessian at lam (hess_lag)
+    jac = rows.function(x_slice, ca.MX.zeros(count))[0]
+    hess = rows.function(x_slice, lam)[1]
+    return ca.MX(jac_sp, ca.vec(ca.densify(jac))), ca.MX(hess_sp, ca.vec(ca.densify(hess)))
 
 
 def local_index(

@@ -52,7 +52,7 @@ from typing import Protocol, Sequence
 import casadi as ca
 import numpy as np
 
-from flapocp.ocp.collocation import CollocationScheme
+from flapocp.ocp.collocation import CollocationScheme, collocation_jacobian, interval_residual
 from flapocp.ocp.layout import Layout
 from flapocp.stdio import stdout_to_stderr
 
@@ -82,6 +82,9 @@ def _remember(cache: dict, key: tuple, value: tuple) -> tuple:
 def interval_jacobian(ode: ca.Function, scheme: CollocationScheme, intervals: int) -> ca.Function:
     """``dG/dXc`` of one interval's collocation equations, mapped over ``intervals``.
 
+    Derived from the one collocation residual (``collocation.interval_residual`` in physical
+    units, ``collocation.collocation_jacobian``), not written again.
+
     Parameters
     ----------
     ode : casadi.Function
@@ -101,17 +104,13 @@ def interval_jacobian(ode: ca.Function, scheme: CollocationScheme, intervals: in
     if key in _interval_cache:
         return _interval_cache[key][1]
     nx, d = ode.size1_in(0), scheme.points.size
-    h = 1.0 / intervals
-    xc = ca.SX.sym("xc", nx, d)
-    p = ca.SX.sym("p", ode.size1_in(1))
+    # unit scales: the residual in physical units, so Phi is physical whatever the NLP's scaling
+    residual = interval_residual(ode, scheme, intervals, np.ones(nx), np.ones(ode.size1_out(1)))
+    jacobian = collocation_jacobian(residual)
+    xc, p = ca.SX.sym("xc", nx, d), ca.SX.sym("p", ode.size1_in(1))
     period, tau0 = ca.SX.sym("T"), ca.SX.sym("tau0")
-    rows = []
-    for j in range(d):
-        slope = sum(scheme.derivative[r + 1, j] * xc[:, r] for r in range(d))
-        rows.append(slope - h * period * ode(xc[:, j], p, tau0 + h * scheme.points[j])[0])
-    residual, unknowns = ca.vertcat(*rows), ca.vec(xc)
     one = ca.Function(
-        "collocation_jacobian", [xc, p, period, tau0], [ca.densify(ca.jacobian(residual, unknowns))],
+        "collocation_jacobian", [xc, p, period, tau0], [jacobian(ca.vec(xc), p, period, tau0)],
         ["xc", "p", "T", "tau0"], ["dG_dXc"],
     )
     function = one.map(intervals)

@@ -15,7 +15,7 @@ by reference magnitudes so that IPOPT sees O(1) numbers.
 Every NLP hands ``nlpsol`` its ``jac_g`` / ``hess_lag`` assembled from one interval's SX
 derivatives (``ocp.derivatives``). A ``spectral_radius: {max: r}`` constraint appends
 ``stability_constraint.spectral_radius_rows``' unknowns and rows last (``v = [w; u; variational]``)
-with their derivatives assembled the same way (``stability_constraint.stability_derivatives``).
+as row families placed the same way (``stability_constraint.spectral_radius_families``).
 Without that constraint (or with ``stability=False``) nothing is added.
 
 A built NLP is re-used for another problem of the same structure (:meth:`PeriodicNLP.rebound`):
@@ -58,7 +58,7 @@ from flapocp.ocp.prescribed import (
     prescribed_row_bounds,
     trajectory_of,
 )
-from flapocp.ocp.stability_constraint import SpectralRadiusRows, spectral_radius_rows, stability_derivatives
+from flapocp.ocp.stability_constraint import SpectralRadiusRows, spectral_radius_families, spectral_radius_rows
 from flapocp.spec import Bound, Problem, price_unit
 
 
@@ -89,8 +89,8 @@ class PeriodicNLP:
     metric_names: tuple[str, ...]
     #: the spectral-radius constraint's unknowns and rows (None without that constraint)
     stability_rows: SpectralRadiusRows | None = None
-    #: ``jac_g`` / ``hess_lag`` Functions for ``nlpsol`` (``ocp.derivatives``; with a
-    #: spectral-radius constraint ``stability_constraint.stability_derivatives``)
+    #: ``jac_g`` / ``hess_lag`` Functions for ``nlpsol`` (``ocp.derivatives``, with a
+    #: spectral-radius constraint's families from ``stability_constraint.spectral_radius_families``)
     derivatives: dict = field(default_factory=dict, repr=False)
     #: the rows of every metric constraint (cycle averages and pointwise root stress)
     bounded_rows: tuple[BoundedRows, ...] = ()
@@ -276,99 +276,40 @@ def build_nlp(
     """
     decisions = decision_parameters(problem) if free else ()
     p_nlp = ca.MX.sym("p_model", len(PARAMETER_NAMES))
-    disc = problem.discretization
-    copies = disc.intervals if decisions else 0
+    copies = problem.discretization.intervals if decisions else 0
     u = ca.MX.sym("u", len(decisions), copies)
-    param_rows = [ca.repmat(p_nlp[i], 1, max(copies, 1)) for i in range(len(PARAMETER_NAMES))]
-    for i, decision in enumerate(decisions):
-        param_rows[decision.index] = decision.scale * u[i, :]
-    p_intervals = ca.vertcat(*param_rows)
+    p_intervals, period = _interval_parameters(p_nlp, u, decisions, copies)
+    transcription = _transcribe(problem, model, p_intervals, period, state_scale)
     p_expr = p_intervals[:, 0]
-    period = 1.0 / p_intervals[PARAMETER_NAMES.index("kinematics.frequency"), :]
-    transcription = transcribe(
-        model.ode,
-        p_intervals,
-        period,
-        disc.intervals,
-        disc.degree,
-        disc.scheme,
-        model.state_scale if state_scale is None else state_scale,
-        quadrature_scale(problem),
-    )
     metrics = orbit_metrics(
-        transcription.averages,
-        p_expr,
-        problem.power_model,
-        model.semi_span,
-        model.chord,
-        model.plunge_shape,
-        _flap_amplitude(problem, model, transcription),
-        problem.flight,
+        transcription.averages, p_expr, problem.power_model, model.semi_span, model.chord, model.plunge_shape,
+        _flap_amplitude(problem, model, transcription), problem.flight,
     )
     v = ca.vertcat(transcription.w, ca.vec(u))
     scale = metric_scale or {}
-    sign, objective_reference = 1.0, 1.0
-    rows = ConstraintRows()
-    zeros = np.zeros(transcription.residuals.numel())
-    rows.add(transcription.residuals, zeros, zeros, residual_labels(model, transcription),
-             family=orbit_interval_rows(transcription, decisions))
-    add_pointwise_rows(rows, metrics, problem, model, transcription, decisions, v, p_nlp, scale, free)
-    if free and problem.objective is not None:
-        objective, sign, objective_reference = objective_expression(problem, metrics, scale)
-    else:
-        objective = ca.MX(0)
+    rows, objective, (sign, objective_reference) = _orbit_rows(
+        problem, model, transcription, decisions, metrics, v, p_nlp, scale, free
+    )
     chain_start = rows.count
-    if copies > 1:
-        chain = ca.vec(u[:, 1:] - u[:, :-1])
-        rows.add(chain, np.zeros(chain.numel()), np.zeros(chain.numel()),
-                 [f"copy of {d.path}, interval {k + 2}" for k in range(copies - 1) for d in decisions])
-    with_stability, stability = stability, None
+    _add_chain_rows(rows, u, decisions)
+    spectral = _spectral_rows(problem, model, transcription, p_intervals, period, similarity, modes, leading) \
+        if free and stability else None
     if free:
-        bound = dict(problem.constraints).get("spectral_radius")
-        if bound is not None and with_stability:
-            stability = spectral_radius_rows(
-                model.ode, transcription, p_intervals, period, bound.max, similarity, model.state_names, modes,
-                leading=leading,
-            )
         add_metric_rows(rows, metrics, problem, p_expr, scale)
         add_power_floor_row(rows, metrics, problem, scale)
-    n_w = transcription.layout.size
-    lbv = np.concatenate([np.full(n_w, -np.inf), np.tile([d.lower / d.scale for d in decisions], copies)])
-    ubv = np.concatenate([np.full(n_w, np.inf), np.tile([d.upper / d.scale for d in decisions], copies)])
-    # the collocation blocks' derivatives from one interval's SX derivatives (ocp.derivatives)
-    other = ca.vertcat(*rows.expressions[len(rows.families):])
-    # solver.compile: the optimisation NLP only; the square orbit system converges in a few
-    # iterations, too few to win back even a warm cache's key (docs/performance.md)
-    compile_code = free and problem.solver.compile
-    derivatives = assembled_derivatives(rows.families, v, p_nlp, other, objective, compile_code)
-    variational_count = 0
-    if stability is not None:
-        # appended last: v = [w; u_0..u_{N-1}; variational unknowns], g = [...; rows]
-        derivatives = stability_derivatives(
-            model, transcription, decisions, stability, v, ca.vertcat(*rows.expressions), p_nlp, derivatives,
-            compile_code,
-        )
-        v = ca.vertcat(v, stability.unknowns)
-        variational_count = stability.unknowns.numel()
-        rows.add(stability.rows, stability.lower, stability.upper, stability.labels)
-        lbv, ubv = np.concatenate([lbv, stability.lower_unknowns]), np.concatenate([ubv, stability.upper_unknowns])
+    v, derivatives = _derivatives(rows, transcription, decisions, spectral, v, p_nlp, objective,
+                                  free and problem.solver.compile)
+    lbv, ubv = _variable_bounds(problem, model, transcription, decisions, copies, spectral, free)
     lbg, ubg = rows.bounds()
     # collocated free kinematics: controls, phase anchor, or the fixed motion of the orbit system
     prescribed_row_bounds(model, transcription, lbg, ubg, square=not free)
-    if model.prescribed_states and free:
-        anchor_bounds(model, transcription, lbv, ubv)
-    elif model.prescribed_states:
-        fixed_motion_bounds(model, transcription, lbv, ubv, trajectory_of(problem), problem.value("kinematics.frequency"))
     names = tuple(metrics)
-    metric_function = ca.Function(
-        "metrics", [v, p_nlp], [metrics[name] for name in names], ["v", "p"], list(names)
-    )
     return PeriodicNLP(
         problem=problem,
         model=model,
         transcription=transcription,
         decisions=decisions,
-        layout=VectorLayout(transcription.layout, len(decisions), copies, variational_count),
+        layout=VectorLayout(transcription.layout, len(decisions), copies, 0 if spectral is None else spectral.unknowns.numel()),
         v=v,
         p_nlp=p_nlp,
         objective=objective,
@@ -378,9 +319,9 @@ def build_nlp(
         lbv=lbv,
         ubv=ubv,
         constraint_labels=rows.labels,
-        metric_function=metric_function,
+        metric_function=ca.Function("metrics", [v, p_nlp], [metrics[name] for name in names], ["v", "p"], list(names)),
         metric_names=names,
-        stability_rows=stability,
+        stability_rows=spectral,
         derivatives=derivatives,
         bounded_rows=tuple(rows.bounded),
         trim_rows=tuple(rows.trim),
@@ -389,6 +330,134 @@ def build_nlp(
         chain_start=chain_start,
         square=not free,
     )
+
+
+def _interval_parameters(
+    p_nlp: ca.MX, u: ca.MX, decisions: tuple[DecisionParameter, ...], copies: int
+) -> tuple[ca.MX, ca.MX]:
+    """Interval k's model parameters (one column per copy: ``p_nlp`` with the free entries
+    ``scale * u_k``; one column without copies) and its period ``T = 1 / f``."""
+    param_rows = [ca.repmat(p_nlp[i], 1, max(copies, 1)) for i in range(len(PARAMETER_NAMES))]
+    for i, decision in enumerate(decisions):
+        param_rows[decision.index] = decision.scale * u[i, :]
+    p_intervals = ca.vertcat(*param_rows)
+    return p_intervals, 1.0 / p_intervals[PARAMETER_NAMES.index("kinematics.frequency"), :]
+
+
+def _transcribe(
+    problem: Problem, model: WingModel, p_intervals: ca.MX, period: ca.MX, state_scale: np.ndarray | None
+) -> Transcription:
+    """The collocation of the model's ``ode`` on the problem's grid."""
+    disc = problem.discretization
+    return transcribe(
+        model.ode, p_intervals, period, disc.intervals, disc.degree, disc.scheme,
+        model.state_scale if state_scale is None else state_scale, quadrature_scale(problem),
+    )
+
+
+def _orbit_rows(
+    problem: Problem,
+    model: WingModel,
+    transcription: Transcription,
+    decisions: tuple[DecisionParameter, ...],
+    metrics: dict,
+    v: ca.MX,
+    p_nlp: ca.MX,
+    scale: dict[str, float],
+    free: bool,
+) -> tuple[ConstraintRows, ca.MX, tuple[float, float]]:
+    """The interval families first (collocation residuals, pointwise rows; ``ConstraintRows``
+    wants them first), the objective and its ``(sign, reference)``."""
+    rows = ConstraintRows()
+    zeros = np.zeros(transcription.residuals.numel())
+    rows.add(transcription.residuals, zeros, zeros, residual_labels(model, transcription),
+             family=orbit_interval_rows(transcription, decisions))
+    add_pointwise_rows(rows, metrics, problem, model, transcription, decisions, v, p_nlp, scale, free)
+    if free and problem.objective is not None:
+        objective, sign, reference = objective_expression(problem, metrics, scale)
+        return rows, objective, (sign, reference)
+    return rows, ca.MX(0), (1.0, 1.0)
+
+
+def _spectral_rows(
+    problem: Problem,
+    model: WingModel,
+    transcription: Transcription,
+    p_intervals: ca.MX,
+    period: ca.MX,
+    similarity: np.ndarray | None,
+    modes: int | None,
+    leading: int,
+) -> SpectralRadiusRows | None:
+    """The rows of the problem's ``spectral_radius: {max: r}`` constraint (None without one)."""
+    bound = dict(problem.constraints).get("spectral_radius")
+    if bound is None:
+        return None
+    return spectral_radius_rows(
+        model.ode, transcription, p_intervals, period, bound.max, similarity, model.state_names, modes, leading=leading,
+    )
+
+
+def _add_chain_rows(rows: ConstraintRows, u: ca.MX, decisions: tuple[DecisionParameter, ...]) -> None:
+    """``u_{k+1} - u_k = 0``, copy by copy, decision by decision (nothing with < 2 copies)."""
+    copies = u.size2()
+    if copies > 1:
+        chain = ca.vec(u[:, 1:] - u[:, :-1])
+        rows.add(chain, np.zeros(chain.numel()), np.zeros(chain.numel()),
+                 [f"copy of {d.path}, interval {k + 2}" for k in range(copies - 1) for d in decisions])
+
+
+def _derivatives(
+    rows: ConstraintRows,
+    transcription: Transcription,
+    decisions: tuple[DecisionParameter, ...],
+    spectral: SpectralRadiusRows | None,
+    v: ca.MX,
+    p_nlp: ca.MX,
+    objective: ca.MX,
+    compile_code: bool,
+) -> tuple[ca.MX, dict[str, ca.Function]]:
+    """All unknowns and ``nlpsol``'s ``jac_g`` / ``hess_lag`` (``ocp.derivatives``): the interval
+    families from one interval's SX derivatives, every later row CasADi's MX derivatives, and the
+    spectral-radius rows, appended last to ``v`` and to ``rows``, as trailing families.
+
+    ``compile_code`` (``solver.compile``): the optimisation NLP only; the square orbit system
+    converges in a few iterations, too few to win back even a warm cache's key
+    (docs/performance.md)."""
+    other = ca.vertcat(*rows.expressions[len(rows.families):])
+    trailing = ()
+    if spectral is not None:
+        # v = [w; u_0..u_{N-1}; variational unknowns], g = [...; variational rows; bound row]
+        trailing = spectral_radius_families(spectral, transcription, decisions, v.numel())
+        v = ca.vertcat(v, spectral.unknowns)
+        rows.add(spectral.rows, spectral.lower, spectral.upper, spectral.labels)
+    return v, assembled_derivatives(rows.families, v, p_nlp, other, objective, compile_code, trailing)
+
+
+def _variable_bounds(
+    problem: Problem,
+    model: WingModel,
+    transcription: Transcription,
+    decisions: tuple[DecisionParameter, ...],
+    copies: int,
+    spectral: SpectralRadiusRows | None,
+    free: bool,
+) -> tuple[np.ndarray, np.ndarray]:
+    """``lbv`` / ``ubv``: free orbit unknowns, the decisions' scaled boxes per copy, free
+    variational unknowns; collocated kinematics anchored (free) or fixed (orbit system)."""
+    n_w = transcription.layout.size
+    lower, upper = [np.full(n_w, -np.inf)], [np.full(n_w, np.inf)]
+    lower.append(np.tile([d.lower / d.scale for d in decisions], copies))
+    upper.append(np.tile([d.upper / d.scale for d in decisions], copies))
+    if spectral is not None:
+        lower.append(spectral.lower_unknowns)
+        upper.append(spectral.upper_unknowns)
+    lbv, ubv = np.concatenate(lower), np.concatenate(upper)
+    if model.prescribed_states and free:
+        anchor_bounds(model, transcription, lbv, ubv)
+    elif model.prescribed_states:
+        fixed_motion_bounds(model, transcription, lbv, ubv, trajectory_of(problem), problem.value("kinematics.frequency"))
+    return lbv, ubv
 
 
 def _flap_amplitude(problem: Problem, model: WingModel, transcription: Transcription) -> str | ca.MX:

@@ -2,19 +2,43 @@
 
 ``spectral_radius_rows`` (the NLP constraint ``spectral_radius: {max: r}``)
     The collocated variational equations of the ``m`` dominant Floquet modes of a start orbit
-    (``Y_0 = Q_m``, ``Q = modal_similarity``) as extra unknowns, one SX Function per interval
-    mapped over the intervals (banded KKT), and one scalar row: the matrix-power bound
-    ``||(P_m Phi Q_m / r)^16||_F^(1/16) / 2^(1/32) <= 1`` on the projected monodromy. With
-    ``m = nx`` a guarantee; with the default ``m = 4`` (``DEFAULT_MODES``) a first-order
-    estimate that ``pipeline.solve`` refreshes from each optimum and CVODES confirms. Choice,
-    cost and the measured alternatives: that function's docstring. Bird-scale flexible wing,
-    N = 40, Radau 3: 9,600 extra unknowns (m = 5), 48 IPOPT iterations, 14 s per constrained
-    solve (``problems/bird_scale_soft_stable_max_efficiency.yaml``); ``m = nx`` is 2.8 s per
-    iteration in MUMPS.
+    (``Y_0 = Q_m``, ``Q = modal_similarity``) as extra unknowns, and one scalar row: the
+    matrix-power bound ``||(P_m Phi Q_m / r)^16||_F^(1/16) / 2^(1/32) <= 1`` on the projected
+    monodromy. The variational equations are not written here: they are the orbit residual's
+    collocation blocks (``collocation.collocation_blocks``) of the linearised rates
+    (``collocation.variational_residual``), one SX Function per interval mapped over the
+    intervals (banded KKT). With ``m = nx`` a guarantee; with the default ``m = 4``
+    (``DEFAULT_MODES``) a first-order estimate that ``ocp.spectral_rounds`` refreshes from each
+    optimum and CVODES confirms. Choice: that function's docstring.
 
-:func:`stability_derivatives` hands ``nlpsol`` the Jacobian and Lagrangian Hessian of the NLP
-with these rows, assembled from per-interval SX derivatives (CasADi's own took 13 s to generate
-and 0.5 s per Hessian at N = 10).
+:func:`spectral_radius_families` declares these rows as ``ocp.derivatives`` row families
+(interval blocks in the NLP's own unknowns, and the bound row with its own SX derivatives), so
+``ocp.derivatives.assembled_derivatives`` places their Jacobian and Lagrangian Hessian like every
+other row family's (CasADi's own took 13 s to generate and 0.5 s per Hessian at N = 10).
+
+Cost (bird-scale flexible wing, nx = 12, N = 40, Radau 3, measured): m = nx gives
+N (d + 1) nx^2 = 23,040 variational unknowns on top of the orbit NLP's 2,400 and 2.8 s per IPOPT
+iteration, nearly all in MUMPS (each interval's 576 sensitivities couple to 144 at each interval
+boundary: dense fronts of ~1,000); m = 5 (the soft wing) gives 9,600 unknowns and 0.29 s per
+iteration (``problems/bird_scale_soft_stable_max_efficiency.yaml``).
+
+Alternatives measured and rejected:
+
+* Only the interval transition matrices ``A_k`` (``Y_{k+1} = A_k(Xc_k) Y_k``, 4x fewer unknowns)
+  with ``A_k`` explicit through a symbolic solve of the ``nx d`` collocation Jacobian: the
+  solve's second derivatives give an 8.7M-node SX Hessian per interval (5.8 s to build, 35 ms
+  per interval per evaluation, 1.4 s per Hessian at N = 40) against 0.4M nodes, 0.33 s and
+  1.1 ms for the collocated variational equations.
+* ``Phi`` as an explicit expression of the orbit unknowns (no new unknowns): one row and the
+  Lagrangian Hessian then couple every interval (dense, PERFORMANCE.md).
+* The squarings lifted into unknowns (``s_i M_i = M_{i-1}^2``, ``||M_i|| = 1``: quadratic rows,
+  cheap Hessian): IPOPT stalled (steps of 1e-4) - for a complex dominant pair ``M_i`` rotates
+  by ``2^i`` times its angle, so the lifted chain is violently nonlinear although the bound
+  itself is smooth. The explicit bound on the m x m projection costs nothing; on the full
+  12 x 12 monodromy its dense Hessian costs 0.1 s per evaluation.
+* A discrete Lyapunov inequality ``r^2 P - Phi^T P Phi = R R^T`` with Cholesky-factor slacks:
+  its slack is rank-deficient exactly when the bound is active (LICQ fails) and ``P`` grows
+  like ``1 / (r - rho)`` near the boundary.
 """
 
 from __future__ import annotations
@@ -25,12 +49,12 @@ from typing import Sequence
 import casadi as ca
 import numpy as np
 
-from flapocp.model.dynamics import PARAMETER_NAMES, WingModel
-from flapocp.ocp.collocation import CollocationScheme, Transcription, as_mx
-from flapocp.ocp.compiled import compiled
+from flapocp.model.dynamics import PARAMETER_NAMES
+from flapocp.ocp.collocation import CollocationScheme, Transcription, as_mx, variational_residual
+from flapocp.ocp.derivatives import IntervalRows, SliceRows, Trailing
+from flapocp.ocp.floquet import CollocationGrid, interval_sensitivities
 from flapocp.ocp.interval_rows import decision_columns, local_parameters
 from flapocp.ocp.layout import DecisionParameter
-from flapocp.ocp.floquet import CollocationGrid, interval_sensitivities
 
 
 #: Repeated squarings of the matrix-power bound: k = 2^4 = 16. The bound ``||B^k||^(1/k)`` has
@@ -74,6 +98,9 @@ class SpectralRadiusRows:
     modes: int
     #: :func:`variational_interval` of this grid and m (reused for the derivatives)
     interval: ca.Function
+    #: the variational equations (every row but the last) and the bound row's exponent (the last)
+    equations: ca.MX
+    exponent: ca.MX
 
     def initial_unknowns(
         self, ode: ca.Function, grid: "CollocationGrid", w_value: np.ndarray, p_value: np.ndarray, period: float
@@ -120,36 +147,16 @@ def dominant_modes(phi_hat: np.ndarray, count: int) -> int:
 def variational_interval(
     ode: ca.Function, scheme: CollocationScheme, intervals: int, state_scale: np.ndarray, columns: int | None = None
 ) -> ca.Function:
-    """Residuals of the collocated variational equations on one interval (scaled, SX).
+    """Residuals of the collocated variational equations on one interval (scaled, SX):
+    ``collocation.variational_residual`` with ``m = columns`` (default nx) propagated columns.
 
     ``(xc (nx d), p, T, tau0, y (nx m), z (d nx m), y_next (nx m)) -> (d + 1) nx m rows``:
-    ``sum_r C[r,j] Z_kr - h T J_hat(x_kj) Z_kj`` (``Z_k0 = Y_k``) and
-    ``Y_{k+1} - sum_r D_r Z_kr``, ``J_hat = S^-1 J S``; ``m = columns`` (default nx) propagated
-    columns, all matrices column-major ``vec``. The same pattern as
-    ``collocation._interval_equations``: one SX Function, mapped over the intervals.
+    ``sum_r C[r,j] Z_kr - h T J_hat(x_kj) Z_kj`` (``Z_k0 = Y_k``) and ``Y_{k+1} - sum_r D_r Z_kr``,
+    ``J_hat = S^-1 J S``, all matrices column-major ``vec``: the orbit residual's collocation
+    blocks (``collocation.collocation_blocks``) of the linearised rates.
     """
-    nx, d = ode.size1_in(0), scheme.points.size
-    m = nx if columns is None else columns
-    h = 1.0 / intervals
-    scale = ca.DM(np.asarray(state_scale, dtype=float))
-    x, tau = ca.SX.sym("x_hat", nx), ca.SX.sym("tau")
-    p = ca.SX.sym("p", ode.size1_in(1))
-    xdot = ode(scale * x, p, tau)[0] / scale
-    jacobian = ca.Function("scaled_jacobian", [x, p, tau], [ca.jacobian(xdot, x)])
-    xc, period, tau0 = ca.SX.sym("xc", nx * d), ca.SX.sym("T"), ca.SX.sym("tau0")
-    size = nx * m
-    y, z, y_next = ca.SX.sym("y", size), ca.SX.sym("z", d * size), ca.SX.sym("y_next", size)
-    nodes = [ca.reshape(y, nx, m)] + [ca.reshape(z[j * size : (j + 1) * size], nx, m) for j in range(d)]
-    rows = []
-    for j in range(d):
-        slope = sum(scheme.derivative[r, j] * nodes[r] for r in range(d + 1))
-        jac = jacobian(xc[j * nx : (j + 1) * nx], p, tau0 + h * scheme.points[j])
-        rows.append(ca.vec(slope - h * period * ca.mtimes(jac, nodes[j + 1])))
-    rows.append(y_next - ca.vec(sum(scheme.continuity[r] * nodes[r] for r in range(d + 1))))
-    return ca.Function(
-        "variational_interval", [xc, p, period, tau0, y, z, y_next], [ca.vertcat(*rows)],
-        ["xc", "p", "T", "tau0", "y", "z", "y_next"], ["residual"],
-    )
+    m = ode.size1_in(0) if columns is None else columns
+    return variational_residual(ode, scheme, intervals, state_scale, m)
 
 
 def matrix_power_bound(size: int, max_radius: float, squarings: int = SQUARINGS, leading: int = 1) -> ca.Function:
@@ -218,63 +225,36 @@ def spectral_radius_rows(
     one column, or one per interval: the per-interval parameter copies of ``build_nlp``).
     ``similarity`` is ``Q = modal_similarity(S^-1 Phi S)`` of the start orbit (identity if
     omitted); ``modes`` = m, how many of its leading columns are propagated (default all).
+    ``ode`` is the Function ``transcription`` was transcribed from.
 
     Formulation
     -----------
     (1) The variational equations collocated on the transcription's grid for the m columns
     ``Q_m`` (scaled states), with the sensitivities as unknowns: per interval ``k`` the block
     ``[Z_k1 .. Z_kd, Y_{k+1}]`` (each nx x m; ``Y_0 = Q_m``),
-    ``sum_r C[r,j] Z_kr - h T J_hat(x_kj) Z_kj = 0``, ``Y_{k+1} = sum_r D_r Z_kr``. The rows of
-    one interval are an SX Function (:func:`variational_interval`) mapped over the N intervals,
-    as the orbit's collocation; ``Y_N = S^-1 Phi S Q_m`` with method (a)'s ``Phi`` to round-off;
+    ``sum_r C[r,j] Z_kr - h T J_hat(x_kj) Z_kj = 0``, ``Y_{k+1} = sum_r D_r Z_kr``: the orbit
+    residual's collocation blocks of the linearised rates (:func:`variational_interval`), mapped
+    over the N intervals; ``Y_N = S^-1 Phi S Q_m`` with method (a)'s ``Phi`` to round-off;
     every row touches one interval (banded KKT).
     (2) The projected monodromy ``B0 = P_m Y_N`` (m x m, ``P_m`` the first m rows of ``Q^-1``)
     and one scalar row, the matrix-power bound ``r ||(B0 / r)^k||_F^(1/k) <= r``, ``k = 2^SQUARINGS
     = 16`` (:func:`projected_bound`, normalised repeated squaring).
     ``rho(B) <= ||B^k||^(1/k)``: with m = nx (``B0 = Q^-1 Phi_hat Q``) the row *guarantees*
     ``rho(Phi) <= r``, conservative by at most ``(kappa sqrt(n_dom))^(1/k)`` (2.2 % for a
-    normal complex pair at k = 16 unless ``leading`` = 2 removes it, :func:`matrix_power_bound`; ``kappa`` the eigenvector condition number in the ``Q`` basis, near 1
-    near the start orbit). With m < nx, ``B0``'s eigenvalues are the dominant multipliers to
-    first order in the change of ``Phi`` since the start orbit (``P_m (Phi_0 + E) Q_m =
-    Lambda_m + P_m E Q_m``, the first-order eigenvalue perturbation): exact at the start, not a
-    guarantee elsewhere; ``pipeline.solve`` therefore re-solves with ``Q`` from the optimum
-    until the collocation's spectral radius agrees, and the CVODES check decides success.
-
-    Cost (bird-scale flexible wing, nx = 12, N = 40, Radau 3, measured): m = nx gives
-    N (d + 1) nx^2 = 23,040 variational unknowns on top of the orbit NLP's 2,400 and 2.8 s per
-    IPOPT iteration, nearly all in MUMPS (each interval's 576 sensitivities couple to 144 at
-    each interval boundary: dense fronts of ~1,000); m = 5 (the soft wing) gives 9,600 unknowns
-    and 0.29 s per iteration (48 iterations, 14 s, ``bird_scale_soft_stable_max_efficiency``).
-
-    Alternatives measured and rejected
-    ----------------------------------
-    * Only the interval transition matrices ``A_k`` (``Y_{k+1} = A_k(Xc_k) Y_k``, 4x fewer
-      unknowns) with ``A_k`` explicit through a symbolic solve of the ``nx d`` collocation
-      Jacobian: the solve's second derivatives give an 8.7M-node SX Hessian per interval
-      (5.8 s to build, 35 ms per interval per evaluation, 1.4 s per Hessian at N = 40)
-      against 0.4M nodes, 0.33 s and 1.1 ms for (1).
-    * ``Phi`` as an explicit expression of the orbit unknowns (no new unknowns): one row and
-      the Lagrangian Hessian then couple every interval (dense, PERFORMANCE.md).
-    * The squarings lifted into unknowns (``s_i M_i = M_{i-1}^2``, ``||M_i|| = 1``: quadratic
-      rows, cheap Hessian): IPOPT stalled (steps of 1e-4) - for a complex dominant pair ``M_i``
-      rotates by ``2^i`` times its angle, so the lifted chain is violently nonlinear although
-      the bound itself is smooth. The explicit bound on the m x m projection costs nothing; on
-      the full 12 x 12 monodromy its dense Hessian costs 0.1 s per evaluation.
-    * A discrete Lyapunov inequality ``r^2 P - Phi^T P Phi = R R^T`` with Cholesky-factor
-      slacks: its slack is rank-deficient exactly when the bound is active (LICQ fails) and
-      ``P`` grows like ``1 / (r - rho)`` near the boundary.
+    normal complex pair at k = 16 unless ``leading`` = 2 removes it, :func:`matrix_power_bound`;
+    ``kappa`` the eigenvector condition number in the ``Q`` basis, near 1 near the start orbit).
+    With m < nx, ``B0``'s eigenvalues are the dominant multipliers to first order in the change
+    of ``Phi`` since the start orbit (``P_m (Phi_0 + E) Q_m = Lambda_m + P_m E Q_m``): exact at
+    the start, not a guarantee elsewhere; ``ocp.spectral_rounds`` re-solves with ``Q`` from the
+    optimum, and the CVODES check decides success. Cost, alternatives: the module docstring.
     """
-    layout, scheme = transcription.layout, transcription.scheme
+    layout = transcription.layout
     n, d, nx = layout.intervals, layout.degree, layout.state_count
     if nx == 0:
         raise ValueError("spectral_radius constraint: the model has no states (nothing to bound)")
     m = nx if modes is None else int(modes)
     names = list(state_names) if state_names is not None else [f"state {i + 1}" for i in range(nx)]
-    p_intervals, period = as_mx(p_intervals), as_mx(period)
-    if p_intervals.size2() == 1:
-        p_intervals = ca.repmat(p_intervals, 1, n)
-    if period.size2() == 1:
-        period = ca.repmat(period, 1, n)
+    p_intervals, period = _per_interval(as_mx(p_intervals), n), _per_interval(as_mx(period), n)
     q = np.eye(nx) if similarity is None else np.asarray(similarity, dtype=float)
     xc = ca.reshape(transcription.w, layout.block, n)[nx : nx * (d + 1), :]
     size = nx * m
@@ -282,36 +262,48 @@ def spectral_radius_rows(
     blocks = ca.reshape(unknowns, (d + 1) * size, n)
     z, y_next = blocks[: d * size, :], blocks[d * size :, :]
     y_prev = ca.horzcat(ca.DM(q[:, :m].ravel(order="F")), y_next[:, :-1])
-    interval = variational_interval(ode, scheme, n, transcription.state_scale, m)
+    interval = variational_interval(ode, transcription.scheme, n, transcription.state_scale, m)
     tau_starts = ca.DM(np.arange(n).reshape(1, -1) / n)
-    residuals = interval.map(n)(xc, p_intervals, period, tau_starts, y_prev, z, y_next)
+    equations = ca.vec(interval.map(n)(xc, p_intervals, period, tau_starts, y_prev, z, y_next))
     y_last = y_next[:, -1]
     value, derivatives = projected_bound(nx, m, max_radius, q, squarings, leading)
     exponent = value(y_last)
-    pairs = [f"d {a} / d mode column {c + 1}(0)" for c in range(m) for a in names]  # column-major vec order
-    labels = []
-    for k in range(n):
-        for j in range(d):
-            labels += [f"variational collocation defect, interval {k + 1}, {s}" for s in pairs]
-        where = "monodromy" if k == n - 1 else f"variational continuity, interval {k + 1}"
-        labels += [f"{where}, {s}" for s in pairs]
-    labels.append(f"spectral_radius <= {max_radius:g}")
-    count = residuals.numel()
+    count = equations.numel()
     return SpectralRadiusRows(
         unknowns=unknowns,
         lower_unknowns=np.full(unknowns.numel(), -np.inf),
         upper_unknowns=np.full(unknowns.numel(), np.inf),
-        rows=ca.vertcat(ca.vec(residuals), exponent),
+        rows=ca.vertcat(equations, exponent),
         lower=np.concatenate([np.zeros(count), [-np.inf]]),
         upper=np.zeros(count + 1),
-        labels=labels,
+        labels=_labels(names, n, d, m, max_radius),
         bound_derivatives=derivatives,
         phi_columns=ca.reshape(y_last, nx, m),
         bound=max_radius * ca.exp(exponent),
         similarity=q,
         modes=m,
         interval=interval,
+        equations=equations,
+        exponent=exponent,
     )
+
+
+def _per_interval(value: ca.MX, intervals: int) -> ca.MX:
+    """``value`` with one column per interval (one column is repeated)."""
+    return ca.repmat(value, 1, intervals) if value.size2() == 1 else value
+
+
+def _labels(names: Sequence[str], intervals: int, degree: int, modes: int, max_radius: float) -> list[str]:
+    """Physics names of the variational rows and the bound row, in their order."""
+    pairs = [f"d {a} / d mode column {c + 1}(0)" for c in range(modes) for a in names]  # column-major vec order
+    labels = []
+    for k in range(intervals):
+        for _ in range(degree):
+            labels += [f"variational collocation defect, interval {k + 1}, {s}" for s in pairs]
+        where = "monodromy" if k == intervals - 1 else f"variational continuity, interval {k + 1}"
+        labels += [f"{where}, {s}" for s in pairs]
+    labels.append(f"spectral_radius <= {max_radius:g}")
+    return labels
 
 
 def variational_start(
@@ -343,122 +335,43 @@ def variational_start(
     return np.concatenate(parts)
 
 
-def stability_derivatives(
-    model: WingModel,
+def spectral_radius_families(
+    stability: SpectralRadiusRows,
     transcription: Transcription,
-    decisions: tuple[DecisionParameter, ...],
-    stability: "SpectralRadiusRows",
-    v_orbit: ca.MX,
-    g_orbit: ca.MX,
-    p_nlp: ca.MX,
-    orbit_derivatives: dict[str, ca.Function],
-    compile_code: bool = False,
-) -> dict[str, ca.Function]:
-    """``jac_g`` and ``hess_lag`` of the NLP with the spectral-radius rows, assembled by hand.
+    decisions: Sequence[DecisionParameter],
+    offset: int,
+) -> tuple[Trailing, Trailing]:
+    """The rows of ``stability`` as ``ocp.derivatives`` row families of the NLP, whose unknowns
+    ``v = [w; u_0..u_{N-1}; variational]`` have the variational ones from ``offset`` on.
 
-    The orbit part (objective, collocation, copies, metric rows) comes from ``orbit_derivatives``
-    (``ocp.derivatives.assembled_derivatives`` of the NLP without these rows).
-    The variational rows' Jacobian and Lagrangian Hessian come from one SX Function of one
-    interval's *NLP unknowns* ``[Xc_k, u_k, Z_k, Y_{k+1}]`` (and ``Y_k``, which enters linearly)
-    with dense-by-structure SX derivatives, mapped over the N intervals; their nonzeros are
-    placed into the global sparse matrices by a constant permutation. The bound row's gradient
-    and Hessian are an SX Function of ``Y_N``. Measured on the flagship at N = 10: CasADi's
-    own derivatives of the same rows took 12.9 s to generate and 0.52 s per Hessian; these
-    take well under a second and about a millisecond per interval. ``compile_code``: the
-    interval Functions are compiled (``ocp.compiled``).
+    Returns ``((blocks, equations), bound)``: the variational equations as interval blocks in
+    the NLP's own unknowns ``[Xc_k, u_k, Z_k, Y_{k+1}, Y_k]`` (per-interval constants ``[tau_k;
+    Y_0 offset]``: ``Y_0 = Q_m`` is a constant, added to the zero that stands for it), and the
+    bound row as :class:`~flapocp.ocp.derivatives.SliceRows` of ``Y_N`` with the SX derivatives
+    of :func:`projected_bound`. ``ocp.derivatives.assembled_derivatives`` places both (measured
+    on the flagship at N = 10: CasADi's own derivatives of the same rows took 12.9 s to generate
+    and 0.52 s per Hessian; these well under a second and about a millisecond per interval).
     """
     layout = transcription.layout
-    n, d, nx = layout.intervals, layout.degree, layout.state_count
-    size, n_dec = nx * stability.modes, len(decisions)
-    n_orbit, n_extra = v_orbit.numel(), stability.unknowns.numel()
-    n_v, rows_orbit = n_orbit + n_extra, g_orbit.numel()
+    n, d, nx, n_dec = layout.intervals, layout.degree, layout.state_count, len(decisions)
+    size = nx * stability.modes
     block = (d + 1) * size  # variational rows and unknowns per interval
-    # --- one interval, in the NLP's own unknowns
-    xc, u = ca.SX.sym("xc", nx * d), ca.SX.sym("u", n_dec)
-    z, y_next, y = ca.SX.sym("z", d * size), ca.SX.sym("y_next", size), ca.SX.sym("y", size)
-    p_sym, tau0, lam = ca.SX.sym("p", len(PARAMETER_NAMES)), ca.SX.sym("tau0"), ca.SX.sym("lam", block)
-    p_local, period = local_parameters(p_sym, u, decisions)
-    residual = stability.interval(xc, p_local, period, tau0, y, z, y_next)
-    local = ca.vertcat(xc, u, z, y_next)
-    jac_local = ca.jacobian(residual, ca.vertcat(local, y))
-    hess_local = ca.hessian(ca.dot(lam, residual), local)[0]
-    jac_fn = ca.Function("variational_jacobian", [local, y, p_sym, tau0], [jac_local])
-    hess_fn = ca.Function("variational_hessian", [local, p_sym, tau0, lam], [hess_local])
-    if compile_code:
-        jac_fn, hess_fn = compiled(jac_fn), compiled(hess_fn)
-    # global indices of each interval's local unknowns
-    var_offset = n_orbit
+    z = ca.SX.sym("z", nx * d + n_dec + block + size)
+    cuts = np.cumsum([0, nx * d, n_dec, d * size, size, size])
+    xc, u, sens, y_next, y = (z[cuts[i] : cuts[i + 1]] for i in range(5))
+    p_sx, constants = ca.SX.sym("p", len(PARAMETER_NAMES)), ca.SX.sym("c", 1 + size)
+    p_local, period = local_parameters(p_sx, u, decisions)
+    residual = stability.interval(xc, p_local, period, constants[0], y + constants[1:], sens, y_next)
+    function = ca.Function("variational_rows", [z, p_sx, constants], [residual], ["z", "p", "c"], ["r"])
     index = []
     for k in range(n):
-        base = k * layout.block
-        cols = list(range(base + nx, base + nx * (d + 1)))
+        cols: list[int | None] = list(range(k * layout.block + nx, k * layout.block + nx * (d + 1)))
         cols += decision_columns(transcription, decisions, k)
-        cols += list(range(var_offset + k * block, var_offset + (k + 1) * block))
-        y_cols = list(range(var_offset + (k - 1) * block + d * size, var_offset + k * block)) if k else [None] * size
-        index.append(cols + y_cols)
-
-    def scatter(sparsity: ca.Sparsity, nrow: int, rows_of) -> tuple[ca.Sparsity, list[int]]:
-        """Triplets and permutation that place the N local blocks' nonzeros globally."""
-        local_rows, local_cols = sparsity.get_triplet()
-        rows, cols, source = [], [], []
-        for k in range(n):
-            for t, (i, j) in enumerate(zip(local_rows, local_cols)):
-                col = index[k][j]
-                row = rows_of(k, i)
-                if col is None or row is None:
-                    continue
-                rows.append(row)
-                cols.append(col)
-                source.append(k * sparsity.nnz() + t)
-        global_sp, mapping = ca.Sparsity.triplet(nrow, n_v, rows, cols, False)
-        # mapping[nz] = the triplet stored at global nonzero nz (no duplicates: every local
-        # unknown and row belongs to one interval)
-        return global_sp, np.array(source, dtype=int)[np.array(mapping, dtype=int)].tolist()
-
-    jac_sp, jac_perm = scatter(jac_local.sparsity(), n * block, lambda k, i: k * block + i)
-    hess_sp, hess_perm = scatter(hess_local.sparsity(), n_v, lambda k, i: index[k][i])
-    # --- the bound row: SX derivatives in Y_N (the last nx m variational unknowns), row last
-    bound_fn = stability.bound_derivatives
-    first_col = n_v - size
-    y_cols = list(range(first_col, n_v))
-    grad_sp = ca.Sparsity.triplet(1, n_v, [0] * size, y_cols)
-    hb_rows, hb_cols = np.meshgrid(y_cols, y_cols, indexing="ij")
-    hb_sp = ca.Sparsity.triplet(n_v, n_v, hb_rows.ravel(order="F").tolist(), hb_cols.ravel(order="F").tolist())
-
-    # --- the MX Functions
-    v = ca.MX.sym("x", n_v)
-    lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", rows_orbit + stability.rows.numel())
-    blocks = ca.reshape(v[n_orbit : n_orbit + n * block], block, n)
-    local_in = ca.vertcat(
-        ca.reshape(v[:layout.size], layout.block, n)[nx : nx * (d + 1), :],
-        ca.reshape(v[layout.size : n_orbit], n_dec, n) if n_dec else ca.MX(0, n),
-        blocks,
-    )
-    y_in = ca.horzcat(ca.DM(stability.similarity[:, : stability.modes].ravel(order="F")), blocks[d * size :, :-1])
-    tau_starts = ca.DM(np.arange(n).reshape(1, -1) / n)
-    lam_var = ca.reshape(lam_g[rows_orbit : rows_orbit + n * block], block, n)
-    p_all = ca.repmat(p_nlp, 1, n)
-    jac_all = jac_fn.map(n)(local_in, y_in, p_all, tau_starts)
-    hess_all = hess_fn.map(n)(local_in, p_all, tau_starts, lam_var)
-    grad_bound = bound_fn(v[first_col:], 0)[0]
-    hess_bound = bound_fn(v[first_col:], lam_g[-1])[1]
-    # the orbit rows once: the orbit jac_g's own g output (substituting g_orbit again would
-    # evaluate the mapped collocation residuals twice per call)
-    g_orbit_v, jac_orbit = orbit_derivatives["jac_g"](v[:n_orbit], p_nlp)
-    g_expr = ca.vertcat(g_orbit_v, ca.substitute(stability.rows, ca.vertcat(v_orbit, stability.unknowns), v))
-    jac = ca.vertcat(
-        ca.horzcat(jac_orbit, ca.MX(rows_orbit, n_extra)),
-        ca.MX(jac_sp, jac_all.nz[jac_perm]),
-        ca.MX(grad_sp, ca.vec(ca.densify(grad_bound))),
-    )
-    hess = (
-        ca.diagcat(orbit_derivatives["hess_lag"](v[:n_orbit], p_nlp, lam_f, lam_g[:rows_orbit]), ca.MX(n_extra, n_extra))
-        + ca.MX(hess_sp, hess_all.nz[hess_perm])
-        + ca.MX(hb_sp, ca.vec(ca.densify(hess_bound)))
-    )
-    return {
-        "jac_g": ca.Function("nlp_jac_g", [v, p_nlp], [g_expr, jac], ["x", "p"], ["g", "jac_g_x"]),
-        "hess_lag": ca.Function(
-            "nlp_hess_l", [v, p_nlp, lam_f, lam_g], [ca.triu(hess)], ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"]
-        ),
-    }
+        cols += list(range(offset + k * block, offset + (k + 1) * block))
+        cols += list(range(offset + k * block - size, offset + k * block)) if k else [None] * size
+        index.append(tuple(cols))
+    values = np.zeros((1 + size, n))
+    values[0] = np.arange(n) / n
+    values[1:, 0] = stability.similarity[:, : stability.modes].ravel(order="F")
+    bound = SliceRows(stability.exponent, offset + n * block - size, stability.bound_derivatives)
+    return (IntervalRows(function, tuple(index), values), stability.equations), bound

@@ -3,7 +3,7 @@
 At a random point with random multipliers, for every kind of NLP the pipeline builds: the
 free flexible flagship (per-interval parameter copies, metric rows), the rigid wing (no
 states, quadratures only), the unsteady model (aero-lag states), the square orbit system of
-``evaluate``, Legendre collocation and the pointwise root-stress rows.
+``evaluate``, Legendre collocation, the pointwise root-stress rows and the spectral-radius rows.
 """
 
 import casadi as ca
@@ -24,7 +24,12 @@ CASES = [
     ("bird_scale_max_efficiency", ["discretization.intervals=5"], True),
     ("bird_scale_max_efficiency_unsteady", ["discretization.intervals=3"], True),
     ("bird_scale_flexible_max_efficiency", ["discretization.intervals=3", "constraints.peak_root_stress.max=2e6"], True),
+    # the spectral-radius rows: trailing families after the metric rows (variational blocks, bound)
+    ("bird_scale_flexible_stable_max_efficiency", ["discretization.intervals=3"], True),
 ]
+#: build_nlp's spectral-radius options by problem: 4 of the 12 modes keep CasADi's own reference
+#: Hessian of the variational rows to seconds (all 12: 80 s)
+BUILD_OPTIONS = {"bird_scale_flexible_stable_max_efficiency": {"modes": 4, "leading": 2}}
 
 
 def _largest(matrix: ca.DM) -> float:
@@ -35,7 +40,7 @@ def _largest(matrix: ca.DM) -> float:
 def test_assembled_derivatives_match_casadi(name: str, overrides: list[str], free: bool) -> None:
     problem = load_problem(name, overrides)
     model = build_model(problem)
-    nlp = build_nlp(problem, model, free=free)
+    nlp = build_nlp(problem, model, free=free, **BUILD_OPTIONS.get(name, {}))
     assert set(nlp.derivatives) == {"jac_g", "hess_lag"}
     rng = np.random.default_rng(1)
     v = 0.3 * rng.normal(size=nlp.v.numel())

@@ -10,6 +10,13 @@ banded (``../shared/PERFORMANCE.md``: a 30x difference against averages written 
 
 All unknowns are scaled: ``x = state_scale * x_hat``, ``Z = quad_scale * Z_hat``; the
 collocation equations are divided by ``state_scale`` so their residuals are O(1).
+
+The collocation equations are written once, in :func:`collocation_blocks`. The interval
+residual (:func:`interval_residual`) is built on them; ``ocp.floquet`` differentiates that
+residual in physical units (:func:`collocation_jacobian`) for the monodromy, and the variational
+rows of the spectral-radius constraint are the same blocks of the linearised rates
+(:func:`variational_residual`, checked against the residual's Jacobian in
+tests/ocp/test_collocation_once.py).
 """
 
 from __future__ import annotations

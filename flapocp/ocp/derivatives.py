@@ -182,7 +182,7 @@ def assembled_derivatives(
         elif isinstance(seg, SliceRows):
             jac, hess_seg = _slice_derivatives(seg, x, lam)
         else:
-            jac, hess_seg = _family_derivatives(seg[0], x, p, lam, compile_code)
+            jac, hess_seg = placed_derivatives(seg[0], mapped_inputs(seg[0], x, p), lam, n_v, compile_code)
         jac_parts.append(jac)
         hess = hess + hess_seg
         first += count
@@ -200,21 +200,22 @@ def _rows_of(segment: Trailing) -> ca.MX:
     return segment.rows if isinstance(segment, SliceRows) else segment[1]
 
 
-def _family_derivatives(
-    blocks: IntervalRows, x: ca.MX, p: ca.MX, lam: ca.MX, compile_code: bool
+def mapped_inputs(blocks: IntervalRows, x: ca.MX, p: ca.MX) -> tuple[ca.MX, ca.MX, ca.DM]:
+    """A family's mapped inputs at ``x``: local unknowns per interval, ``p`` repeated, its constants."""
+    return interval_inputs(blocks, x), ca.repmat(p, 1, blocks.intervals), ca.DM(blocks.constants)
+
+
+def placed_derivatives(
+    blocks: IntervalRows, inputs: tuple[ca.MX, ca.MX, ca.DM], lam: ca.MX, n_v: int, compile_code: bool = False
 ) -> tuple[ca.MX, ca.MX]:
-    """A family's placed Jacobian rows and ``lam``-weighted Hessian at ``x``."""
-    n_v = x.numel()
+    """A family's Jacobian rows and ``lam``-weighted Hessian in the NLP's unknowns, from its
+    :func:`mapped_inputs` (interval derivatives: :func:`family_derivatives`)."""
     jac_fn, hess_fn, (jac_pattern, jac_gather), (hess_pattern, hess_gather) = family_derivatives(
         blocks, n_v, compile_code
     )
-    local_in = interval_inputs(blocks, x)
-    p_all = ca.repmat(p, 1, blocks.intervals)
-    constants = ca.DM(blocks.constants)
-    jac = place(jac_fn.map(blocks.intervals)(local_in, p_all, constants), jac_pattern, jac_gather)
+    jac = place(jac_fn.map(blocks.intervals)(*inputs), jac_pattern, jac_gather)
     lam_blocks = ca.reshape(lam, blocks.rows_per_interval, blocks.intervals)
-    hess_all = hess_fn.map(blocks.intervals)(local_in, p_all, constants, lam_blocks)
-    return jac, place(hess_all, hess_pattern, hess_gather)
+    return jac, place(hess_fn.map(blocks.intervals)(*inputs, lam_blocks), hess_pattern, hess_gather)
 
 
 def _slice_derivatives(rows: SliceRows, x: ca.MX, lam: ca.MX) -> tuple[ca.MX, ca.MX]:

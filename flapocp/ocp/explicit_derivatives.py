@@ -27,7 +27,7 @@ from dataclasses import replace
 import casadi as ca
 import numpy as np
 
-from flapocp.ocp.derivatives import IntervalRows, family_derivatives, interval_inputs, place, placement
+from flapocp.ocp.derivatives import IntervalRows, family_derivatives, mapped_inputs, place, placed_derivatives, placement
 
 
 def explicit_derivatives(
@@ -65,7 +65,7 @@ def explicit_derivatives(
                                [ca.gradient(lagrangian, z)[used], ca.hessian(lagrangian, z)[0][keep, keep]])
 
     # the averages, and the Jacobian of the used ones: each interval's share, summed into the same rows
-    share_in, share_p, share_c = _mapped_inputs(shares, x, p)
+    share_in, share_p, share_c = mapped_inputs(shares, x, p)
     averages = ca.sum2(shares.function.map(shares.intervals)(share_in, share_p, share_c))
     z_value = ca.vertcat(averages, x)
     g_outer, jac_outer_g = outer_first(z_value, p)
@@ -86,12 +86,11 @@ def explicit_derivatives(
     jac_parts, hess = [], ca.MX(n_v, n_v)
     g_parts, first = [], 0
     for blocks, count in zip(families, n_family_rows):
-        jac_fn, hess_fn, (pattern, gather), (h_pattern, h_gather) = family_derivatives(blocks, n_v)
-        local_in, p_all, constants = _mapped_inputs(blocks, x, p)
-        g_parts.append(ca.vec(blocks.function.map(blocks.intervals)(local_in, p_all, constants)))
-        jac_parts.append(place(jac_fn.map(blocks.intervals)(local_in, p_all, constants), pattern, gather))
-        lam_blocks = ca.reshape(lam_g[first : first + count], blocks.rows_per_interval, blocks.intervals)
-        hess = hess + place(hess_fn.map(blocks.intervals)(local_in, p_all, constants, lam_blocks), h_pattern, h_gather)
+        inputs = mapped_inputs(blocks, x, p)
+        g_parts.append(ca.vec(blocks.function.map(blocks.intervals)(*inputs)))
+        jac, hess_family = placed_derivatives(blocks, inputs, lam_g[first : first + count], n_v)
+        jac_parts.append(jac)
+        hess = hess + hess_family
         first += count
     mu, hess_outer = outer_second(z_value, p, lam_f, lam_g[first:])
     if share_hessian is not None:
@@ -106,8 +105,3 @@ def explicit_derivatives(
         "hess_lag": ca.Function("nlp_hess_l", [x, p, lam_f, lam_g], [ca.triu(hess)],
                                 ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"]),
     }
-
-
-def _mapped_inputs(blocks: IntervalRows, x: ca.MX, p: ca.MX) -> tuple[ca.MX, ca.MX, ca.DM]:
-    """A family's mapped inputs: local unknowns per interval, ``p`` repeated, its constants."""
-    return interval_inputs(blocks, x), ca.repmat(p, 1, blocks.intervals), ca.DM(blocks.constants)

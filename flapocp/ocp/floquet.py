@@ -16,7 +16,9 @@ independent computations:
     new unknowns, and it is the quantity the NLP constraint bounds
     (``ocp.stability_constraint``). Only
     ``dG/dXc`` carries model information (``dG/dX_k = C[0, :] (x) I`` is constant), so one
-    CasADi Function per *interval* returns the dense ``dG/dXc`` block; mapped over the ``N``
+    CasADi Function per *interval* returns the dense ``dG/dXc`` block, the Jacobian of the
+    transcription's own residual (``collocation.interval_residual`` in physical units,
+    ``collocation.collocation_jacobian``: not written again here); mapped over the ``N``
     intervals it is called once per evaluation (arguments: unscaled states, ``p``, ``T``), the
     ``N`` small solves and the product are numpy. Work is done in physical units, so
     ``Phi`` is physical whatever ``state_scale`` the transcription used. Functions are cached

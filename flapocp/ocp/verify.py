@@ -141,47 +141,20 @@ def verified_solution(
     verify_start = time.perf_counter()
     p_full = nlp.full_parameters(outcome.v, p_value)
     metrics = nlp.metrics(outcome.v, p_value)
-    transcription = nlp.transcription
     w = nlp.layout.orbit_part(outcome.v)
-    x_start, x_colloc = transcription.states(w)
-    # the defect's scale: the largest state but the controls (collocated kinematics' accelerations
-    # per unit tau are large numbers that would hide the wing's own defect)
-    kept = np.setdiff1d(np.arange(x_colloc.shape[-1]), nlp.model.control_states) if x_colloc.size else []
-    amplitude = float(np.max(np.abs(x_colloc[..., kept]))) if x_colloc.size else 0.0
-    controls = x_start[:, list(nlp.model.control_states)] if nlp.model.control_states else None
-    sim = resimulate(nlp, x_start[0] if x_start.size else np.zeros(0), p_full, amplitude, controls)
-    verification = {"periodicity_defect": sim.periodicity_defect}
-    averages = nlp.cycle_averages(outcome.v, p_value)
-    # the averages that enter the metrics: lift, thrust, drag and this power model's power
-    used = [0, 1, 2, QUADRATURE_NAMES.index(POWER_QUADRATURE[problem.power_model])]
-    floor = 1e-6 * quadrature_scale(problem)[used]
-    relative = np.abs(sim.averages[used] - averages[used]) / np.maximum(np.abs(averages[used]), floor)
-    verification["quadrature_defect"] = float(np.max(relative))
+    x_start, x_colloc = nlp.transcription.states(w)
+    verification = _resimulation_defects(nlp, outcome, p_value, p_full, x_start, x_colloc)
     period = 1.0 / p_full[PARAMETER_NAMES.index("kinematics.frequency")]
     stability = _stability(nlp, w, x_start, p_full, period)
     status, success = outcome.status, outcome.success
     violations = _violation_lines(outcome)
-    rows, limit = nlp.stability_rows, spectral_radius_limit(problem)
-    if limit is not None and orbit_nlp is not None:
-        bound = None
-        if rows is not None:
-            bound = float(ca.Function("bound", [nlp.v, nlp.p_nlp], [rows.bound])(outcome.v, p_value))
-            verification["spectral_radius_bound"] = bound
-        checked = stability["spectral_radius_check"]
-        verification["spectral_radius_check_margin"] = float(limit - checked)
-        if checked > limit * (1 + STABILITY_CHECK_RTOL):
-            in_nlp = f", NLP bound {bound:.6g}" if bound is not None else ""
-            violations.append(
-                f"spectral_radius <= {limit:g}: CVODES check {checked:.6g} (collocation "
-                f"{stability['spectral_radius']:.6g}{in_nlp})"
-            )
-            if success:
-                status, success = "stability_check_failed", False
+    if spectral_radius_limit(problem) is not None and orbit_nlp is not None \
+            and _spectral_radius_broken(nlp, outcome, p_value, stability, verification, violations) and success:
+        status, success = "stability_check_failed", False
     variables = nlp.unscale_decisions(outcome.v)
     objective = None
     if orbit_nlp is not None:
-        check_metrics = orbit_nlp.metrics(check.v, p_full)
-        floors = metric_floors(problem)
+        check_metrics, floors = orbit_nlp.metrics(check.v, p_full), metric_floors(problem)
         verification["evaluate_mismatch"] = max(
             abs(check_metrics[name] - metrics[name]) / max(abs(metrics[name]), floors.get(name, MISMATCH_FLOOR))
             for name in metrics
@@ -214,6 +187,42 @@ def verified_solution(
         at_bound=bound_report(nlp, outcome),
         warnings=warnings,
     )
+
+
+def _resimulation_defects(nlp: PeriodicNLP, outcome: IpoptOutcome, p_value: np.ndarray, p_full: np.ndarray,
+                          x_start: np.ndarray, x_colloc: np.ndarray) -> dict[str, float]:
+    """The CVODES re-simulation's ``periodicity_defect`` and ``quadrature_defect`` (the largest
+    relative defect of the averages that enter the metrics) of the orbit ``x_start, x_colloc``."""
+    # the defect's scale: the largest state but the controls (collocated kinematics' accelerations
+    # per unit tau are large numbers that would hide the wing's own defect)
+    kept = np.setdiff1d(np.arange(x_colloc.shape[-1]), nlp.model.control_states) if x_colloc.size else []
+    amplitude = float(np.max(np.abs(x_colloc[..., kept]))) if x_colloc.size else 0.0
+    controls = x_start[:, list(nlp.model.control_states)] if nlp.model.control_states else None
+    sim = resimulate(nlp, x_start[0] if x_start.size else np.zeros(0), p_full, amplitude, controls)
+    averages = nlp.cycle_averages(outcome.v, p_value)
+    # the averages that enter the metrics: lift, thrust, drag and this power model's power
+    used = [0, 1, 2, QUADRATURE_NAMES.index(POWER_QUADRATURE[nlp.problem.power_model])]
+    floor = 1e-6 * quadrature_scale(nlp.problem)[used]
+    relative = np.abs(sim.averages[used] - averages[used]) / np.maximum(np.abs(averages[used]), floor)
+    return {"periodicity_defect": sim.periodicity_defect, "quadrature_defect": float(np.max(relative))}
+
+
+def _spectral_radius_broken(nlp: PeriodicNLP, outcome: IpoptOutcome, p_value: np.ndarray, stability: dict,
+                            verification: dict[str, float], violations: list[str]) -> bool:
+    """Whether CVODES' spectral radius breaks ``spectral_radius: {max: r}`` (then a violation
+    line says so); the NLP's bound and the check's margin go into ``verification``."""
+    rows, limit, bound = nlp.stability_rows, spectral_radius_limit(nlp.problem), None
+    if rows is not None:
+        bound = float(ca.Function("bound", [nlp.v, nlp.p_nlp], [rows.bound])(outcome.v, p_value))
+        verification["spectral_radius_bound"] = bound
+    checked = stability["spectral_radius_check"]
+    verification["spectral_radius_check_margin"] = float(limit - checked)
+    if checked <= limit * (1 + STABILITY_CHECK_RTOL):
+        return False
+    in_nlp = f", NLP bound {bound:.6g}" if bound is not None else ""
+    violations.append(f"spectral_radius <= {limit:g}: CVODES check {checked:.6g} (collocation "
+                      f"{stability['spectral_radius']:.6g}{in_nlp})")
+    return True
 
 
 def _constraint_prices(nlp: PeriodicNLP, outcome: IpoptOutcome, metrics: dict[str, float]) -> dict[str, dict[str, Any]]:

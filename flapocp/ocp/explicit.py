@@ -29,6 +29,7 @@ it unchanged; its derivatives come from one interval's SX derivatives (``ocp.exp
 from __future__ import annotations
 
 from dataclasses import replace
+from functools import partial
 from typing import Sequence
 
 import casadi as ca
@@ -124,10 +125,7 @@ def build_explicit_nlp(
     flap_amplitude = "kinematics.flap.sin.1" if problem.kinematics.type == "free" else "kinematics.flap_amplitude"
     metrics = orbit_metrics(z[:nq], p_local, problem.power_model, model.semi_span, model.chord, model.plunge_shape,
                             flap_amplitude, problem.flight)
-
-    def place(blocks: IntervalRows) -> IntervalRows:
-        return shared_copy(blocks, n_dec)
-
+    place = partial(shared_copy, decision_count=n_dec)
     if references is None or not set(metrics) <= set(references):
         # the metrics at the guess; a peak's only when a constraint scales its rows by it (a warm
         # start's references that lack a metric keep theirs, the guess's fill the rest)

@@ -26,7 +26,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from flapocp.spec import Problem, ProblemError
+from flapocp.spec import Problem
+from flapocp.uvlm.chain import SectionMotion
 from flapocp.uvlm.errors import require_pterasoftware
 from flapocp.uvlm.kinematics import AngleMotion
 
@@ -48,6 +49,8 @@ class WingGeometry:
     semi_span: float
     chord: float
     pitch_axis: float
+    #: ``structure.model: flexible``: the wing is replayed on a chain of cross sections
+    flexible: bool = False
 
     @property
     def aspect_ratio(self) -> float:
@@ -66,18 +69,9 @@ class WingGeometry:
 
 
 def wing_geometry(problem: Problem) -> WingGeometry:
-    """The wing of ``problem``; refuses an elastic wing (the UVLM here moves a rigid one).
-
-    Raises
-    ------
-    ProblemError
-        ``structure.model: flexible``.
-    """
-    if problem.structure.model != "rigid":
-        raise ProblemError(problem.error_file, "structure.model",
-                           f"{problem.structure.model}: the UVLM evaluates a rigid wing", "rigid")
+    """The wing of ``problem`` (a flexible one is flagged: its sections move, :mod:`flapocp.uvlm.chain`)."""
     wing = problem.wing
-    return WingGeometry(wing.semi_span, wing.chord, wing.pitch_axis)
+    return WingGeometry(wing.semi_span, wing.chord, wing.pitch_axis, problem.structure.model == "flexible")
 
 
 def _cross_sections(ps: Any, geometry: WingGeometry, spanwise_panels: int, gap: float) -> list[Any]:
@@ -95,8 +89,23 @@ def _cross_sections(ps: Any, geometry: WingGeometry, spanwise_panels: int, gap: 
     return [root, tip]
 
 
+def _chain_sections(ps: Any, geometry: WingGeometry, chain: list[SectionMotion]) -> list[Any]:
+    """The root and one cross section per chain station at its t = 0 place, one panel between two."""
+    airfoil = ps.geometry.airfoil.Airfoil(name=FLAT_PLATE_AIRFOIL)
+    sections = [ps.geometry.wing_cross_section.WingCrossSection(
+        airfoil=airfoil, num_spanwise_panels=1, chord=geometry.chord, control_surface_symmetry_type="symmetric",
+        spanwise_spacing="uniform")]
+    for i, motion in enumerate(chain):
+        tip = i == len(chain) - 1
+        sections.append(ps.geometry.wing_cross_section.WingCrossSection(
+            airfoil=airfoil, num_spanwise_panels=None if tip else 1, chord=geometry.chord,
+            Lp_Wcsp_Lpp=tuple(float(v) for v in motion.base[:3]), angles_Wcsp_to_Wcs_ixyz=(0.0, float(motion.base[3]), 0.0),
+            control_surface_symmetry_type="symmetric", spanwise_spacing=None if tip else "uniform"))
+    return sections
+
+
 def build_airplane(geometry: WingGeometry, flap: AngleMotion, pitch: AngleMotion, *, spanwise_panels: int,
-                   chordwise_panels: int, seamless: bool = False) -> Any:
+                   chordwise_panels: int, seamless: bool = False, chain: list[SectionMotion] | None = None) -> Any:
     """The symmetric Ptera airplane at the motions' base angles.
 
     Parameters
@@ -111,6 +120,9 @@ def build_airplane(geometry: WingGeometry, flap: AngleMotion, pitch: AngleMotion
     seamless : bool
         Root on the symmetry plane, both halves one panel grid (Ptera's type 4). Only valid
         when the wing never flaps; used to measure the effect of :data:`ROOT_GAP_FRACTION`.
+    chain : list of SectionMotion, optional
+        A flexible wing's non-root cross sections (:class:`flapocp.uvlm.chain.ChainReplay`), one
+        spanwise panel each; ``spanwise_panels`` is then ``len(chain)``.
 
     Returns
     -------
@@ -119,8 +131,10 @@ def build_airplane(geometry: WingGeometry, flap: AngleMotion, pitch: AngleMotion
     """
     ps = require_pterasoftware()
     gap = 0.0 if seamless else geometry.root_gap
+    sections = _cross_sections(ps, geometry, spanwise_panels, gap) if chain is None else \
+        _chain_sections(ps, geometry, chain)
     wing = ps.geometry.wing.Wing(
-        wing_cross_sections=_cross_sections(ps, geometry, spanwise_panels, gap),
+        wing_cross_sections=sections,
         name="flapocp wing", Ler_Gs_Cgs=(0.0, gap, 0.0),
         angles_Gs_to_Wn_ixyz=(flap.base_deg, pitch.base_deg, 0.0),
         symmetric=True, symmetryNormal_G=(0.0, 1.0, 0.0), symmetryPoint_G_Cg=(0.0, 0.0, 0.0),
@@ -136,10 +150,29 @@ def operating_point(air_density: float, airspeed: float) -> Any:
     return ps.operating_point.OperatingPoint(rho=air_density, vCg__E=airspeed, alpha=0.0, beta=0.0)
 
 
-def _wing_movement(ps: Any, wing: Any, geometry: WingGeometry, flap: AngleMotion, pitch: AngleMotion) -> Any:
-    """One half-wing's rigid rotation about the root (flap) and the pitch axis (pitch)."""
-    sections = [ps.movements.wing_cross_section_movement.WingCrossSectionMovement(base_wing_cross_section=s)
-                for s in wing.wing_cross_sections]
+def _section_movement(ps: Any, section: Any, motion: SectionMotion | None, period: float) -> Any:
+    """A cross section's Ptera movement: static (``motion`` None), else the chain's custom shapes."""
+    movement = ps.movements.wing_cross_section_movement.WingCrossSectionMovement
+    if motion is None:
+        return movement(base_wing_cross_section=section)
+    amplitude = [float(a) for a in motion.amplitude]
+    periods = [period if a > 0 else 0.0 for a in amplitude]
+    spacing = [shape if shape is not None else "sine" for shape in motion.shapes]
+    return movement(base_wing_cross_section=section,
+                    ampLp_Wcsp_Lpp=amplitude[:3], periodLp_Wcsp_Lpp=periods[:3], spacingLp_Wcsp_Lpp=spacing[:3],
+                    ampAngles_Wcsp_to_Wcs_ixyz=(0.0, amplitude[3], 0.0),
+                    periodAngles_Wcsp_to_Wcs_ixyz=(0.0, periods[3], 0.0),
+                    spacingAngles_Wcsp_to_Wcs_ixyz=("sine", spacing[3], "sine"))
+
+
+def _wing_movement(ps: Any, wing: Any, geometry: WingGeometry, flap: AngleMotion, pitch: AngleMotion,
+                   chain: list[SectionMotion] | None = None, period: float = 0.0) -> Any:
+    """One half-wing's rigid rotation about the root (flap) and the pitch axis (pitch), and a
+    flexible wing's section motions (the mirror half's are the same in its reflected axes)."""
+    motions: list[SectionMotion | None] = [None] * len(wing.wing_cross_sections)
+    if chain is not None:
+        motions[1:] = chain
+    sections = [_section_movement(ps, s, m, period) for s, m in zip(wing.wing_cross_sections, motions)]
     return ps.movements.wing_movement.WingMovement(
         base_wing=wing, wing_cross_section_movements=sections,
         ampAngles_Gs_to_Wn_ixyz=(flap.amplitude_deg, pitch.amplitude_deg, 0.0),
@@ -152,12 +185,14 @@ def _wing_movement(ps: Any, wing: Any, geometry: WingGeometry, flap: AngleMotion
 
 
 def build_movement(airplane: Any, geometry: WingGeometry, flap: AngleMotion, pitch: AngleMotion, flight: Any, *,
-                   delta_time: float, num_steps: int, max_wake_rows: int | None = None) -> Any:
+                   delta_time: float, num_steps: int, max_wake_rows: int | None = None,
+                   chain: list[SectionMotion] | None = None, period: float = 0.0) -> Any:
     """The Ptera movement: both halves with the same angle motions (the mirror half's angles are
     in reflected axes, so it flaps as the mirror image), a steady flight condition, ``num_steps``
-    steps of ``delta_time`` s from t = 0, keeping at most ``max_wake_rows`` wake rows (None: all)."""
+    steps of ``delta_time`` s from t = 0, keeping at most ``max_wake_rows`` wake rows (None: all).
+    ``chain`` (with its ``period``, s) moves a flexible wing's sections (:func:`build_airplane`)."""
     ps = require_pterasoftware()
-    wing_movements = [_wing_movement(ps, wing, geometry, flap, pitch) for wing in airplane.wings]
+    wing_movements = [_wing_movement(ps, wing, geometry, flap, pitch, chain, period) for wing in airplane.wings]
     airplane_movement = ps.movements.airplane_movement.AirplaneMovement(
         base_airplane=airplane, wing_movements=wing_movements)
     flight_movement = ps.movements.operating_point_movement.OperatingPointMovement(base_operating_point=flight)

@@ -33,6 +33,7 @@ from flapocp.uvlm.errors import require_pterasoftware
 from flapocp.uvlm.geometry import (
     FLAT_PLATE_AIRFOIL, WingGeometry, build_airplane, build_movement, operating_point, wing_geometry,
 )
+from flapocp.uvlm.flexible import REPLAY_TOLERANCE, FlexibleReplay, flexible_power, flexible_replay, tip_error
 from flapocp.uvlm.kinematics import RootKinematics, ptera_motions, root_kinematics
 
 __all__ = ["UvlmResult", "evaluate_uvlm", "default_steps_per_cycle", "METRICS", "MIN_STEPS_PER_CYCLE"]
@@ -86,6 +87,14 @@ class UvlmResult:
         Time of the Ptera run (s).
     time, lift, thrust, power : numpy.ndarray
         Per step: time (s) and per-wing lift, thrust (N) and root power (W).
+    replay : dict or None
+        A flexible wing's replay (docs/uvlm.md §9): ``cross_sections``, ``tip_error`` (Ptera's
+        tip against the orbit's, relative to the tip's plunge range), ``span_plunge_error`` and
+        ``span_pitch_error`` (the chain's straight panels against the orbit's w and θ, relative
+        to the tip's plunge and pitch ranges), ``mean_power_air`` (W) and
+        ``structural_dissipation`` (W, ⟨q̇ᵀ C q̇⟩; ``mean_power_net`` is their sum).
+    replay_tip_error : float or None
+        ``replay["tip_error"]``.
     """
 
     mean_lift: float
@@ -104,6 +113,10 @@ class UvlmResult:
     lift: np.ndarray = field(repr=False)
     thrust: np.ndarray = field(repr=False)
     power: np.ndarray = field(repr=False)
+    #: a flexible wing's replay (cross sections, errors, air power, dissipation), else None
+    replay: dict[str, Any] | None = None
+    #: a flexible wing's ``replay["tip_error"]``, else None
+    replay_tip_error: float | None = None
 
     def metrics(self) -> dict[str, float]:
         """The :data:`METRICS` as a mapping."""
@@ -198,6 +211,47 @@ def _flight(problem: Problem) -> tuple[float, float]:
     return density, airspeed
 
 
+def _loads(solved: list[Any], kinematics: RootKinematics, geometry: WingGeometry, delta_time: float,
+           seamless: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per step: per-wing lift and thrust (N), and the rigid wing's root power ``−ω · M_P`` (W)."""
+    num_steps = len(solved)
+    t = np.arange(num_steps) * delta_time
+    flap_angle, _ = kinematics.angles(t)
+    flap_rate, pitch_rate = kinematics.rates(t)
+    lift, thrust, power = np.zeros(num_steps), np.zeros(num_steps), np.zeros(num_steps)
+    for k, step_problem in enumerate(solved):
+        total, force, moment = _step_loads(step_problem.airplanes[0])
+        # Ptera x is aft, so thrust (forward) is −F_x; z is up in both.
+        lift[k], thrust[k] = total[2] / 2, -total[0] / 2
+        if seamless:  # one grid for both halves; it does not flap, so only pitch does work
+            moment, force = moment / 2, force / 2
+        power[k] = _root_power(force, moment, flap_angle[k], flap_rate[k], pitch_rate[k], geometry)
+    return lift, thrust, power
+
+
+def _check_arguments(geometry: WingGeometry, kinematics: RootKinematics, cycles: int, seamless: bool) -> None:
+    """Refuse fewer than two cycles, and a seamless mesh of a flapping or flexible wing."""
+    if cycles < 2:
+        raise ProblemError("evaluate_uvlm", "cycles", f"{cycles}: needs two periods to measure the change", ">= 2")
+    if seamless and (geometry.flexible or np.any(kinematics.flap_sin) or np.any(kinematics.flap_cos)):
+        raise ProblemError("evaluate_uvlm", "seamless", "a flapping or flexible wing cannot be one symmetric grid",
+                           "seamless=False")
+
+
+def _replay_report(replay: FlexibleReplay, tip: float, dissipation: np.ndarray, air: np.ndarray,
+                   last: range, requested_panels: int) -> dict[str, Any]:
+    """The ``replay`` block of a flexible run (docs/uvlm.md §9)."""
+    return {
+        "cross_sections": replay.panels + 1, "spanwise_panels_requested": requested_panels,
+        "tip_error": tip, "span_plunge_error": replay.span_error["plunge"],
+        "span_pitch_error": replay.span_error["pitch"], "tolerance": REPLAY_TOLERANCE,
+        "orbit_fit_residual": replay.fit_residual,
+        "tip_plunge_range_m": replay.chain.tip_plunge_range(), "tip_pitch_range_rad": replay.chain.tip_pitch_range(),
+        "mean_power_air": float(np.mean(air[list(last)])),
+        "structural_dissipation": float(np.mean(dissipation[list(last)])),
+    }
+
+
 def evaluate_uvlm(
     problem: Problem,
     *,
@@ -208,19 +262,24 @@ def evaluate_uvlm(
     wake_chords: float | None = DEFAULT_WAKE_CHORDS,
     seamless: bool = False,
     report: Callable[[str], None] | None = None,
+    orbit: Any = None,
 ) -> UvlmResult:
-    """Fly ``problem``'s rigid wing through its kinematics with PteraSoftware's UVLM.
+    """Fly ``problem``'s wing through its kinematics with PteraSoftware's UVLM.
 
     Every decision variable is at its guess (as ``flapocp evaluate``). Uses ``wing``,
     ``aero.airspeed``, ``aero.air_density``, the kinematics and ``power_model``; the strip
-    settings (stall, drag, strips, lift slope) do not apply to the UVLM.
+    settings (stall, drag, strips, lift slope) do not apply to the UVLM. A flexible wing replays
+    an orbit of flapocp's (its bending and elastic twist) on a chain of cross sections
+    (:mod:`flapocp.uvlm.flexible`); its lift and thrust are the UVLM's, and its power is the UVLM's
+    aerodynamic power plus the structure's own on that orbit.
 
     Parameters
     ----------
     problem : Problem
-        Rigid wing, ``kinematics.type`` harmonic or free.
+        ``kinematics.type`` harmonic or free; rigid or flexible wing.
     spanwise_panels, chordwise_panels : int
-        Panels per half-wing.
+        Panels per half-wing (a flexible wing: at least ``spanwise_panels`` spanwise, more when
+        the chain needs them).
     steps_per_cycle : int, optional
         Time steps per period; default :func:`default_steps_per_cycle`.
     cycles : int
@@ -230,10 +289,13 @@ def evaluate_uvlm(
         Wake kept behind the trailing edge, in chords (older rings are dropped); ``None`` keeps
         the whole wake. It bounds the cost of slow (low-k) runs, whose periods are long.
     seamless : bool
-        Mesh both halves as one grid with the root on the symmetry plane (only for a wing that
-        does not flap; see :mod:`flapocp.uvlm.geometry`).
+        Mesh both halves as one grid with the root on the symmetry plane (only for a rigid wing
+        that does not flap; see :mod:`flapocp.uvlm.geometry`).
     report : callable, optional
         Told one line when the run starts.
+    orbit : Solution or ElasticOrbit, optional
+        A flexible wing's orbit (``flapocp.evaluate`` of the same problem, or its fit); default:
+        flapocp's evaluate of ``problem``. Ignored for a rigid wing.
 
     Returns
     -------
@@ -244,51 +306,49 @@ def evaluate_uvlm(
     UvlmUnavailable
         PteraSoftware is not installed.
     ProblemError
-        A flexible wing, heave kinematics, no air, fewer than 2 cycles, or ``seamless`` with
-        flapping.
+        Heave kinematics, no air, fewer than 2 cycles, ``seamless`` with flapping or a flexible
+        wing, or a flexible orbit that does not converge or cannot be replayed.
     """
     ps = require_pterasoftware()
     geometry = wing_geometry(problem)
     kinematics: RootKinematics = root_kinematics(problem)
     density, airspeed = _flight(problem)
-    if cycles < 2:
-        raise ProblemError("evaluate_uvlm", "cycles", f"{cycles}: needs two periods to measure the change", ">= 2")
-    if seamless and (np.any(kinematics.flap_sin) or np.any(kinematics.flap_cos)):
-        raise ProblemError("evaluate_uvlm", "seamless", "a flapping wing cannot be one symmetric grid",
-                           "seamless=False")
+    _check_arguments(geometry, kinematics, cycles, seamless)
+    replay = flexible_replay(problem, geometry, kinematics, orbit, spanwise_panels) if geometry.flexible else None
+    requested_panels, spanwise_panels = spanwise_panels, replay.panels if replay else spanwise_panels
+    chain = replay.chain.motions() if replay else None
     steps = steps_per_cycle or default_steps_per_cycle(geometry, airspeed, kinematics.frequency, chordwise_panels)
     delta_time = kinematics.period / steps
     num_steps = cycles * steps + 1
     flap, pitch = ptera_motions(kinematics)
     if report is not None:
         report(f"uvlm: {spanwise_panels}x{chordwise_panels} panels per half-wing, {steps} steps per cycle, "
-               f"{cycles} cycles")
+               f"{cycles} cycles" + (f", {spanwise_panels + 1} cross sections" if replay else ""))
 
     airplane = build_airplane(geometry, flap, pitch, spanwise_panels=spanwise_panels,
-                              chordwise_panels=chordwise_panels, seamless=seamless)
+                              chordwise_panels=chordwise_panels, seamless=seamless, chain=chain)
     wake_rows = None if wake_chords is None else math.ceil(wake_chords * geometry.chord / (airspeed * delta_time))
     movement = build_movement(airplane, geometry, flap, pitch, operating_point(density, airspeed),
-                              delta_time=delta_time, num_steps=num_steps, max_wake_rows=wake_rows)
+                              delta_time=delta_time, num_steps=num_steps, max_wake_rows=wake_rows,
+                              chain=chain, period=kinematics.period)
     unsteady = ps.problems.UnsteadyProblem(movement=movement, only_final_results=False)
     solver = ps.unsteady_ring_vortex_lattice_method.UnsteadyRingVortexLatticeMethodSolver(unsteady)
     start = time.perf_counter()
     solver.run(prescribed_wake=True, calculate_streamlines=False, show_progress=False)
     wall_time = time.perf_counter() - start
 
-    t = np.arange(num_steps) * delta_time
-    flap_angle, _ = kinematics.angles(t)
-    flap_rate, pitch_rate = kinematics.rates(t)
-    lift, thrust, power = np.zeros(num_steps), np.zeros(num_steps), np.zeros(num_steps)
-    for k, step_problem in enumerate(unsteady.steady_problems):
-        total, force, moment = _step_loads(step_problem.airplanes[0])
-        # Ptera x is aft, so thrust (forward) is −F_x; z is up in both.
-        lift[k], thrust[k] = total[2] / 2, -total[0] / 2
-        if seamless:  # one grid for both halves; it does not flap, so only pitch does work
-            moment, force = moment / 2, force / 2
-        power[k] = _root_power(force, moment, flap_angle[k], flap_rate[k], pitch_rate[k], geometry)
-
+    solved = list(unsteady.steady_problems)
+    lift, thrust, power = _loads(solved, kinematics, geometry, delta_time, seamless)
     last = range((cycles - 1) * steps, cycles * steps)
     previous = range((cycles - 2) * steps, (cycles - 1) * steps)
+    power_check = _check_power(unsteady.steady_problems, last, delta_time)
+    replay_block = None
+    if replay is not None:
+        power, air, dissipation = flexible_power(problem, replay, solved, steps, delta_time)
+        power_check += float(np.mean(dissipation[list(last)]))
+        hinge = np.array([geometry.pitch_axis_offset, geometry.root_gap, 0.0])
+        replay_block = _replay_report(replay, tip_error(replay, solved, last, delta_time, hinge), dissipation, air,
+                                      last, requested_panels)
     averages = _averages(lift, thrust, power, last, airspeed, problem.power_model)
     earlier = _averages(lift, thrust, power, previous, airspeed, problem.power_model)
     force_scale = 0.5 * density * airspeed**2 * geometry.semi_span * geometry.chord
@@ -299,6 +359,8 @@ def evaluate_uvlm(
         "airfoil": FLAT_PLATE_AIRFOIL, "root_gap_m": 0.0 if seamless else geometry.root_gap,
         "seamless": seamless, "pterasoftware_version": metadata.version("pterasoftware"),
     }
+    if replay is not None:
+        settings["cross_sections"] = spanwise_panels + 1
     case = {
         "airspeed": airspeed, "air_density": density, "frequency": kinematics.frequency,
         "reduced_frequency": math.pi * kinematics.frequency * geometry.chord / airspeed,
@@ -307,7 +369,8 @@ def evaluate_uvlm(
     }
     return UvlmResult(
         **{name: averages[name] for name in METRICS}, power_model=problem.power_model,
-        mean_power_net=averages["mean_power_net"],
-        mean_power_check=_check_power(unsteady.steady_problems, last, delta_time),
+        mean_power_net=averages["mean_power_net"], mean_power_check=power_check,
         last_cycle_change=_change(averages, earlier, force_scale, force_scale * airspeed),
-        settings=settings, case=case, wall_time_s=wall_time, time=t, lift=lift, thrust=thrust, power=power)
+        settings=settings, case=case, wall_time_s=wall_time, time=np.arange(num_steps) * delta_time, lift=lift,
+        thrust=thrust, power=power, replay=replay_block,
+        replay_tip_error=None if replay_block is None else replay_block["tip_error"])

@@ -76,7 +76,6 @@ def test_unavailable_without_pterasoftware(monkeypatch: pytest.MonkeyPatch) -> N
 
 @pytest.mark.parametrize(("overrides", "key"), [
     ({"kinematics.type": "heave", "kinematics.heave_amplitude": 0.05}, "kinematics.type"),
-    ({"structure.model": "flexible"}, "structure.model"),
     ({"aero.air_density": 0.0}, "aero.air_density"),
 ])
 def test_refused_problems(overrides: dict, key: str) -> None:

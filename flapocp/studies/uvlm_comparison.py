@@ -1,6 +1,7 @@
 """flapocp's strip models against PteraSoftware's UVLM on rigid flapping wings (docs/uvlm.md).
 
     python -m flapocp.studies.uvlm_comparison [--out results] [--cases NAME,...]
+    python -m flapocp.studies.uvlm_comparison --flexible [--out results]
 
 Every case of :data:`CASES` is ``bird_scale_rigid`` (c = 0.12 m, V∞ = 6 m/s, pitch axis at the
 quarter chord) at another aspect ratio (the semi-span), reduced frequency (the frequency) and
@@ -17,11 +18,20 @@ amplitudes. For each case:
 Writes ``uvlm_comparison.csv`` (units in the header), ``uvlm_comparison.png`` and
 ``uvlm_reference.json`` (the UVLM numbers per case with the case's definition: the references
 that tests compare ``finite_span`` with). Progress goes to stderr.
+
+``--flexible`` runs the flexible cases of :data:`FLEXIBLE_CASES` instead (docs/uvlm.md §9) and
+replaces only their rows of an existing ``uvlm_comparison.csv`` (the rigid rows are kept as they
+are), then redraws the figure from the CSV. Each strip model is evaluated inviscid with the
+wing's mass kept, and the UVLM replays *that model's* orbit (its bending and twist), so every gap
+compares loads on the same motion: ``uvlm_*`` columns are the UVLM on the finite_span orbit,
+``qs_uvlm_*`` and ``th_uvlm_*`` on the quasi_steady and theodorsen orbits.
 """
 
 from __future__ import annotations
 
 import argparse
+import csv
+import io
 import json
 import math
 import sys
@@ -30,11 +40,13 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
-from flapocp.api import evaluate
+from flapocp.api import evaluate, solve
 from flapocp.plots import plt, save_figure
-from flapocp.results import atomic_write_text, csv_text, with_unit
-from flapocp.spec import METRIC_UNITS, Problem, ProblemError, load_problem
+from flapocp.results import atomic_write_text, with_unit
+from flapocp.spec import METRIC_UNITS, Problem, ProblemError, load_problem, override_problem
+from flapocp.studies.uvlm_check import uvlm_replay
 from flapocp.uvlm import INVISCID_STRIP_OVERRIDES, METRICS, UvlmResult, evaluate_uvlm, uvlm_gap
+from flapocp.uvlm.compare import INVISCID_FLEXIBLE_OVERRIDES
 
 #: The named problem every case starts from (its chord, airspeed, density and pitch axis are kept).
 BASE_PROBLEM = "bird_scale_rigid"
@@ -235,19 +247,28 @@ def reference_document(results: list[dict[str, Any]]) -> dict[str, Any]:
     }
 
 
-def plot(results: list[dict[str, Any]], path: Path) -> None:
-    """strip / UVLM per case and metric (1 = agreement), the UVLM's own base/refined ratio beside."""
+def _number(row: dict[str, str], name: str) -> float:
+    """A CSV cell as a float (NaN when empty or missing)."""
+    cell = row.get(name, "")
+    return float(cell) if cell not in ("", None) else math.nan
+
+
+def plot(rows: list[dict[str, str]], path: Path) -> None:
+    """strip / UVLM per case and metric (1 = agreement), the UVLM's own base/refined ratio beside,
+    drawn from the CSV's rows (rigid and flexible)."""
     names = ("mean_lift", "mean_thrust", "mean_power", "efficiency")
-    figure, axes = plt.subplots(len(names), 1, figsize=(12, 11), sharex=True)
-    labels = [r["case"].name for r in results]
+    figure, axes = plt.subplots(len(names), 1, figsize=(13, 11), sharex=True)
+    labels = [row["case"] for row in rows]
     width = 0.8 / (len(STRIP_MODELS) + 1)
     for ax, name in zip(axes, names):
+        unit = _unit(name)
         for j, model in enumerate(STRIP_MODELS):
-            ratios = [1 + r["strip"][model]["gap"][name] if r["strip"][model] else math.nan for r in results]
-            positions = [i + (j - len(STRIP_MODELS) / 2) * width for i in range(len(results))]
+            ratios = [1 + _number(row, with_unit(f"{PREFIX[model]}_gap_{name}", "")) for row in rows]
+            positions = [i + (j - len(STRIP_MODELS) / 2) * width for i in range(len(rows))]
             ax.bar(positions, ratios, width, label=model)
-        base = [getattr(r["uvlm_base"], name) / getattr(r["uvlm"], name) for r in results]
-        ax.plot([i + len(STRIP_MODELS) / 2 * width for i in range(len(results))], base, "kD", markersize=4,
+        base = [_number(row, with_unit(f"uvlm_base_{name}", unit)) / _number(row, with_unit(f"uvlm_{name}", unit))
+                for row in rows]
+        ax.plot([i + len(STRIP_MODELS) / 2 * width for i in range(len(rows))], base, "kD", markersize=4,
                 label=f"UVLM {BASE.spanwise_panels}x{BASE.chordwise_panels} / "
                       f"{REFINED.spanwise_panels}x{REFINED.chordwise_panels}")
         ax.axhline(1.0, color="k", linewidth=0.8)
@@ -255,16 +276,144 @@ def plot(results: list[dict[str, Any]], path: Path) -> None:
         ax.set_ylabel(f"{name}\nstrip / UVLM [-]")
         ax.grid(True, axis="y", alpha=0.3)
     axes[0].legend(fontsize=8, ncol=4)
-    axes[0].set_title("Inviscid strip models vs PteraSoftware UVLM (rigid wing; band: ±5 %)")
-    axes[-1].set_xticks(range(len(results)))
+    axes[0].set_title("Inviscid strip models vs PteraSoftware UVLM (rigid wings; flex_*: flexible wings, each model "
+                      "on its own orbit; band: ±5 %)")
+    axes[-1].set_xticks(range(len(rows)))
     axes[-1].set_xticklabels(labels, rotation=30, ha="right", fontsize=8)
     figure.tight_layout()
     save_figure(figure, path)
 
 
-def _columns(rows: list[dict[str, Any]]) -> dict[str, list]:
-    """Rows (same keys) as CSV columns; a missing value is an empty cell."""
-    return {name: ["" if row[name] is None else row[name] for row in rows] for name in rows[0]}
+#: The named problem of the flexible cases at fixed Young's modulus (its harmonic motion: f = 4 Hz,
+#: φ_A = 0.6 rad, θ = 0.3 + 0.1 sin(ωt + π/2), St 0.2, the seed's Fig. 6 set-up).
+FLEXIBLE_BASE = "bird_scale_flexible"
+#: The flagship whose optimum (``flapocp.solve``) is the third flexible case.
+FLAGSHIP = "bird_scale_flexible_max_efficiency"
+#: Flexible cases: name -> Young's modulus (Pa) of bird_scale_flexible, or None for the flagship optimum.
+FLEXIBLE_CASES: dict[str, float | None] = {"flex_E0.05GPa": 0.05e9, "flex_E0.2GPa": 0.2e9,
+                                           "flex_flagship_optimum": None}
+
+
+def flexible_problem(name: str, model: str, variables: dict[str, float] | None = None) -> Problem:
+    """A flexible case with every variable fixed, inviscid (mass kept), ``aero.model`` = ``model``."""
+    youngs = FLEXIBLE_CASES[name]
+    if youngs is not None:
+        base = load_problem(FLEXIBLE_BASE, {"structure.youngs_modulus": youngs})
+    else:
+        base, _ = uvlm_replay(load_problem(FLAGSHIP), variables)
+    return override_problem(base, {**INVISCID_FLEXIBLE_OVERRIDES, "aero.model": model})
+
+
+def _flexible_model(name: str, model: str, variables: dict[str, float] | None,
+                    resolutions: tuple[Resolution, ...]) -> dict[str, Any]:
+    """One strip model's inviscid orbit of a flexible case and the UVLM on it (per resolution)."""
+    problem = flexible_problem(name, model, variables)
+    strip = evaluate(problem)
+    runs = []
+    for resolution in resolutions:
+        runs.append(evaluate_uvlm(problem, orbit=strip, spanwise_panels=resolution.spanwise_panels,
+                                  chordwise_panels=resolution.chordwise_panels, cycles=MIN_CYCLES))
+        print(f"  {model} uvlm {resolution.spanwise_panels}x{resolution.chordwise_panels}: "
+              f"{runs[-1].settings['cross_sections']} sections, {runs[-1].wall_time_s:.1f} s", file=sys.stderr)
+    metrics = {n: strip.metrics[n] for n in METRICS}
+    return {"problem": problem, "solution": strip, "uvlm": runs,
+            "strip": {"status": strip.status, "metrics": metrics, "gap": uvlm_gap(metrics, runs[0])}}
+
+
+def run_flexible_case(name: str, variables: dict[str, float] | None = None) -> dict[str, Any]:
+    """Every number of one flexible case: each strip model's orbit and the UVLM on it; the
+    finite_span orbit also at the base resolution (the convergence check)."""
+    per_model = {model: _flexible_model(name, model, variables,
+                                        (REFINED, BASE) if model == "finite_span" else (REFINED,))
+                 for model in STRIP_MODELS}
+    main_run = per_model["finite_span"]
+    problem, (refined, base) = main_run["problem"], main_run["uvlm"]
+    value = problem.value
+    case = Case(name, 2 * problem.wing.semi_span / problem.wing.chord,
+                math.pi * value("kinematics.frequency") * problem.wing.chord / value("aero.airspeed"),
+                value("kinematics.flap_amplitude"), value("kinematics.pitch_mean"), value("kinematics.pitch_amplitude"),
+                value("kinematics.phase"))
+    return {"case": case, "problem": problem, "uvlm": refined, "uvlm_base": base,
+            "convergence": _relative_change(refined, base),
+            "strip": {model: per_model[model]["strip"] for model in STRIP_MODELS}, "per_model": per_model}
+
+
+def flexible_row(result: dict[str, Any]) -> dict[str, Any]:
+    """The CSV row of a flexible case: the rigid columns plus the flexible ones."""
+    row = csv_row(result)
+    problem, uvlm = result["problem"], result["uvlm"]
+    row[with_unit("youngs_modulus", "Pa")] = problem.value("structure.youngs_modulus")
+    for model in ("quasi_steady", "theodorsen"):
+        other = result["per_model"][model]["uvlm"][0]
+        for name in METRICS:
+            row[with_unit(f"{PREFIX[model]}_uvlm_{name}", _unit(name))] = getattr(other, name)
+    for model in STRIP_MODELS:
+        run = result["per_model"][model]
+        replay = run["uvlm"][0].replay
+        row[with_unit(f"{PREFIX[model]}_peak_tip_deflection", "m")] = run["solution"].metrics["peak_tip_deflection"]
+        row[with_unit(f"{PREFIX[model]}_peak_tip_twist", "rad")] = run["solution"].metrics["peak_tip_twist"]
+        row[with_unit(f"{PREFIX[model]}_replay_tip_error", "")] = replay["tip_error"]
+        row[with_unit(f"{PREFIX[model]}_replay_span_error", "")] = max(replay["span_plunge_error"],
+                                                                        replay["span_pitch_error"])
+        row[with_unit(f"{PREFIX[model]}_replay_cross_sections", "")] = replay["cross_sections"]
+    row[with_unit("uvlm_mean_power_air", "W")] = uvlm.replay["mean_power_air"]
+    row[with_unit("uvlm_structural_dissipation", "W")] = uvlm.replay["structural_dissipation"]
+    return row
+
+
+def _read_rows(path: Path) -> list[dict[str, str]]:
+    """The rows of an existing CSV (empty when there is none)."""
+    if not path.exists():
+        return []
+    with path.open(newline="") as handle:
+        return list(csv.DictReader(handle))
+
+
+def _format(value: Any) -> Any:
+    """A cell as flapocp.results.csv_text writes it."""
+    return f"{value:.12g}" if isinstance(value, float) else ("" if value is None else value)
+
+
+def merge_rows(old: list[dict[str, str]], new: list[dict[str, Any]]) -> tuple[list[str], list[dict[str, Any]]]:
+    """``old`` rows without the cases of ``new``, then ``new``; the header is the union (old order first)."""
+    names = {row["case"] for row in new}
+    header = list(old[0]) if old else []
+    for row in new:
+        header += [key for key in row if key not in header]
+    kept = [row for row in old if row["case"] not in names]
+    return header, kept + [{key: _format(value) for key, value in row.items()} for row in new]
+
+
+def write_rows(path: Path, header: list[str], rows: list[dict[str, Any]]) -> None:
+    """The CSV: every row under ``header`` (a missing cell is empty)."""
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=header, restval="", lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(rows)
+    atomic_write_text(path, buffer.getvalue())
+
+
+def main_flexible(out: Path) -> int:
+    """The flexible cases: solve the flagship, run every case, merge the rows, redraw the figure."""
+    start = time.perf_counter()
+    solution = solve(load_problem(FLAGSHIP))
+    print(f"{FLAGSHIP}: {solution.status}, efficiency {solution.metrics['efficiency']:.5f}, "
+          f"variables {solution.variables}", file=sys.stderr)
+    rows = []
+    for i, name in enumerate(FLEXIBLE_CASES, start=1):
+        print(f"[{i}/{len(FLEXIBLE_CASES)}] {name}", file=sys.stderr)
+        result = run_flexible_case(name, solution.variables if FLEXIBLE_CASES[name] is None else None)
+        rows.append(flexible_row(result))
+        gaps = "  ".join(f"{PREFIX[m]} " + " ".join(f"{result['strip'][m]['gap'][n]:+.3f}" for n in METRICS)
+                         for m in STRIP_MODELS)
+        print(f"{name:<22} uvlm(fs orbit) L {result['uvlm'].mean_lift:.4f} T {result['uvlm'].mean_thrust:.4f} "
+              f"P {result['uvlm'].mean_power:.4f} eta {result['uvlm'].efficiency:.4f}  gaps {gaps}")
+    path = out / "uvlm_comparison.csv"
+    header, merged = merge_rows(_read_rows(path), rows)
+    write_rows(path, header, merged)
+    plot(_read_rows(path), out / "uvlm_comparison.png")
+    print(f"done in {time.perf_counter() - start:.0f} s", file=sys.stderr)
+    return 0
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -272,7 +421,10 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=Path("results"))
     parser.add_argument("--cases", default="", help="comma-separated case names (default: all)")
+    parser.add_argument("--flexible", action="store_true", help="the flexible cases only (their CSV rows replaced)")
     args = parser.parse_args(argv)
+    if args.flexible:
+        return main_flexible(args.out)
     wanted = [name.strip() for name in args.cases.split(",") if name.strip()]
     unknown = sorted(set(wanted) - {case.name for case in CASES})
     if unknown:
@@ -284,8 +436,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"[{i}/{len(cases)}] {case.name}: AR {case.aspect_ratio:.2f}, k {case.reduced_frequency:.3f}, "
               f"phi_A {case.flap_amplitude}, theta {case.pitch_mean} + {case.pitch_amplitude}", file=sys.stderr)
         results.append(run_case(case))
-    atomic_write_text(args.out / "uvlm_comparison.csv", csv_text(_columns([csv_row(r) for r in results])))
-    plot(results, args.out / "uvlm_comparison.png")
+    path = args.out / "uvlm_comparison.csv"  # rows of other cases (the flexible ones) are kept
+    write_rows(path, *merge_rows(_read_rows(path), [csv_row(r) for r in results]))
+    plot(_read_rows(path), args.out / "uvlm_comparison.png")
     atomic_write_text(args.out / "uvlm_reference.json", json.dumps(reference_document(results), indent=2) + "\n")
     for r in results:
         gaps = "  ".join(f"{PREFIX[m]} " + " ".join(f"{r['strip'][m]['gap'][n]:+.3f}" for n in METRICS)

@@ -219,3 +219,26 @@ def test_flexible_uvlm_run(flexible: tuple) -> None:
     assert replay["structural_dissipation"] > 0
     assert result.mean_power == pytest.approx(result.mean_power_check, rel=FLEXIBLE_POWER_CHECK_TOLERANCE)
     assert result.mean_lift > 0 and result.mean_thrust > 0 and 0 < result.efficiency < 1
+
+
+#: A flexible wing far stiffer than its loads (E = 1 TPa: tip deflection 4e-5 m) flown on the chain
+#: against the rigid wing's two-section mesh: measured 1.7e-6 on the lift and 1.3e-4 on thrust and
+#: power at 8x4 panels and 50 steps (the power from the panel sum against the root moment).
+STIFF_LIMIT_TOLERANCE = 1e-3
+
+
+@pytest.mark.slow
+def test_stiff_flexible_wing_flies_as_the_rigid_one() -> None:
+    """The whole flexible path (fit, chain, custom shapes, panel power) in the limit where it must
+    give the rigid replay's numbers: same root motion, cosine stations on both, no deformation."""
+    pytest.importorskip("pterasoftware")
+    from flapocp.uvlm import INVISCID_STRIP_OVERRIDES
+    from flapocp.uvlm.compare import INVISCID_FLEXIBLE_OVERRIDES
+
+    settings = dict(spanwise_panels=4, chordwise_panels=2, steps_per_cycle=30, cycles=2)
+    rigid = evaluate_uvlm(load_problem("bird_scale_rigid", INVISCID_STRIP_OVERRIDES), **settings)
+    stiff = load_problem("bird_scale_flexible", {**INVISCID_FLEXIBLE_OVERRIDES, "structure.youngs_modulus": 1e12})
+    flexible = evaluate_uvlm(stiff, orbit=evaluate(stiff), **settings)
+    assert flexible.settings["cross_sections"] == 5  # no refinement: nothing to follow
+    for name, value in rigid.metrics().items():
+        assert flexible.metrics()[name] == pytest.approx(value, rel=STIFF_LIMIT_TOLERANCE), name

@@ -49,3 +49,24 @@ def test_study_writes_its_files(tmp_path: Path, monkeypatch: pytest.MonkeyPatch)
     case = next(c for c in study.CASES if c.name == "AR6_k0.6_pitch")
     assert document["cases"][0]["settings"]["cycles"] == study.cycles(case) == 6  # k = 0.6: 25 chords
     assert (tmp_path / "uvlm_comparison.png").stat().st_size > 0
+
+
+def test_flexible_rows_replace_only_their_own() -> None:
+    """A flexible run's rows replace the old rows of the same cases; the others stay, unchanged,
+    and the header gains the new columns after the old ones."""
+    old = [{"case": "bird_scale_rigid", "uvlm_mean_lift [N]": "1.76"},
+           {"case": "flex_E0.2GPa", "uvlm_mean_lift [N]": "9"}]
+    new = [{"case": "flex_E0.2GPa", "uvlm_mean_lift [N]": 1.825, "youngs_modulus [Pa]": 2e8}]
+    header, rows = study.merge_rows(old, new)
+    assert header == ["case", "uvlm_mean_lift [N]", "youngs_modulus [Pa]"]
+    assert rows == [old[0], {"case": "flex_E0.2GPa", "uvlm_mean_lift [N]": "1.825", "youngs_modulus [Pa]": "200000000"}]
+
+
+def test_flexible_case_problems_keep_the_mass() -> None:
+    """The fixed-E cases are bird_scale_flexible at their E, inviscid, with the wing's mass kept."""
+    for name in ("flex_E0.05GPa", "flex_E0.2GPa"):
+        problem = study.flexible_problem(name, "finite_span")
+        assert problem.structure.model == "flexible" and problem.aero.model == "finite_span"
+        assert problem.value("structure.youngs_modulus") == study.FLEXIBLE_CASES[name]
+        assert problem.value("aero.cd0") == 0 and problem.value("aero.stall_angle") == pytest.approx(math.pi / 2)
+        assert problem.wing.density > 0

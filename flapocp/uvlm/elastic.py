@@ -15,15 +15,14 @@ then gives ``w``, ``ϑ``, their rates, and the power the structure itself takes 
 dissipation). The root actuators deliver ``P = P_struct + P_air``, ``P_air`` the power the
 moving wing gives to the air; over a period ``⟨P_struct⟩ = ⟨q̇ᵀ C q̇⟩`` (the dissipation).
 
-numpy only; the orbit itself comes from :func:`orbit_solution` (flapocp's evaluate, imported
-when called).
+numpy only; the orbit itself is the caller's (``flapocp.evaluate`` of the problem: flapocp.uvlm
+sits below flapocp.api in the import layers, pyproject's importlinter contract).
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
@@ -33,19 +32,12 @@ from flapocp.model.structure import bending_shapes, structural_matrices, torsion
 from flapocp.spec import Problem
 from flapocp.uvlm.kinematics import RootKinematics
 
-__all__ = ["ElasticOrbit", "elastic_orbit", "orbit_solution", "ORBIT_HARMONICS", "rigid_orbit"]
+__all__ = ["ElasticOrbit", "elastic_orbit", "ORBIT_HARMONICS", "rigid_orbit"]
 
 #: Harmonics of the Fourier fit of each modal amplitude. The orbits here are dominated by the
 #: first few; measured on bird_scale_flexible (40 intervals of degree 5), 24 harmonics fit the
 #: grid values to 1e-7 of the amplitude's range (``ElasticOrbit.fit_residual``).
 ORBIT_HARMONICS = 24
-
-
-def orbit_solution(problem: Problem) -> Any:
-    """flapocp's own periodic orbit of ``problem`` at its guesses (``flapocp.evaluate``)."""
-    from flapocp.api import evaluate  # CasADi only when an orbit is needed
-
-    return evaluate(problem)
 
 
 @dataclass(frozen=True)

@@ -1,7 +1,7 @@
 """The flexible wing's part of a UVLM run: its orbit, its chain of sections, its power, its errors.
 
-:func:`flexible_replay` takes the orbit (flapocp's own evaluate of the problem, or a given
-Solution or :class:`~flapocp.uvlm.elastic.ElasticOrbit`), fits it
+:func:`flexible_replay` takes the orbit (a Solution of ``flapocp.evaluate`` of the problem, or an
+:class:`~flapocp.uvlm.elastic.ElasticOrbit`), fits it
 (:func:`~flapocp.uvlm.elastic.elastic_orbit`) and chooses the chain: one cross section per
 spanwise panel boundary (cosine spacing), at least ``spanwise_panels`` panels, and more until
 the straight panels follow the orbit's w and θ to :data:`REPLAY_TOLERANCE` of the tip's plunge
@@ -24,7 +24,7 @@ import numpy as np
 
 from flapocp.spec import Problem, ProblemError
 from flapocp.uvlm.chain import ChainReplay, cosine_stations
-from flapocp.uvlm.elastic import ElasticOrbit, elastic_orbit, orbit_solution, structural_power
+from flapocp.uvlm.elastic import ElasticOrbit, elastic_orbit, structural_power
 from flapocp.uvlm.geometry import WingGeometry
 from flapocp.uvlm.kinematics import RootKinematics
 from flapocp.uvlm.power import panel_power
@@ -62,10 +62,13 @@ class FlexibleReplay:
 
 
 def _orbit(problem: Problem, kinematics: RootKinematics, orbit: Any) -> ElasticOrbit:
-    """The modal orbit: given, fitted from a given Solution, or from flapocp's evaluate of ``problem``."""
+    """The modal orbit: given, or fitted from a given Solution (``flapocp.evaluate`` of ``problem``)."""
     if isinstance(orbit, ElasticOrbit):
         return orbit
-    solution = orbit_solution(problem) if orbit is None else orbit
+    if orbit is None:
+        raise ProblemError("evaluate_uvlm", "orbit", "a flexible wing needs the orbit to replay",
+                           "orbit=flapocp.evaluate(problem) (or an ElasticOrbit)")
+    solution = orbit
     if not solution.success or not solution.metrics_verified:
         raise ProblemError(problem.error_file, "structure.model", f"flexible: flapocp found no periodic orbit to "
                            f"replay ({solution.status})", "a problem whose evaluate converges")
@@ -80,7 +83,7 @@ def flexible_replay(problem: Problem, geometry: WingGeometry, kinematics: RootKi
     Raises
     ------
     ProblemError
-        No periodic orbit, or :data:`MAX_CHAIN_PANELS` panels do not meet the tolerance.
+        No orbit given, no periodic orbit, or :data:`MAX_CHAIN_PANELS` panels do not meet the tolerance.
     """
     elastic = _orbit(problem, kinematics, orbit)
     panels = spanwise_panels

@@ -294,8 +294,8 @@ def evaluate_uvlm(
     report : callable, optional
         Told one line when the run starts.
     orbit : Solution or ElasticOrbit, optional
-        A flexible wing's orbit (``flapocp.evaluate`` of the same problem, or its fit); default:
-        flapocp's evaluate of ``problem``. Ignored for a rigid wing.
+        A flexible wing's orbit (``flapocp.evaluate`` of the same problem, or its fit); required
+        for a flexible wing (flapocp.uvlm may not import flapocp.api), ignored for a rigid one.
 
     Returns
     -------
@@ -307,7 +307,8 @@ def evaluate_uvlm(
         PteraSoftware is not installed.
     ProblemError
         Heave kinematics, no air, fewer than 2 cycles, ``seamless`` with flapping or a flexible
-        wing, or a flexible orbit that does not converge or cannot be replayed.
+        wing, or a flexible wing without ``orbit``, or whose orbit did not converge or cannot be
+        replayed.
     """
     ps = require_pterasoftware()
     geometry = wing_geometry(problem)

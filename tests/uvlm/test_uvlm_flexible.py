@@ -151,6 +151,13 @@ def test_seamless_flexible_wing_is_refused() -> None:
         evaluate_uvlm(load_problem("bird_scale_flexible"), seamless=True)
 
 
+def test_flexible_wing_needs_its_orbit() -> None:
+    """flapocp.uvlm does not evaluate the problem itself (it lies below flapocp.api)."""
+    pytest.importorskip("pterasoftware")
+    with pytest.raises(ProblemError, match="orbit"):
+        evaluate_uvlm(load_problem("bird_scale_flexible"))
+
+
 def test_cosine_stations_are_pteras() -> None:
     ps = pytest.importorskip("pterasoftware")
     assert np.allclose(cosine_stations(0.5, 12), 0.5 * ps._functions.cosspace(0.0, 1.0, 13), atol=1e-15)

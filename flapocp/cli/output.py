@@ -236,7 +236,13 @@ def _print_uvlm(doc: dict[str, Any]) -> None:
     print(f"uvlm      PteraSoftware {settings.get('pterasoftware_version', '')}: {settings['spanwise_panels']}x"
           f"{settings['chordwise_panels']} panels per half-wing, {settings['steps_per_cycle']} steps per cycle, "
           f"{settings['cycles']} cycles, {doc['wall_time_s']:.1f} s")
-    print(f"  replay: {doc['replay']}; strips: {doc['strip_model']}, inviscid (cd0 = cd_max = 0, no stall, massless)")
+    replay = doc.get("uvlm_replay")
+    mass = "the wing keeps its mass" if replay is not None else "massless"  # a flexible wing bends with its mass
+    print(f"  replay: {doc['replay']}; strips: {doc['strip_model']}, inviscid (cd0 = cd_max = 0, no stall, {mass})")
+    if replay is not None:
+        print(f"  chain: {replay['cross_sections']} cross sections; tip {_number(replay['tip_error'], '.2e')}, "
+              f"straight panels {_number(replay['span_plunge_error'], '.2%')} (w), {_number(replay['span_pitch_error'], '.2%')} "
+              "(theta) of the tip's ranges")
     print(f"  {'metric':<16}{'UVLM':>14}{'strips':>14}{'gap':>10}{'last-cycle change':>20}")
     for key, value in doc["uvlm"].items():
         unit = METRIC_UNITS.get(key) or "-"

@@ -11,6 +11,7 @@ import pytest
 
 from flapocp.cli import _print_solution, main
 from flapocp.ocp.ipopt import STATUS_NAMES, SUCCESS_STATUSES
+from cli_runner import run_main
 
 #: every failing status a solve can end with: IPOPT's, and the independent stability check's
 FAILING_STATUSES = sorted({name for name in STATUS_NAMES.values() if name not in SUCCESS_STATUSES}
@@ -19,14 +20,6 @@ FAILING_STATUSES = sorted({name for name in STATUS_NAMES.values() if name not in
 RIGID = "bird_scale_max_efficiency"
 NO_REFINEMENT = ["--set", "discretization.refinement_check=false", "--set", "solver.starts=1"]
 
-
-def run_main(argv: list[str], capsys: pytest.CaptureFixture) -> tuple[int, str, str]:
-    try:
-        code = main(argv)
-    except SystemExit as exit_:
-        code = int(exit_.code or 0)
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def _assert_whole_table(out: str) -> None:

@@ -13,16 +13,11 @@ from pathlib import Path
 import pytest
 
 from flapocp import cli
-from flapocp.cli import main
 from flapocp.executors import shielded
+from cli_runner import run_main
 
 SWEEP = ["sweep", "bird_scale_rigid", "--param", "kinematics.frequency", "--values", "2:8:4", "--workers", "1"]
 
-
-def run_main(argv: list[str], capsys: pytest.CaptureFixture) -> tuple[int, str, str]:
-    code = main(argv)
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def test_interrupted_sweep_is_130_and_keeps_the_finished_point(tmp_path: Path, capsys: pytest.CaptureFixture,

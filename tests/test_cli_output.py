@@ -11,15 +11,8 @@ import pytest
 
 from flapocp.cli import _json_value, _print_solution, main, unit_headers
 from flapocp.version import __version__
+from cli_runner import run_main
 
-
-def run_main(argv: list[str], capsys: pytest.CaptureFixture) -> tuple[int, str, str]:
-    try:
-        code = main(argv)
-    except SystemExit as exit_:
-        code = int(exit_.code or 0)
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def test_version_prints_the_package_version(capsys: pytest.CaptureFixture) -> None:

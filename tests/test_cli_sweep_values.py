@@ -7,16 +7,11 @@ from pathlib import Path
 
 import pytest
 
-from flapocp.cli import main
 from flapocp.studies.sweep import is_numeric, parse_values, sweep
+from cli_runner import run_main
 
 PROGRESS = re.compile(r"^\[(\d+)/(\d+)\] (.+): (\S+) \(\d+\.\d\d s; elapsed (\d+ s|\d+ min \d\d s), ETA (\d+ s|\d+ min \d\d s)\)$")
 
-
-def run_main(argv: list[str], capsys: pytest.CaptureFixture) -> tuple[int, str, str]:
-    code = main(argv)
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def test_values_are_numbers_or_the_keys_words() -> None:

@@ -8,14 +8,10 @@ from pathlib import Path
 import pytest
 
 from flapocp.cli import main
+from cli_runner import run_main
 
 FAST = ["--set", "discretization.refinement_check=false", "--workers", "1"]
 
-
-def run_main(argv: list[str], capsys: pytest.CaptureFixture) -> tuple[int, str, str]:
-    code = main(argv)
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 @pytest.fixture(scope="module")

@@ -14,8 +14,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from flapocp.cli import main
 from flapocp.results import atomic_write_text
+from cli_runner import run_main
 
 KEYS = [
     "wing.semi_span", "wing.chord", "wing.thickness", "wing.density", "wing.pitch_axis",
@@ -31,20 +31,12 @@ VALUES = st.one_of(
 )
 
 
-def _run_main(argv: list[str], capsys: pytest.CaptureFixture) -> tuple[int, str, str]:
-    try:
-        code = main(argv)
-    except SystemExit as exit_:
-        code = int(exit_.code or 0)
-    out, err = capsys.readouterr()
-    return code, out, err
-
 
 @settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(key=st.sampled_from(KEYS), value=VALUES)
 def test_fuzzed_set_values_exit_2_with_one_line(key: str, value: str, capsys: pytest.CaptureFixture) -> None:
     # `modes` parses and validates exactly like solve/evaluate, without running IPOPT
-    code, out, err = _run_main(["modes", "bird_scale_flexible", "--set", f"{key}={value}", "--json"], capsys)
+    code, out, err = run_main(["modes", "bird_scale_flexible", "--set", f"{key}={value}", "--json"], capsys)
     if code == 0:
         json.loads(out)
         return
@@ -63,7 +55,7 @@ def test_fuzzed_set_values_exit_2_with_one_line(key: str, value: str, capsys: py
 def test_fuzzed_problem_files_exit_2_with_one_line(text: str, tmp_path_factory: pytest.TempPathFactory, capsys: pytest.CaptureFixture) -> None:
     path = tmp_path_factory.mktemp("fuzz") / "problem.yaml"
     path.write_text(text, encoding="utf-8")
-    code, out, err = _run_main(["modes", str(path)], capsys)
+    code, out, err = run_main(["modes", str(path)], capsys)
     if code == 0:
         return
     assert code == 2, err
@@ -75,7 +67,7 @@ def test_empty_and_binary_files_exit_2(tmp_path: Path, capsys: pytest.CaptureFix
     for name, content in (("empty.yaml", b""), ("binary.yaml", bytes(range(256))), ("list.yaml", b"- 1\n- 2\n")):
         path = tmp_path / name
         path.write_bytes(content)
-        code, _, err = _run_main(["evaluate", str(path)], capsys)
+        code, _, err = run_main(["evaluate", str(path)], capsys)
         assert code == 2 and len(err.strip().splitlines()) == 1, (name, err)
 
 

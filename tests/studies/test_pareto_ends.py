@@ -7,17 +7,12 @@ from pathlib import Path
 import pytest
 
 import flapocp.studies.pareto as pareto
-from flapocp.cli import main
 from flapocp.ocp.optimal_control import OCPCache, _warm_vectors
 from flapocp.spec import load_problem, override_problem
+from cli_runner import run_main
 
 PIGEON = Path(__file__).with_name("pigeon_like_flexible.yaml")
 
-
-def run_main(argv: list[str], capsys: pytest.CaptureFixture) -> tuple[int, str, str]:
-    code = main(argv)
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def _failing(monkeypatch: pytest.MonkeyPatch, index: int, attempts: int) -> list[int]:

@@ -70,10 +70,10 @@ def solve(
         ``warm_start_source``, its file), before any solve.
     """
     if starts is not None and starts < 1:
-        raise ProblemError("--starts", str(starts), "must be >= 1")
+        raise ProblemError("--starts", str(starts), "must be >= 1", "an integer >= 1")
     count = default_workers() if workers is None else workers
     if count < 1:
-        raise ProblemError("--workers", str(count), "must be >= 1")
+        raise ProblemError("--workers", str(count), "must be >= 1", "an integer >= 1")
     if compare_harmonic and problem.kinematics.type != "free":
         raise ProblemError("--compare", "harmonic", "needs kinematics.type: free (the problem's motion is "
                            f"{problem.kinematics.type} already)", "a problem with kinematics.type: free")

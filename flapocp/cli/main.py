@@ -13,9 +13,11 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import difflib
 import json
 import math
 import os
+import re
 import sys
 import traceback
 import warnings
@@ -23,6 +25,7 @@ from pathlib import Path
 from typing import Any, Sequence
 
 from flapocp.spec import ProblemError, load_problem, problem_names
+from flapocp.spec.checks import _did_you_mean
 from flapocp.cli.interrupt import _CtrlC, _stdout_to_devnull
 from flapocp.cli.output import _check_out, _print_solution, _print_uvlm, _staged
 from flapocp.cli.study import PARETO_FILES, SWEEP_FILES, run_pareto, run_sweep
@@ -35,6 +38,8 @@ TRACEBACK_VARIABLE = "FLAPOCP_TRACEBACK"
 EXIT_BROKEN_PIPE = 1
 #: Ctrl-C: 128 + SIGINT, as shells report a process killed by SIGINT
 EXIT_INTERRUPTED = 130
+#: The tail of the errors about a --warm-start FILE.
+_WARM_TEXT = "a solution.json written by flapocp solve --out"
 #: The files each command writes to ``--out``, the main result first (written last: a folder
 #: holding it holds the whole set).
 OUT_FILES: dict[str, tuple[str, ...]] = {
@@ -46,11 +51,43 @@ OUT_FILES: dict[str, tuple[str, ...]] = {
 
 
 class _Parser(argparse.ArgumentParser):
-    """argparse whose usage errors are one line on stderr and exit code 2."""
+    """argparse whose usage errors are one line on stderr and exit code 2, ending, like every
+    bad-input message, with what is allowed (:func:`_usage_tail`)."""
 
     def error(self, message: str) -> None:  # type: ignore[override]
-        sys.stderr.write(f"error: {self.prog}: {message}\n")
+        sys.stderr.write(f"error: {self.prog}: {_usage_tail(self, message)}\n")
         raise SystemExit(EXIT_BAD_INPUT)
+
+
+_CHOICES_RE = re.compile(r"invalid choice: (?P<got>'[^']*') \(choose from (?P<choices>.*)\)$")
+#: argparse's messages about a flag's value → what the flag takes
+_VALUE_TAILS = (("invalid int value", "an integer"), ("invalid float value", "a number"),
+                ("must be a number > 0", "a number > 0"))
+
+
+def _usage_tail(parser: argparse.ArgumentParser, message: str) -> str:
+    """An argparse error ``message`` with an ``(allowed: ...)`` tail: the choices of an invalid
+    choice (and the nearest one), what a flag's value must be, the nearest flag of an unknown one,
+    else the command's usage on one line."""
+    message = " ".join(message.split())
+    found = _CHOICES_RE.search(message)
+    if found:
+        choices = [c.strip().strip("'") for c in found["choices"].split(",")]
+        head = message[:found.start()] + f"invalid choice: {found['got']}"
+        return f"{head}{_did_you_mean(found['got'].strip(chr(39)), choices)} (allowed: {', '.join(choices)})"
+    for text, allowed in _VALUE_TAILS:
+        if text in message:
+            return f"{message} (allowed: {allowed})"
+    if message.startswith("unrecognized arguments: "):
+        # compared without the dashes, which every flag shares
+        flags = {s.lstrip("-"): s for action in parser._actions for s in action.option_strings if s.startswith("--")}
+        for word in message.split(": ", 1)[1].split():
+            near = difflib.get_close_matches(word.lstrip("-"), list(flags), n=1) if word.startswith("--") else []
+            if near:
+                message += f", did you mean {flags[near[0]]!r}?"
+                break
+    usage = " ".join(parser.format_usage().split()).removeprefix("usage: ")
+    return f"{message} (allowed: {usage}; {parser.prog} --help says more)"
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -125,6 +162,14 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _subcommands(parser: argparse.ArgumentParser) -> dict[str, argparse.ArgumentParser]:
+    """The parsers of the subcommands, by name."""
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            return dict(action.choices)
+    return {}
+
+
 def _positive(text: str) -> float:
     """``--exaggerate K``: a finite number > 0 (else the parser's one-line error, exit 2)."""
     try:
@@ -194,7 +239,10 @@ def _warning_line(message: Warning | str, category: type[Warning], filename: str
 
 
 def _run(argv: Sequence[str] | None, ctrl_c: "_CtrlC | None" = None) -> int:
-    args = _parser().parse_args(argv)
+    parser = _parser()
+    args, extra = parser.parse_known_args(argv)
+    if extra:  # said by the command's own parser: its usage, its flags
+        _subcommands(parser).get(args.command, parser).error(f"unrecognized arguments: {' '.join(extra)}")
     args.ctrl_c = ctrl_c or _CtrlC()
     try:
         if args.command == "list":
@@ -324,9 +372,10 @@ def _solve(problem: Any, args: argparse.Namespace) -> int:
         try:
             warm = read_solution(args.warm_start).get("warm_start")
         except (OSError, ValueError, AttributeError) as error:
-            raise ProblemError(str(args.warm_start), "--warm-start", f"cannot read a solution.json ({error.__class__.__name__})") from None
+            raise ProblemError(str(args.warm_start), "--warm-start", f"cannot read a solution.json ({error.__class__.__name__})",
+                               _WARM_TEXT) from None
         if not isinstance(warm, dict):
-            raise ProblemError(str(args.warm_start), "warm_start", "missing: not a flapocp solution.json")
+            raise ProblemError(str(args.warm_start), "warm_start", "missing: not a flapocp solution.json", _WARM_TEXT)
     if problem.objective is None:
         raise ProblemError(getattr(problem, "error_file", problem.source), "objective", "solve needs an objective (use evaluate otherwise)", "maximize: METRIC or minimize: METRIC")
     if args.out is not None:
@@ -414,7 +463,7 @@ def _workers(requested: int | None) -> int:
 
     workers = default_workers() if requested is None else requested
     if workers < 1:
-        raise ProblemError("--workers", str(workers), "must be >= 1")
+        raise ProblemError("--workers", str(workers), "must be >= 1", "an integer >= 1")
     return workers
 
 

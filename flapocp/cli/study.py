@@ -120,7 +120,7 @@ def run_pareto(problem: Any, args: argparse.Namespace) -> int:
 
     first, second = parse_objectives(args.objectives)
     if args.points < 2:
-        raise ProblemError("--points", str(args.points), "must be >= 2")
+        raise ProblemError("--points", str(args.points), "must be >= 2", "an integer >= 2")
     workers = args.workers
     kept: dict[int, dict] = {}
     if getattr(args, "resume", None) is not None:

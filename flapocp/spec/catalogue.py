@@ -12,13 +12,14 @@ again) and the name errors show in ``display_source`` (``Problem.error_file``).
 
 from __future__ import annotations
 
+import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 import yaml
 
-from flapocp.spec.checks import _NAME_RE
+from flapocp.spec.checks import _NAME_RE, _did_you_mean
 from flapocp.spec.errors import ProblemError
 from flapocp.spec.overrides import _apply_overrides
 from flapocp.spec.parse import parse_problem
@@ -58,6 +59,11 @@ def problem_names() -> list[tuple[str, str]]:
     return out
 
 
+def _path_like(text: str) -> bool:
+    """A PROBLEM argument meant as a file: it ends in ``.yaml``/``.yml`` or names a folder."""
+    return text.lower().endswith((".yaml", ".yml")) or "/" in text or os.sep in text
+
+
 def _resolve(name_or_path: str) -> tuple[Path, str]:
     """The file of :func:`resolve_problem` and how errors name it (:func:`display_name`)."""
     try:
@@ -65,13 +71,21 @@ def _resolve(name_or_path: str) -> tuple[Path, str]:
         if path.is_file():
             return path, str(path)
     except (OSError, ValueError, TypeError):
-        pass
+        path = None
     if isinstance(name_or_path, str) and _NAME_RE.fullmatch(name_or_path):
         named = problems_dir() / f"{name_or_path}.yaml"
         if named.is_file():
             return named, f"{NAMED_PREFIX}{named.name}"
-    raise ProblemError(str(name_or_path), "problem", "no such problem file or named problem",
-                       ", ".join(n for n, _ in problem_names()))
+    names = [n for n, _ in problem_names()]
+    if isinstance(name_or_path, str) and path is not None and (_path_like(name_or_path) or path.is_dir()):
+        # meant as a file: say what is wrong with it, not which named problems exist
+        what = "is a folder, not a problem file" if path.is_dir() else "no such file"
+        stem = path.name.rsplit(".", 1)[0] if path.suffix.lower() in (".yaml", ".yml") else ""
+        hint = f", did you mean the named problem {stem!r}?" if stem in names else ""
+        raise ProblemError(str(path), "(file)", what + hint,
+                           "the path of an existing problem file, or a named problem (flapocp list)")
+    raise ProblemError(str(name_or_path), "problem", "no such problem file or named problem"
+                       + _did_you_mean(name_or_path, names), ", ".join(names))
 
 
 def resolve_problem(name_or_path: str) -> Path:
@@ -115,8 +129,8 @@ def load_problem(name_or_path: str, overrides: Sequence[str] | Mapping[str, Any]
     try:
         text = path.read_text(encoding="utf-8")
     except UnicodeDecodeError:
-        raise ProblemError(shown, "(file)", "not UTF-8 text") from None
+        raise ProblemError(shown, "(file)", "not UTF-8 text", "a UTF-8 YAML file") from None
     except OSError as e:
-        raise ProblemError(shown, "(file)", f"cannot read: {e.strerror or e}") from None
+        raise ProblemError(shown, "(file)", f"cannot read: {e.strerror or e}", "a readable file") from None
     data = _apply_overrides(_load_yaml(text, shown), overrides, shown)
     return parse_problem(data, source, display_source="" if shown == source else shown)

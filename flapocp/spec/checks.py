@@ -12,6 +12,7 @@ raises :class:`~flapocp.spec.errors._Invalid`. Nothing here knows the schema's d
 
 from __future__ import annotations
 
+import difflib
 import math
 import numbers
 import re
@@ -72,29 +73,44 @@ def _key(k: object) -> str:
     return text[:40] + "..." if len(text) > 43 else text
 
 
+def _did_you_mean(word: object, candidates: Sequence[str]) -> str:
+    """``", did you mean 'semi_span'?"`` for the candidate nearest ``word`` (difflib's ratio >= 0.6),
+    else ``""``."""
+    if not isinstance(word, str):
+        return ""
+    close = difflib.get_close_matches(word, [c for c in candidates if isinstance(c, str)], n=1)
+    return f", did you mean {close[0]!r}?" if close else ""
+
+
+def _unknown_key(key: object, allowed: Sequence[str]) -> str:
+    """The message of an unknown key: ``unknown key`` and the nearest valid key at that level."""
+    return "unknown key" + _did_you_mean(key, allowed)
+
+
 def _fmt(x: float) -> str:
     """A number for messages: ``3`` rather than ``3.0``."""
     return str(int(x)) if float(x).is_integer() and abs(x) < 1e15 else repr(float(x))
 
 
-def _number(v: object, path: str) -> float:
-    """A finite real number (numeric strings accepted, bool rejected)."""
+def _number(v: object, path: str, allowed: str = "a finite number") -> float:
+    """A finite real number (numeric strings accepted, bool rejected); ``allowed`` is the tail of
+    the errors (the field's range, where the caller knows it)."""
     if isinstance(v, str) and _NUMBER_RE.fullmatch(v.strip()):
         v = float(v)
     if isinstance(v, bool) or not isinstance(v, numbers.Real):
-        raise _Invalid(path, f"must be a number, got {_show(v)}")
+        raise _Invalid(path, f"must be a number, got {_show(v)}", allowed)
     try:
         x = float(v)
     except (OverflowError, ValueError, TypeError):
-        raise _Invalid(path, "must be finite") from None
+        raise _Invalid(path, "must be finite", allowed) from None
     if not math.isfinite(x):
-        raise _Invalid(path, "must be finite")
+        raise _Invalid(path, "must be finite", allowed)
     return x
 
 
 def _ranged(v: object, path: str, rng: _Range) -> float:
     """A finite number inside ``rng``."""
-    x = _number(v, path)
+    x = _number(v, path, f"a number in {rng.label}")
     if x not in rng:
         raise _Invalid(path, f"must be in {rng.label}, got {_fmt(x)}", rng.label)
     return x
@@ -102,22 +118,21 @@ def _ranged(v: object, path: str, rng: _Range) -> float:
 
 def _integer(v: object, path: str, meta: Mapping[str, Any]) -> int:
     """An integer in ``meta["lo"]..meta["hi"]`` or in ``meta["choices"]`` (integral floats accepted)."""
+    allowed = ", ".join(map(str, meta["choices"])) if meta["choices"] else f"{meta['lo']}..{meta['hi']}"
     if isinstance(v, str) and _NUMBER_RE.fullmatch(v.strip()):
         v = float(v)
     if isinstance(v, bool) or not isinstance(v, numbers.Real):
-        raise _Invalid(path, f"must be an integer, got {_show(v)}")
+        raise _Invalid(path, f"must be an integer, got {_show(v)}", allowed)
     if not isinstance(v, numbers.Integral):
         x = float(v)
         if not (math.isfinite(x) and x.is_integer()):
-            raise _Invalid(path, f"must be an integer, got {_show(v)}")
+            raise _Invalid(path, f"must be an integer, got {_show(v)}", allowed)
         v = x
     n = int(v)
     if meta["choices"]:
-        allowed = ", ".join(map(str, meta["choices"]))
         if n not in meta["choices"]:
             raise _Invalid(path, f"must be one of {allowed}, got {_show(n)}", allowed)
     elif not meta["lo"] <= n <= meta["hi"]:
-        allowed = f"{meta['lo']}..{meta['hi']}"
         raise _Invalid(path, f"must be an integer in {allowed}, got {_show(n)}", allowed)
     return n
 
@@ -125,7 +140,8 @@ def _integer(v: object, path: str, meta: Mapping[str, Any]) -> int:
 def _choice(v: object, path: str, choices: Sequence[str]) -> str:
     """One of the strings ``choices``."""
     if not isinstance(v, str) or v not in choices:
-        raise _Invalid(path, f"unknown value {_show(v).split(' ', 1)[-1]}", ", ".join(choices))
+        raise _Invalid(path, f"unknown value {_show(v).split(' ', 1)[-1]}{_did_you_mean(v, choices)}",
+                       ", ".join(choices))
     return v
 
 
@@ -137,7 +153,7 @@ def _mapping(v: object, path: str, allowed: Sequence[str], what: str = "a mappin
         raise _Invalid(path, f"must be {what}, got {_show(v)}", ", ".join(allowed))
     for k in v:
         if not isinstance(k, str) or k not in allowed:
-            raise _Invalid(f"{path}.{_key(k)}" if path else _key(k), "unknown key", ", ".join(allowed))
+            raise _Invalid(f"{path}.{_key(k)}" if path else _key(k), _unknown_key(k, allowed), ", ".join(allowed))
     return v
 
 
@@ -149,10 +165,11 @@ def _bounded(v: dict, path: str, rng: _Range) -> tuple[float, float, float]:
     _mapping(v, path, VARIABLE_KEYS)
     for k in ("min", "max"):
         if k not in v:
-            raise _Invalid(f"{path}.{k}", "required key missing in a {min, max, guess} variable")
+            raise _Invalid(f"{path}.{k}", "required key missing in a {min, max, guess} variable",
+                           f"{{min: a, max: b, guess: g}} with a <= g <= b in {rng.label} (guess optional)")
     lo, hi = _ranged(v["min"], f"{path}.min", rng), _ranged(v["max"], f"{path}.max", rng)
     if lo > hi:
-        raise _Invalid(f"{path}.max", f"min ({_fmt(lo)}) > max ({_fmt(hi)})")
+        raise _Invalid(f"{path}.max", f"min ({_fmt(lo)}) > max ({_fmt(hi)})", f"max >= min ({_fmt(lo)}), in {rng.label}")
     guess = _ranged(v["guess"], f"{path}.guess", rng) if "guess" in v else 0.5 * (lo + hi)
     if not lo <= guess <= hi:
         box = f"[{_fmt(lo)}, {_fmt(hi)}]"
@@ -169,7 +186,8 @@ def _ipopt(v: object, path: str) -> dict[str, str | int | float]:
     if v is None:
         return {}
     if not isinstance(v, Mapping):
-        raise _Invalid(path, f"must be a mapping of IPOPT option names to values, got {_show(v)}")
+        raise _Invalid(path, f"must be a mapping of IPOPT option names to values, got {_show(v)}",
+                       "a mapping {OPTION: VALUE}, e.g. {tol: 1.0e-8, max_iter: 500}")
     out: dict[str, str | int | float] = {}
     for k, x in v.items():
         kp = f"{path}.{_key(k)}"
@@ -179,7 +197,7 @@ def _ipopt(v: object, path: str) -> dict[str, str | int | float]:
             try:
                 x = int(x) if _INT_RE.fullmatch(x.strip()) else float(x)
             except ValueError:
-                raise _Invalid(kp, "must be finite") from None
+                raise _Invalid(kp, "must be finite", "a finite number") from None
         if isinstance(x, numbers.Integral) and not isinstance(x, bool):
             x = int(x)
             if abs(x) >= 2**31:
@@ -190,7 +208,7 @@ def _ipopt(v: object, path: str) -> dict[str, str | int | float]:
             # YAML reads IPOPT's yes/no values as booleans; IPOPT has no boolean options
             x = "yes" if x else "no"
         elif not isinstance(x, str):
-            raise _Invalid(kp, f"must be a string, number or boolean, got {_show(x)}")
+            raise _Invalid(kp, f"must be a string, number or boolean, got {_show(x)}", "a string, number or boolean")
         out[k] = x
     rejected = check_ipopt_options(out)
     if rejected is not None:

@@ -18,7 +18,7 @@ from dataclasses import MISSING, dataclass, field, fields, replace
 from math import inf, pi
 from typing import Any
 
-from flapocp.spec.checks import _fmt, _mapping, _number, _Range, _ranged, _show
+from flapocp.spec.checks import _fmt, _mapping, _number, _Range, _ranged, _show, _unknown_key
 from flapocp.spec.errors import _Invalid
 from flapocp.spec.fields import Bounded, Value, _plain_variable, _value_leaf
 
@@ -177,7 +177,8 @@ def _coefficients(v: object, path: str) -> tuple[Value, ...]:
     if v is None:
         return ()
     if not isinstance(v, (list, tuple)):
-        raise _Invalid(path, f"must be a list of numbers or {{min, max, guess}} variables, got {_show(v)}")
+        raise _Invalid(path, f"must be a list of numbers or {{min, max, guess}} variables, got {_show(v)}",
+                       f"a list of numbers or {{min, max, guess}} in {_COEFFICIENT.label}")
     return tuple(_value_leaf(x, f"{path}.{k}", _COEFFICIENT) for k, x in enumerate(v, 1))
 
 
@@ -186,7 +187,7 @@ def _check_series(v: object, path: str, with_mean: bool) -> FourierSeries:
     keys = ("mean", "sin", "cos") if with_mean else ("sin", "cos")
     if isinstance(v, FourierSeries):
         if not with_mean and (isinstance(v.mean, (bool, Bounded)) or v.mean != 0):
-            raise _Invalid(f"{path}.mean", "unknown key", ", ".join(keys))
+            raise _Invalid(f"{path}.mean", _unknown_key("mean", keys), ", ".join(keys))
         raw: dict = {k: getattr(v, k) for k in keys}
     else:
         raw = _mapping(v, path, keys)
@@ -241,10 +242,12 @@ def _check_trajectory(v: object, path: str) -> NodeTrajectory:
     for key in TRAJECTORY_KEYS:
         entries = raw[key]
         if not isinstance(entries, (list, tuple)) or len(entries) < 2:
-            raise _Invalid(f"{path}.{key}", f"must be a list of at least 2 numbers, got {_show(entries)}")
+            raise _Invalid(f"{path}.{key}", f"must be a list of at least 2 numbers, got {_show(entries)}",
+                           "a list of numbers, one per interval")
         rng = _PITCH_ANGLE if key.endswith("_angle") else _Range("(-inf, inf)", -inf, inf)
         # an angle a rounding error past +-pi/2 (an active default limit) is snapped onto it
-        out[key] = tuple(_ranged(rng.snap(_number(x, f"{path}.{key}.{k}")), f"{path}.{key}.{k}", rng)
+        out[key] = tuple(_ranged(rng.snap(_number(x, f"{path}.{key}.{k}", f"a number in {rng.label}")),
+                                 f"{path}.{key}.{k}", rng)
                          for k, x in enumerate(entries))
     lengths = {len(x) for x in out.values()}
     if len(lengths) > 1:

@@ -15,7 +15,7 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import fields
 from typing import Any
 
-from flapocp.spec.checks import VARIABLE_KEYS, _integer, _key, _number, _show
+from flapocp.spec.checks import VARIABLE_KEYS, _integer, _key, _number, _show, _unknown_key
 from flapocp.spec.errors import ProblemError, _filed, _Invalid
 from flapocp.spec.fields import _plain_variable
 from flapocp.spec.free_kinematics import (
@@ -23,7 +23,7 @@ from flapocp.spec.free_kinematics import (
     _plain as _plain_entry,
 )
 from flapocp.spec.parse import parse_problem
-from flapocp.spec.problem import _TOP_KEYS, CONSTRAINT_KEYS, TRIM_KEY, Problem
+from flapocp.spec.problem import _TOP_KEYS, CONSTRAINT_KEYS, TRIM_KEY, Problem, _unknown_top_key
 from flapocp.spec.schema import _ALL_SECTIONS, _FREE_TEXT, BOUND_KEYS, SENSES, Bound, Bounded, _field
 from flapocp.spec.yaml_text import _safe_load
 
@@ -45,6 +45,11 @@ def _split(key: str, source: str, origin: str) -> list[str]:
     if not all(parts):
         raise ProblemError(source, origin, f"empty key in {key.strip()!r}", ", ".join(_TOP_KEYS))
     return parts
+
+
+def _whole(parts: Sequence[str], n: int) -> tuple[str]:
+    """The allowed tail of a key that cannot go deeper: set the first ``n`` parts whole."""
+    return (f"{'.'.join(parts[:n])}=VALUE (the whole value)",)
 
 
 def _plain(value: object) -> object:
@@ -74,13 +79,14 @@ def _set_leaf(node: dict | list, key: str | int, parts: list[str], n: int, value
         node[key] = value  # type: ignore[index]
         return
     if rest[0] not in VARIABLE_KEYS:
-        raise fail(n + 1, "unknown key", VARIABLE_KEYS)
+        raise fail(n + 1, _unknown_key(rest[0], VARIABLE_KEYS), VARIABLE_KEYS)
     if len(rest) > 1:
-        raise fail(n + 2, "unknown key")
+        entry = ".".join(parts[:n + 1])
+        raise fail(n + 2, f"{entry} is a single number, it has no sub-keys", (f"{entry}=NUMBER",))
     var = node.get(key) if isinstance(node, dict) else node[key]  # type: ignore[index]
     if not isinstance(var, dict):
-        raise fail(n, "is fixed (a number), not a {min, max, guess} variable; set it with "
-                   f"{'.'.join(parts[:n])}={{min: ..., max: ..., guess: ...}}")
+        raise fail(n, "is fixed (a number), not a {min, max, guess} variable",
+                   (f"free it first: {'.'.join(parts[:n])}={{min: ..., max: ..., guess: ...}}",))
     var[rest[0]] = value
     try:  # keep an existing guess inside bounds moved by the override
         lo, hi, guess = (_number(var[k], "") for k in VARIABLE_KEYS)
@@ -106,12 +112,12 @@ def _set_series(sec: dict, parts: list[str], value: object, source: str, fail: _
     """
     series, part = parts[1], parts[2]
     if part not in _PARTS[series]:
-        raise fail(3, "unknown key", _PARTS[series])
+        raise fail(3, _unknown_key(part, _PARTS[series]), _PARTS[series])
     node = sec.get(series)
     if node is None:
         node = sec[series] = {}
     if not isinstance(node, dict):
-        raise fail(2, f"the file has {_show(node)} here, not a mapping")
+        raise fail(2, f"the file has {_show(node)} here, not a mapping", _whole(parts, 2))
     if part == "mean" or len(parts) == 3:
         _set_leaf(node, part, parts, 3, value, fail)
         return
@@ -125,7 +131,7 @@ def _set_series(sec: dict, parts: list[str], value: object, source: str, fail: _
     if entries is None or isinstance(entries, tuple):
         entries = node[part] = list(entries or ())
     if not isinstance(entries, list):
-        raise fail(3, f"the file has {_show(entries)} here, not a list")
+        raise fail(3, f"the file has {_show(entries)} here, not a list", _whole(parts, 3))
     entries += [_plain_entry(_padding(series, part, j, limits)) for j in range(len(entries) + 1, k + 1)]
     _set_leaf(entries, k - 1, parts, 4, value, fail)
 
@@ -153,7 +159,8 @@ def apply_override(data: dict, assignment: str, source: str) -> dict:
         Not ``KEY=VALUE``, VALUE not YAML, or a bad key path (see :func:`apply_value`).
     """
     if not isinstance(assignment, str) or "=" not in assignment:
-        raise ProblemError(source, SET_ORIGIN, f"expected KEY=VALUE, got {_show(assignment)}")
+        raise ProblemError(source, SET_ORIGIN, f"expected KEY=VALUE, got {_show(assignment)}",
+                           "KEY=VALUE, e.g. kinematics.frequency=5")
     key, _, text = assignment.partition("=")
     parts = _split(key, source, SET_ORIGIN)
     try:
@@ -164,7 +171,8 @@ def apply_override(data: dict, assignment: str, source: str) -> dict:
         value = text.strip()
     if value is _UNREADABLE:
         path = ".".join(map(_key, parts))
-        raise ProblemError(source, path, f"{SET_ORIGIN}: cannot read the value {text.strip()!r} as YAML")
+        raise ProblemError(source, path, f"{SET_ORIGIN}: cannot read the value {text.strip()!r} as YAML",
+                           "a YAML value, e.g. 5, radau, {min: 2, max: 8} (quoted for the shell)")
     return apply_value(data, key, value, source)
 
 
@@ -205,7 +213,8 @@ def apply_value(data: dict, key: str, value: Any, source: str, *, origin: str = 
     parts = _split(key, source, origin)
     path = ".".join(map(_key, parts))
     if not isinstance(data, dict):
-        raise ProblemError(source, "(file)", f"the top level must be a mapping, got {_show(data)}")
+        raise ProblemError(source, "(file)", f"the top level must be a mapping, got {_show(data)}",
+                           "a mapping of the keys " + ", ".join(_TOP_KEYS))
     out = copy.deepcopy(data)
     value = _plain(value)
 
@@ -218,19 +227,19 @@ def apply_value(data: dict, key: str, value: Any, source: str, *, origin: str = 
         if node is None:
             node = parent[parts[n - 1]] = {}
         if not isinstance(node, dict):
-            raise fail(n, f"the file has {_show(node)} here, not a mapping")
+            raise fail(n, f"the file has {_show(node)} here, not a mapping", _whole(parts, n))
         return node
 
     top = parts[0]
     if top not in _TOP_KEYS:
-        raise fail(1, "unknown key", _TOP_KEYS)
+        raise fail(1, _unknown_top_key(top, parts[1:]), _TOP_KEYS)
     if len(parts) == 1:
         out[top] = value
         return out
     if top in _ALL_SECTIONS:
         names = [f.name for f in fields(_ALL_SECTIONS[top])]
         if parts[1] not in names:
-            raise fail(2, "unknown key", names)
+            raise fail(2, _unknown_key(parts[1], names), names)
         sec = child(out, 1)
         kind = _field(top, parts[1]).metadata["kind"]
         if len(parts) == 2 and (top, parts[1]) == ("kinematics", "type"):
@@ -245,30 +254,31 @@ def apply_value(data: dict, key: str, value: Any, source: str, *, origin: str = 
             # one limit, or one list (or the frequency) of a collocated trajectory: the rest stays
             names = [f.name for f in fields(AngleLimits if kind == "limits" else NodeTrajectory)]
             if parts[2] not in names:
-                raise fail(3, "unknown key", names)
+                raise fail(3, _unknown_key(parts[2], names), names)
             if len(parts) > 3:
                 what = "a single value" if kind == "limits" or parts[2] == "frequency" else "a whole list"
-                raise fail(4, f"{'.'.join(parts[:3])} is {what}, it has no sub-keys")
+                raise fail(4, f"{'.'.join(parts[:3])} is {what}, it has no sub-keys", _whole(parts, 3))
             child(sec, 2)[parts[2]] = value
         elif kind in ("float", "int"):
             raise fail(2, "cannot be a decision variable", (_FREE_TEXT,))
         elif kind in ("enum", "bool"):
-            raise fail(3, f"{path.rsplit('.', 1)[0]} is a single value, it has no sub-keys")
+            raise fail(3, f"{'.'.join(parts[:2])} is a single value, it has no sub-keys", _whole(parts, 2))
         elif kind == "value":
             _set_leaf(sec, parts[1], parts, 2, value, fail)
-        else:
-            raise fail(4, "unknown key")
+        else:  # an IPOPT option's value has no sub-keys
+            raise fail(4, f"{'.'.join(parts[:3])} is a single value, it has no sub-keys", _whole(parts, 3))
         return out
     if top == "objective" and len(parts) == 2:
         if parts[1] not in SENSES:
-            raise fail(2, "unknown key", SENSES)
+            raise fail(2, _unknown_key(parts[1], SENSES), SENSES)
         out["objective"] = {parts[1]: value}
         return out
     if top == "constraints" and len(parts) in (2, 3):
         if parts[1] not in CONSTRAINT_KEYS:
-            raise fail(2, "unknown key", CONSTRAINT_KEYS)
+            raise fail(2, _unknown_key(parts[1], CONSTRAINT_KEYS), CONSTRAINT_KEYS)
         if parts[1] == TRIM_KEY and len(parts) == 3:
-            raise fail(3, f"constraints.{TRIM_KEY} is a single value, it has no sub-keys")
+            raise fail(3, f"constraints.{TRIM_KEY} is a single value, it has no sub-keys",
+                       (f"constraints.{TRIM_KEY}=true or false",))
         cons = child(out, 1)
         if len(parts) == 2:
             if value is None:
@@ -277,13 +287,16 @@ def apply_value(data: dict, key: str, value: Any, source: str, *, origin: str = 
                 cons[parts[1]] = value
             return out
         if parts[2] not in BOUND_KEYS:
-            raise fail(3, "unknown key", BOUND_KEYS)
+            raise fail(3, _unknown_key(parts[2], BOUND_KEYS), BOUND_KEYS)
         bound = child(cons, 2)
         for k in (("min", "max") if parts[2] == "equal" else ("equal",)):
             bound.pop(k, None)
         bound[parts[2]] = value
         return out
-    raise fail(2, f"{top} has no key {parts[1]!r}")
+    forms = {"objective": ("objective.maximize=METRIC", "objective.minimize=METRIC", "objective=null"),
+             "constraints": ("constraints.METRIC.min=NUMBER", "constraints.METRIC.max=NUMBER",
+                             "constraints.METRIC.equal=NUMBER", "constraints.METRIC=null")}
+    raise fail(2, f"{top} has no key {parts[1]!r}", forms.get(top, (f"{top}=VALUE",)))
 
 
 def _apply_overrides(data: dict, overrides: Mapping[str, Any] | Sequence[str], source: str) -> dict:

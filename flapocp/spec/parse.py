@@ -14,11 +14,11 @@ from __future__ import annotations
 from dataclasses import fields
 from typing import Any
 
-from flapocp.spec.checks import _choice, _mapping, _number, _show
+from flapocp.spec.checks import _choice, _key, _mapping, _number, _show
 from flapocp.spec.errors import _filed, _Invalid, _unfiled
 from flapocp.spec.free_kinematics import _check_written
 from flapocp.spec.problem import (
-    _TOP_KEYS, CONSTRAINT_KEYS, TRIM_KEY, Problem, _check_description, _check_models, _check_name,
+    _TOP_KEYS, CONSTRAINT_KEYS, TRIM_KEY, Problem, _bound_text, _unknown_top_key, _check_description, _check_models, _check_name,
     _check_needs, _check_objective_needs, _check_trim, _check_trim_value,
 )
 from flapocp.spec.schema import (
@@ -27,6 +27,9 @@ from flapocp.spec.schema import (
 )
 
 __all__ = ["parse_problem"]
+
+#: The tail of the errors about a file whose top level is not a problem mapping.
+_TOP_TEXT = "a mapping of the keys " + ", ".join(_TOP_KEYS) + " (name required)"
 
 
 def _section(cls: type, raw: object, path: str) -> dict[str, Any]:
@@ -68,7 +71,7 @@ def _constraints(v: object) -> tuple[tuple[tuple[str, Bound], ...], bool]:
             continue
         path = f"constraints.{metric}"
         b = _mapping(raw, path, BOUND_KEYS, "a mapping with keys among min, max, equal")
-        vals = {k: _number(x, f"{path}.{k}") for k, x in b.items()}
+        vals = {k: _number(x, f"{path}.{k}", _bound_text(metric)) for k, x in b.items()}
         out.append((metric, _check_bound(path, metric, vals)))
     return tuple(out), trim
 
@@ -77,10 +80,13 @@ def _parse(data: object, source: str = "", display_source: str = "") -> Problem:
     """Validate a loaded problem mapping (raises ``_Invalid``); ``source`` and ``display_source`` are
     stored in the result."""
     if not isinstance(data, dict):
-        raise _Invalid("(file)", f"the top level must be a mapping, got {_show(data)}")
-    _mapping(data, "", _TOP_KEYS)  # unknown top-level keys
+        raise _Invalid("(file)", f"the top level must be a mapping, got {_show(data)}", _TOP_TEXT)
+    for key, value in data.items():  # unknown top-level keys, with the nearest key (a level down too)
+        if not isinstance(key, str) or key not in _TOP_KEYS:
+            inner = list(value) if isinstance(value, dict) else []
+            raise _Invalid(_key(key), _unknown_top_key(key, inner), ", ".join(_TOP_KEYS))
     if "name" not in data:
-        raise _Invalid("name", "required key missing")
+        raise _Invalid("name", "required key missing", "name: a name of letters, digits, '_' and '-'")
     name = _check_name(data["name"])
     description = _check_description(data.get("description"))
     kwargs = {s: _section(cls, data.get(s), s) for s, cls in _SECTIONS.items()}

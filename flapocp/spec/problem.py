@@ -15,13 +15,14 @@ themselves (:mod:`flapocp.spec.schema`).
 
 from __future__ import annotations
 
+import difflib
 import hashlib
 import json
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
-from flapocp.spec.checks import _NAME_RE, _choice, _key, _number, _show
+from flapocp.spec.checks import _NAME_RE, _choice, _key, _number, _show, _unknown_key
 from flapocp.spec.errors import PYTHON_SOURCE, ProblemError, _filed, _Invalid, _unfiled
 from flapocp.spec.fields import _plain_variable
 from flapocp.spec.free_kinematics import (
@@ -29,7 +30,7 @@ from flapocp.spec.free_kinematics import (
     _with_entries,
 )
 from flapocp.spec.schema import (
-    _ALL_SECTIONS, _SECTIONS, BOUND_KEYS, FLEXIBLE_METRICS, FLIGHT_METRICS, METRICS, POWER_MODELS,
+    _ALL_SECTIONS, _SECTIONS, BOUND_KEYS, FLEXIBLE_METRICS, FLIGHT_METRICS, METRIC_UNITS, METRICS, POWER_MODELS, SENSES,
     TRIM_METRICS, Aero, Bound, Bounded, Discretization, Flight, Kinematics, Objective, Solver,
     Structure, Wing, _check_bound, _check_field, _check_objective, _field,
 )
@@ -43,6 +44,13 @@ CONSTRAINT_KEYS: tuple[str, ...] = (*METRICS, TRIM_KEY)
 #: The metrics measured at the wing root or tip: they need a wing flapping about its root.
 _FLAPPING_METRICS: tuple[str, ...] = ("peak_root_stress", *FLEXIBLE_METRICS)
 _FLIGHT_TEXT = "a flight block {mass, gravity, body_drag_area}"
+_PAIRS_TEXT = "(metric, Bound) pairs, or a mapping {metric: Bound}"
+
+
+def _bound_text(metric: str) -> str:
+    """What a constraint's bound on ``metric`` takes, for the tail of its errors."""
+    unit = METRIC_UNITS.get(metric, "")
+    return f"a number ({unit})" if unit else "a number (dimensionless)"
 
 
 def _top(kind: str, doc: str, unit: str = "", **rule: Any) -> dict[str, Any]:
@@ -64,9 +72,9 @@ def _check_description(v: object) -> str:
     """A one-line description, stripped (``None`` → ``""``)."""
     v = "" if v is None else v
     if not isinstance(v, str):
-        raise _Invalid("description", f"must be a string, got {_show(v)}")
+        raise _Invalid("description", f"must be a string, got {_show(v)}", "one line of text")
     if "\n" in v.strip():
-        raise _Invalid("description", "must be one line")
+        raise _Invalid("description", "must be one line", "one line of text")
     return v.strip()
 
 
@@ -176,23 +184,24 @@ def _check_constraints(constraints: object) -> tuple[tuple[str, Bound], ...]:
     """``(metric, Bound)`` pairs (or a mapping metric → Bound) checked, as a tuple."""
     items = constraints.items() if isinstance(constraints, Mapping) else constraints
     if isinstance(items, (str, bytes)) or not hasattr(items, "__iter__"):
-        raise _Invalid("constraints", f"must be (metric, Bound) pairs, got {_show(constraints)}")
+        raise _Invalid("constraints", f"must be (metric, Bound) pairs, got {_show(constraints)}", _PAIRS_TEXT)
     out: list[tuple[str, Bound]] = []
     for item in items:  # type: ignore[union-attr]
         if not isinstance(item, (tuple, list)) or len(item) != 2:
-            raise _Invalid("constraints", f"must be (metric, Bound) pairs, got {_show(item)}")
+            raise _Invalid("constraints", f"must be (metric, Bound) pairs, got {_show(item)}", _PAIRS_TEXT)
         metric, bound = item
         if metric == TRIM_KEY:
             raise _Invalid(f"constraints.{TRIM_KEY}", "is Problem.trim in Python, not a (metric, Bound) "
                            "pair", "Problem(..., trim=True)")
         if not isinstance(metric, str) or metric not in METRICS:
-            raise _Invalid(f"constraints.{_key(metric)}", "unknown key", ", ".join(CONSTRAINT_KEYS))
+            raise _Invalid(f"constraints.{_key(metric)}", _unknown_key(metric, CONSTRAINT_KEYS), ", ".join(CONSTRAINT_KEYS))
         path = f"constraints.{metric}"
         if metric in dict(out):
-            raise _Invalid(path, "constrained twice")
+            raise _Invalid(path, "constrained twice", "one Bound per metric (min and max in one Bound)")
         if not isinstance(bound, Bound):
             raise _Invalid(path, f"must be a Bound, got {_show(bound)}", ", ".join(BOUND_KEYS))
-        vals = {k: _number(x, f"{path}.{k}") for k in BOUND_KEYS if (x := getattr(bound, k)) is not None}
+        vals = {k: _number(x, f"{path}.{k}", _bound_text(metric)) for k in BOUND_KEYS
+                if (x := getattr(bound, k)) is not None}
         out.append((metric, _check_bound(path, metric, vals)))
     return tuple(out)
 
@@ -241,9 +250,10 @@ class Problem:
             object.__setattr__(self, "description", _check_description(self.description))
             for s, cls in _SECTIONS.items():
                 if not isinstance(v := getattr(self, s), cls):
-                    raise _Invalid(s, f"must be a {cls.__name__}, got {_show(v)}")
+                    raise _Invalid(s, f"must be a {cls.__name__}, got {_show(v)}", f"a flapocp.spec.{cls.__name__}")
             if self.flight is not None and not isinstance(self.flight, Flight):
-                raise _Invalid("flight", f"must be a Flight or None, got {_show(self.flight)}")
+                raise _Invalid("flight", f"must be a Flight or None, got {_show(self.flight)}",
+                               "a flapocp.spec.Flight, or None")
             _check_models(self.wing, self.structure, self.kinematics)
             object.__setattr__(self, "constraints", _check_constraints(self.constraints))
             _check_trim_value(self.trim)
@@ -253,7 +263,8 @@ class Problem:
             _choice(self.power_model, "power_model", POWER_MODELS)
             if self.objective is not None:
                 if not isinstance(self.objective, Objective):
-                    raise _Invalid("objective", f"must be an Objective or None, got {_show(self.objective)}")
+                    raise _Invalid("objective", f"must be an Objective or None, got {_show(self.objective)}",
+                                   "a flapocp.spec.Objective, or None")
                 _check_objective(self.objective.sense, self.objective.metric)
             _check_objective_needs(self.flight, self.objective)
 
@@ -322,7 +333,9 @@ class Problem:
             try:
                 x = float(v)
             except (TypeError, ValueError, OverflowError):
-                raise ProblemError(self.error_file, path, f"must be a number, got {_show(v)}") from None
+                rng = _field(section, name).metadata.get("range") if section else None
+                raise ProblemError(self.error_file, path, f"must be a number, got {_show(v)}",
+                                   f"a number in {rng.label}" if rng is not None else "a finite number") from None
             if not section:
                 fourier[path] = x
                 continue
@@ -372,6 +385,32 @@ class Problem:
 
 #: The keys of a problem file, in :class:`Problem` field order (``trim`` is a key of ``constraints``).
 _TOP_KEYS: tuple[str, ...] = tuple(f.name for f in fields(Problem) if f.metadata.get("file_key", True))
+
+
+def _nested_keys() -> dict[str, str]:
+    """Every key one level below the top, by its own name: ``semi_span`` → ``wing.semi_span``,
+    ``maximize`` → ``objective.maximize`` (a name two sections share, such as ``model``, left out)."""
+    paths = [f"{s}.{f.name}" for s, cls in _ALL_SECTIONS.items() for f in fields(cls)]
+    paths += [f"objective.{s}" for s in SENSES] + [f"constraints.{m}" for m in CONSTRAINT_KEYS]
+    names = [p.split(".", 1)[1] for p in paths]
+    return {name: path for name, path in zip(names, paths) if names.count(name) == 1}
+
+
+_NESTED_KEYS = _nested_keys()
+
+
+def _unknown_top_key(key: object, inner: Sequence[object] = ()) -> str:
+    """The message of an unknown top-level key: the nearest top-level key, else the nearest key a
+    level down for it or for the keys written under it (``maximise`` → ``objective.maximize``,
+    ``geometry.semi_spn`` → ``wing.semi_span``)."""
+    words = [w for w in (key, *inner) if isinstance(w, str)]
+    if isinstance(key, str) and difflib.get_close_matches(key, _TOP_KEYS, n=1):
+        return _unknown_key(key, _TOP_KEYS)
+    for word in words:
+        near = difflib.get_close_matches(word, list(_NESTED_KEYS), n=1)
+        if near:
+            return f"unknown key, did you mean {_NESTED_KEYS[near[0]]!r}?"
+    return "unknown key"
 
 
 def _section_dict(obj: Any, skip: tuple[str, ...] = ()) -> dict[str, Any]:

@@ -25,7 +25,7 @@ from dataclasses import Field, dataclass, field, fields
 from math import pi
 from typing import Any, ClassVar
 
-from flapocp.spec.checks import VARIABLE_KEYS, _choice, _fmt, _integer, _ipopt, _key, _ranged, _show
+from flapocp.spec.checks import VARIABLE_KEYS, _choice, _fmt, _integer, _ipopt, _key, _ranged, _show, _unknown_key
 from flapocp.spec.errors import PYTHON_SOURCE, _filed, _Invalid
 from flapocp.spec.fields import (
     Bounded, FrozenMap, Value, _bool, _enum, _int, _options, _real, _required_real, _value, _value_leaf,
@@ -344,7 +344,7 @@ class Flight(_Section):
 def _check_objective(sense: object, metric: object) -> None:
     """``sense`` in :data:`SENSES`, ``metric`` in :data:`OBJECTIVE_METRICS` (raises ``_Invalid``)."""
     if not isinstance(sense, str) or sense not in SENSES:
-        raise _Invalid(f"objective.{_key(sense)}", "unknown key", ", ".join(SENSES))
+        raise _Invalid(f"objective.{_key(sense)}", _unknown_key(sense, SENSES), ", ".join(SENSES))
     _choice(metric, f"objective.{sense}", OBJECTIVE_METRICS)
 
 
@@ -386,9 +386,10 @@ def _check_bound(path: str, metric: str, vals: Mapping[str, float]) -> Bound:
     if not vals:
         raise _Invalid(path, "needs at least one of min, max, equal", ", ".join(BOUND_KEYS))
     if "equal" in vals and len(vals) > 1:
-        raise _Invalid(f"{path}.equal", "equal excludes min and max")
+        raise _Invalid(f"{path}.equal", "equal excludes min and max", "{equal: v} alone, or {min: a, max: b}")
     if "min" in vals and "max" in vals and vals["min"] > vals["max"]:
-        raise _Invalid(f"{path}.max", f"min ({_fmt(vals['min'])}) > max ({_fmt(vals['max'])})")
+        raise _Invalid(f"{path}.max", f"min ({_fmt(vals['min'])}) > max ({_fmt(vals['max'])})",
+                       f"max >= min ({_fmt(vals['min'])})")
     if metric in UPPER_BOUND_METRICS:
         # a maximum over the cycle (pointwise rows, flapocp/ocp/interval_rows.py) or over the
         # Floquet multipliers (flapocp/ocp/stability_constraint.py) is bounded from above only:

@@ -32,6 +32,10 @@ class _Loader(yaml.SafeLoader):
         return super().construct_mapping(node, deep=deep)
 
 
+#: The tail of the errors about a file that is not a problem mapping at all.
+_PROBLEM_TEXT = "a YAML mapping with at least name: NAME (docs/problem-file.md)"
+
+
 def _safe_load(text: str) -> object:
     """``yaml.safe_load`` with duplicate keys rejected."""
     return yaml.load(text, Loader=_Loader)  # noqa: S506 (a SafeLoader subclass)
@@ -51,12 +55,12 @@ def _load_yaml(text: str, source: str) -> dict:
         mark = e.problem_mark or e.context_mark
         where = f" (line {mark.line + 1}, column {mark.column + 1})" if mark else ""
         what = " ".join(str(e.problem or e.context or "syntax error").split())
-        raise ProblemError(source, "(file)", f"not valid YAML: {what}{where}") from None
+        raise ProblemError(source, "(file)", f"not valid YAML: {what}{where}", _PROBLEM_TEXT) from None
     except Exception as e:  # YAMLError, bad timestamps (ValueError), deep nesting, ...
         what = " ".join(str(e).split())[:200] or type(e).__name__
-        raise ProblemError(source, "(file)", f"not valid YAML: {what}") from None
+        raise ProblemError(source, "(file)", f"not valid YAML: {what}", _PROBLEM_TEXT) from None
     if data is None:
-        raise ProblemError(source, "(file)", "empty file")
+        raise ProblemError(source, "(file)", "empty file", _PROBLEM_TEXT)
     if not isinstance(data, dict):
-        raise ProblemError(source, "(file)", f"the top level must be a mapping, got {_show(data)}")
+        raise ProblemError(source, "(file)", f"the top level must be a mapping, got {_show(data)}", _PROBLEM_TEXT)
     return data

@@ -92,7 +92,8 @@ def parse_objectives(text: str) -> tuple[Objective, Objective]:
             raise ProblemError("--objectives", text, f"unknown metric '{part}'", ", ".join(OBJECTIVE_METRICS))
         objectives.append(Objective(part, sense or DEFAULT_SENSE.get(part, "maximize")))
     if objectives[0].metric == objectives[1].metric:
-        raise ProblemError("--objectives", text, "the two metrics must differ")
+        raise ProblemError("--objectives", text, "the two metrics must differ",
+                           "two different metrics among " + ", ".join(OBJECTIVE_METRICS))
     return objectives[0], objectives[1]
 
 

@@ -43,7 +43,7 @@ def test_spec_error_is_problem_error() -> None:
     (lambda: Aero(model="x"),
      "<python>: aero.model: unknown value 'x' (allowed: quasi_steady, theodorsen, finite_span)"),
     (lambda: Kinematics(frequency=Bounded(3.0, 1.0, 2.0)),
-     "<python>: kinematics.frequency.max: min (3) > max (1)"),
+     "<python>: kinematics.frequency.max: min (3) > max (1) (allowed: max >= min (3), in (0, 1000])"),
     (lambda: Kinematics(frequency=Bounded(1.0, 3.0, 5.0)),
      "<python>: kinematics.frequency.guess: guess (5) is outside [1, 3] (allowed: [1, 3])"),
     (lambda: Kinematics(frequency=Bounded(1.0, 3000.0, 5.0)),
@@ -62,11 +62,11 @@ def test_spec_error_is_problem_error() -> None:
      "mean_drag, net_thrust, mean_power, efficiency, strouhal, reduced_frequency, strouhal_peak_to_peak, "
      "cost_of_transport)"),
     (lambda: Problem(name="p", constraints=(("mean_lift", Bound(min=2.0, max=1.0)),)),
-     "<python>: constraints.mean_lift.max: min (2) > max (1)"),
+     "<python>: constraints.mean_lift.max: min (2) > max (1) (allowed: max >= min (2))"),
     (lambda: Problem(name="p", wing={"chord": 0.1}),  # type: ignore[arg-type]
-     "<python>: wing: must be a Wing, got mapping {'chord': 0.1}"),
+     "<python>: wing: must be a Wing, got mapping {'chord': 0.1} (allowed: a flapocp.spec.Wing)"),
     (lambda: Problem(name="p", constraints=(("mean_lift", Bound(min=1.0)), ("mean_lift", Bound(max=2.0)))),
-     "<python>: constraints.mean_lift: constrained twice"),
+     "<python>: constraints.mean_lift: constrained twice (allowed: one Bound per metric (min and max in one Bound))"),
 ])
 def test_python_construction_errors(build, expected: str) -> None:
     assert message(build) == expected

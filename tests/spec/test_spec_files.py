@@ -36,10 +36,11 @@ def test_unreadable_files(tmp_path: Path) -> None:
     path.write_bytes(b"name: caf\xe9\n")
     with pytest.raises(SpecError, match=r": \(file\): not UTF-8 text"):
         load_problem(str(path))
-    with pytest.raises(SpecError) as info:
+    with pytest.raises(SpecError) as info:  # a path that does not exist says so
         load_problem(str(tmp_path / "missing.yaml"))
-    assert info.value.key_path == "problem"
-    assert info.value.message == "no such problem file or named problem"
+    assert (info.value.file, info.value.key_path) == (str(tmp_path / "missing.yaml"), "(file)")
+    assert info.value.message == "no such file"
+    assert info.value.allowed == "the path of an existing problem file, or a named problem (flapocp list)"
 
 
 def test_yaml_specials(tmp_path: Path) -> None:

@@ -85,8 +85,8 @@ def test_flight_leaves_need_the_block() -> None:
     ({"gravity": 9.8}, "flight.mass", "required key missing in a flight block", "(0, 1e4]"),
     ({"mass": 0}, "flight.mass", "must be in (0, 1e4], got 0", "(0, 1e4]"),
     ({"mass": 2e4}, "flight.mass", "must be in (0, 1e4], got 20000", "(0, 1e4]"),
-    ({"mass": True}, "flight.mass", "must be a number, got boolean True", ""),
-    ({"mass": float("nan")}, "flight.mass", "must be finite", ""),
+    ({"mass": True}, "flight.mass", "must be a number, got boolean True", "a number in (0, 1e4]"),
+    ({"mass": float("nan")}, "flight.mass", "must be finite", "a number in (0, 1e4]"),
     ({"mass": 1, "gravity": 0}, "flight.gravity", "must be in (0, 100], got 0", "(0, 100]"),
     ({"mass": 1, "gravity": 101}, "flight.gravity", "must be in (0, 100], got 101", "(0, 100]"),
     ({"mass": 1, "body_drag_area": -0.1}, "flight.body_drag_area", "must be in [0, 100], got -0.1", "[0, 100]"),
@@ -120,7 +120,7 @@ def test_python_flight_construction() -> None:
     with pytest.raises(TypeError):
         Flight()  # type: ignore[call-arg]  # mass is required, like Problem.name
     assert python_message(lambda: Problem(name="p", flight={"mass": 1.0})) == (  # type: ignore[arg-type]
-        "<python>: flight: must be a Flight or None, got mapping {'mass': 1.0}")
+        "<python>: flight: must be a Flight or None, got mapping {'mass': 1.0} (allowed: a flapocp.spec.Flight, or None)")
     with pytest.raises(ProblemError, match=r"^<python>: flight.mass: must be in"):
         replace(Flight(mass=1.0), mass=0.0)
 

@@ -108,10 +108,10 @@ def test_switching_the_type_drops_the_other_keys() -> None:
     ("kinematics.flap.mean=0.1", "kinematics.flap.mean", "--set: unknown key"),
     ("kinematics.flap.tan.1=0.1", "kinematics.flap.tan", "--set: unknown key"),
     ("kinematics.flap.sin.2.top=0.1", "kinematics.flap.sin.2.top", "--set: unknown key"),
-    ("kinematics.flap.sin.1.max.x=0.1", "kinematics.flap.sin.1.max.x", "--set: unknown key"),
+    ("kinematics.flap.sin.1.max.x=0.1", "kinematics.flap.sin.1.max.x",
+     "--set: kinematics.flap.sin.1.max is a single number, it has no sub-keys"),
     ("kinematics.flap.sin.2.max=0.1", "kinematics.flap.sin.2",
-     "--set: is fixed (a number), not a {min, max, guess} variable; set it with kinematics.flap.sin.2={min: ..., "
-     "max: ..., guess: ...}"),
+     "--set: is fixed (a number), not a {min, max, guess} variable"),
     ("kinematics.pitch.sin.1.max=0.1", "kinematics.pitch.sin.1", "--set: is fixed (a number)"),
     ("kinematics.limits.flap_angle.max=0.1", "kinematics.limits.flap_angle.max",
      "--set: kinematics.limits.flap_angle is a single value, it has no sub-keys"),

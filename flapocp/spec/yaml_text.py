@@ -55,7 +55,8 @@ def _load_yaml(text: str, source: str) -> dict:
         mark = e.problem_mark or e.context_mark
         where = f" (line {mark.line + 1}, column {mark.column + 1})" if mark else ""
         what = " ".join(str(e.problem or e.context or "syntax error").split())
-        raise ProblemError(source, "(file)", f"not valid YAML: {what}{where}", _PROBLEM_TEXT) from None
+        allowed = "each key once in a mapping" if what.startswith("duplicate key") else _PROBLEM_TEXT
+        raise ProblemError(source, "(file)", f"not valid YAML: {what}{where}", allowed) from None
     except Exception as e:  # YAMLError, bad timestamps (ValueError), deep nesting, ...
         what = " ".join(str(e).split())[:200] or type(e).__name__
         raise ProblemError(source, "(file)", f"not valid YAML: {what}", _PROBLEM_TEXT) from None

@@ -198,7 +198,7 @@ CASES: list[tuple[str, list[str], dict[str, str | bytes], tuple[str, ...]]] = [
     # ---- the command line itself
     ("no command", [], {}, ("flapocp", "command", "list,evaluate,solve")),
     ("unknown command", ["solv", "x"], {}, ("flapocp", "command", "did you mean 'solve'?", "list, evaluate")),
-    ("missing PROBLEM", ["solve"], {}, ("flapocp solve", "problem", "flapocp solve [-h]")),
+    ("missing PROBLEM", ["solve"], {}, ("flapocp solve", "required: PROBLEM", "(allowed: flapocp solve PROBLEM [--set KEY=VALUE]")),
     ("missing --param", ["sweep", "bird_scale_rigid", "--values", "1,2"], {}, ("flapocp sweep", "--param", "--param KEY")),
     ("unknown flag", ["solve", "bird_scale_rigid", "--stars", "2"], {}, ("flapocp solve", "--stars", "'--starts'")),
     ("bad choice", ["evaluate", "bird_scale_rigid", "--aero", "vortex"], {}, ("flapocp evaluate", "--aero", "strips, uvlm")),

@@ -86,8 +86,18 @@ def _usage_tail(parser: argparse.ArgumentParser, message: str) -> str:
             if near:
                 message += f", did you mean {flags[near[0]]!r}?"
                 break
+    return f"{message} (allowed: {' '.join(_usage_tokens(parser))}; {parser.prog} --help says more)"
+
+
+def _usage_tokens(parser: argparse.ArgumentParser) -> list[str]:
+    """The usage of ``parser`` as tokens (a bracketed group is one), without ``[-h]``, and the
+    positional arguments (``PROBLEM``, ``[NAME ...]``) right after the command, as users write them."""
     usage = " ".join(parser.format_usage().split()).removeprefix("usage: ")
-    return f"{message} (allowed: {usage}; {parser.prog} --help says more)"
+    tokens = [t for t in re.findall(r"\[(?:[^\[\]]|\[[^\[\]]*\])*\]|\S+", usage) if t != "[-h]"]
+    head = len(parser.prog.split())
+    names = {action.metavar or action.dest for action in parser._actions if not action.option_strings}
+    positional = [t for t in tokens[head:] if t.lstrip("[").split(" ")[0] in names]
+    return tokens[:head] + positional + [t for t in tokens[head:] if t not in positional]
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -99,7 +109,7 @@ def _parser() -> argparse.ArgumentParser:
 
     def problem_command(name: str, help_text: str) -> argparse.ArgumentParser:
         sub = commands.add_parser(name, help=help_text)
-        sub.add_argument("problem", help="a name from problems/ or a path to a YAML file")
+        sub.add_argument("problem", metavar="PROBLEM", help="a name from problems/ or a path to a YAML file")
         sub.add_argument(
             "--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
             help="override a leaf: kinematics.frequency=5 fixes it, kinematics.frequency.max=8 changes a bound",
@@ -155,7 +165,7 @@ def _parser() -> argparse.ArgumentParser:
                         help="solve only the points of DIR/front.csv that did not succeed (same problem, --objectives "
                              "and --points); writes DIR")
     check = commands.add_parser("check", help="re-solve named problems and compare with results/")
-    check.add_argument("problems", nargs="*", help="names (default: every named problem)")
+    check.add_argument("problems", nargs="*", metavar="NAME", help="names (default: every named problem)")
     check.add_argument("--update", action="store_true", help="rewrite the references deliberately")
     check.add_argument("--references", type=Path, default=None, metavar="DIR",
                        help="folder of references (default: results/ beside the named problems of the source checkout)")
@@ -371,6 +381,8 @@ def _solve(problem: Any, args: argparse.Namespace) -> int:
     if args.warm_start is not None:
         try:
             warm = read_solution(args.warm_start).get("warm_start")
+        except FileNotFoundError:
+            raise ProblemError(str(args.warm_start), "--warm-start", "no such file", _WARM_TEXT) from None
         except (OSError, ValueError, AttributeError) as error:
             raise ProblemError(str(args.warm_start), "--warm-start", f"cannot read a solution.json ({error.__class__.__name__})",
                                _WARM_TEXT) from None

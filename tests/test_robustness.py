@@ -3,6 +3,7 @@ their status written; files are never half-written."""
 
 import json
 import os
+import re
 import signal
 import string
 import subprocess
@@ -17,6 +18,8 @@ from hypothesis import strategies as st
 from flapocp.cli import main
 from flapocp.results import atomic_write_text
 
+#: the end of every bad-input line (DESIGN.md §4)
+ALLOWED_TAIL = re.compile(r" \(allowed: \S.*\)$")
 KEYS = [
     "wing.semi_span", "wing.chord", "wing.thickness", "wing.density", "wing.pitch_axis",
     "structure.model", "structure.bending_modes", "structure.youngs_modulus", "structure.damping_ratio",
@@ -52,6 +55,7 @@ def test_fuzzed_set_values_exit_2_with_one_line(key: str, value: str, capsys: py
     assert out == ""
     lines = err.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("error: "), err
+    assert ALLOWED_TAIL.search(lines[0]), err  # every bad input says what is allowed
     assert "Traceback" not in err
 
 
@@ -69,6 +73,7 @@ def test_fuzzed_problem_files_exit_2_with_one_line(text: str, tmp_path_factory: 
     assert code == 2, err
     lines = err.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("error: ")
+    assert ALLOWED_TAIL.search(lines[0]), err
 
 
 def test_empty_and_binary_files_exit_2(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:

@@ -58,7 +58,7 @@ def test_sweep_over_the_aerodynamic_model(tmp_path: Path, capsys: pytest.Capture
     assert code == 0, err
     rows = json.loads(stdout)["rows"]
     assert [row["value"] for row in rows] == ["quasi_steady", "theodorsen"]
-    assert all(row["status"] == "optimal" for row in rows)
+    assert all(row["status"] == "converged" for row in rows)  # evaluated (no objective): nothing optimised
     assert rows[0]["mean_thrust"] != pytest.approx(rows[1]["mean_thrust"], rel=1e-3)  # the models differ
     header = (out / "sweep.csv").read_text().splitlines()[0].split(",")
     assert header[1] == "value"  # words have no unit

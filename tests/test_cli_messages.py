@@ -257,19 +257,26 @@ def test_a_missing_path_says_so_and_a_bare_name_lists_the_named_problems(
 
 
 def _raise_sites() -> list[tuple[str, int, str]]:
-    """Every call of ``ProblemError(file, key, message[, allowed])``, ``_Invalid(path, message[,
-    allowed])`` and ``fail(n, message[, allowed])`` in ``flapocp/`` that passes no ``allowed``."""
+    """Every call of ``ProblemError(file, key, message[, allowed])`` (or a subclass's
+    ``super().__init__``), ``_Invalid(path, message[, allowed])`` and ``fail(n, message[, allowed])``
+    in ``flapocp/`` that passes no ``allowed``."""
     needed = {"ProblemError": 4, "_Invalid": 3, "fail": 3}
     missing = []
     for path in sorted((REPO / "flapocp").rglob("*.py")):
-        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        # super().__init__(...) of a ProblemError subclass counts as a ProblemError(...)
+        subclass_inits = {id(call) for cls in ast.walk(tree) if isinstance(cls, ast.ClassDef)
+                          and any(getattr(base, "id", getattr(base, "attr", "")) == "ProblemError" for base in cls.bases)
+                          for call in ast.walk(cls) if isinstance(call, ast.Call)
+                          and isinstance(call.func, ast.Attribute) and call.func.attr == "__init__"
+                          and isinstance(call.func.value, ast.Call) and getattr(call.func.value.func, "id", "") == "super"}
+        for node in ast.walk(tree):
             if not isinstance(node, ast.Call):
                 continue
             name = node.func.id if isinstance(node.func, ast.Name) else getattr(node.func, "attr", "")
+            name = "ProblemError" if id(node) in subclass_inits else name
             if name not in needed or any(isinstance(a, ast.Starred) for a in node.args):
                 continue
-            if name == "ProblemError" and len(node.args) == 0:
-                continue  # a subclass's super().__init__ without arguments
             given = len(node.args) + sum(k.arg == "allowed" for k in node.keywords)
             if given < needed[name]:
                 missing.append((str(path.relative_to(REPO)), node.lineno, ast.unparse(node)[:100]))

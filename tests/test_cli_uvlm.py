@@ -9,6 +9,7 @@ import pytest
 
 from flapocp.cli import main
 from flapocp.uvlm import INSTALL_HINT
+from flapocp.uvlm.errors import WITHOUT_UVLM
 
 
 @pytest.fixture()
@@ -24,7 +25,7 @@ def test_missing_extra_is_one_line_and_exit_2(argv: list[str], no_pterasoftware:
                                               capsys: pytest.CaptureFixture[str]) -> None:
     assert main(argv) == 2
     captured = capsys.readouterr()
-    assert captured.err == f"error: {INSTALL_HINT}\n"
+    assert captured.err == f"error: {INSTALL_HINT} (allowed: {WITHOUT_UVLM})\n"
     assert captured.out == ""
 
 

@@ -13,8 +13,10 @@ from flapocp.spec import ProblemError
 
 __all__ = ["UvlmUnavailable", "require_pterasoftware", "INSTALL_HINT"]
 
-#: The whole message of :class:`UvlmUnavailable` (one line).
+#: What :class:`UvlmUnavailable` says is wrong.
 INSTALL_HINT = "the UVLM needs PteraSoftware: pip install 'flapocp[uvlm]'"
+#: Its ``(allowed: ...)`` tail, as every bad-input message has one.
+WITHOUT_UVLM = "the strips alone (no --aero uvlm, no --verify-uvlm), or PteraSoftware installed"
 
 
 class UvlmUnavailable(ProblemError):
@@ -22,14 +24,14 @@ class UvlmUnavailable(ProblemError):
 
     A :class:`~flapocp.spec.ProblemError`, so that whatever reports bad input as one line
     (the CLI prints ``error: ...`` and exits 2) reports this as well; ``str()`` is
-    :data:`INSTALL_HINT` alone, with no file or key path.
+    :data:`INSTALL_HINT` and the ``(allowed: ...)`` tail, with no file or key path.
     """
 
     def __init__(self) -> None:
-        super().__init__("flapocp.uvlm", "pterasoftware", INSTALL_HINT)
+        super().__init__("flapocp.uvlm", "pterasoftware", INSTALL_HINT, WITHOUT_UVLM)
 
     def __str__(self) -> str:
-        return INSTALL_HINT
+        return f"{INSTALL_HINT} (allowed: {WITHOUT_UVLM})"
 
 
 def require_pterasoftware() -> ModuleType:

@@ -181,7 +181,7 @@ CASES: list[tuple[str, list[str], dict[str, str | bytes], tuple[str, ...]]] = [
     ("--values out of range", ["sweep", "bird_scale_rigid", "--param", "kinematics.frequency", "--values", "1,-1"], {},
      (RIGID, "kinematics.frequency", "(0, 1000]")),
     ("--param unknown", ["sweep", "bird_scale_rigid", "--param", "kinematics.frequncy", "--values", "1,2"], {},
-     (RIGID, "kinematics.frequncy", "did you mean 'frequency'?")),
+     (RIGID, "kinematics.frequncy: --param: unknown key, did you mean 'frequency'?")),
     ("--resume of nothing", ["sweep", "bird_scale_rigid", "--param", "kinematics.frequency", "--values", "1,2",
                              "--resume", "{tmp}/none"], {}, ("none", "--resume", "--out folder")),
     ("--points 1", ["pareto", "bird_scale_max_efficiency", "--objectives", "efficiency,net_thrust", "--points", "1"], {},

@@ -32,7 +32,7 @@ def run_sweep(problem: Any, args: argparse.Namespace) -> int:
     except ValueError as error:
         raise ProblemError("--values", args.values, str(error), "A:B:N or v1,v2,...") from None
     for value in values:  # a bad key or value stops here, exit 2, naming the key and what it allows
-        override_problem(problem, {args.param: value})
+        override_problem(problem, {args.param: value}, origin="--param")
     workers = args.workers
     kept, again = {}, list(range(len(values)))
     if getattr(args, "resume", None) is not None:

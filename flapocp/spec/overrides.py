@@ -299,24 +299,28 @@ def apply_value(data: dict, key: str, value: Any, source: str, *, origin: str = 
     raise fail(2, f"{top} has no key {parts[1]!r}", forms.get(top, (f"{top}=VALUE",)))
 
 
-def _apply_overrides(data: dict, overrides: Mapping[str, Any] | Sequence[str], source: str) -> dict:
-    """Apply a mapping of dotted key → value (:func:`apply_value`) or ``KEY=VALUE`` strings."""
+def _apply_overrides(data: dict, overrides: Mapping[str, Any] | Sequence[str], source: str,
+                     origin: str = MAPPING_ORIGIN) -> dict:
+    """Apply a mapping of dotted key → value (:func:`apply_value`, key errors prefixed ``origin``)
+    or ``KEY=VALUE`` strings."""
     if isinstance(overrides, Mapping):
         for key, value in overrides.items():
-            data = apply_value(data, key, value, source, origin=MAPPING_ORIGIN)
+            data = apply_value(data, key, value, source, origin=origin)
     else:
         for assignment in overrides:
             data = apply_override(data, assignment, source)
     return data
 
 
-def override_problem(problem: Problem, values: Mapping[str, Any] | Sequence[str]) -> Problem:
+def override_problem(problem: Problem, values: Mapping[str, Any] | Sequence[str], *,
+                     origin: str = MAPPING_ORIGIN) -> Problem:
     """``problem`` with dotted keys set to Python values, re-validated.
 
     ``values`` maps keys as in :func:`apply_value` to plain values, e.g.
     ``{"aero.airspeed": 7.0, "kinematics.frequency.max": 8, "constraints.net_thrust": None}``
     (a sequence of ``"KEY=VALUE"`` strings is applied as ``--set`` overrides). The result keeps
-    ``problem.source`` and ``problem.display_source``.
+    ``problem.source`` and ``problem.display_source``. ``origin`` names where the keys come from
+    in the errors about them (``--param`` for a sweep's key).
 
     Raises
     ------
@@ -324,5 +328,5 @@ def override_problem(problem: Problem, values: Mapping[str, Any] | Sequence[str]
         A bad key or value, naming its key path and ``problem.error_file``.
     """
     source = problem.error_file
-    data = _apply_overrides(problem.to_dict(), values, source)
+    data = _apply_overrides(problem.to_dict(), values, source, origin)
     return parse_problem(data, problem.source, display_source=problem.display_source)

@@ -94,7 +94,10 @@ def resolve_problem(name_or_path: str) -> Path:
     Raises
     ------
     ProblemError
-        Neither exists (key path ``problem``; allowed: the named problems).
+        Neither exists. An argument meant as a path (it ends in ``.yaml``/``.yml``, contains a
+        slash or is a folder) is named as the file, key path ``(file)``, ``no such file`` (or
+        ``is a folder, ...``); a bare name has the key path ``problem`` and the named problems as
+        allowed, with the nearest one suggested.
     """
     return _resolve(name_or_path)[0]
 

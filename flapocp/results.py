@@ -13,13 +13,37 @@ import csv
 import io
 import json
 import math
+import operator
 import os
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any, Iterator, Protocol, Sequence
 
 import yaml
+
+
+class OrbitSampler(Protocol):
+    """The orbit of a solution at any ``tau`` in [0, 1]: the columns of trajectories.csv from the
+    collocation polynomials (``flapocp.ocp.sampling.OrbitSampler``; results has no CasADi and
+    only calls it)."""
+
+    def __call__(self, tau: Sequence[float]) -> dict[str, list[float]]: ...
+
+
+#: ``Solution.sample(n)``: at least the period's two ends.
+MIN_SAMPLES = 2
+
+
+def sample_count_error(n: object) -> str | None:
+    """Why ``n`` is not a sample count (an integer >= :data:`MIN_SAMPLES`), None when it is."""
+    try:
+        count = None if isinstance(n, bool) else operator.index(n)  # type: ignore[arg-type]
+    except TypeError:
+        count = None
+    if count is None or count < MIN_SAMPLES:
+        return f"must be an integer >= {MIN_SAMPLES}, got {n!r}"
+    return None
 
 
 @dataclass
@@ -66,6 +90,32 @@ class Solution:
     #: where the orbit leaves the model's range (a tip deflection beyond the linear beam's, strips
     #: past stall over much of the cycle), one line each
     warnings: list[str] = field(default_factory=list)
+    #: the orbit between the collocation points (:meth:`sample`); None when the solution has no
+    #: verified orbit to sample (an unverified start of a multi-start)
+    sampler: OrbitSampler | None = field(default=None, repr=False, compare=False)
+
+    def sample(self, n: int) -> dict[str, list[float]]:
+        """The orbit on ``n`` uniformly spaced ``tau = 0, 1/(n-1), ..., 1`` (both ends of the
+        period, like :attr:`trajectories`): the same columns, evaluated from the collocation
+        polynomials (Lagrange interpolation of each interval's collocation values, the NLP's own
+        basis) and the model outputs at the interpolated states. ``n`` must be an integer >= 2
+        (ValueError)."""
+        why = sample_count_error(n)
+        if why is not None:
+            raise ValueError(f"n {why}")
+        count = operator.index(n)
+        return self.sample_at([i / (count - 1) for i in range(count)])
+
+    def sample_at(self, tau: Sequence[float]) -> dict[str, list[float]]:
+        """The orbit at any ``tau`` in [0, 1] (:meth:`sample`); at the collocation grid's own
+        ``tau`` it reproduces :attr:`trajectories` to round-off. ValueError without an orbit."""
+        if self.sampler is None:
+            raise ValueError(f"{self.problem}: this solution has no orbit to sample (status {self.status}, "
+                             "not verified)")
+        values = [float(t) for t in tau]
+        if any(not (0.0 <= t <= 1.0) for t in values):
+            raise ValueError("tau must lie in [0, 1] (one period)")
+        return self.sampler(values)
 
     def to_json(self, include_warm_start: bool = False) -> dict[str, Any]:
         """The DESIGN.md §5 document."""

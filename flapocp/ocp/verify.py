@@ -32,6 +32,7 @@ from flapocp.ocp.metrics import POWER_QUADRATURE
 from flapocp.ocp.metric_rows import angle_limits, constraint_label
 from flapocp.ocp.nlp import PeriodicNLP
 from flapocp.ocp.prescribed import trajectory_from_w
+from flapocp.ocp.sampling import OrbitSampler, interval_nodes, output_columns, resimulation_dae
 from flapocp.results import Solution, error_summary
 from flapocp.spec import METRIC_UNITS, Problem
 from flapocp.stdio import stdout_to_stderr
@@ -89,23 +90,16 @@ def resimulate(nlp: PeriodicNLP, x0: np.ndarray, p_full: np.ndarray, amplitude: 
     nx = ode.size1_in(0)
     pieces = [None] if not controls else list(np.asarray(control_values, dtype=float))
     span = 1.0 / len(pieces)
-    t, tau0 = ca.SX.sym("t"), ca.SX.sym("tau0")
-    p = ca.SX.sym("p", p_full.size)
-    period = 1.0 / p[PARAMETER_NAMES.index("kinematics.frequency")]
     tol = RESIMULATION_TOLERANCE
     opts = {"abstol": tol, "reltol": tol, "max_num_steps": 200000, "quad_err_con": True}
-    # CVODES needs a state; a rigid quasi-steady wing has none, so integrate a dummy zero state.
-    x = ca.SX.sym("x", max(nx, 1))
-    xdot, quad = ode(x[:nx] if nx else ca.SX(0, 1), p, tau0 + t)
-    dxdt = period * xdot if nx else ca.SX.zeros(1)
-    dae = {"x": x, "p": ca.vertcat(p, tau0), "t": t, "ode": dxdt, "quad": quad}
     start = np.asarray(x0, dtype=float).copy() if nx else np.zeros(1)
     state, averages = start.copy(), np.zeros(ode.size1_out(1))
     try:
         with stdout_to_stderr():
-            # the integrator depends only on the NLP's model and the span: built once per NLP
-            integrator = nlp.cached(("resimulate", len(pieces)),
-                                    lambda: ca.integrator("resimulate", "cvodes", dae, 0.0, span, opts))
+            # the integrator depends only on the NLP's model and the span: built once per NLP; CVODES
+            # needs a state, a rigid quasi-steady wing has none: it integrates a dummy zero state
+            integrator = nlp.cached(("resimulate", len(pieces)), lambda: ca.integrator(
+                "resimulate", "cvodes", resimulation_dae(ode, p_full.size), 0.0, span, opts))
             for k, values in enumerate(pieces):
                 if values is not None:
                     state[controls] = values
@@ -207,6 +201,7 @@ def verified_solution(
         solver=_solver_block(outcome, elapsed_s, verification_s),
         meta=_meta(problem),
         trajectories=columns,
+        sampler=orbit_sampler(nlp, w, p_full),
         violations=violations,
         constraint_prices=_constraint_prices(nlp, outcome, metrics),
         warm_start=_warm_start(outcome),
@@ -459,22 +454,11 @@ def trajectories(nlp: PeriodicNLP, w: np.ndarray, p_full: np.ndarray) -> dict[st
     tau = np.append(tau, 1.0)
     x_all = np.vstack([x_all, x_all[:1]])
     outputs = nlp.cached(("outputs", tau.size), lambda: model.outputs.map(tau.size))
-    out = outputs(x_all.T if nx else ca.DM(0, tau.size), ca.repmat(ca.DM(p_full), 1, tau.size), tau.reshape(1, -1))
-    columns: dict[str, list[float]] = {"tau": tau.tolist()}
-    for i, name in enumerate(model.state_names[: model.wing_state_count]):  # the root motion has its own columns
-        columns[name.replace(" mode ", "_").replace(" ", "_")] = x_all[:, i].tolist()
-    plunge = "heave" if model.plunge_shape == "heave" else "flap_angle"
-    names = dict(zip(model.outputs.name_out(), out))
-    angles, loads = np.array(names["root_angles"]), np.array(names["root_loads"])
-    columns[plunge] = angles[0].tolist()
-    columns["pitch_angle_root"] = angles[1].tolist()
-    columns["heave_force" if plunge == "heave" else "flap_moment"] = loads[0].tolist()
-    columns["feathering_moment"] = loads[1].tolist()
-    for key in ("power", "lift", "thrust", "drag", "tip_deflection", "tip_twist", "root_stress"):
-        columns[key] = np.array(names[key]).ravel().tolist()
-    alpha = np.array(names["angle_of_attack"]).reshape(-1, tau.size)  # strips x points
-    for station, strip in zip(("root", "mid", "tip"), (0, alpha.shape[0] // 2, alpha.shape[0] - 1)):
-        columns[f"alpha_{station}"] = alpha[strip].tolist()
-    # how far the worst strip is from the stall angle (negative: some strip is past it)
-    columns["stall_margin"] = (nlp.problem.aero.stall_angle - np.max(np.abs(alpha), axis=0)).tolist()
-    return columns
+    return output_columns(model, outputs, nlp.problem.aero.stall_angle, p_full, tau, x_all)
+
+
+def orbit_sampler(nlp: PeriodicNLP, w: np.ndarray, p_full: np.ndarray) -> OrbitSampler:
+    """What ``Solution.sample`` evaluates: the orbit's collocation values and parameters
+    (``ocp.sampling``)."""
+    x_start, x_colloc = nlp.transcription.states(w)
+    return OrbitSampler(nlp.problem, p_full, x_start, x_colloc, interval_nodes(nlp.transcription.scheme), nlp.model)

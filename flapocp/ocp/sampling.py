@@ -1,0 +1,199 @@
+"""An orbit anywhere in the cycle: the collocation polynomials, and the columns of trajectories.csv.
+
+The NLP represents the state on interval ``k`` (``tau`` in ``[k/N, (k+1)/N)``) by the Lagrange
+polynomial through its start ``X_k`` and its ``d`` collocation values ``Xc_k1..Xc_kd`` at the
+scheme's nodes ``(0, tau_1..tau_d)`` (``collocation.collocation_scheme``, the NLP's own): the same basis whose
+derivative the collocation equations use. :func:`interpolated_states` evaluates it at any
+``tau``, so at a node it returns the node's value itself (every other basis polynomial has a
+zero factor there, its own is a product of ones). The model outputs (loads, power, tip
+deflection, root stress, angles of attack) are functions of the state, the parameters and
+``tau``; :func:`output_columns` turns states into the columns of ``trajectories.csv`` — the
+collocation grid's (``verify.trajectories``) and a sampled grid's alike.
+
+:class:`OrbitSampler` is what a :class:`~flapocp.results.Solution` carries to answer
+``Solution.sample(n)`` without CasADi in ``results``: plain numbers (the problem, the full
+parameter vector, the collocation values), the model Function built again from the problem
+when needed (it is not pickled: a Solution that crossed a process boundary rebuilds it on its
+first sample). :meth:`OrbitSampler.simulate` integrates the same model with CVODES from the
+orbit's initial state (``resimulation_dae``, as ``verify.resimulate`` does), the independent
+check of the polynomials between the nodes.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from flapocp.model.dynamics import PARAMETER_NAMES, WingModel, build_model
+from flapocp.ocp.collocation import CollocationScheme
+from flapocp.spec import Problem
+from flapocp.stdio import stdout_to_stderr
+
+#: Relative/absolute tolerance of :meth:`OrbitSampler.simulate` (the re-simulation's).
+SIMULATION_TOLERANCE = 1e-11
+#: A ``tau * N`` this close below an integer is that interval's start (the stored grid rounds
+#: tau to 12 digits; the start ``X_k`` is what trajectories.csv holds there).
+NODE_SNAP = 1e-9
+
+
+def lagrange_basis(nodes: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """``L_r(s)`` for every node ``r`` and point ``s``, shape ``(len(s), len(nodes))``, as
+    products (exact at the nodes: ``L_r(node_r) = 1``, the others 0)."""
+    s = np.asarray(s, dtype=float)
+    basis = np.ones((s.size, nodes.size))
+    for r in range(nodes.size):
+        for q in range(nodes.size):
+            if q != r:
+                basis[:, r] *= (s - nodes[q]) / (nodes[r] - nodes[q])
+    return basis
+
+
+def interval_positions(tau: np.ndarray, intervals: int) -> tuple[np.ndarray, np.ndarray]:
+    """The interval ``k`` and local ``s`` in ``[0, 1]`` of each ``tau`` in ``[0, 1]``; ``tau = 1``
+    is ``tau = 0`` of the next period (interval 0, ``s = 0``: the orbit is periodic)."""
+    u = np.asarray(tau, dtype=float) * intervals
+    k = np.floor(u)
+    k = np.where(u - k > 1.0 - NODE_SNAP, k + 1, k)
+    s = np.clip(u - k, 0.0, 1.0)
+    k = k.astype(int)
+    wrapped = k >= intervals
+    return np.where(wrapped, 0, k), np.where(wrapped, 0.0, s)
+
+
+def interval_nodes(scheme: CollocationScheme) -> np.ndarray:
+    """The interpolation nodes of one interval on [0, 1]: its start and the collocation points."""
+    return np.concatenate([[0.0], scheme.points])
+
+
+def interpolated_states(x_start: np.ndarray, x_colloc: np.ndarray, nodes: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    """The collocation polynomials' states at ``tau`` (in ``[0, 1]``), shape ``(len(tau), nx)``.
+
+    ``x_start`` (N, nx) and ``x_colloc`` (N, d, nx) are the unscaled values at the nodes
+    (``Transcription.states``); ``nodes`` the interval's start and collocation points
+    (:func:`interval_nodes`)."""
+    n, nx = x_start.shape
+    k, s = interval_positions(tau, n)
+    values = np.concatenate([x_start[:, None, :], x_colloc], axis=1)  # (N, d + 1, nx)
+    basis = lagrange_basis(nodes, s)  # (points, d + 1)
+    return np.einsum("pr,prx->px", basis, values[k]) if nx else np.zeros((k.size, 0))
+
+
+def output_columns(model: WingModel, outputs: ca.Function, stall_angle: float, p_full: np.ndarray,
+                   tau: np.ndarray, x_all: np.ndarray) -> dict[str, list[float]]:
+    """The columns of trajectories.csv at ``tau`` from the states ``x_all`` (points, nx): the
+    wing's states, the root motion, root loads, power, forces, tip motion, root stress, the angle
+    of attack of the root, middle and tip strips and the stall margin. ``outputs`` is
+    ``model.outputs`` mapped over ``len(tau)`` points."""
+    nx = x_all.shape[1]
+    count = tau.size
+    out = outputs(x_all.T if nx else ca.DM(0, count), ca.repmat(ca.DM(p_full), 1, count), tau.reshape(1, -1))
+    columns: dict[str, list[float]] = {"tau": tau.tolist()}
+    for i, name in enumerate(model.state_names[: model.wing_state_count]):  # the root motion has its own columns
+        columns[name.replace(" mode ", "_").replace(" ", "_")] = x_all[:, i].tolist()
+    plunge = "heave" if model.plunge_shape == "heave" else "flap_angle"
+    names = dict(zip(model.outputs.name_out(), out))
+    angles, loads = np.array(names["root_angles"]), np.array(names["root_loads"])
+    columns[plunge] = angles[0].tolist()
+    columns["pitch_angle_root"] = angles[1].tolist()
+    columns["heave_force" if plunge == "heave" else "flap_moment"] = loads[0].tolist()
+    columns["feathering_moment"] = loads[1].tolist()
+    for key in ("power", "lift", "thrust", "drag", "tip_deflection", "tip_twist", "root_stress"):
+        columns[key] = np.array(names[key]).ravel().tolist()
+    alpha = np.array(names["angle_of_attack"]).reshape(-1, count)  # strips x points
+    for station, strip in zip(("root", "mid", "tip"), (0, alpha.shape[0] // 2, alpha.shape[0] - 1)):
+        columns[f"alpha_{station}"] = alpha[strip].tolist()
+    # how far the worst strip is from the stall angle (negative: some strip is past it)
+    columns["stall_margin"] = (stall_angle - np.max(np.abs(alpha), axis=0)).tolist()
+    return columns
+
+
+def resimulation_dae(ode: ca.Function, parameters: int) -> dict[str, ca.SX]:
+    """``dx/dtau = T xdot(x, p, tau0 + t)`` with the quadratures, for CVODES: parameters
+    ``(p, tau0)``, local time ``t`` from the start ``tau0`` of a piece. A wing without states
+    integrates a dummy zero state (CVODES needs one)."""
+    nx = ode.size1_in(0)
+    t, tau0 = ca.SX.sym("t"), ca.SX.sym("tau0")
+    p = ca.SX.sym("p", parameters)
+    period = 1.0 / p[PARAMETER_NAMES.index("kinematics.frequency")]
+    x = ca.SX.sym("x", max(nx, 1))
+    xdot, quad = ode(x[:nx] if nx else ca.SX(0, 1), p, tau0 + t)
+    dxdt = period * xdot if nx else ca.SX.zeros(1)
+    return {"x": x, "p": ca.vertcat(p, tau0), "t": t, "ode": dxdt, "quad": quad}
+
+
+class OrbitSampler:
+    """The orbit of a solution at any ``tau``: picklable numbers, the model built on demand."""
+
+    def __init__(self, problem: Problem, p_full: np.ndarray, x_start: np.ndarray, x_colloc: np.ndarray,
+                 nodes: np.ndarray, model: WingModel | None = None) -> None:
+        self.problem = problem
+        self.p_full = np.array(p_full, dtype=float)
+        #: unscaled states at the interval starts (N, nx) and collocation points (N, d, nx)
+        self.x_start = np.array(x_start, dtype=float)
+        self.x_colloc = np.array(x_colloc, dtype=float)
+        #: one interval's interpolation nodes on [0, 1] (:func:`interval_nodes`)
+        self.nodes = np.array(nodes, dtype=float)
+        self._model = model
+
+    def __getstate__(self) -> dict[str, Any]:
+        state = dict(self.__dict__)
+        state["_model"] = None  # CasADi Functions stay in their process: rebuilt from the problem
+        return state
+
+    @property
+    def model(self) -> WingModel:
+        """The wing model of the problem (built again after unpickling)."""
+        if self._model is None:
+            with stdout_to_stderr():
+                self._model = build_model(self.problem)
+        return self._model
+
+    def states(self, tau: np.ndarray) -> np.ndarray:
+        """The collocation polynomials' states at ``tau`` (points, nx)."""
+        return interpolated_states(self.x_start, self.x_colloc, self.nodes, tau)
+
+    def __call__(self, tau: np.ndarray) -> dict[str, list[float]]:
+        """The columns of trajectories.csv at ``tau`` (in ``[0, 1]``), from the polynomials."""
+        tau = np.asarray(tau, dtype=float).ravel()
+        model = self.model
+        return output_columns(model, model.outputs.map(tau.size), self.problem.aero.stall_angle, self.p_full, tau,
+                              self.states(tau))
+
+    def simulate(self, tau: np.ndarray) -> np.ndarray:
+        """The states at increasing ``tau`` in ``(0, 1]`` integrated by CVODES from the orbit's
+        initial state ``X_0`` (tolerance :data:`SIMULATION_TOLERANCE`). Controls (collocated
+        kinematics' accelerations) are reset to their interval's value at each interval start, as
+        ``verify.resimulate`` does, so an interval start (``tau = 1`` that of the next period)
+        carries the new interval's controls, as the polynomials do. Shape (points, nx)."""
+        tau = np.asarray(tau, dtype=float).ravel()
+        model = self.model
+        nx, controls = model.ode.size1_in(0), list(model.control_states)
+        if not nx:
+            return np.zeros((tau.size, 0))
+        dae = resimulation_dae(model.ode, self.p_full.size)
+        opts = {"abstol": SIMULATION_TOLERANCE, "reltol": SIMULATION_TOLERANCE, "max_num_steps": 200000}
+        n = self.x_start.shape[0]
+        if controls:
+            k, s = interval_positions(tau, n)
+            end = tau >= 1.0 - NODE_SNAP / n  # the period's end: the last interval's, not the next one's start
+            k, s = np.where(end, n - 1, k), np.where(end, 1.0, s)
+            pieces = [(j, j / n, 1.0 / n, s[k == j] / n, np.flatnonzero(k == j)) for j in range(n)]
+        else:
+            pieces = [(0, 0.0, float(tau[-1]), tau, np.arange(tau.size))]
+        state, rows = self.x_start[0].copy(), np.zeros((tau.size, nx))
+        with stdout_to_stderr():
+            for j, start, span, offsets, where in pieces:
+                if controls:
+                    state[controls] = self.x_start[j, controls]
+                grid = sorted({*offsets[offsets > 0].tolist(), span})
+                integrator = ca.integrator("sample_check", "cvodes", dae, 0.0, grid, opts)
+                out = np.array(integrator(x0=state, p=np.append(self.p_full, start))["xf"])
+                at = {offset: out[:, i] for i, offset in enumerate(grid)}
+                for row, offset in zip(where, offsets):
+                    rows[row] = state if offset <= 0 else at[offset]
+                state = out[:, -1].copy()
+        if controls:
+            rows[np.ix_(end, controls)] = self.x_start[0, controls]  # tau = 1 starts the next period
+        return rows

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
@@ -25,7 +26,7 @@ from flapocp.spec import Wing  # noqa: E402
 
 Columns = dict[str, list[float]]
 #: Frames per cycle, and the figure: small enough that a write takes about a second.
-FRAMES, FIGSIZE, DPI = 30, (5.0, 4.0), 60
+FRAMES, FIGSIZE, DPI = 30, (5.0, 4.0), 80
 
 
 def _modal(columns: Columns, prefix: str) -> list[str]:
@@ -164,33 +165,72 @@ def write_cycle_gif(
         raise ValueError(f"exaggerate must be a finite number > 0, got {exaggerate}")
     elastic = has_elastic(columns) if elastic is None else elastic
     tau, surfaces = cycle_surfaces(columns, wing, exaggerate, elastic, frames)
-    low, high = surfaces.min(axis=(0, 2, 3)), surfaces.max(axis=(0, 2, 3))
-    middle, extent = (low + high) / 2, np.maximum(high - low, 0.2 * wing.semi_span)
-    figure = plt.figure(figsize=FIGSIZE, dpi=DPI)
+    if exaggerate != 1 and elastic:
+        title = f"{title}{', ' if title else ''}elastic part x{exaggerate:g}"
+    figure, ax, clock = cycle_figure(surfaces, wing, title)
     try:
-        ax = figure.add_subplot(projection="3d")
-        ax.set_box_aspect(tuple(extent), zoom=1.15)
-        for set_limits, centre, size in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), middle, extent):
-            set_limits(centre - size / 2, centre + size / 2)
-        for axis, label in zip((ax.xaxis, ax.yaxis, ax.zaxis), ("x, forward", "y, span", "z, up")):
-            axis.set_major_locator(MaxNLocator(3))
-            axis.set_label_text(f"{label} [m]", fontsize=7)
-        ax.tick_params(labelsize=6, pad=0)
-        ax.view_init(elev=25, azim=-35)  # from ahead, above and the root side
-        figure.subplots_adjust(left=0, right=0.95, bottom=0.08, top=0.93)
-        if exaggerate != 1 and elastic:
-            title = f"{title}{', ' if title else ''}elastic part x{exaggerate:g}"
-        figure.suptitle(title, fontsize=8)
-        clock = figure.text(0.02, 0.9, "", fontsize=8)
         drawn: list = []
         writer = PillowWriter(fps=max(1, round(len(tau) / 2)))
         with atomic_path(path, suffix=".gif") as temp, writer.saving(figure, str(temp), DPI):
-            for i, (X, Y, Z) in enumerate(surfaces):  # the writer alone: each frame drawn once
+            for i, surface in enumerate(surfaces):  # the writer alone: each frame drawn once
                 for artist in drawn:
                     artist.remove()
-                drawn[:] = [ax.plot_surface(X, Y, Z, color="C0", alpha=0.85, edgecolor="k", linewidth=0.3),
-                            *ax.plot(X[0], Y[0], Z[0], color="C3", lw=1.5)]  # the leading edge
-                clock.set_text(f"τ = {tau[i]:.3f}   (red: leading edge)")
+                drawn[:] = draw_frame(ax, clock, surface, tau[i])
                 writer.grab_frame()
     finally:
         plt.close(figure)
+
+
+def cycle_figure(surfaces: np.ndarray, wing: Wing, title: str) -> tuple["plt.Figure", Any, Any]:
+    """The GIF's figure: 3-D axes in true proportions around every frame's surface, each axis
+    labelled with its unit (m), the title (may hold a second line: the headline numbers) and
+    the clock text. Returns ``(figure, axes, clock)``; every label lies inside the figure."""
+    low, high = surfaces.min(axis=(0, 2, 3)), surfaces.max(axis=(0, 2, 3))
+    # no side shorter than 40 % of the semi-span: the chord alone makes a box too thin to read
+    middle, extent = (low + high) / 2, np.maximum(high - low, 0.4 * wing.semi_span)
+    figure = plt.figure(figsize=FIGSIZE, dpi=DPI)
+    # the 3-D box below the title, narrowed so that the axis labels stay in the frame
+    ax = figure.add_axes((0.02, 0.04, 0.9, 0.78), projection="3d")
+    for set_limits, centre, size in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), middle, extent):
+        set_limits(centre - size / 2, centre + size / 2)
+    for axis, label, ticks in zip((ax.xaxis, ax.yaxis, ax.zaxis), ("x, forward", "y, span", "z, up"), (2, 3, 3)):
+        axis.set_major_locator(MaxNLocator(ticks))  # the chord is short: two ticks keep its labels apart
+        axis.set_label_text(f"{label} [m]", fontsize=7)
+        axis.labelpad = 0
+    ax.tick_params(labelsize=6, pad=0)
+    ax.view_init(elev=25, azim=-35)  # from ahead, above and the root side
+    figure.suptitle(title, fontsize=7, y=0.985, va="top", wrap=True)
+    clock = figure.text(0.02, 0.83, "", fontsize=7)
+    _fit(figure, ax, tuple(extent), surfaces[0])
+    return figure, ax, clock
+
+
+#: The 3-D box's zoom, tried in turn until the axis labels lie inside the figure.
+ZOOMS = (1.0, 0.9, 0.8, 0.7, 0.6, 0.5)
+
+
+def _fit(figure: "plt.Figure", ax: Any, extent: tuple, surface: np.ndarray) -> None:
+    """The largest :data:`ZOOMS` whose drawn axes (tick and axis labels, with a frame's
+    surface) lie inside the figure: mplot3d places its labels itself, outside the box."""
+    clock = figure.text(0, 0, "")
+    drawn = [clock, *draw_frame(ax, clock, surface, 0.0)]
+    inside = figure.bbox.padded(0.5)
+    try:
+        for zoom in ZOOMS:
+            ax.set_box_aspect(extent, zoom=zoom)
+            figure.canvas.draw()
+            box = ax.get_tightbbox(figure.canvas.get_renderer())
+            if inside.x0 <= box.x0 and inside.y0 <= box.y0 and box.x1 <= inside.x1 and box.y1 <= inside.y1:
+                return
+    finally:
+        for artist in drawn:
+            artist.remove()
+
+
+def draw_frame(ax: Any, clock: Any, surface: np.ndarray, tau: float) -> list:
+    """One frame: the surface ``(X, Y, Z)``, its leading edge in red, the clock; returns the
+    artists to remove before the next frame."""
+    X, Y, Z = surface
+    clock.set_text(f"τ = {tau:.3f}   (red: leading edge)")
+    return [ax.plot_surface(X, Y, Z, color="C0", alpha=0.85, edgecolor="k", linewidth=0.3),
+            *ax.plot(X[0], Y[0], Z[0], color="C3", lw=1.5)]

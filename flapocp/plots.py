@@ -28,6 +28,38 @@ def save_figure(figure: "plt.Figure", path: Path) -> None:
         plt.close(figure)
 
 
+#: The cycle figures' headline: metric and the name it goes by, in this order.
+HEADLINE_METRICS = (("efficiency", "efficiency"), ("mean_lift", "mean lift"), ("mean_thrust", "mean thrust"),
+                    ("mean_power", "mean power"))
+
+
+def cycle_headline(metrics: Mapping[str, Any], status: str) -> str:
+    """The line under a cycle figure's name: ``efficiency 0.8123 · mean lift 0.5321 N · mean
+    thrust 0.1012 N · mean power 1.234 W · optimal`` (a metric the solution lacks is left out)."""
+    parts = []
+    for name, label in HEADLINE_METRICS:
+        value = metrics.get(name)
+        if isinstance(value, (int, float)) and value == value:
+            unit = METRIC_UNITS.get(name, "")
+            parts.append(f"{label} {value:.4g}{' ' + unit if unit else ''}")
+    return " · ".join([*parts, status])
+
+
+def _second_axis(ax: "plt.Axes", color: str) -> "plt.Axes":
+    """A twin y-axis on the right for a quantity of another unit (one unit per axis), its ticks
+    and label in the colour of its line."""
+    twin = ax.twinx()
+    twin.tick_params(axis="y", colors=color)
+    twin.yaxis.label.set_color(color)
+    return twin
+
+
+def _legend(ax: "plt.Axes", *others: "plt.Axes") -> None:
+    """One legend for ``ax`` and its twin axes."""
+    lines = [line for axis in (ax, *others) for line in axis.get_lines() if not line.get_label().startswith("_")]
+    ax.legend(lines, [line.get_label() for line in lines], fontsize=8)
+
+
 def plot_cycle(
     columns: dict[str, list[float]], title: str, path: Path, reference: dict[str, list[float]] | None = None,
     reference_label: str = "", elastic: bool | None = None,
@@ -37,49 +69,64 @@ def plot_cycle(
     ``reference`` (columns of another solution, e.g. the best harmonic kinematics) is drawn
     dashed beside the root motion, forces and power. ``elastic`` says whether the wing bends
     and twists (a flexible wing); a rigid wing's figure has no elastic panel. None: a wing
-    whose tip deflection and twist are zero throughout is taken as rigid.
+    whose tip deflection and twist are zero throughout is taken as rigid. Every axis carries
+    one unit; a quantity of another unit (a heave's pitch, the tip twist beside the tip
+    deflection) gets a twin axis on the right, in its line's colour. ``title`` may hold a second
+    line (:func:`cycle_headline`); the layout is matplotlib's constrained layout, so that no
+    label leaves the figure.
     """
     tau = columns["tau"]
     if elastic is None:
         elastic = any(value != 0 for name in ("tip_deflection", "tip_twist") for value in columns.get(name, ()))
     if elastic:
-        figure, grid = plt.subplots(2, 2, figsize=(10, 7), sharex=True)
+        figure, grid = plt.subplots(2, 2, figsize=(10, 7), sharex=True, layout="constrained")
         motion, tip, forces, power = grid.flat
         bottom = list(grid[1])
     else:
-        figure, grid = plt.subplots(1, 3, figsize=(14, 4.2), sharex=True)
+        figure, grid = plt.subplots(1, 3, figsize=(14, 4.6), sharex=True, layout="constrained")
         motion, forces, power = grid.flat
         tip, bottom = None, list(grid)
     plunge = "heave" if "heave" in columns else "flap_angle"
-    motion.plot(tau, columns[plunge], label="heave (m)" if plunge == "heave" else "flap angle φ (rad)")
-    motion.plot(tau, columns["pitch_angle_root"], label="root pitch θ (rad)")
+    twins: dict[Any, Any] = {}
+    if plunge == "heave":
+        motion.plot(tau, columns["heave"], label="heave h", color="C0")
+        pitch_axis = twins[motion] = _second_axis(motion, "C1")
+        motion.set_ylabel("heave h [m]")
+        pitch_axis.set_ylabel("root pitch θ [rad]")
+    else:
+        motion.plot(tau, columns["flap_angle"], label="flap angle φ", color="C0")
+        pitch_axis = motion
+        motion.set_ylabel("angle [rad]")
+    pitch_axis.plot(tau, columns["pitch_angle_root"], label="root pitch θ", color="C1")
     if reference:
-        motion.plot(reference["tau"], reference[plunge], "--", color="C0", label=f"{'h' if plunge == 'heave' else 'φ'}, {reference_label}")
-        motion.plot(reference["tau"], reference["pitch_angle_root"], "--", color="C1", label=f"θ, {reference_label}")
+        symbol = "h" if plunge == "heave" else "φ"
+        motion.plot(reference["tau"], reference[plunge], "--", color="C0", label=f"{symbol}, {reference_label}")
+        pitch_axis.plot(reference["tau"], reference["pitch_angle_root"], "--", color="C1", label=f"θ, {reference_label}")
         forces.plot(reference["tau"], reference["thrust"], "--", color="C1", label=f"thrust, {reference_label}")
         power.plot(reference["tau"], reference["power"], "--", color="C0", label=f"power, {reference_label}")
     motion.set_title("root motion")
-    motion.set_ylabel("heave [m], pitch [rad]" if plunge == "heave" else "angle [rad]")
     if tip is not None:
-        tip.plot(tau, columns["tip_deflection"], label="tip deflection w (m)")
-        tip.plot(tau, columns["tip_twist"], label="tip twist ϑ (rad)")
+        tip.plot(tau, columns["tip_deflection"], label="tip deflection w", color="C0")
+        twist = twins[tip] = _second_axis(tip, "C1")
+        twist.plot(tau, columns["tip_twist"], label="tip twist ϑ", color="C1")
         tip.set_title("elastic tip motion")
-        tip.set_ylabel("w [m], ϑ [rad]")
-    forces.plot(tau, columns["lift"], label="lift (N)")
-    forces.plot(tau, columns["thrust"], label="thrust (N)")
-    forces.plot(tau, columns["drag"], label="drag (N)")
+        tip.set_ylabel("tip deflection w [m]")
+        twist.set_ylabel("tip twist ϑ [rad]")
+    forces.plot(tau, columns["lift"], label="lift")
+    forces.plot(tau, columns["thrust"], label="thrust")
+    forces.plot(tau, columns["drag"], label="drag")
     forces.set_title("forces (one wing)")
     forces.set_ylabel("force [N]")
-    power.plot(tau, columns["power"], label="input power (W)")
+    power.plot(tau, columns["power"], label="input power")
     power.set_title("root input power")
     power.set_ylabel("power [W]")
-    for ax in figure.axes:
-        ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=8)
+    for ax in (motion, tip, forces, power):
+        if ax is not None:
+            ax.grid(True, alpha=0.3)
+            _legend(ax, *([twins[ax]] if ax in twins else []))
     for ax in bottom:
         ax.set_xlabel("τ = f t [-]")
     figure.suptitle(title)
-    figure.tight_layout()
     save_figure(figure, path)
 
 

@@ -248,19 +248,22 @@ def trajectory_headers(columns: dict[str, list[float]]) -> dict[str, list[float]
             for name, values in columns.items()}
 
 
-def write_solution(solution: Solution, out_dir: Path, frequency: float | None = None) -> list[Path]:
+def write_solution(solution: Solution, out_dir: Path, frequency: float | None = None,
+                   columns: dict[str, list[float]] | None = None) -> list[Path]:
     """``solution.json`` and ``trajectories.csv`` in ``out_dir``; returns the paths.
 
     With the flapping ``frequency`` (Hz), trajectories.csv has the physical time
-    ``t [s] = tau / f`` beside ``tau``.
+    ``t [s] = tau / f`` beside ``tau``. ``columns`` (e.g. ``solution.sample(n)``) replace the
+    collocation grid's ``solution.trajectories`` in trajectories.csv.
     """
     out_dir = Path(out_dir)
     json_path = out_dir / "solution.json"
     atomic_write_text(json_path, json.dumps(solution.to_json(include_warm_start=True), indent=2) + "\n")
     paths = [json_path]
-    if solution.trajectories:
+    columns = solution.trajectories if columns is None else columns
+    if columns:
         csv_path = out_dir / "trajectories.csv"
-        atomic_write_text(csv_path, csv_text(trajectory_headers(with_time(solution.trajectories, frequency))))
+        atomic_write_text(csv_path, csv_text(trajectory_headers(with_time(columns, frequency))))
         paths.append(csv_path)
     return paths
 

@@ -1,5 +1,6 @@
 """Issue 17 (9): cycle.gif, the wing surface over one cycle: its geometry (signs of flap and
-pitch, the elastic part and its exaggeration), the written GIF, and --exaggerate on the CLI."""
+pitch, the elastic part and its exaggeration), the written GIF, and --exaggerate on the CLI.
+Issue 24 (5): its labels inside the frame, one unit per axis, the headline in the title."""
 
 import subprocess
 import sys
@@ -9,7 +10,9 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from flapocp import animation
+from figure_checks import texts_outside, units_of
+
+from flapocp import animation, plots
 from flapocp.cli import main
 from flapocp.model.structure import bending_shapes, torsion_shapes
 from flapocp.spec import Wing
@@ -84,7 +87,7 @@ def test_the_gif_is_written_with_one_frame_per_instant(tmp_path: Path) -> None:
     path = tmp_path / "cycle.gif"
     animation.write_cycle_gif(FLEXIBLE, WING, path, "flexible", exaggerate=2.0, frames=12)
     with Image.open(path) as image:
-        assert image.format == "GIF" and image.n_frames == 12 and image.size == (300, 240)
+        assert image.format == "GIF" and image.n_frames == 12 and image.size == (400, 320)
     assert [p.name for p in tmp_path.iterdir()] == ["cycle.gif"]  # written atomically, no temporary left
     rigid = {key: FLEXIBLE[key] for key in ("tau", "flap_angle", "pitch_angle_root")}
     animation.write_cycle_gif(rigid, WING, path, "rigid")
@@ -132,3 +135,24 @@ def test_exaggerate_must_be_positive(command: str, value: str, capsys: pytest.Ca
 def test_the_animation_does_not_load_casadi() -> None:
     code = "import sys, flapocp.animation; assert 'casadi' not in sys.modules"
     assert subprocess.run([sys.executable, "-c", code], timeout=120).returncode == 0
+
+
+HEADLINE = "bird_scale_flexible_stress_limited_max_efficiency\n" + plots.cycle_headline(
+    {"efficiency": 0.35191, "mean_lift": 0.45581, "mean_thrust": 2.2271, "mean_power": 24.661}, "optimal")
+
+
+@pytest.mark.parametrize("flap", [0.0, 0.4, 1.0], ids=["flat", "flapping", "large flap"])
+def test_gif_labels_stay_inside_the_frame(flap: float) -> None:
+    columns = {**FLEXIBLE, "flap_angle": [flap * v / 0.4 for v in FLEXIBLE["flap_angle"]]}
+    tau, surfaces = animation.cycle_surfaces(columns, WING)
+    figure, ax, clock = animation.cycle_figure(surfaces, WING, HEADLINE)
+    try:
+        for i in (0, len(tau) // 3):
+            drawn = animation.draw_frame(ax, clock, surfaces[i], tau[i])
+            assert texts_outside(figure) == []
+            for artist in drawn:
+                artist.remove()
+        assert [units_of(axis.get_label_text()) for axis in (ax.xaxis, ax.yaxis, ax.zaxis)] == [["m"]] * 3
+        assert figure.get_suptitle() == HEADLINE
+    finally:
+        animation.plt.close(figure)

@@ -1,5 +1,7 @@
 """Issue 17 (d, f): the figures show what there is: no elastic panel for a rigid wing, the
-decision variables beside a front; trajectories.csv carries the physical time."""
+decision variables beside a front; trajectories.csv carries the physical time. Issue 24 (5):
+cycle.png readable: no label outside the figure, one unit per axis, the headline numbers in the
+title; solve/evaluate --samples N writes trajectories.csv on a uniform grid."""
 
 import csv
 import re
@@ -10,6 +12,7 @@ import pytest
 from flapocp import plots
 from flapocp.cli import main
 from flapocp.results import TIME_COLUMN, with_time
+from figure_checks import texts_outside, units_of
 
 CYCLE = {"tau": [0.0, 0.5], "flap_angle": [0.0, 0.1], "pitch_angle_root": [0.1, 0.2], "lift": [1.0, 0.5],
          "thrust": [0.2, 0.3], "drag": [0.1, 0.1], "power": [3.0, 4.0]}
@@ -28,7 +31,7 @@ def test_a_rigid_wing_has_no_elastic_panel(figures: list, tmp_path: Path) -> Non
     plots.plot_cycle(rigid, "rigid, inferred", tmp_path / "c.png")
     flexible = {**CYCLE, "tip_deflection": [0.0, 0.02], "tip_twist": [0.0, 0.01]}
     plots.plot_cycle(flexible, "flexible", tmp_path / "c.png", elastic=True)
-    titles = [[ax.get_title() for ax in figure.axes] for figure in figures]
+    titles = [[ax.get_title() for ax in figure.axes if ax.get_title()] for figure in figures]  # twin axes have none
     assert titles[0] == titles[1] == ["root motion", "forces (one wing)", "root input power"]
     assert titles[2] == ["root motion", "elastic tip motion", "forces (one wing)", "root input power"]
 
@@ -73,3 +76,81 @@ def test_trajectories_csv_has_the_physical_time(tmp_path: Path, capsys: pytest.C
     assert {"root_stress [Pa]", "alpha_root [rad]", "alpha_mid [rad]", "alpha_tip [rad]", "stall_margin [rad]"} <= set(rows[0])
     assert all(float(row[1]) == pytest.approx(float(row[0]) / 4.0, rel=1e-10, abs=1e-15) for row in rows[1:])
     assert float(rows[-1][1]) > 0.2  # most of a 0.25 s cycle
+
+
+HEAVE = {**{k: v for k, v in CYCLE.items() if k != "flap_angle"}, "heave": [0.0, 0.01]}
+FLEXIBLE = {**CYCLE, "tip_deflection": [0.0, 0.02], "tip_twist": [0.0, 0.01]}
+TITLE = "bird_scale_flexible_stress_limited_max_efficiency\n" + plots.cycle_headline(
+    {"efficiency": 0.81234, "mean_lift": 0.5321, "mean_thrust": 0.10123, "mean_power": 1.2345}, "optimal")
+
+
+def test_the_headline_has_the_numbers_with_their_units() -> None:
+    assert TITLE.splitlines()[1] == ("efficiency 0.8123 · mean lift 0.5321 N · mean thrust 0.1012 N · "
+                                     "mean power 1.234 W · optimal")
+    assert plots.cycle_headline({"efficiency": float("nan"), "mean_lift": 1.0}, "infeasible") == "mean lift 1 N · infeasible"
+
+
+@pytest.mark.parametrize("columns, elastic", [(CYCLE, False), (FLEXIBLE, True), (HEAVE, False)],
+                         ids=["rigid", "flexible", "heave"])
+def test_cycle_png_labels_stay_inside_with_one_unit_per_axis(figures: list, tmp_path: Path, columns: dict,
+                                                            elastic: bool) -> None:
+    reference = {**columns, "thrust": [0.1, 0.2], "power": [2.0, 3.0]}
+    plots.plot_cycle(columns, TITLE, tmp_path / "c.png", reference=reference, reference_label="best one-harmonic (0.8)",
+                     elastic=elastic)
+    (figure,) = figures
+    assert texts_outside(figure) == []
+    assert figure.get_suptitle() == TITLE
+    for ax in figure.axes:
+        assert len(units_of(ax.get_ylabel())) == 1, ax.get_ylabel()  # one unit per axis, and one there is
+    assert {ax.get_xlabel() for ax in figure.axes if ax.get_xlabel()} == {"τ = f t [-]"}
+
+
+def test_cli_figures_carry_the_headline(tmp_path: Path, capsys: pytest.CaptureFixture,
+                                        monkeypatch: pytest.MonkeyPatch) -> None:
+    titles: list = []
+    real = plots.plot_cycle
+    monkeypatch.setattr(plots, "plot_cycle", lambda columns, title, *a, **k: (titles.append(title), real(columns, title, *a, **k)))
+    assert main(["evaluate", "bird_scale_rigid", "--out", str(tmp_path)]) == 0
+    capsys.readouterr()
+    name, headline = titles[0].splitlines()
+    assert name == "bird_scale_rigid" and re.fullmatch(
+        r"efficiency \S+ · mean lift \S+ N · mean thrust \S+ N · mean power \S+ W · converged", headline), headline
+
+
+def _csv(path: Path) -> list[list[str]]:
+    with open(path) as stream:
+        return list(csv.reader(stream))
+
+
+def test_samples_write_trajectories_on_a_uniform_grid(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    assert main(["evaluate", "bird_scale_flexible", "--out", str(tmp_path / "grid")]) == 0
+    assert main(["evaluate", "bird_scale_flexible", "--out", str(tmp_path / "fine"), "--samples", "401"]) == 0
+    capsys.readouterr()
+    grid, fine = _csv(tmp_path / "grid" / "trajectories.csv"), _csv(tmp_path / "fine" / "trajectories.csv")
+    assert fine[0] == grid[0]  # the same columns and unit headers
+    assert len(fine) == 1 + 401 and len(grid) == 1 + 40 * 5 + 1  # collocation grid by default
+    tau = [float(row[0]) for row in fine[1:]]
+    assert tau == pytest.approx([i / 400 for i in range(401)], abs=1e-12)
+    # tau = k/40 is a sample and an interval start: the same row on both grids
+    starts = {round(float(row[0]), 9): row for row in grid[1:]}
+    for row in fine[1::10]:
+        assert [float(v) for v in row] == pytest.approx([float(v) for v in starts[round(float(row[0]), 9)]],
+                                                         rel=1e-9, abs=1e-12)
+
+
+@pytest.mark.parametrize("value", ["1", "0", "-4", "2.5", "ten", ""])
+@pytest.mark.parametrize("command", ["solve", "evaluate"])
+def test_a_bad_sample_count_is_one_line_and_exit_2(command: str, value: str, tmp_path: Path,
+                                                   capsys: pytest.CaptureFixture) -> None:
+    with pytest.raises(SystemExit) as exit_:
+        main([command, "bird_scale_rigid", "--out", str(tmp_path / "x"), "--samples", value])
+    assert exit_.value.code == 2
+    err = capsys.readouterr().err
+    assert err == f"error: flapocp {command}: argument --samples: must be an integer >= 2, got {value!r}\n"
+    assert not (tmp_path / "x").exists()
+
+
+def test_samples_need_out(capsys: pytest.CaptureFixture) -> None:
+    assert main(["evaluate", "bird_scale_rigid", "--samples", "100"]) == 2
+    assert capsys.readouterr().err == ("error: flapocp evaluate: argument --samples: needs --out DIR (it sets the grid "
+                                       "of DIR/trajectories.csv)\n")

@@ -26,6 +26,7 @@ from flapocp.spec import ProblemError, load_problem, problem_names
 from flapocp.cli.interrupt import _CtrlC, _stdout_to_devnull
 from flapocp.cli.output import _check_out, _print_solution, _print_uvlm, _staged
 from flapocp.cli.study import PARETO_FILES, SWEEP_FILES, run_pareto, run_sweep
+from flapocp.results import MIN_SAMPLES, sample_count_error
 from flapocp.version import __version__
 
 EXIT_OK, EXIT_SOLVER_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL_ERROR = 0, 1, 2, 3
@@ -78,16 +79,23 @@ def _parser() -> argparse.ArgumentParser:
         sub.add_argument("--exaggerate", type=_positive, default=1.0, metavar="K",
                          help="cycle.gif: multiply the elastic bending and twist by K > 0 (default 1)")
 
+    def samples_option(sub: argparse.ArgumentParser) -> None:
+        sub.add_argument("--samples", type=_sample_count, default=None, metavar="N",
+                         help="with --out: trajectories.csv (and the figures) on N uniformly spaced tau from 0 to 1, "
+                              "evaluated from the collocation polynomials (an integer >= 2; default: the collocation grid)")
+
     workers_help = "processes (default: the cores this process may use)"
     evaluate = problem_command("evaluate", "periodic orbit and metrics with every variable at its guess")
     out_options(evaluate, "write solution.json, trajectories.csv, cycle.png, cycle.gif here (uvlm.json with --aero uvlm)")
     exaggerate_option(evaluate)
+    samples_option(evaluate)
     evaluate.add_argument("--aero", choices=("strips", "uvlm"), default="strips",
                           help="uvlm: fly the wing with PteraSoftware's UVLM beside the inviscid strip model "
                                "(pip install 'flapocp[uvlm]'; docs/uvlm.md)")
     solve = problem_command("solve", "optimise the problem with IPOPT")
     out_options(solve, "write solution.json, trajectories.csv, cycle.png, cycle.gif here")
     exaggerate_option(solve)
+    samples_option(solve)
     solve.add_argument("--verify-uvlm", action="store_true",
                        help="re-evaluate the optimum with PteraSoftware's UVLM: the uvlm block and its gap (docs/uvlm.md)")
     solve.add_argument("--warm-start", type=Path, metavar="FILE", help="start from a previous solution.json")
@@ -134,6 +142,17 @@ def _positive(text: str) -> float:
     if not (math.isfinite(value) and value > 0):
         raise argparse.ArgumentTypeError(f"must be a number > 0, got {text!r}")
     return value
+
+
+def _sample_count(text: str) -> int:
+    """``--samples N``: an integer >= 2 (else the parser's one-line error, exit 2)."""
+    try:
+        count: int | None = int(text)
+    except ValueError:
+        count = None
+    if count is None or sample_count_error(count) is not None:
+        raise argparse.ArgumentTypeError(f"must be an integer >= {MIN_SAMPLES}, got {text!r}")
+    return count
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -196,6 +215,10 @@ def _warning_line(message: Warning | str, category: type[Warning], filename: str
 def _run(argv: Sequence[str] | None, ctrl_c: "_CtrlC | None" = None) -> int:
     args = _parser().parse_args(argv)
     args.ctrl_c = ctrl_c or _CtrlC()
+    samples_misuse = _samples_misuse(args)
+    if samples_misuse is not None:
+        sys.stderr.write(f"error: flapocp {args.command}: argument --samples: {samples_misuse}\n")
+        return EXIT_BAD_INPUT
     try:
         if args.command == "list":
             return _list(args.json)
@@ -216,6 +239,17 @@ def _run(argv: Sequence[str] | None, ctrl_c: "_CtrlC | None" = None) -> int:
     except ProblemError as error:
         sys.stderr.write(f"error: {error}\n")
         return EXIT_BAD_INPUT
+
+
+def _samples_misuse(args: argparse.Namespace) -> str | None:
+    """Why ``--samples`` does not fit the other arguments (it sets the grid of --out's files)."""
+    if getattr(args, "samples", None) is None:
+        return None
+    if args.out is None:
+        return "needs --out DIR (it sets the grid of DIR/trajectories.csv)"
+    if getattr(args, "aero", "strips") == "uvlm":
+        return "not with --aero uvlm (which writes uvlm.json only)"
+    return None
 
 
 def _list(as_json: bool) -> int:
@@ -284,7 +318,7 @@ def _report_solution(problem: Any, solution: Any, args: argparse.Namespace) -> i
     """Write ``--out`` (all files or none), then print the table or the JSON document."""
     args.ctrl_c.check()
     if args.out is not None:
-        _write_solution_files(problem, solution, args.out, args.ctrl_c, args.exaggerate)
+        _write_solution_files(problem, solution, args.out, args.ctrl_c, args.exaggerate, args.samples)
     if args.json:
         print(json.dumps(solution.to_json()))
     else:
@@ -294,24 +328,35 @@ def _report_solution(problem: Any, solution: Any, args: argparse.Namespace) -> i
     return EXIT_OK if solution.success else EXIT_SOLVER_FAILED
 
 
-def _write_solution_files(problem: Any, solution: Any, out: Path, ctrl_c: "_CtrlC", exaggerate: float = 1.0) -> None:
+def _write_solution_files(problem: Any, solution: Any, out: Path, ctrl_c: "_CtrlC", exaggerate: float = 1.0,
+                          samples: int | None = None) -> None:
+    """solution.json, trajectories.csv, cycle.png and cycle.gif; with ``samples`` the last three
+    on that many uniformly spaced tau (``Solution.sample``), else on the collocation grid."""
     from flapocp.animation import write_cycle_gif
-    from flapocp.plots import plot_cycle
+    from flapocp.plots import cycle_headline, plot_cycle
     from flapocp.results import write_solution
 
     harmonic = solution.harmonic_reference
     shown = harmonic is not None and harmonic.success and bool(harmonic.trajectories)
     frequency = solution.variables.get("kinematics.frequency", problem.value("kinematics.frequency"))
+    columns = solution.trajectories
+    if samples is not None and solution.trajectories:
+        if solution.sampler is None:
+            _progress(f"note: --samples: this solution has no orbit to sample (status {solution.status}); "
+                      "trajectories.csv keeps the collocation grid")
+        else:
+            columns = solution.sample(samples)
+    title = f"{problem.name}\n{cycle_headline(solution.metrics, solution.status)}"
     with _staged(out, OUT_FILES["solve"], ctrl_c) as stage:
-        write_solution(solution, stage, frequency=frequency)
+        write_solution(solution, stage, frequency=frequency, columns=columns)
         plot_cycle(
-            solution.trajectories, f"{problem.name}: {solution.status}", stage / "cycle.png",
+            columns, title, stage / "cycle.png",
             reference=harmonic.trajectories if shown else None,
             reference_label=f"best one-harmonic ({harmonic.objective['value']:.4g})" if shown and harmonic.objective else "",
             elastic=problem.structure.model == "flexible",
         )
-        write_cycle_gif(solution.trajectories, problem.wing, stage / "cycle.gif", f"{problem.name}: {solution.status}",
-                        exaggerate, elastic=problem.structure.model == "flexible")
+        write_cycle_gif(columns, problem.wing, stage / "cycle.gif", title, exaggerate,
+                        elastic=problem.structure.model == "flexible")
 
 
 def _solve(problem: Any, args: argparse.Namespace) -> int:

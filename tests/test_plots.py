@@ -9,9 +9,10 @@ from pathlib import Path
 
 import pytest
 
+import flapocp
 from flapocp import plots
 from flapocp.cli import main
-from flapocp.results import TIME_COLUMN, with_time
+from flapocp.results import TIME_COLUMN, trajectory_unit, with_time, with_unit
 from figure_checks import texts_outside, units_of
 
 CYCLE = {"tau": [0.0, 0.5], "flap_angle": [0.0, 0.1], "pitch_angle_root": [0.1, 0.2], "lift": [1.0, 0.5],
@@ -105,37 +106,32 @@ def test_cycle_png_labels_stay_inside_with_one_unit_per_axis(figures: list, tmp_
     assert {ax.get_xlabel() for ax in figure.axes if ax.get_xlabel()} == {"τ = f t [-]"}
 
 
-def test_cli_figures_carry_the_headline(tmp_path: Path, capsys: pytest.CaptureFixture,
-                                        monkeypatch: pytest.MonkeyPatch) -> None:
-    titles: list = []
-    real = plots.plot_cycle
-    monkeypatch.setattr(plots, "plot_cycle", lambda columns, title, *a, **k: (titles.append(title), real(columns, title, *a, **k)))
-    assert main(["evaluate", "bird_scale_rigid", "--out", str(tmp_path)]) == 0
+def test_samples_write_trajectories_on_a_uniform_grid(tmp_path: Path, capsys: pytest.CaptureFixture,
+                                                      monkeypatch: pytest.MonkeyPatch) -> None:
+    from flapocp import animation
+
+    drawn: list = []  # the figures' columns and titles (not drawn here: test_cycle_png_... draws them)
+    monkeypatch.setattr(plots, "plot_cycle", lambda columns, title, *a, **k: drawn.append((columns, title)))
+    monkeypatch.setattr(animation, "write_cycle_gif", lambda columns, wing, path, title, *a, **k: drawn.append((columns, title)))
+    assert main(["evaluate", "bird_scale_flexible", "--out", str(tmp_path), "--samples", "401"]) == 0
     capsys.readouterr()
-    name, headline = titles[0].splitlines()
-    assert name == "bird_scale_rigid" and re.fullmatch(
-        r"efficiency \S+ · mean lift \S+ N · mean thrust \S+ N · mean power \S+ W · converged", headline), headline
-
-
-def _csv(path: Path) -> list[list[str]]:
-    with open(path) as stream:
-        return list(csv.reader(stream))
-
-
-def test_samples_write_trajectories_on_a_uniform_grid(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
-    assert main(["evaluate", "bird_scale_flexible", "--out", str(tmp_path / "grid")]) == 0
-    assert main(["evaluate", "bird_scale_flexible", "--out", str(tmp_path / "fine"), "--samples", "401"]) == 0
-    capsys.readouterr()
-    grid, fine = _csv(tmp_path / "grid" / "trajectories.csv"), _csv(tmp_path / "fine" / "trajectories.csv")
-    assert fine[0] == grid[0]  # the same columns and unit headers
-    assert len(fine) == 1 + 401 and len(grid) == 1 + 40 * 5 + 1  # collocation grid by default
-    tau = [float(row[0]) for row in fine[1:]]
+    with open(tmp_path / "trajectories.csv") as stream:
+        rows = list(csv.reader(stream))
+    grid = flapocp.evaluate(flapocp.load("bird_scale_flexible")).trajectories  # the collocation grid's columns
+    names = [name for name in grid if name != "tau"]
+    assert rows[0] == ["tau [-]", "t [s]", *(with_unit(name, trajectory_unit(name)) for name in names)]
+    assert len(rows) == 1 + 401
+    tau = [float(row[0]) for row in rows[1:]]
     assert tau == pytest.approx([i / 400 for i in range(401)], abs=1e-12)
-    # tau = k/40 is a sample and an interval start: the same row on both grids
-    starts = {round(float(row[0]), 9): row for row in grid[1:]}
-    for row in fine[1::10]:
-        assert [float(v) for v in row] == pytest.approx([float(v) for v in starts[round(float(row[0]), 9)]],
-                                                         rel=1e-9, abs=1e-12)
+    # tau = k/40 is a sample and an interval start: the collocation grid's row
+    for row in rows[1::10]:
+        at = grid["tau"].index(round(float(row[0]), 12))
+        assert [float(v) for v in row[2:]] == pytest.approx([grid[name][at] for name in names], rel=1e-9, abs=1e-12)
+    # the figures are drawn from the same samples, under the headline
+    assert [len(columns["tau"]) for columns, _ in drawn] == [401, 401]
+    name, headline = drawn[0][1].splitlines()
+    assert name == "bird_scale_flexible" and re.fullmatch(
+        r"efficiency \S+ · mean lift \S+ N · mean thrust \S+ N · mean power \S+ W · converged", headline), headline
 
 
 @pytest.mark.parametrize("value", ["1", "0", "-4", "2.5", "ten", ""])
@@ -154,3 +150,19 @@ def test_samples_need_out(capsys: pytest.CaptureFixture) -> None:
     assert main(["evaluate", "bird_scale_rigid", "--samples", "100"]) == 2
     assert capsys.readouterr().err == ("error: flapocp evaluate: argument --samples: needs --out DIR (it sets the grid "
                                        "of DIR/trajectories.csv)\n")
+
+
+def test_solve_samples_write_the_optimum_on_a_uniform_grid(tmp_path: Path, capsys: pytest.CaptureFixture,
+                                                          monkeypatch: pytest.MonkeyPatch, named_optimum) -> None:
+    import flapocp.api
+
+    optimum = named_optimum("bird_scale_max_efficiency")  # the session's solve: the CLI writes it
+    monkeypatch.setattr(flapocp.api, "solve", lambda *a, **k: optimum)
+    assert main(["solve", "bird_scale_max_efficiency", "--out", str(tmp_path), "--samples", "64"]) == 0
+    capsys.readouterr()
+    with open(tmp_path / "trajectories.csv") as stream:
+        rows = list(csv.reader(stream))
+    assert len(rows) == 1 + 64 and [float(row[0]) for row in rows[1:]] == pytest.approx([i / 63 for i in range(64)])
+    assert float(rows[-1][1]) == pytest.approx(1 / optimum.variables["kinematics.frequency"])  # t [s] of tau = 1
+    sampled = optimum.sample(64)
+    assert [float(row[rows[0].index("lift [N]")]) for row in rows[1:]] == pytest.approx(sampled["lift"], rel=1e-11)

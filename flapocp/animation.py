@@ -159,7 +159,7 @@ def write_cycle_gif(
     columns, wing, exaggerate, elastic, frames : as :func:`cycle_surfaces`; ``exaggerate`` must
         be finite and > 0 (ValueError), and the title says when it is not 1
     path : the GIF to write
-    title : figure title, e.g. ``NAME: STATUS``
+    title : figure title, e.g. ``NAME`` over ``plots.cycle_headline`` (two lines)
     """
     if not (math.isfinite(exaggerate) and exaggerate > 0):
         raise ValueError(f"exaggerate must be a finite number > 0, got {exaggerate}")

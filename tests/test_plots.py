@@ -150,6 +150,9 @@ def test_samples_need_out(capsys: pytest.CaptureFixture) -> None:
     assert main(["evaluate", "bird_scale_rigid", "--samples", "100"]) == 2
     assert capsys.readouterr().err == ("error: flapocp evaluate: argument --samples: needs --out DIR (it sets the grid "
                                        "of DIR/trajectories.csv)\n")
+    assert main(["evaluate", "bird_scale_rigid", "--aero", "uvlm", "--out", "unused", "--samples", "100"]) == 2
+    assert capsys.readouterr().err == ("error: flapocp evaluate: argument --samples: not with --aero uvlm (which writes "
+                                       "uvlm.json only)\n")
 
 
 def test_solve_samples_write_the_optimum_on_a_uniform_grid(tmp_path: Path, capsys: pytest.CaptureFixture,

@@ -13,13 +13,37 @@ import csv
 import io
 import json
 import math
+import operator
 import os
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any, Iterator, Protocol, Sequence
 
 import yaml
+
+
+class OrbitSampler(Protocol):
+    """The orbit of a solution at any ``tau`` in [0, 1]: the columns of trajectories.csv from the
+    collocation polynomials (``flapocp.ocp.sampling.OrbitSampler``; results has no CasADi and
+    only calls it)."""
+
+    def __call__(self, tau: Sequence[float]) -> dict[str, list[float]]: ...
+
+
+#: ``Solution.sample(n)``: at least the period's two ends.
+MIN_SAMPLES = 2
+
+
+def sample_count_error(n: object) -> str | None:
+    """Why ``n`` is not a sample count (an integer >= :data:`MIN_SAMPLES`), None when it is."""
+    try:
+        count = None if isinstance(n, bool) else operator.index(n)  # type: ignore[arg-type]
+    except TypeError:
+        count = None
+    if count is None or count < MIN_SAMPLES:
+        return f"must be an integer >= {MIN_SAMPLES}, got {n!r}"
+    return None
 
 
 @dataclass
@@ -66,6 +90,32 @@ class Solution:
     #: where the orbit leaves the model's range (a tip deflection beyond the linear beam's, strips
     #: past stall over much of the cycle), one line each
     warnings: list[str] = field(default_factory=list)
+    #: the orbit between the collocation points (:meth:`sample`); None when the solution has no
+    #: verified orbit to sample (an unverified start of a multi-start)
+    sampler: OrbitSampler | None = field(default=None, repr=False, compare=False)
+
+    def sample(self, n: int) -> dict[str, list[float]]:
+        """The orbit on ``n`` uniformly spaced ``tau = 0, 1/(n-1), ..., 1`` (both ends of the
+        period, like :attr:`trajectories`): the same columns, evaluated from the collocation
+        polynomials (Lagrange interpolation of each interval's collocation values, the NLP's own
+        basis) and the model outputs at the interpolated states. ``n`` must be an integer >= 2
+        (ValueError)."""
+        why = sample_count_error(n)
+        if why is not None:
+            raise ValueError(f"n {why}")
+        count = operator.index(n)
+        return self.sample_at([i / (count - 1) for i in range(count)])
+
+    def sample_at(self, tau: Sequence[float]) -> dict[str, list[float]]:
+        """The orbit at any ``tau`` in [0, 1] (:meth:`sample`); at the collocation grid's own
+        ``tau`` it reproduces :attr:`trajectories` to round-off. ValueError without an orbit."""
+        if self.sampler is None:
+            raise ValueError(f"{self.problem}: this solution has no orbit to sample (status {self.status}, "
+                             "not verified)")
+        values = [float(t) for t in tau]
+        if any(not (0.0 <= t <= 1.0) for t in values):
+            raise ValueError("tau must lie in [0, 1] (one period)")
+        return self.sampler(values)
 
     def to_json(self, include_warm_start: bool = False) -> dict[str, Any]:
         """The DESIGN.md §5 document."""
@@ -198,19 +248,22 @@ def trajectory_headers(columns: dict[str, list[float]]) -> dict[str, list[float]
             for name, values in columns.items()}
 
 
-def write_solution(solution: Solution, out_dir: Path, frequency: float | None = None) -> list[Path]:
+def write_solution(solution: Solution, out_dir: Path, frequency: float | None = None,
+                   columns: dict[str, list[float]] | None = None) -> list[Path]:
     """``solution.json`` and ``trajectories.csv`` in ``out_dir``; returns the paths.
 
     With the flapping ``frequency`` (Hz), trajectories.csv has the physical time
-    ``t [s] = tau / f`` beside ``tau``.
+    ``t [s] = tau / f`` beside ``tau``. ``columns`` (e.g. ``solution.sample(n)``) replace the
+    collocation grid's ``solution.trajectories`` in trajectories.csv.
     """
     out_dir = Path(out_dir)
     json_path = out_dir / "solution.json"
     atomic_write_text(json_path, json.dumps(solution.to_json(include_warm_start=True), indent=2) + "\n")
     paths = [json_path]
-    if solution.trajectories:
+    columns = solution.trajectories if columns is None else columns
+    if columns:
         csv_path = out_dir / "trajectories.csv"
-        atomic_write_text(csv_path, csv_text(trajectory_headers(with_time(solution.trajectories, frequency))))
+        atomic_write_text(csv_path, csv_text(trajectory_headers(with_time(columns, frequency))))
         paths.append(csv_path)
     return paths
 

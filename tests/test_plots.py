@@ -1,5 +1,7 @@
 """Issue 17 (d, f): the figures show what there is: no elastic panel for a rigid wing, the
-decision variables beside a front; trajectories.csv carries the physical time."""
+decision variables beside a front; trajectories.csv carries the physical time. Issue 24 (5):
+cycle.png readable: no label outside the figure, one unit per axis, the headline numbers in the
+title; solve/evaluate --samples N writes trajectories.csv on a uniform grid."""
 
 import csv
 import re
@@ -7,9 +9,11 @@ from pathlib import Path
 
 import pytest
 
+import flapocp
 from flapocp import plots
 from flapocp.cli import main
-from flapocp.results import TIME_COLUMN, with_time
+from flapocp.results import TIME_COLUMN, trajectory_unit, with_time, with_unit
+from figure_checks import texts_outside, units_of
 
 CYCLE = {"tau": [0.0, 0.5], "flap_angle": [0.0, 0.1], "pitch_angle_root": [0.1, 0.2], "lift": [1.0, 0.5],
          "thrust": [0.2, 0.3], "drag": [0.1, 0.1], "power": [3.0, 4.0]}
@@ -28,7 +32,7 @@ def test_a_rigid_wing_has_no_elastic_panel(figures: list, tmp_path: Path) -> Non
     plots.plot_cycle(rigid, "rigid, inferred", tmp_path / "c.png")
     flexible = {**CYCLE, "tip_deflection": [0.0, 0.02], "tip_twist": [0.0, 0.01]}
     plots.plot_cycle(flexible, "flexible", tmp_path / "c.png", elastic=True)
-    titles = [[ax.get_title() for ax in figure.axes] for figure in figures]
+    titles = [[ax.get_title() for ax in figure.axes if ax.get_title()] for figure in figures]  # twin axes have none
     assert titles[0] == titles[1] == ["root motion", "forces (one wing)", "root input power"]
     assert titles[2] == ["root motion", "elastic tip motion", "forces (one wing)", "root input power"]
 
@@ -73,3 +77,95 @@ def test_trajectories_csv_has_the_physical_time(tmp_path: Path, capsys: pytest.C
     assert {"root_stress [Pa]", "alpha_root [rad]", "alpha_mid [rad]", "alpha_tip [rad]", "stall_margin [rad]"} <= set(rows[0])
     assert all(float(row[1]) == pytest.approx(float(row[0]) / 4.0, rel=1e-10, abs=1e-15) for row in rows[1:])
     assert float(rows[-1][1]) > 0.2  # most of a 0.25 s cycle
+
+
+HEAVE = {**{k: v for k, v in CYCLE.items() if k != "flap_angle"}, "heave": [0.0, 0.01]}
+FLEXIBLE = {**CYCLE, "tip_deflection": [0.0, 0.02], "tip_twist": [0.0, 0.01]}
+TITLE = "bird_scale_flexible_stress_limited_max_efficiency\n" + plots.cycle_headline(
+    {"efficiency": 0.81234, "mean_lift": 0.5321, "mean_thrust": 0.10123, "mean_power": 1.2345}, "optimal")
+
+
+def test_the_headline_has_the_numbers_with_their_units() -> None:
+    assert TITLE.splitlines()[1] == ("efficiency 0.8123 · mean lift 0.5321 N · mean thrust 0.1012 N · "
+                                     "mean power 1.234 W · optimal")
+    assert plots.cycle_headline({"efficiency": float("nan"), "mean_lift": 1.0}, "infeasible") == "mean lift 1 N · infeasible"
+
+
+@pytest.mark.parametrize("columns, elastic", [(CYCLE, False), (FLEXIBLE, True), (HEAVE, False)],
+                         ids=["rigid", "flexible", "heave"])
+def test_cycle_png_labels_stay_inside_with_one_unit_per_axis(figures: list, tmp_path: Path, columns: dict,
+                                                            elastic: bool) -> None:
+    reference = {**columns, "thrust": [0.1, 0.2], "power": [2.0, 3.0]}
+    plots.plot_cycle(columns, TITLE, tmp_path / "c.png", reference=reference, reference_label="best one-harmonic (0.8)",
+                     elastic=elastic)
+    (figure,) = figures
+    assert texts_outside(figure) == []
+    assert figure.get_suptitle() == TITLE
+    for ax in figure.axes:
+        assert len(units_of(ax.get_ylabel())) == 1, ax.get_ylabel()  # one unit per axis, and one there is
+    assert {ax.get_xlabel() for ax in figure.axes if ax.get_xlabel()} == {"τ = f t [-]"}
+
+
+def test_samples_write_trajectories_on_a_uniform_grid(tmp_path: Path, capsys: pytest.CaptureFixture,
+                                                      monkeypatch: pytest.MonkeyPatch) -> None:
+    from flapocp import animation
+
+    drawn: list = []  # the figures' columns and titles (not drawn here: test_cycle_png_... draws them)
+    monkeypatch.setattr(plots, "plot_cycle", lambda columns, title, *a, **k: drawn.append((columns, title)))
+    monkeypatch.setattr(animation, "write_cycle_gif", lambda columns, wing, path, title, *a, **k: drawn.append((columns, title)))
+    assert main(["evaluate", "bird_scale_flexible", "--out", str(tmp_path), "--samples", "401"]) == 0
+    capsys.readouterr()
+    with open(tmp_path / "trajectories.csv") as stream:
+        rows = list(csv.reader(stream))
+    grid = flapocp.evaluate(flapocp.load("bird_scale_flexible")).trajectories  # the collocation grid's columns
+    names = [name for name in grid if name != "tau"]
+    assert rows[0] == ["tau [-]", "t [s]", *(with_unit(name, trajectory_unit(name)) for name in names)]
+    assert len(rows) == 1 + 401
+    tau = [float(row[0]) for row in rows[1:]]
+    assert tau == pytest.approx([i / 400 for i in range(401)], abs=1e-12)
+    # tau = k/40 is a sample and an interval start: the collocation grid's row
+    for row in rows[1::10]:
+        at = grid["tau"].index(round(float(row[0]), 12))
+        assert [float(v) for v in row[2:]] == pytest.approx([grid[name][at] for name in names], rel=1e-9, abs=1e-12)
+    # the figures are drawn from the same samples, under the headline
+    assert [len(columns["tau"]) for columns, _ in drawn] == [401, 401]
+    name, headline = drawn[0][1].splitlines()
+    assert name == "bird_scale_flexible" and re.fullmatch(
+        r"efficiency \S+ · mean lift \S+ N · mean thrust \S+ N · mean power \S+ W · converged", headline), headline
+
+
+@pytest.mark.parametrize("value", ["1", "0", "-4", "2.5", "ten", ""])
+@pytest.mark.parametrize("command", ["solve", "evaluate"])
+def test_a_bad_sample_count_is_one_line_and_exit_2(command: str, value: str, tmp_path: Path,
+                                                   capsys: pytest.CaptureFixture) -> None:
+    with pytest.raises(SystemExit) as exit_:
+        main([command, "bird_scale_rigid", "--out", str(tmp_path / "x"), "--samples", value])
+    assert exit_.value.code == 2
+    err = capsys.readouterr().err
+    assert err == f"error: flapocp {command}: argument --samples: must be an integer >= 2, got {value!r}\n"
+    assert not (tmp_path / "x").exists()
+
+
+def test_samples_need_out(capsys: pytest.CaptureFixture) -> None:
+    assert main(["evaluate", "bird_scale_rigid", "--samples", "100"]) == 2
+    assert capsys.readouterr().err == ("error: flapocp evaluate: argument --samples: needs --out DIR (it sets the grid "
+                                       "of DIR/trajectories.csv)\n")
+    assert main(["evaluate", "bird_scale_rigid", "--aero", "uvlm", "--out", "unused", "--samples", "100"]) == 2
+    assert capsys.readouterr().err == ("error: flapocp evaluate: argument --samples: not with --aero uvlm (which writes "
+                                       "uvlm.json only)\n")
+
+
+def test_solve_samples_write_the_optimum_on_a_uniform_grid(tmp_path: Path, capsys: pytest.CaptureFixture,
+                                                          monkeypatch: pytest.MonkeyPatch, named_optimum) -> None:
+    import flapocp.api
+
+    optimum = named_optimum("bird_scale_max_efficiency")  # the session's solve: the CLI writes it
+    monkeypatch.setattr(flapocp.api, "solve", lambda *a, **k: optimum)
+    assert main(["solve", "bird_scale_max_efficiency", "--out", str(tmp_path), "--samples", "64"]) == 0
+    capsys.readouterr()
+    with open(tmp_path / "trajectories.csv") as stream:
+        rows = list(csv.reader(stream))
+    assert len(rows) == 1 + 64 and [float(row[0]) for row in rows[1:]] == pytest.approx([i / 63 for i in range(64)])
+    assert float(rows[-1][1]) == pytest.approx(1 / optimum.variables["kinematics.frequency"])  # t [s] of tau = 1
+    sampled = optimum.sample(64)
+    assert [float(row[rows[0].index("lift [N]")]) for row in rows[1:]] == pytest.approx(sampled["lift"], rel=1e-11)

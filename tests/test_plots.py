@@ -142,17 +142,17 @@ def test_a_bad_sample_count_is_one_line_and_exit_2(command: str, value: str, tmp
         main([command, "bird_scale_rigid", "--out", str(tmp_path / "x"), "--samples", value])
     assert exit_.value.code == 2
     err = capsys.readouterr().err
-    assert err == f"error: flapocp {command}: argument --samples: must be an integer >= 2, got {value!r}\n"
+    assert err == f"error: flapocp {command}: argument --samples: must be an integer >= 2, got {value!r} (allowed: an integer >= 2)\n"
     assert not (tmp_path / "x").exists()
 
 
 def test_samples_need_out(capsys: pytest.CaptureFixture) -> None:
     assert main(["evaluate", "bird_scale_rigid", "--samples", "100"]) == 2
     assert capsys.readouterr().err == ("error: flapocp evaluate: argument --samples: needs --out DIR (it sets the grid "
-                                       "of DIR/trajectories.csv)\n")
+                                       "of DIR/trajectories.csv) (allowed: --samples N with --out DIR)\n")
     assert main(["evaluate", "bird_scale_rigid", "--aero", "uvlm", "--out", "unused", "--samples", "100"]) == 2
     assert capsys.readouterr().err == ("error: flapocp evaluate: argument --samples: not with --aero uvlm (which writes "
-                                       "uvlm.json only)\n")
+                                       "uvlm.json only) (allowed: --samples N with --aero strips)\n")
 
 
 def test_solve_samples_write_the_optimum_on_a_uniform_grid(tmp_path: Path, capsys: pytest.CaptureFixture,

@@ -76,6 +76,8 @@ def _usage_tail(parser: argparse.ArgumentParser, message: str) -> str:
         choices = [c.strip().strip("'") for c in found["choices"].split(",")]
         head = message[:found.start()] + f"invalid choice: {found['got']}"
         return f"{head}{_did_you_mean(found['got'].strip(chr(39)), choices)} (allowed: {', '.join(choices)})"
+    if message.endswith(")") and "(allowed: " in message:  # a flag's own check already says it
+        return message
     for text, allowed in _VALUE_TAILS:
         if text in message:
             return f"{message} (allowed: {allowed})"
@@ -206,7 +208,7 @@ def _sample_count(text: str) -> int:
     except ValueError:
         count = None
     if count is None or sample_count_error(count) is not None:
-        raise argparse.ArgumentTypeError(f"must be an integer >= {MIN_SAMPLES}, got {text!r}")
+        raise argparse.ArgumentTypeError(f"must be an integer >= {MIN_SAMPLES}, got {text!r} (allowed: an integer >= {MIN_SAMPLES})")
     return count
 
 
@@ -304,9 +306,9 @@ def _samples_misuse(args: argparse.Namespace) -> str | None:
     if getattr(args, "samples", None) is None:
         return None
     if args.out is None:
-        return "needs --out DIR (it sets the grid of DIR/trajectories.csv)"
+        return "needs --out DIR (it sets the grid of DIR/trajectories.csv) (allowed: --samples N with --out DIR)"
     if getattr(args, "aero", "strips") == "uvlm":
-        return "not with --aero uvlm (which writes uvlm.json only)"
+        return "not with --aero uvlm (which writes uvlm.json only) (allowed: --samples N with --aero strips)"
     return None
 
 

@@ -18,6 +18,9 @@ docs/performance.md):
   named problem, median of 5 interleaved (``bench_rigid``).
 - ``studies``: multi-start, sweep, flexible Pareto front, Theodorsen and finite-span flagships,
   the rigid front, as ratios to one flagship solve (``bench_studies``).
+- ``finite_span``: the flagship under ``aero.model: finite_span`` against the quasi-steady one,
+  10 perturbed finite-span instances (statuses, iteration spread) and a 20-point finite-span front
+  against one finite-span solve (``bench_finite_span``, issue #26's targets).
 - ``nsga``: pymoo's NSGA-II over a vectorised black box against flapocp's rigid front
   (``bench_nsga``; skipped without pymoo).
 - ``nsga_flexible``: pymoo's NSGA-II over a Newton periodic-orbit black box against flapocp's
@@ -25,12 +28,14 @@ docs/performance.md):
   skipped without pymoo).
 
 Medians over ``--repeats`` runs; all numbers of one run come from the same machine state: measure
-on an otherwise idle machine.
+on an otherwise idle machine. A run of some ``--sections`` replaces only those sections' rows of
+an existing ``benchmarks.csv``.
 """
 
 from __future__ import annotations
 
 import argparse
+import csv
 import statistics
 import sys
 from pathlib import Path
@@ -38,6 +43,7 @@ from pathlib import Path
 import numpy as np
 
 from bench_baseline import BASELINE_PROBLEMS, slsqp_baseline
+from bench_finite_span import finite_span_rows
 from bench_common import COLUMNS, FLAGSHIP, flagship_row, median_solve, say
 from bench_nsga import nsga_rows
 from bench_nsga_flexible import nsga_flexible_rows
@@ -48,7 +54,8 @@ from flapocp.plots import plt, save_figure
 from flapocp.results import atomic_write_text, csv_text
 from flapocp.spec import load_problem, problem_names
 
-SECTIONS = ("problems", "split", "intervals", "modes", "baseline", "rigid", "studies", "nsga", "nsga_flexible")
+SECTIONS = ("problems", "split", "intervals", "modes", "baseline", "rigid", "studies", "finite_span", "nsga",
+            "nsga_flexible")
 
 
 def split(repeats: int) -> list[dict]:
@@ -92,6 +99,15 @@ def plot(n_rows: list[dict], m_rows: list[dict], exponent: float, path: Path) ->
         ax.grid(True, which="both", alpha=0.3)
     figure.tight_layout()
     save_figure(figure, path)
+
+
+def _kept_rows(path: Path, sections: set[str]) -> list[dict]:
+    """The rows of an earlier ``benchmarks.csv`` whose section this run does not measure (a run of
+    some sections replaces only their rows; the kept rows keep their own run's baseline)."""
+    if not path.is_file():
+        return []
+    with path.open(newline="") as handle:
+        return [row for row in csv.DictReader(handle) if row.get("section") not in sections]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -139,15 +155,19 @@ def main(argv: list[str] | None = None) -> int:
     rigid = rigid_front(full_sizes(args.quick)["front"]) if sections & {"studies", "nsga"} else None
     # and the flagship's front the studies and nsga_flexible sections
     flexible = flexible_front(full_sizes(args.quick)["front"]) if sections & {"studies", "nsga_flexible"} else None
-    if "studies" in sections:
-        # every study ratio divides by this run's flagship solve
-        base = flagship_row(args.repeats)
+    # every study ratio divides by this run's flagship solve
+    base = flagship_row(args.repeats) if sections & {"studies", "finite_span"} else None
+    if base is not None:
         add([base])
+    if "studies" in sections:
         rows.extend(study_rows(base["median_s"], args.repeats, args.quick, rigid, report=say, flexible=flexible))
+    if "finite_span" in sections:
+        add(finite_span_rows(base["median_s"], args.repeats, args.quick))
     if "nsga" in sections:
         add(nsga_rows(*rigid, quick=args.quick))
     if "nsga_flexible" in sections:
         add(nsga_flexible_rows(*flexible, quick=args.quick))
+    rows = _kept_rows(args.out / "benchmarks.csv", sections) + rows
     columns = {key: [row.get(key, "") for row in rows] for key in COLUMNS}
     atomic_write_text(args.out / "benchmarks.csv", csv_text(columns))
     if n_rows and m_rows:

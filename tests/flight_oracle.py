@@ -60,7 +60,7 @@ class Tail:
     area: float
     aspect_ratio: float
     x: float
-    z: float
+    z: float = 0.0
     incidence: float = 0.0
     cd0: float = 0.0
     lift_slope: float | None = None

@@ -126,8 +126,9 @@ def test_free_variables_order_and_value(example: Path) -> None:
 
 
 def test_all_free() -> None:
-    # every scalar the model uses on a flexible flapping wing (heave_amplitude is the heave case's)
-    used = [path for path in SCALAR_FREE if path != "kinematics.heave_amplitude"]
+    # every scalar the model uses on a flexible flapping wing (heave_amplitude is the heave case's;
+    # the flight block's are free flight's, tests/spec/test_spec_free_flight.py)
+    used = [path for path in SCALAR_FREE if path != "kinematics.heave_amplitude" and not path.startswith("flight.")]
     data = {"name": "all", "structure": {"model": "flexible"}}
     for path in used:
         section, key = path.split(".")

@@ -87,7 +87,8 @@ def _section_keys() -> str:
 def _freeable() -> str:
     scalars = FREE_ALLOWED[:-len(FOURIER_PATHS)]
     return _wrap("Fields that may be freed as `{min, max, guess}` (`flapocp.spec.FREE_ALLOWED`): "
-                 + ", ".join(map(_code, scalars)) + "; with `kinematics.type: free` also the Fourier "
+                 + ", ".join(map(_code, scalars)) + " (the `flight.*` ones with `flight.model: longitudinal`, not "
+                 "yet available); with `kinematics.type: free` also the Fourier "
                  "coefficients " + ", ".join(map(_code, _FOURIER_PATTERNS)) + " (K = 1..`kinematics.harmonics`). "
                  "Any other field is a number: freeing it is exit 2, naming these.")
 

@@ -38,9 +38,9 @@ from flapocp.spec.checks import VARIABLE_KEYS
 from flapocp.spec.fields import Bounded, FrozenMap, Value
 from flapocp.spec.free_kinematics import FOURIER_PATHS, TRAJECTORY_KEYS, AngleLimits, FourierSeries, NodeTrajectory
 from flapocp.spec.schema import (
-    BOUND_KEYS, FLEXIBLE_METRICS, FLIGHT_METRICS, FREE_ALLOWED, METRIC_DOCS, METRIC_UNITS, METRICS, REPORTED_METRIC_UNITS, efficiency_regime, price_unit,
+    BOUND_KEYS, FLEXIBLE_METRICS, FLIGHT_METRICS, LONGITUDINAL_METRICS, FREE_ALLOWED, METRIC_DOCS, METRIC_UNITS, METRICS, REPORTED_METRIC_UNITS, efficiency_regime, price_unit,
     OBJECTIVE_METRICS, POWER_MODELS, SENSES, TRIM_METRICS, UPPER_BOUND_METRICS, Aero, Bound,
-    Discretization, Flight, Kinematics, Objective, Solver, Structure, Wing,
+    Discretization, Flight, Kinematics, Objective, Solver, Structure, Tail, Wing, WingRoot,
 )
 from flapocp.spec.problem import CONSTRAINT_KEYS, TRIM_KEY, Problem
 from flapocp.spec.parse import parse_problem
@@ -54,7 +54,7 @@ __all__ = [
     "ProblemError", "SpecError", "Bounded", "Value", "Wing", "Structure", "Aero", "Kinematics",
     "Flight", "Objective", "Bound", "Discretization", "Solver", "Problem", "FrozenMap", "METRICS",
     "METRIC_UNITS", "REPORTED_METRIC_UNITS", "price_unit", "efficiency_regime", "METRIC_DOCS", "OBJECTIVE_METRICS", "UPPER_BOUND_METRICS", "FLEXIBLE_METRICS",
-    "FLIGHT_METRICS", "TRIM_METRICS", "TRIM_KEY", "CONSTRAINT_KEYS", "FREE_ALLOWED",
+    "FLIGHT_METRICS", "LONGITUDINAL_METRICS", "WingRoot", "Tail", "TRIM_METRICS", "TRIM_KEY", "CONSTRAINT_KEYS", "FREE_ALLOWED",
     "FOURIER_PATHS", "FourierSeries", "AngleLimits", "TRAJECTORY_KEYS", "NodeTrajectory",
     "POWER_MODELS", "SENSES", "BOUND_KEYS", "VARIABLE_KEYS", "PYTHON_SOURCE", "problems_dir",
     "problem_names", "resolve_problem", "display_name", "load_problem", "parse_problem",

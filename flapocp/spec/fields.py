@@ -33,10 +33,30 @@ def _required_real(label: str, lo: float, hi: float, *, unit: str, doc: str) -> 
     return field(metadata={"kind": "float", "range": _Range(label, lo, hi), "unit": unit, "doc": doc})
 
 
-def _value(default: float, label: str, lo: float, hi: float, *, unit: str, doc: str) -> Any:
-    """A :data:`Value` field: a number or a ``{min, max, guess}`` decision variable."""
+def _value(default: float | None, label: str, lo: float, hi: float, *, unit: str, doc: str,
+           hashed_default: bool = True) -> Any:
+    """A :data:`Value` field: a number or a ``{min, max, guess}`` decision variable.
+
+    ``default=None``: an optional key, absent (``None``) unless written; ``hashed_default``: as
+    :func:`_real`.
+    """
     return field(default=default, metadata={
-        "kind": "value", "range": _Range(label, lo, hi), "unit": unit, "doc": doc})
+        "kind": "value", "range": _Range(label, lo, hi), "unit": unit, "doc": doc, "optional": default is None,
+        "hashed_default": hashed_default})
+
+
+def _required_value(label: str, lo: float, hi: float, *, unit: str, doc: str) -> Any:
+    """A :data:`Value` field without a default (a required key of its record)."""
+    return field(metadata={"kind": "value", "range": _Range(label, lo, hi), "unit": unit, "doc": doc})
+
+
+def _record(cls: type, *, optional: bool, doc: str) -> Any:
+    """A nested mapping checked as the section dataclass ``cls`` (``flight.tail``): absent
+    (``None``) by default when ``optional``, else all of ``cls``'s defaults. Left out of
+    ``Problem.to_dict`` at its default."""
+    default = {"default": None} if optional else {"default_factory": cls}
+    return field(**default, metadata={"kind": "record", "cls": cls, "optional": optional, "unit": "", "doc": doc,
+                                      "hashed_default": False})
 
 
 def _int(default: int, lo: int = 0, hi: int = 0, choices: tuple[int, ...] = (), *,
@@ -54,9 +74,10 @@ def _bool(default: bool, *, unit: str = "", doc: str, hashed_default: bool = Tru
         "kind": "bool", "unit": unit, "doc": doc, "hashed_default": hashed_default})
 
 
-def _enum(default: str, *choices: str, unit: str = "", doc: str) -> Any:
-    """A string field taking one of ``choices``."""
-    return field(default=default, metadata={"kind": "enum", "choices": choices, "unit": unit, "doc": doc})
+def _enum(default: str, *choices: str, unit: str = "", doc: str, hashed_default: bool = True) -> Any:
+    """A string field taking one of ``choices`` (``hashed_default``: as :func:`_real`)."""
+    return field(default=default, metadata={"kind": "enum", "choices": choices, "unit": unit, "doc": doc,
+                                            "hashed_default": hashed_default})
 
 
 def _options(*, unit: str = "", doc: str) -> Any:

@@ -197,7 +197,8 @@ def apply_value(data: dict, key: str, value: Any, source: str, *, origin: str = 
       ``constraints.M`` = None removes the constraint. ``constraints.trim`` = True asks for
       trimmed level flight; False or None removes it.
     * ``flight.mass`` (``gravity``, ``body_drag_area``) creates the flight block if missing;
-      ``flight`` = None removes it.
+      ``flight`` = None removes it. ``flight.tail.area`` (``[.min|.max|.guess]``) sets one leaf of a
+      nested record (creating the record), ``flight.tail`` = None removes the tail.
     * ``solver.ipopt.OPTION``.
 
     Missing sections are created. Only the key path is checked here; the value is validated by
@@ -259,6 +260,11 @@ def apply_value(data: dict, key: str, value: Any, source: str, *, origin: str = 
                 what = "a single value" if kind == "limits" or parts[2] == "frequency" else "a whole list"
                 raise fail(4, f"{'.'.join(parts[:3])} is {what}, it has no sub-keys", _whole(parts, 3))
             child(sec, 2)[parts[2]] = value
+        elif kind == "record":  # flight.tail.area[.min|.max|.guess]: one leaf of a nested record
+            names = [f.name for f in fields(_field(top, parts[1]).metadata["cls"])]
+            if parts[2] not in names:
+                raise fail(3, _unknown_key(parts[2], names), names)
+            _set_leaf(child(sec, 2), parts[2], parts, 3, value, fail)
         elif kind in ("float", "int"):
             raise fail(2, "cannot be a decision variable", (_FREE_TEXT,))
         elif kind in ("enum", "bool"):

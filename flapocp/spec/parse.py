@@ -19,11 +19,11 @@ from flapocp.spec.errors import _filed, _Invalid, _unfiled
 from flapocp.spec.free_kinematics import _check_written
 from flapocp.spec.problem import (
     _TOP_KEYS, CONSTRAINT_KEYS, TRIM_KEY, Problem, _bound_text, _unknown_top_key, _check_description, _check_models, _check_name,
-    _check_needs, _check_objective_needs, _check_trim, _check_trim_value,
+    _check_flight_model, _check_needs, _check_objective_needs, _check_trim, _check_trim_value,
 )
 from flapocp.spec.schema import (
-    _SECTIONS, BOUND_KEYS, OBJECTIVE_METRICS, POWER_MODELS, SENSES, Bound, Flight, Objective,
-    _check_bound, _check_field, _field,
+    _LONGITUDINAL_TEXT, _SECTIONS, BOUND_KEYS, LONGITUDINAL_KEYS, OBJECTIVE_METRICS, POWER_MODELS, SENSES, Bound,
+    Flight, Objective, _check_bound, _check_field, _field,
 )
 
 __all__ = ["parse_problem"]
@@ -40,13 +40,17 @@ def _section(cls: type, raw: object, path: str) -> dict[str, Any]:
 
 
 def _flight(raw: object) -> Flight | None:
-    """The optional ``flight`` block (``None`` when absent or null); ``mass`` is required in it."""
+    """The optional ``flight`` block (``None`` when absent or null); ``mass`` is required in it, and
+    the free-flight keys are written only with ``model: longitudinal`` (even at their defaults)."""
     if raw is None:
         return None
     kwargs = _section(Flight, raw, "flight")
     if "mass" not in kwargs:
         mass = _field("flight", "mass").metadata["range"].label
         raise _Invalid("flight.mass", "required key missing in a flight block", mass)
+    if kwargs.get("model", _field("flight", "model").default) != "longitudinal":
+        for name in (k for k in kwargs if k in LONGITUDINAL_KEYS):
+            raise _Invalid(f"flight.{name}", "is used only by free flight", _LONGITUDINAL_TEXT.format(name=name))
     with _unfiled():
         return Flight(**kwargs)
 
@@ -91,6 +95,7 @@ def _parse(data: object, source: str = "", display_source: str = "") -> Problem:
     description = _check_description(data.get("description"))
     kwargs = {s: _section(cls, data.get(s), s) for s, cls in _SECTIONS.items()}
     flight = _flight(data.get("flight"))
+    _check_flight_model(flight)
     # keys of the other kinematics types: an error when written, even with their default value
     kind = kwargs["kinematics"].get("type", _field("kinematics", "type").default)
     _check_written(data.get("kinematics") or {}, kind)

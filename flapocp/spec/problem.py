@@ -24,15 +24,15 @@ from typing import Any
 
 from flapocp.spec.checks import _NAME_RE, _choice, _key, _number, _show, _unknown_key
 from flapocp.spec.errors import PYTHON_SOURCE, ProblemError, _filed, _Invalid, _unfiled
-from flapocp.spec.fields import _plain_variable
+from flapocp.spec.leaves import _dotted, _numeric_leaf, _record_variables, _section_dict, _with_records
 from flapocp.spec.free_kinematics import (
     _FOURIER_INDEX, _FREE_ONLY, _HARMONIC_ONLY, FOURIER_PATHS, _entry, _limits_dict, _series_dict,
     _with_entries,
 )
 from flapocp.spec.schema import (
-    _ALL_SECTIONS, _SECTIONS, BOUND_KEYS, FLEXIBLE_METRICS, FLIGHT_METRICS, METRIC_UNITS, METRICS, POWER_MODELS, SENSES,
-    TRIM_METRICS, Aero, Bound, Bounded, Discretization, Flight, Kinematics, Objective, Solver,
-    Structure, Wing, _check_bound, _check_field, _check_objective, _field,
+    _ALL_SECTIONS, _SECTIONS, BOUND_KEYS, FLEXIBLE_METRICS, FLIGHT_METRICS, LONGITUDINAL_METRICS, METRIC_UNITS,
+    METRICS, POWER_MODELS, SENSES, TRIM_METRICS, Aero, Bound, Bounded, Discretization, Flight, Kinematics,
+    Objective, Solver, Structure, Wing, _check_bound, _check_field, _check_objective, _field,
 )
 
 __all__ = ["Problem", "TRIM_KEY", "CONSTRAINT_KEYS"]
@@ -44,6 +44,9 @@ CONSTRAINT_KEYS: tuple[str, ...] = (*METRICS, TRIM_KEY)
 #: The metrics measured at the wing root or tip: they need a wing flapping about its root.
 _FLAPPING_METRICS: tuple[str, ...] = ("peak_root_stress", *FLEXIBLE_METRICS)
 _FLIGHT_TEXT = "a flight block {mass, gravity, body_drag_area}"
+#: Whether ``flight.model: longitudinal`` may be flown: False until the body model of DESIGN.md §2
+#: "Free flight" exists (issue 28); its keys are checked either way.
+LONGITUDINAL_AVAILABLE = False
 _PAIRS_TEXT = "(metric, Bound) pairs, or a mapping {metric: Bound}"
 
 
@@ -127,6 +130,16 @@ def _check_needs(structure: Structure, kinematics: Kinematics, flight: Flight | 
         if metric in FLIGHT_METRICS and flight is None:
             raise _Invalid(path, "needs the flight block (the bird's mass, gravity and body drag area)",
                            _FLIGHT_TEXT)
+        if metric in LONGITUDINAL_METRICS and (flight is None or flight.model != "longitudinal"):
+            raise _Invalid(path, "needs free flight (the body's own motion)", "flight.model: longitudinal")
+
+
+def _check_flight_model(flight: Flight | None) -> None:
+    """``flight.model: longitudinal`` is refused until the free-flight model exists
+    (:data:`LONGITUDINAL_AVAILABLE`): no problem is flown with a body model that is not there."""
+    if flight is not None and flight.model == "longitudinal" and not LONGITUDINAL_AVAILABLE:
+        raise _Invalid("flight.model", "longitudinal (free flight) is not yet available: the body model "
+                       "of DESIGN.md §2 is not built", "trim")
 
 
 def _check_collocated(kinematics: Kinematics, grid: Discretization, constraints: Sequence[tuple[str, Bound]]) -> None:
@@ -166,6 +179,9 @@ def _check_trim(flight: Flight | None, trim: bool, constraints: Sequence[tuple[s
     if flight is None:
         raise _Invalid(f"constraints.{TRIM_KEY}", "trimmed level flight needs the flight block (the "
                        "mass sets the lift, the body drag area the thrust)", _FLIGHT_TEXT)
+    if flight.model == "longitudinal":
+        raise _Invalid(f"constraints.{TRIM_KEY}", "balances cycle means (flight.model: trim); free flight is "
+                       "trimmed by its own orbit", "constraints {climb_rate: {equal: 0}, flight_speed: {equal: V}}")
     for metric, _ in constraints:
         if metric in TRIM_METRICS:
             raise _Invalid(f"constraints.{metric}", f"conflicts with constraints.{TRIM_KEY} (trim sets "
@@ -254,6 +270,7 @@ class Problem:
             if self.flight is not None and not isinstance(self.flight, Flight):
                 raise _Invalid("flight", f"must be a Flight or None, got {_show(self.flight)}",
                                "a flapocp.spec.Flight, or None")
+            _check_flight_model(self.flight)
             _check_models(self.wing, self.structure, self.kinematics)
             object.__setattr__(self, "constraints", _check_constraints(self.constraints))
             _check_trim_value(self.trim)
@@ -292,7 +309,7 @@ class Problem:
             out |= {f"{s}.{f.name}": v for f in fields(cls) if isinstance(v := getattr(section, f.name), Bounded)}
             if s == "kinematics":
                 out |= {p: v for p in FOURIER_PATHS if isinstance(v := _entry(section, p), Bounded)}
-        return out
+        return out | (_record_variables("flight", self.flight) if self.flight is not None else {})
 
     def value(self, path: str) -> float:
         """Numeric value of the leaf ``path``: the number, or the guess of a :class:`Bounded`.
@@ -301,19 +318,22 @@ class Problem:
         problem: ``0.0`` for a harmonic beyond ``kinematics.harmonics`` or a kinematics type
         other than free. ``flight.mass`` and the like are leaves of a problem with a flight block.
         Raises ``KeyError`` if ``path`` is not a numeric leaf (e.g. ``"aero.model"``, or
-        ``"flight.mass"`` without a flight block).
+        ``"flight.mass"`` without a flight block, ``"flight.tail.area"`` without a tail, an
+        optional leaf such as ``"flight.pitch_inertia"`` left out).
         """
         if path in _FOURIER_INDEX:
             v = _entry(self.kinematics, path)
         else:
             section, name = self._leaf(path)
-            v = getattr(getattr(self, section), name)
+            v = _dotted(getattr(self, section), name)
+            if v is None:
+                raise KeyError(path)
         return v.guess if isinstance(v, Bounded) else float(v)
 
     def _leaf(self, path: str) -> tuple[str, str]:
-        """:func:`_numeric_leaf` of a section this problem has (KeyError otherwise)."""
+        """:func:`_numeric_leaf` of a section (and record) this problem has (KeyError otherwise)."""
         section, name = _numeric_leaf(path)
-        if getattr(self, section) is None:
+        if getattr(self, section) is None or ("." in name and _dotted(getattr(self, section), name.split(".")[0]) is None):
             raise KeyError(path)
         return section, name
 
@@ -349,7 +369,8 @@ class Problem:
             if fourier:
                 changes.setdefault("kinematics", {}).update(_with_entries(self.kinematics, fourier))
             with _unfiled():
-                sections = {s: replace(getattr(self, s), **changes[s]) for s in _ALL_SECTIONS if s in changes}
+                sections = {s: replace(getattr(self, s), **_with_records(getattr(self, s), changes[s]))
+                            for s in _ALL_SECTIONS if s in changes}
         return replace(self, **sections)
 
     def to_dict(self) -> dict[str, Any]:
@@ -413,23 +434,6 @@ def _unknown_top_key(key: object, inner: Sequence[object] = ()) -> str:
     return "unknown key"
 
 
-def _section_dict(obj: Any, skip: tuple[str, ...] = ()) -> dict[str, Any]:
-    """Plain-data form of one section dataclass (fields ``skip`` left out)."""
-    out: dict[str, Any] = {}
-    for f in fields(obj):
-        if f.name in skip:
-            continue
-        v = getattr(obj, f.name)
-        if not f.metadata.get("hashed_default", True) and v == f.default:
-            continue
-        if isinstance(v, Bounded):
-            v = _plain_variable(v)
-        elif isinstance(v, Mapping):
-            v = dict(v)
-        out[f.name] = v
-    return out
-
-
 def _kinematics_dict(kin: Kinematics) -> dict[str, Any]:
     """Plain-data form of the kinematics section: the keys its type uses."""
     if kin.type != "free":
@@ -446,17 +450,3 @@ def _kinematics_dict(kin: Kinematics) -> dict[str, Any]:
     if kin.trajectory.given:
         out["trajectory"] = kin.trajectory.as_dict()
     return out
-
-
-def _numeric_leaf(path: str) -> tuple[str, str]:
-    """Split ``"section.field"`` naming a numeric field; KeyError otherwise."""
-    section, _, name = str(path).partition(".")
-    if section not in _ALL_SECTIONS:
-        raise KeyError(path)
-    try:
-        kind = _field(section, name).metadata["kind"]
-    except KeyError:
-        raise KeyError(path) from None
-    if kind not in ("float", "value", "int"):
-        raise KeyError(path)
-    return section, name

@@ -17,106 +17,27 @@ from pathlib import Path
 
 from flapocp.results import atomic_write_text
 from flapocp.spec.checks import VARIABLE_KEYS
+from flapocp.spec.examples import COLLOCATED_EXAMPLE, EXAMPLE, FLIGHT_EXAMPLE, FREE_EXAMPLE, LONGITUDINAL_EXAMPLE
 from flapocp.spec.free_kinematics import _FOURIER_PATTERNS, FOURIER_PATHS, AngleLimits, FourierSeries
 from flapocp.spec.problem import _TOP_KEYS, TRIM_KEY, Problem
 from flapocp.spec.schema import (
-    _SECTIONS, BOUND_KEYS, FLEXIBLE_METRICS, FLIGHT_METRICS, FREE_ALLOWED, METRIC_DOCS, METRIC_UNITS,
-    METRICS, OBJECTIVE_METRICS, SENSES, TRIM_METRICS, UPPER_BOUND_METRICS, Flight,
+    _SECTIONS, BOUND_KEYS, FLEXIBLE_METRICS, FLIGHT_METRICS, FREE_ALLOWED, LONGITUDINAL_KEYS, LONGITUDINAL_METRICS,
+    METRIC_DOCS, METRIC_UNITS, METRICS, OBJECTIVE_METRICS, SENSES, TRIM_METRICS, UPPER_BOUND_METRICS, Flight, Tail,
+    WingRoot,
 )
 
-__all__ = ["problem_file_reference", "DOC_PATH", "EXAMPLE", "FREE_EXAMPLE", "FLIGHT_EXAMPLE", "main"]
+__all__ = ["problem_file_reference", "DOC_PATH", "EXAMPLE", "FREE_EXAMPLE", "FLIGHT_EXAMPLE", "LONGITUDINAL_EXAMPLE",
+           "main"]
 
 #: Where ``--write`` puts the reference: ``docs/problem-file.md`` of the source checkout.
 DOC_PATH = Path(__file__).resolve().parents[2] / "docs" / "problem-file.md"
-
-#: A short complete problem file (a test checks that it is valid).
-EXAMPLE = """\
-name: example_max_efficiency
-description: rigid wing, max efficiency over frequency and pitch, lift >= 0.8 N
-wing: {semi_span: 0.5, chord: 0.12, thickness: 0.008, density: 100}    # m, m, m, kg/m^3
-structure: {model: rigid}
-aero: {model: quasi_steady, airspeed: 6.0, air_density: 1.225}          # m/s, kg/m^3
-kinematics:
-  type: harmonic
-  frequency: {min: 2, max: 8, guess: 4}                                 # Hz, a decision variable
-  flap_amplitude: 0.6                                                   # rad, fixed
-  pitch_mean: {min: -0.2, max: 0.6}                                     # rad, guess = midpoint
-  pitch_amplitude: {min: 0, max: 0.6, guess: 0.1}                       # rad
-  phase: 1.5708                                                         # rad
-power_model: net
-objective: {maximize: efficiency}
-constraints:
-  mean_lift: {min: 0.8}                                                 # N
-  net_thrust: {min: 0.0}                                                # N
-discretization: {intervals: 40, degree: 3, scheme: radau}
-solver: {ipopt: {tol: 1.0e-8, max_iter: 500}, starts: 1}
-"""
-
-#: The kinematics of a free-form problem (a test checks that it is valid).
-FREE_EXAMPLE = """\
-name: example_free
-structure: {model: rigid}
-kinematics:
-  type: free
-  frequency: {min: 2.0, max: 8.0, guess: 4.0}                           # Hz
-  representation: fourier
-  harmonics: 5                                                          # K
-  flap:                                                                 # rad
-    sin: [{min: 0.0, max: 0.8, guess: 0.5}, 0.0, 0.0]                   # s_4, s_5 padded (free)
-    cos: [0.0, {min: -0.3, max: 0.3, guess: 0.0}]                       # c_1 = 0: the phase anchor
-  pitch:                                                                # rad
-    mean: {min: -0.2, max: 0.6, guess: 0.3}
-    sin: [{min: -0.6, max: 0.6, guess: 0.0}]                            # s_2 .. s_5 padded
-  limits:
-    flap_angle: 0.8                                                     # |phi| <= 0.8 rad
-    pitch_angle: [-0.6, 0.9]                                            # theta in [-0.6, 0.9] rad
-    flap_rate: 60.0                                                     # |dphi/dt| <= 60 rad/s
-  guess_from_harmonic: true
-objective: {maximize: efficiency}
-constraints: {mean_lift: {min: 0.8}, net_thrust: {min: 0.0}}
-"""
-
-#: A collocated trajectory of four intervals (a test checks that it is valid).
-COLLOCATED_EXAMPLE = """\
-kinematics:
-  type: free
-  representation: collocated
-  frequency: 5.0                                                        # Hz
-  limits: {flap_angle: 0.8, pitch_angle: [-0.6, 0.9], pitch_acceleration: 3000.0}
-  trajectory:
-    flap_angle: [0.0, 0.5, 0.0, -0.5]                                   # rad
-    flap_rate: [20.0, 0.0, -20.0, 0.0]                                  # rad/s
-    flap_acceleration: [-400.0, -400.0, 400.0, 400.0]                   # rad/s^2, on interval k
-    pitch_angle: [0.4, 0.0, -0.4, 0.0]
-    pitch_rate: [0.0, -16.0, 0.0, 16.0]
-    pitch_acceleration: [-320.0, 320.0, 320.0, -320.0]
-"""
-
-#: A bird in trimmed level flight, minimising the cost of transport (a test checks that it is valid).
-FLIGHT_EXAMPLE = """\
-name: example_trimmed_cruise
-wing: {semi_span: 0.5, chord: 0.12, thickness: 0.008, density: 300}     # m, m, m, kg/m^3
-structure: {model: flexible}
-aero: {airspeed: {min: 5, max: 12, guess: 8}}                           # m/s, a decision variable
-kinematics:
-  frequency: {min: 2, max: 8, guess: 4}                                 # Hz
-  flap_amplitude: {min: 0.2, max: 0.8}                                  # rad
-  pitch_mean: {min: -0.2, max: 0.6}                                     # rad
-  pitch_amplitude: {min: 0, max: 0.6}                                   # rad
-flight: {mass: 0.35, gravity: 9.81, body_drag_area: 0.002}              # kg, m/s^2, m^2
-objective: {minimize: cost_of_transport}
-constraints:
-  trim: true                          # per wing: mean_lift = m g / 2, net_thrust = half the body drag
-  peak_tip_deflection: {max: 0.05}                                      # m
-  strouhal_peak_to_peak: {min: 0.2, max: 0.4}
-"""
 
 _TYPES = {
     "float": "number", "value": "number or `{min, max, guess}`", "int": "integer", "enum": "choice",
     "bool": "boolean", "options": "mapping", "name": "string", "text": "string",
     "section": "mapping", "objective": "mapping", "constraints": "mapping", "series": "mapping",
     "limits": "mapping", "trajectory": "mapping of lists", "coefficients": "list of numbers or `{min, max, guess}`",
-    "interval": "list `[lo, hi]`", "optional": "number or `null`", "flight": "mapping",
+    "interval": "list `[lo, hi]`", "optional": "number or `null`", "flight": "mapping", "record": "mapping",
 }
 
 
@@ -185,7 +106,7 @@ def _allowed(f: Field) -> str:
     return {"name": "`[A-Za-z0-9_-]+`", "text": "one line", "section": f"see [`{f.name}`](#{f.name})",
             "objective": "see [`objective`](#objective)", "series": "see [`flap`, `pitch`](#flap-and-pitch)",
             "limits": "see [`limits`](#limits)", "trajectory": "see [`trajectory`](#trajectory)", "constraints": "see [`constraints`](#constraints)",
-            "flight": "see [`flight`](#flight)"}[kind]
+            "flight": "see [`flight`](#flight)", "record": f"see [`{f.name}`](#{f.name})"}[kind]
 
 
 def _default(f: Field) -> str:
@@ -193,7 +114,7 @@ def _default(f: Field) -> str:
     kind = f.metadata["kind"]
     if f.default is MISSING and f.default_factory is MISSING:
         return "required"
-    if kind in ("section", "limits"):
+    if kind in ("section", "limits") or (kind == "record" and f.default_factory is not MISSING):
         return "all defaults"
     if kind == "trajectory":
         return "absent"
@@ -348,13 +269,48 @@ def _flight_lines() -> list[str]:
     return [
         "", "## `flight`", "",
         *_wrap((Flight.__doc__ or "").strip().splitlines()[0] + " Absent (or `null`): "
-               "`Problem.flight` is `None`; when given, `mass` is required. Plain numbers, never "
-               "decision variables."),
+               "`Problem.flight` is `None`; when given, `mass` is required. `mass`, `gravity` and "
+               "`body_drag_area` are plain numbers, never decision variables; every number of the "
+               "free-flight keys (" + ", ".join(map(_code, LONGITUDINAL_KEYS)) + ") may be one."),
         "", *_key_table(Flight),
         "", "### Trimmed level flight (`constraints: {trim: true}`)", "",
         "```text", *formula, "```", "",
         *(line for text in rules for line in _wrap(text, bullet=True)),
         "", "```yaml", *FLIGHT_EXAMPLE.rstrip("\n").splitlines(), "```",
+        *_longitudinal_lines(),
+    ]
+
+
+def _longitudinal_lines() -> list[str]:
+    """Free flight (``flight.model: longitudinal``): its keys, its records and its example."""
+    rules = [
+        "**Not yet available**: a problem with `flight.model: longitudinal` stops with `flight.model: "
+        "longitudinal (free flight) is not yet available` (exit code 2) until the body model exists; "
+        "its keys are checked all the same.",
+        "The body flies in the longitudinal plane (DESIGN.md §2 \"Free flight\"): states `u, w, q, "
+        "theta_b` (CoM velocity in body axes, x forward and z up, nose-up pitch rate and attitude), "
+        "every wing strip seeing the body's motion at its own point, a horizontal tail, body drag "
+        "and gravity; the periodic orbit is that of the whole bird, so trim is exact and the "
+        "Floquet multipliers are those of its flight. `aero.airspeed` is only the guess of `u`.",
+        "`pitch_inertia` is required; `wing_root` defaults to the hinge at the CoM; without `tail` "
+        "the bird has none. " + ", ".join(map(_code, LONGITUDINAL_KEYS)) + " are for `model: "
+        "longitudinal` only (writing one with `model: trim` is an error), and `constraints.trim` "
+        "is for `model: trim` only.",
+        "Level cruise at a speed: `constraints: {climb_rate: {equal: 0}, flight_speed: {equal: V}}`; "
+        + ", ".join(map(_code, LONGITUDINAL_METRICS)) + " need `model: longitudinal` (constraints "
+        "only, not objectives).",
+        "`--set flight.tail.area=0.02` sets one key of a record (creating it), `--set "
+        "flight.tail.area.max=0.03` one bound, `--set flight.tail=null` removes the tail.",
+    ]
+    return [
+        "", "### Free flight (`model: longitudinal`)", "",
+        *(line for text in rules for line in _wrap(text, bullet=True)),
+        "", "### `wing_root`", "", *_wrap((WingRoot.__doc__ or "").strip().splitlines()[0]), "", *_key_table(WingRoot),
+        "", "### `tail`", "", *_wrap((Tail.__doc__ or "").strip().splitlines()[0] + " Lift normal to and drag "
+                                     "along its local relative wind, at the dynamic pressure of its local "
+                                     "speed; no wing downwash."),
+        "", *_key_table(Tail),
+        "", "```yaml", *LONGITUDINAL_EXAMPLE.rstrip("\n").splitlines(), "```",
     ]
 
 
@@ -364,6 +320,8 @@ def _needs(metric: str) -> str:
         return "`structure.model: flexible`, a flapping wing"
     if metric == "peak_root_stress":
         return "a flapping wing (`harmonic` or `free`)"
+    if metric in LONGITUDINAL_METRICS:
+        return "`flight.model: longitudinal` (not yet available)"
     return "a `flight` block" if metric in FLIGHT_METRICS else "-"
 
 
@@ -452,6 +410,9 @@ def problem_file_reference() -> str:
         *_wrap(" and ".join(map(_code, FLIGHT_METRICS)) + " (as constraints, and "
                "`cost_of_transport` as the objective) and `constraints: {trim: true}` need a "
                "`flight` block.", bullet=True),
+        *_wrap(" and ".join(map(_code, LONGITUDINAL_METRICS)) + " need `flight.model: longitudinal`, "
+               "which needs `flight.pitch_inertia`; the keys " + ", ".join(map(_code, LONGITUDINAL_KEYS))
+               + " need it too.", bullet=True),
         "", "## Example", "", "```yaml", *EXAMPLE.rstrip("\n").splitlines(), "```",
     ]
     return "\n".join(lines) + "\n"

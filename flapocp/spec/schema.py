@@ -9,26 +9,34 @@ both for the parser and in ``__post_init__``. So a section built in Python (or b
 :class:`Bound` and the records of free kinematics (:mod:`flapocp.spec.free_kinematics`) are
 plain records checked by the section or problem that holds them (only there are the key path
 and the field's range known); the top-level :class:`~flapocp.spec.problem.Problem` is in
-:mod:`flapocp.spec.problem`. :class:`Flight` (the bird in trimmed level flight) is the one
-optional section: ``Problem.flight`` is ``None`` when the file has no ``flight`` block.
+:mod:`flapocp.spec.problem`. :class:`Flight` (the bird) is the one optional section:
+``Problem.flight`` is ``None`` when the file has no ``flight`` block; its free-flight keys
+``wing_root`` and ``tail`` are nested records (:class:`WingRoot`, :class:`Tail`, kind ``record``)
+checked like sections, with key paths ``flight.tail.area``.
 
-The metrics (:data:`METRICS`) keep their order; new ones are appended. Which of them an
-objective may name (:data:`OBJECTIVE_METRICS`), which take only ``{max: r}``
-(:data:`UPPER_BOUND_METRICS`) and which need a flexible wing (:data:`FLEXIBLE_METRICS`) or a
-flight block (:data:`FLIGHT_METRICS`) is declared here and enforced by the problem.
+The metric tables (:data:`METRICS` and which of them need what) are in :mod:`flapocp.spec.metrics`
+and re-exported here; which numeric leaves may be decision variables is :data:`FREE_ALLOWED`.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import Field, dataclass, field, fields
+from dataclasses import MISSING, Field, dataclass, field, fields
 from math import pi
 from typing import Any, ClassVar
 
-from flapocp.spec.checks import VARIABLE_KEYS, _choice, _fmt, _integer, _ipopt, _key, _ranged, _show, _unknown_key
-from flapocp.spec.errors import PYTHON_SOURCE, _filed, _Invalid
+from flapocp.spec.checks import (
+    VARIABLE_KEYS, _choice, _fmt, _integer, _ipopt, _key, _mapping, _ranged, _show, _unknown_key,
+)
+from flapocp.spec.errors import PYTHON_SOURCE, _filed, _Invalid, _unfiled
 from flapocp.spec.fields import (
-    Bounded, FrozenMap, Value, _bool, _enum, _int, _options, _real, _required_real, _value, _value_leaf,
+    Bounded, FrozenMap, Value, _bool, _enum, _int, _options, _real, _record, _required_real, _required_value,
+    _value, _value_leaf,
+)
+from flapocp.spec.metrics import (  # re-exported: the metric tables live in flapocp.spec.metrics
+    FLEXIBLE_METRICS, FLIGHT_METRICS, LONGITUDINAL_KEYS, LONGITUDINAL_METRICS, METRIC_DOCS, METRIC_UNITS, METRICS,
+    OBJECTIVE_METRICS, REPORTED_METRIC_UNITS, SIGN_RTOL, TRIM_METRICS, UPPER_BOUND_METRICS, efficiency_regime,
+    price_unit,
 )
 from flapocp.spec.free_kinematics import (
     _FOURIER_TEXT, _HARMONICS_MAX, FOURIER_PATHS, AngleLimits, FourierSeries, NodeTrajectory, _check_free,
@@ -38,103 +46,22 @@ from flapocp.spec.free_kinematics import (
 
 __all__ = [
     "METRICS", "METRIC_UNITS", "REPORTED_METRIC_UNITS", "METRIC_DOCS", "OBJECTIVE_METRICS", "UPPER_BOUND_METRICS",
-    "FLEXIBLE_METRICS", "FLIGHT_METRICS", "TRIM_METRICS", "FREE_ALLOWED", "FOURIER_PATHS", "POWER_MODELS",
-    "SENSES", "BOUND_KEYS", "VARIABLE_KEYS",
+    "FLEXIBLE_METRICS", "FLIGHT_METRICS", "LONGITUDINAL_METRICS", "TRIM_METRICS", "FREE_ALLOWED", "FOURIER_PATHS", "POWER_MODELS",
+    "SENSES", "BOUND_KEYS", "VARIABLE_KEYS", "SIGN_RTOL", "price_unit", "efficiency_regime",
     "FrozenMap", "Bounded", "Value", "FourierSeries", "AngleLimits", "Wing", "Structure", "Aero",
-    "Kinematics", "Flight", "Objective", "Bound", "Discretization", "Solver",
+    "Kinematics", "WingRoot", "Tail", "Flight", "Objective", "Bound", "Discretization", "Solver",
 ]
 
-METRICS: tuple[str, ...] = (
-    "mean_lift", "mean_thrust", "mean_drag", "net_thrust", "mean_power",
-    "efficiency", "strouhal", "reduced_frequency", "peak_root_stress", "spectral_radius",
-    "strouhal_peak_to_peak", "peak_tip_deflection", "peak_tip_twist", "cost_of_transport",
-    "body_drag_power",
-)
-#: SI unit of every metric ("" when dimensionless).
-METRIC_UNITS: dict[str, str] = {
-    "mean_lift": "N", "mean_thrust": "N", "mean_drag": "N", "net_thrust": "N", "mean_power": "W",
-    "efficiency": "", "strouhal": "", "reduced_frequency": "", "peak_root_stress": "Pa",
-    "spectral_radius": "", "strouhal_peak_to_peak": "", "peak_tip_deflection": "m",
-    "peak_tip_twist": "rad", "cost_of_transport": "", "body_drag_power": "W",
-}
-
-
-def price_unit(objective: str | None, metric: str) -> str | None:
-    """The unit of d objective / d bound of ``metric``: ``1/N`` for efficiency per newton,
-    ``W/N``, ``""`` when both share a unit; None when either metric is unknown."""
-    if objective not in METRIC_UNITS or metric not in METRIC_UNITS:
-        return None
-    top, bottom = METRIC_UNITS[objective], METRIC_UNITS[metric]
-    if top == bottom:
-        return ""
-    if not bottom:
-        return top
-    return f"{top or '1'}/{f'({bottom})' if ' ' in bottom else bottom}"
-
-
-#: net thrust or mean power counts as negative below this fraction of the forces' or power's own
-#: scale (a net_thrust >= 0 bound ends about 1e-9 N below zero: still a thrusting wing)
-SIGN_RTOL = 1e-6
-
-
-def efficiency_regime(metrics: dict[str, float]) -> str | None:
-    """What a run whose ``efficiency = V (T - D) / <P>`` is not a propulsive efficiency is instead:
-    ``"a windmilling wing"`` (mean power <= 0: the air drives the wing), ``"a drag-producing
-    wing"`` (net thrust < 0 at positive power); None when it is one (or a metric is missing)."""
-    power, net, thrust, drag = (metrics.get(key) for key in ("mean_power", "net_thrust", "mean_thrust", "mean_drag"))
-    if "efficiency" not in metrics or power is None or net is None:
-        return None
-    if power <= 0.0:
-        return "a windmilling wing"
-    forces = abs(thrust or 0.0) + abs(drag or 0.0)
-    return "a drag-producing wing" if net < -SIGN_RTOL * forces else None
-
-
-#: Units of every reported metric: :data:`METRIC_UNITS` and those of free kinematics (reported
-#: only, never objectives or constraints: kinematics.limits bounds them).
-REPORTED_METRIC_UNITS: dict[str, str] = {**METRIC_UNITS, "peak_flap_angle": "rad", "pitch_range": "rad",
-                                         "harmonic_content": ""}
-#: One-line meaning of every metric.
-METRIC_DOCS: dict[str, str] = {
-    "mean_lift": "cycle-averaged lift L",
-    "mean_thrust": "cycle-averaged thrust T",
-    "mean_drag": "cycle-averaged drag D",
-    "net_thrust": "T - D",
-    "mean_power": "cycle-averaged aerodynamic power <P> (per power_model)",
-    "efficiency": "propulsive efficiency V (T - D) / <P>",
-    "strouhal": "Strouhal number f phi_A b / V (heave: f h_A / V)",
-    "reduced_frequency": "reduced frequency omega c / (2 V)",
-    "peak_root_stress": "largest root bending face stress |sigma| over the collocation points",
-    "spectral_radius": "largest modulus of the Floquet multipliers of the periodic orbit",
-    "strouhal_peak_to_peak": (
-        "Strouhal number of the peak-to-peak tip excursion f A_tip / V (Taylor et al. 2003): "
-        "A_tip = 2 b sin(phi_A) (harmonic), 2 h_A (heave), 2 b sin(s_1) with s_1 the first flap harmonic (free)"),
-    "peak_tip_deflection": (
-        "largest elastic tip deflection |w(b, t)| over the collocation points (flexible wing)"),
-    "peak_tip_twist": "largest elastic twist at the tip |theta_e(b, t)| over the collocation points (flexible wing)",
-    "cost_of_transport": (
-        "cost of transport 2 <P> / (m g V): <P> the mean_power of one wing (two wings), m and g of the flight block"),
-    "body_drag_power": (
-        "body drag power per wing 1/2 rho V^3 body_drag_area / 2 (the body's drag power shared by the two wings)"),
-}
-#: Metrics an objective may name: the cycle averages and the Strouhal numbers (the peaks and the
-#: spectral radius are maxima over the cycle / the multipliers, bounded from above by constraints
-#: only; the body drag power is set by the flight condition, not by the wing).
-OBJECTIVE_METRICS: tuple[str, ...] = (*METRICS[:8], "strouhal_peak_to_peak", "cost_of_transport")
-#: Metrics that accept only an upper bound ``{max: r}`` with ``r > 0``.
-UPPER_BOUND_METRICS: tuple[str, ...] = ("peak_root_stress", "peak_tip_deflection", "peak_tip_twist",
-                                        "spectral_radius")
-#: Metrics of the elastic wing: they need ``structure.model: flexible`` (and a flapping wing).
-FLEXIBLE_METRICS: tuple[str, ...] = ("peak_tip_deflection", "peak_tip_twist")
-#: Metrics that need a ``flight`` block (its mass, gravity or body drag area).
-FLIGHT_METRICS: tuple[str, ...] = ("cost_of_transport", "body_drag_power")
-#: The metrics ``constraints: {trim: true}`` fixes (so they cannot be constrained besides it).
-TRIM_METRICS: tuple[str, ...] = ("mean_lift", "net_thrust")
+#: The numeric leaves that may be decision variables ``{min, max, guess}``.
 FREE_ALLOWED: tuple[str, ...] = (
     "kinematics.frequency", "kinematics.flap_amplitude", "kinematics.heave_amplitude",
     "kinematics.pitch_mean", "kinematics.pitch_amplitude", "kinematics.phase",
     "structure.youngs_modulus", "aero.airspeed", "aero.air_density", "aero.stall_angle",
-    "aero.lift_slope", "aero.cd0", "aero.cd_max", "aero.cm_ac", "wing.thickness", *FOURIER_PATHS,
+    "aero.lift_slope", "aero.cd0", "aero.cd_max", "aero.cm_ac", "wing.thickness",
+    # free flight (flight.model: longitudinal): the body's inertia, the hinge and the tail
+    "flight.pitch_inertia", "flight.wing_root.x", "flight.wing_root.z", "flight.tail.area",
+    "flight.tail.aspect_ratio", "flight.tail.x", "flight.tail.z", "flight.tail.incidence", "flight.tail.cd0",
+    "flight.tail.lift_slope", *FOURIER_PATHS,
 )
 #: :data:`FREE_ALLOWED` in words (the Fourier coefficients as patterns), for messages.
 _FREE_TEXT = ", ".join(FREE_ALLOWED[:-len(FOURIER_PATHS)]) + ", " + _FOURIER_TEXT
@@ -161,13 +88,38 @@ def _check_field(f: Field, v: object, path: str) -> Any:
         return _check_limits(v, path)
     if kind == "trajectory":
         return _check_trajectory(v, path)
+    if kind == "record":
+        return _check_record(v, path, meta)
     if kind == "value":
-        return _value_leaf(v, path, meta["range"])
+        return None if v is None and meta.get("optional") else _value_leaf(v, path, meta["range"])
     if isinstance(v, (dict, Bounded)):
         raise _Invalid(path, "cannot be a decision variable", _FREE_TEXT)
     if kind == "int":
         return _integer(v, path, meta)
     return _ranged(v, path, meta["range"])
+
+
+def _required(f: Field) -> bool:
+    """Whether a field has no default (a required key)."""
+    return f.default is MISSING and f.default_factory is MISSING
+
+
+def _check_record(v: object, path: str, meta: Mapping[str, Any]) -> Any:
+    """A nested record (``flight.tail``): an instance of ``meta["cls"]``, or a mapping of its keys
+    (checked in order, required keys present), or None when optional (raises ``_Invalid``)."""
+    cls = meta["cls"]
+    if v is None and meta["optional"]:
+        return None
+    if isinstance(v, cls):
+        return v
+    flds = {f.name: f for f in fields(cls)}
+    raw = _mapping(v, path, tuple(flds))
+    kwargs = {name: _check_field(flds[name], x, f"{path}.{name}") for name, x in raw.items()}
+    for f in flds.values():
+        if _required(f) and f.name not in kwargs:
+            raise _Invalid(f"{path}.{f.name}", f"required key missing in {path}", f.metadata["range"].label)
+    with _unfiled():
+        return cls(**kwargs)
 
 
 class _Section:
@@ -316,8 +268,45 @@ class Kinematics(_Section):
 
 
 @dataclass(frozen=True)
+class WingRoot(_Section):
+    """The flapping hinge (the wing's root) relative to the centre of mass, body axes (free flight)."""
+
+    key: ClassVar[str] = "flight.wing_root"
+
+    x: Value = _value(0.0, "[-10, 10]", -10.0, 10.0, unit="m", doc=(
+        "Hinge ahead of the centre of mass (x forward); negative: the CoM is ahead of the shoulder."))
+    z: Value = _value(0.0, "[-10, 10]", -10.0, 10.0, unit="m", doc="Hinge above the centre of mass (z up).")
+
+
+@dataclass(frozen=True)
+class Tail(_Section):
+    """Horizontal tail: a flat lifting surface at (x, z) from the centre of mass (free flight)."""
+
+    key: ClassVar[str] = "flight.tail"
+
+    area: Value = _required_value("(0, 100]", 0.0, 100.0, unit="m^2", doc="Planform area S_t (required).")
+    aspect_ratio: Value = _required_value("(0, 100]", 0.0, 100.0, unit="", doc=(
+        "Aspect ratio AR_t (required): lift slope 2 pi AR / (AR + 2), induced drag C_L^2 / (pi AR)."))
+    x: Value = _required_value("[-10, 10]", -10.0, 10.0, unit="m", doc=(
+        "Position ahead of the centre of mass (required; negative: behind it)."))
+    z: Value = _value(0.0, "[-10, 10]", -10.0, 10.0, unit="m", doc="Position above the centre of mass.")
+    incidence: Value = _value(0.0, "[-pi/2, pi/2]", -pi / 2, pi / 2, unit="rad", doc=(
+        "Incidence i_t to the body x axis, nose up: alpha_t = i_t + atan2(-(w + q x), u - q z)."))
+    cd0: Value = _value(0.0, "[0, 10]", 0.0, 10.0, unit="", doc=(
+        "Zero-lift drag coefficient: C_D = cd0 + C_L^2 / (pi AR)."))
+    lift_slope: Value | None = _value(None, "(0, 20]", 0.0, 20.0, unit="1/rad", doc=(
+        "Lift-curve slope a_t: C_L = a_t alpha_t; absent: 2 pi AR / (AR + 2)."))
+
+
+@dataclass(frozen=True)
 class Flight(_Section):
-    """The bird in trimmed level flight (optional; needed by constraints.trim and the flight metrics)."""
+    """The bird: trimmed level flight (model trim) or free longitudinal flight (model longitudinal).
+
+    Optional; needed by constraints.trim and the flight metrics. ``model: longitudinal`` (DESIGN.md
+    §2 "Free flight") adds the body's pitch inertia, the hinge position and a tail, every number of
+    them a possible decision variable; a problem refuses it until the body model exists
+    (:func:`flapocp.spec.problem._check_flight_model`).
+    """
 
     key: ClassVar[str] = "flight"
 
@@ -326,6 +315,17 @@ class Flight(_Section):
     gravity: float = _real(9.81, "(0, 100]", 0.0, 100.0, unit="m/s^2", doc="Gravitational acceleration g.")
     body_drag_area: float = _real(0.0, "[0, 100]", 0.0, 100.0, unit="m^2", doc=(
         "Drag area C_D S of the body: body drag 1/2 rho V^2 body_drag_area, shared by the two wings."))
+    model: str = _enum("trim", "trim", "longitudinal", doc=(
+        "trim: the wings balance cycle means at aero.airspeed (constraints.trim); longitudinal: the "
+        "body flies (u, w, q, theta_b) and the orbit is that of the whole bird (not yet available)."),
+        hashed_default=False)
+    pitch_inertia: Value | None = _value(None, "(0, 1e4]", 0.0, 1e4, unit="kg m^2", doc=(
+        "Pitch moment of inertia I_yy about the centre of mass (longitudinal; required there)."),
+        hashed_default=False)
+    wing_root: WingRoot = _record(WingRoot, optional=False, doc=(
+        "The flapping hinge relative to the centre of mass, {x, z} (longitudinal)."))
+    tail: Tail | None = _record(Tail, optional=True, doc=(
+        "Horizontal tail {area, aspect_ratio, x, z, incidence, cd0, lift_slope} (longitudinal; absent: none)."))
 
     @property
     def weight(self) -> float:
@@ -339,6 +339,26 @@ class Flight(_Section):
         V may be decision variables).
         """
         return 0.5 * air_density * airspeed**2 * self.body_drag_area
+
+    def _check(self) -> None:
+        """Free flight needs ``pitch_inertia``; trim leaves the free-flight keys at their defaults."""
+        if self.model == "longitudinal":
+            if self.pitch_inertia is None:
+                raise _Invalid("flight.pitch_inertia", "required key missing with flight.model: longitudinal",
+                               _field("flight", "pitch_inertia").metadata["range"].label)
+            return
+        for name in LONGITUDINAL_KEYS:
+            if getattr(self, name) != _default(_field("flight", name)):
+                raise _Invalid(f"flight.{name}", "is used only by free flight", _LONGITUDINAL_TEXT.format(name=name))
+
+
+#: The allowed tail of a free-flight key written without ``flight.model: longitudinal``.
+_LONGITUDINAL_TEXT = "flight.model: longitudinal, or no flight.{name}"
+
+
+def _default(f: Field) -> Any:
+    """The default value of a field (a fresh one for a default factory; MISSING if required)."""
+    return f.default_factory() if f.default_factory is not MISSING else f.default
 
 
 def _check_objective(sense: object, metric: object) -> None:
@@ -446,8 +466,14 @@ _ALL_SECTIONS: dict[str, type] = {**_SECTIONS, **_OPTIONAL_SECTIONS}
 
 
 def _field(section: str, name: str) -> Field:
-    """The dataclass field ``section.name`` of any section, optional ones included (KeyError if unknown)."""
+    """The dataclass field ``section.name`` of any section, optional ones included, or
+    ``section.record.name`` of a nested record (``flight.tail.area``); KeyError if unknown."""
+    head, _, sub = name.partition(".")
     for f in fields(_ALL_SECTIONS[section]):
-        if f.name == name:
+        if f.name == head and not sub:
             return f
+        if f.name == head and f.metadata.get("kind") == "record":
+            for g in fields(f.metadata["cls"]):
+                if g.name == sub:
+                    return g
     raise KeyError(f"{section}.{name}")

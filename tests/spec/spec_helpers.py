@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from flapocp.spec import Bounded, ProblemError, parse_problem
+from flapocp.spec import FREE_ALLOWED, Bounded, Problem, ProblemError, parse_problem
 
 HALF_PI = math.pi / 2
 #: A complete free problem: every key of kinematics.type: free written.
@@ -38,6 +38,19 @@ def parse_error(data: dict, file: str = "p.yaml") -> ProblemError:
         parse_problem(data, file)
     assert "\n" not in str(info.value)
     return info.value
+
+
+def leaves(p: Problem) -> list[str]:
+    """The :data:`~flapocp.spec.FREE_ALLOWED` paths ``p`` has (the free-flight ones need a flight
+    block, the tail's a tail)."""
+    out = []
+    for path in FREE_ALLOWED:
+        try:
+            p.value(path)
+        except KeyError:
+            continue
+        out.append(path)
+    return out
 
 
 def python_message(build: Callable[[], object]) -> str:

@@ -91,8 +91,8 @@ def test_flight_leaves_need_the_block() -> None:
     ({"mass": 1, "gravity": 101}, "flight.gravity", "must be in (0, 100], got 101", "(0, 100]"),
     ({"mass": 1, "body_drag_area": -0.1}, "flight.body_drag_area", "must be in [0, 100], got -0.1", "[0, 100]"),
     ({"mass": 1, "body_drag_area": 101}, "flight.body_drag_area", "must be in [0, 100], got 101", "[0, 100]"),
-    ({"mass": 1, "span": 1}, "flight.span", "unknown key", "mass, gravity, body_drag_area"),
-    (3, "flight", "must be a mapping, got int 3", "mass, gravity, body_drag_area"),
+    ({"mass": 1, "span": 1}, "flight.span", "unknown key", "mass, gravity, body_drag_area, model, pitch_inertia, wing_root, tail"),
+    (3, "flight", "must be a mapping, got int 3", "mass, gravity, body_drag_area, model, pitch_inertia, wing_root, tail"),
 ])
 def test_flight_errors(flight: object, key_path: str, message: str, allowed: str) -> None:
     e = error(problem(flight=flight))
@@ -102,7 +102,7 @@ def test_flight_errors(flight: object, key_path: str, message: str, allowed: str
 def test_flight_is_never_a_decision_variable() -> None:
     e = error(problem(flight={"mass": {"min": 1, "max": 2}}))
     assert (e.key_path, e.message) == ("flight.mass", "cannot be a decision variable")
-    assert "flight" not in e.allowed
+    assert "flight.mass" not in e.allowed and "flight.pitch_inertia" in e.allowed  # only free flight's keys
 
 
 @pytest.mark.parametrize("kwargs, flight", [

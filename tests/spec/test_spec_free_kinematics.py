@@ -11,7 +11,7 @@ import pytest
 import yaml
 
 from flapocp.cli import main as cli_main
-from spec_helpers import HALF_PI, free, full, pad
+from spec_helpers import HALF_PI, free, full, leaves, pad
 
 from flapocp.spec import (
     FOURIER_PATHS, FREE_ALLOWED, AngleLimits, Bounded, FourierSeries, Kinematics, Problem,
@@ -118,7 +118,7 @@ def test_every_fourier_path_is_a_leaf_of_every_named_problem(name: str) -> None:
     if p.kinematics.type != "free":
         assert set(values.values()) == {0.0}
         assert not set(p.free_variables()) & set(FOURIER_PATHS)
-    assert p.with_values({path: p.value(path) for path in FREE_ALLOWED}).free_variables() == {}
+    assert p.with_values({path: p.value(path) for path in leaves(p)}).free_variables() == {}
 
 
 def test_fourier_paths() -> None:
@@ -303,7 +303,9 @@ FREE_ERRORS = [
     (mutate(setter("harmonics", value={"min": 1, "max": 5})), "kinematics.harmonics", "cannot be a decision variable",
      "kinematics.frequency, kinematics.flap_amplitude, kinematics.heave_amplitude, kinematics.pitch_mean, "
      "kinematics.pitch_amplitude, kinematics.phase, structure.youngs_modulus, aero.airspeed, aero.air_density, "
-     "aero.stall_angle, aero.lift_slope, aero.cd0, aero.cd_max, aero.cm_ac, wing.thickness, kinematics.flap.sin.K, "
+     "aero.stall_angle, aero.lift_slope, aero.cd0, aero.cd_max, aero.cm_ac, wing.thickness, flight.pitch_inertia, "
+     "flight.wing_root.x, flight.wing_root.z, flight.tail.area, flight.tail.aspect_ratio, flight.tail.x, "
+     "flight.tail.z, flight.tail.incidence, flight.tail.cd0, flight.tail.lift_slope, kinematics.flap.sin.K, "
      "kinematics.flap.cos.K, kinematics.pitch.mean, kinematics.pitch.sin.K, kinematics.pitch.cos.K "
      "(K = 1..kinematics.harmonics)"),
     *[(mutate(setter(key, value=value)), f"kinematics.{key}", "not used by kinematics.type: free", "flap, pitch")

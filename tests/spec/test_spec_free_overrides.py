@@ -10,7 +10,7 @@ import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from spec_helpers import FULL_FILE, HALF_PI, free, full, pad
+from spec_helpers import FULL_FILE, HALF_PI, free, full, leaves, pad
 
 from flapocp.spec import (
     FREE_ALLOWED, AngleLimits, Bounded, FourierSeries, Kinematics, Problem, ProblemError, apply_override,
@@ -212,7 +212,7 @@ def test_mutated_free_problem_only_raises_problem_error(path: tuple, value: obje
         assert "\n" not in str(e)
     else:
         assert parse_problem(p.to_dict(), "again") == p
-        assert p.with_values({q: p.value(q) for q in FREE_ALLOWED}).free_variables() == {}
+        assert p.with_values({q: p.value(q) for q in leaves(p)}).free_variables() == {}
 
 
 @settings(max_examples=300, deadline=None)

@@ -24,6 +24,8 @@ OLD_METRICS = ("mean_lift", "mean_thrust", "mean_drag", "net_thrust", "mean_powe
                "reduced_frequency", "peak_root_stress", "spectral_radius")
 NEW_METRICS = ("strouhal_peak_to_peak", "peak_tip_deflection", "peak_tip_twist", "cost_of_transport",
                "body_drag_power")
+#: The metrics of free flight (flight.model: longitudinal), appended after them.
+FREE_FLIGHT_METRICS = ("flight_speed", "climb_rate", "body_pitch_mean", "body_pitch_range")
 FLEXIBLE = {"structure": {"model": "flexible"}, "wing": {"density": 300}}
 FLIGHT = {"flight": {"mass": 0.35}}
 
@@ -41,7 +43,9 @@ def error(data: dict) -> ProblemError:
 # ------------------------------------------------------------------ the names
 
 def test_metric_names() -> None:
-    assert METRICS == (*OLD_METRICS, *NEW_METRICS)
+    assert METRICS == (*OLD_METRICS, *NEW_METRICS, *FREE_FLIGHT_METRICS)
+    assert spec.LONGITUDINAL_METRICS == FREE_FLIGHT_METRICS and not set(FREE_FLIGHT_METRICS) & set(OBJECTIVE_METRICS)
+    assert [METRIC_UNITS[m] for m in FREE_FLIGHT_METRICS] == ["m/s", "m/s", "rad", "rad"]
     assert set(OBJECTIVE_METRICS) <= set(METRICS)
     assert OBJECTIVE_METRICS == (*OLD_METRICS[:8], "strouhal_peak_to_peak", "cost_of_transport")
     assert UPPER_BOUND_METRICS == ("peak_root_stress", "peak_tip_deflection", "peak_tip_twist", "spectral_radius")

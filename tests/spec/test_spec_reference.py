@@ -15,12 +15,13 @@ from flapocp.spec import (
     Discretization, Flight, FourierSeries, Kinematics, Objective, Problem, Solver, Structure, Wing,
     parse_problem,
 )
+from flapocp.spec.schema import Tail, WingRoot
 from flapocp.spec.reference import EXAMPLE, FLIGHT_EXAMPLE, FREE_EXAMPLE, main, problem_file_reference
 
 REPO = Path(__file__).resolve().parents[2]
 DOCUMENTED = (Wing, Structure, Aero, Kinematics, Flight, Discretization, Solver, Problem, Objective, Bound,
-              Bounded, FourierSeries, AngleLimits)
-SECTION_KINDS = {"float", "value", "int", "bool", "enum", "options", "series", "limits", "trajectory"}
+              Bounded, FourierSeries, AngleLimits, WingRoot, Tail)
+SECTION_KINDS = {"float", "value", "int", "bool", "enum", "options", "series", "limits", "trajectory", "record"}
 RECORD_KINDS = {"float", "value", "coefficients", "interval", "optional"}
 
 
@@ -39,6 +40,12 @@ def test_section_fields_have_rules() -> None:
             assert f.metadata["kind"] in SECTION_KINDS, f"{cls.key}.{f.name}"
             if f.metadata["kind"] == "value":
                 value_fields.add(f"{cls.key}.{f.name}")
+            if f.metadata["kind"] == "record":  # flight.wing_root, flight.tail: every number may be free
+                record = f.metadata["cls"]
+                assert record.key == f"{cls.key}.{f.name}"
+                for g in fields(record):
+                    assert g.metadata["kind"] == "value" and "range" in g.metadata, f"{record.key}.{g.name}"
+                    value_fields.add(f"{record.key}.{g.name}")
     for cls in (FourierSeries, AngleLimits):
         for f in fields(cls):
             assert f.metadata["kind"] in RECORD_KINDS and "range" in f.metadata, f"{cls.__name__}.{f.name}"
@@ -51,9 +58,14 @@ def test_units() -> None:
     assert set(METRIC_UNITS) == set(METRICS) == set(METRIC_DOCS)
     assert {m: METRIC_UNITS[m] for m in METRICS[10:]} == {
         "strouhal_peak_to_peak": "", "peak_tip_deflection": "m", "peak_tip_twist": "rad",
-        "cost_of_transport": "", "body_drag_power": "W"}
+        "cost_of_transport": "", "body_drag_power": "W", "flight_speed": "m/s", "climb_rate": "m/s",
+        "body_pitch_mean": "rad", "body_pitch_range": "rad"}
     assert {f.name: f.metadata["unit"] for f in fields(Flight)} == {
-        "mass": "kg", "gravity": "m/s^2", "body_drag_area": "m^2"}
+        "mass": "kg", "gravity": "m/s^2", "body_drag_area": "m^2", "model": "", "pitch_inertia": "kg m^2",
+        "wing_root": "", "tail": ""}
+    assert {f.name: f.metadata["unit"] for f in fields(WingRoot)} == {"x": "m", "z": "m"}
+    assert {f.name: f.metadata["unit"] for f in fields(Tail)} == {
+        "area": "m^2", "aspect_ratio": "", "x": "m", "z": "m", "incidence": "rad", "cd0": "", "lift_slope": "1/rad"}
     assert METRIC_UNITS["mean_lift"] == "N" and METRIC_UNITS["mean_power"] == "W"
     assert METRIC_UNITS["peak_root_stress"] == "Pa" and METRIC_UNITS["efficiency"] == ""
     units = {f.name: f.metadata["unit"] for f in fields(Kinematics)}
@@ -80,7 +92,7 @@ def test_reference_covers_every_key() -> None:
         assert f"## `{cls.key}`" in text
         for f in fields(cls):
             assert f"| `{f.name}` |" in text and f.metadata["doc"] in text
-    for cls in (FourierSeries, AngleLimits):
+    for cls in (FourierSeries, AngleLimits, WingRoot, Tail):
         for f in fields(cls):
             assert f"| `{f.name}` |" in text and f.metadata["doc"].replace("|", "\\|") in text, f.name
     for m in METRICS:

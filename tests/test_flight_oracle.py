@@ -183,3 +183,22 @@ def test_tail_does_work_only_through_its_drag() -> None:
     cl = tail.slope * (tail.incidence + math.atan2(-W, U))
     drag = 0.5 * b.air_density * (U * U + W * W) * tail.area * (tail.cd0 + cl**2 / (math.pi * tail.aspect_ratio))
     assert X * x[0] + Z * x[1] + M * x[2] == pytest.approx(-drag * math.hypot(U, W), rel=1e-12)
+
+
+# ------------------------------------------------------------------ the cases as flapocp reads them
+
+@pytest.mark.parametrize("name", list(fo.CASES))
+def test_cases_are_problems_flapocp_reads_alike(name: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Each case is a valid problem once free flight exists, with the numbers the oracle flies."""
+    from flapocp.spec import parse_problem
+    from flapocp.spec import problem as problem_module
+    monkeypatch.setattr(problem_module, "LONGITUDINAL_AVAILABLE", True)
+    p = parse_problem({"name": name, **fo.CASES[name][0]}, f"{name}.yaml")
+    b = bird(name)
+    assert (p.flight.model, p.structure.model, p.aero.model, p.wing.density) == ("longitudinal", "rigid", "quasi_steady", 0.0)
+    assert b.pitch_inertia == p.value("flight.pitch_inertia") and b.root_x == p.value("flight.wing_root.x")
+    assert b.root_z == p.value("flight.wing_root.z") and b.strips == p.aero.strips
+    assert b.phase == p.value("kinematics.phase") and b.cm_ac == p.value("aero.cm_ac")
+    if b.tail is not None:
+        assert b.tail.area == p.value("flight.tail.area") and b.tail.incidence == p.value("flight.tail.incidence")
+        assert p.flight.tail.lift_slope is None and b.tail.slope == pytest.approx(2 * math.pi * 2 / 4)

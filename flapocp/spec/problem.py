@@ -301,7 +301,8 @@ class Problem:
         then by field order within the section, e.g. ``structure.youngs_modulus`` comes
         before ``aero.airspeed``, which comes before ``kinematics.frequency``. The free Fourier
         coefficients (``type: free``) follow the kinematics section's scalar fields, in
-        :data:`~flapocp.spec.free_kinematics.FOURIER_PATHS` order.
+        :data:`~flapocp.spec.free_kinematics.FOURIER_PATHS` order; the flight block's (free flight:
+        ``flight.pitch_inertia``, ``flight.wing_root.x``, ..., ``flight.tail.lift_slope``) come last.
         """
         out: dict[str, Bounded] = {}
         for s, cls in _SECTIONS.items():
@@ -339,6 +340,8 @@ class Problem:
 
     def with_values(self, values: Mapping[str, float]) -> Problem:
         """A copy with numeric leaves fixed to numbers (e.g. decision variables at an optimum).
+
+        A leaf of a nested record is named ``section.record.field`` (``flight.tail.area``).
 
         The result is re-validated; a value that misses a closed end of its field's range by
         a rounding error (1e-6 relative, as IPOPT's bound relaxation may produce) is moved

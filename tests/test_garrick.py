@@ -266,13 +266,13 @@ def test_low_frequency_limit_is_the_quasi_steady_model() -> None:
     p = un.parameter_values(un_problem)
     for tau in (0.0, 0.1, 0.3, 0.6, 0.85):
         out_qs = {n: float(v[0]) for n, v in zip(qs.outputs.name_out(), qs.outputs([], p, tau)) if v.numel() == 1}
-        # quasi-steady 3/4-chord angle at tau, the steady value of every lag state
+        # the filter input at tau (the 3/4-chord upwash over U), the steady value of every lag state
         omega = 2 * np.pi * 0.01
         xi_dot = 95.0 * omega * np.cos(2 * np.pi * tau)
         theta = 0.1 + 0.05 * np.sin(2 * np.pi * tau + np.pi / 2)
         theta_dot = 0.05 * omega * np.cos(2 * np.pi * tau + np.pi / 2)
-        alpha = theta + np.arctan2(xi_dot + 0.06 * 1.0 * theta_dot, 6.0)
-        out_un = {n: float(v[0]) for n, v in zip(un.outputs.name_out(), un.outputs(np.full(2, alpha), p, tau)) if v.numel() == 1}
+        wash = 6.0 * np.sin(theta) + xi_dot * np.cos(theta) + 0.06 * 1.0 * theta_dot
+        out_un = {n: float(v[0]) for n, v in zip(un.outputs.name_out(), un.outputs(np.full(2, wash / 6.0), p, tau)) if v.numel() == 1}
         for name in ("lift", "thrust", "drag"):
             assert out_un[name] == pytest.approx(out_qs[name], rel=2e-3, abs=1e-3 * abs(out_qs["lift"]))
 

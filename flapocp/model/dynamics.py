@@ -62,6 +62,7 @@ from flapocp.model.unsteady import (
     lagrange_matrix,
     pitch_axis_position,
     rational_approximation,
+    reversed_flow_sign,
     three_quarter_chord_inflow,
     unsteady_loads,
     with_added_mass,
@@ -431,14 +432,15 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
         y_nodes = gauss_points(lag_nodes, wing.semi_span)[0]
         at_nodes = shape_functions(y_nodes, wing.semi_span, mats.bending_modes, mats.torsion_modes, plunge_shape)
         node_pitch = ca.mtimes(at_nodes.pitch.T, ca.vertcat(root.position, q))
-        _, node_gamma = three_quarter_chord_inflow(
-            ca.mtimes(at_nodes.plunge.T, setup.rates), ca.mtimes(at_nodes.pitch.T, setup.rates),
+        node_wash, node_speed = three_quarter_chord_inflow(
+            ca.mtimes(at_nodes.plunge.T, setup.rates), node_pitch, ca.mtimes(at_nodes.pitch.T, setup.rates),
             coeffs.airspeed, wing.chord, a,
         )
-        node_input = node_pitch + node_gamma
+        node_input = node_wash / coeffs.airspeed
         if finite_span:
             node_input = node_input - ca.mtimes(ca.DM(lagrange_matrix(y_strip, y_nodes)), induced)
-        nodes = LagNodes(filter_input=node_input, interpolation=lagrange_matrix(y_nodes, y_strip))
+        node_speed = reversed_flow_sign(node_speed, coeffs.airspeed) * node_speed
+        nodes = LagNodes(filter_input=node_input, interpolation=lagrange_matrix(y_nodes, y_strip), speed=node_speed)
     partial = unsteady_loads(plunge_rate, pitch, pitch_rate, lag, coeffs, approx, a, lifting, induced, nodes)
     generalised_partial = _generalised_forces(shapes, partial.normal, partial.moment, w_strip)
     added = added_mass_matrix(shapes.plunge, shapes.pitch, w_strip, wing.chord, a)

@@ -19,46 +19,53 @@ Linear theory (Theodorsen 1935, Garrick 1936, NACA Reports 496 and 567), per uni
 
 Time domain. ``C(k)`` is realised by a rational approximation in ``s = i k`` (reduced time
 ``t U / b``), ``C(k) ~ 1 - sum_i A_i s / (s + beta_i)`` with ``sum_i A_i = 1/2`` (so
-``C(inf) = 1/2`` exactly and ``C(0) = 1``), as lag states ``x_i`` (rad) per strip:
-``x_i_dot = beta_i (U / b) (alpha_qs - x_i)``,
-``alpha_e = (1 - sum A_i) alpha_qs + sum A_i x_i`` — a low-pass filter of the quasi-steady
-3/4-chord angle ``alpha_qs`` whose frequency response is exactly the rational function. With two
-states these are R. T. Jones' constants; 4, 6 and 8 states use :data:`RATIONAL_APPROXIMATIONS`
-fitted here (see there for the fit and its error). With ``aero.lag_nodes`` the lag states sit at
-fewer spanwise nodes than strips and the strips interpolate them (:class:`LagNodes`).
+``C(inf) = 1/2`` exactly and ``C(0) = 1``), as lag states ``x_i`` per strip:
+``x_i_dot = beta_i (u / b) (z - x_i)``, ``z_e = (1 - sum A_i) z + sum A_i x_i`` — a low-pass
+filter of the 3/4-chord upwash over U, ``z = W / U`` (linear: ``Q / U``, the quasi-steady angle),
+whose frequency response is exactly the rational function. With two states these are R. T.
+Jones' constants; 4, 6 and 8 states use :data:`RATIONAL_APPROXIMATIONS` fitted here (see there
+for the fit and its error). With ``aero.lag_nodes`` the lag states sit at fewer spanwise nodes
+than strips and the strips interpolate them (:class:`LagNodes`).
 
-Nonlinear strip model (bird-scale flapping, large plunge velocities), chosen so that it is the
-seed's quasi-steady model at low frequency and exactly linear Theodorsen/Garrick at small
-amplitude (every change below is of higher order in the amplitude):
+Nonlinear strip model (bird-scale flapping, large plunge velocities and pitch angles; docs/theory.md
+section 5.3, eqs. (5.5)-(5.14)), chosen so that it is the seed's quasi-steady model at low
+frequency (in forward flow), exactly linear Theodorsen/Garrick at small amplitude (every change is
+of higher order in the amplitude), and leaves ``<P> - U <T> >= 0`` for every periodic motion of an
+inviscid strip:
 
-- inflow at the 3/4 chord: ``w = xi_dot + b (1/2 - a) theta_dot``, ``gamma = atan2(w, U)``,
-  local speed ``V^2 = U^2 + w^2``, quasi-steady angle ``alpha_qs = theta + gamma``
-  (linear: ``Q / U``); the lag filter runs in the reduced time of the free stream ``U`` (the
-  shed wake convects along the chord at ``U`` relative to the section);
-- the sinusoidal stall law acts on the **effective (lagged) angle**:
-  ``c_l = (a0 / 2 pi) 4 alpha_s sin(pi alpha_e / (2 alpha_s))``, slope ``a0 = aero.lift_slope``
-  at 0 (``a0 = 2 pi`` gives thin-aerofoil theory), and the circulatory lift
-  ``l = 1/2 rho V^2 c c_l`` is normal to the *effective* inflow direction
-  ``delta = alpha_e - theta - b theta_dot / U`` (linear: ``delta = C Q / U - theta - b theta_dot / U``,
-  which reproduces Garrick's suction term ``- b theta_dot / 2``; at low frequency ``alpha_e ->
-  alpha_qs`` and ``theta_dot -> 0``, so ``delta -> gamma``: the seed's lift normal to the local
-  wind, with its nonlinear inflow, local dynamic pressure and stall);
-- profile drag ``d = 1/2 rho V^2 c (cd0 + cd_max sin^2 alpha_e)`` (the **effective** angle,
-  the one the stall law sees) along the local wind ``gamma``; ``mean_drag = <d cos gamma>``;
-- chord-frame forces: normal ``N = l cos(theta + delta) + N_nc``, leading-edge suction
-  ``S = l sin(theta + delta) + S_rot``, ``S_rot = pi/2 rho b^3 theta_dot^2``; pressure forward force
-  ``f_x = S cos theta - N sin theta = l sin delta + pi/2 rho b^3 theta_dot^2 cos theta
-  - N_nc sin theta`` (``mean_thrust``); linear: Garrick's ``S - N theta``;
-- force normal to the wing plane (positive up) ``f_n = l cos delta + S_rot sin theta + N_nc
-  + d sin gamma``. The added-mass terms keep Theodorsen's linear form, acting normal to the
-  wing plane, so the added mass is a constant matrix (:func:`added_mass_matrix`) that joins the
-  structural mass matrix — accelerations stay explicit;
-- moment about the pitch axis ``M = x_e (l cos(theta + delta) + d sin(theta + gamma))
-  + 1/2 rho V^2 c^2 C_mac + M_nc`` with ``x_e = b (a + 1/2)`` (as the quasi-steady model).
+- the air's velocity relative to the 3/4-chord point, in the chord frame (exact for the plate's
+  rigid motion): upwash ``W = U sin theta + xi_dot cos theta + b (1/2 - a) theta_dot`` and
+  chordwise speed ``u_t = U cos theta - xi_dot sin theta``; ``alpha_qs = atan2(W, u_t)``;
+- the lag filter acts on ``z = W / U`` in the reduced time of ``u = sigma u_t >= 0``, ``sigma``
+  the sign of ``u_t`` (:func:`reversed_flow_sign`, smoothed on ``|u_t| < 0.05 U``): the shed
+  wake convects along the chord at the chordwise speed; effective upwash ``W_e = U z_e``;
+- effective angle ``alpha_e = atan2(W_e, u_t)`` (the stall law and the drag law see it), the
+  circulation ``Gamma_e = b u_e c_l(alpha_e)``, ``u_e = |(u_t, W_e)|``,
+  ``c_l = (a0 / 2 pi) 4 alpha_s sin(pi alpha_e / (2 alpha_s))`` (inviscid ``alpha_s = pi/2``:
+  ``Gamma_e = a0 b W_e``);
+- chord-frame circulatory loads: normal force ``N_c = rho sigma u_t Gamma_e`` at the quarter
+  chord and leading-edge suction ``S = rho sigma Gamma_e (W_e - b theta_dot) + pi/2 rho b^3
+  theta_dot^2`` (linear: Garrick's ``2 pi rho b (C Q - b theta_dot / 2)^2``; quasi-steady:
+  ``l cos alpha`` and ``l sin alpha``, the seed's lift normal to the local wind);
+- added mass: Theodorsen's form normal to the wing plane (so a constant matrix,
+  :func:`added_mass_matrix`, that joins the structural mass — accelerations stay explicit), its
+  free-stream terms with ``U cos theta`` and ``u_t``: ``N_nc = pi rho b^2 (xi_ddot - b a theta_ddot
+  + U cos theta theta_dot)``, ``M_nc = pi rho b^2 (b a xi_ddot - b^2 (1/8 + a^2) theta_ddot
+  - b theta_dot (u_t / 2 - a U cos theta))``, tilted back with the chord in the forward force;
+- profile drag ``d = 1/2 rho V^2 c (cd0 + cd_max sin^2 alpha_e)`` along the wing-plane local wind
+  ``gamma = atan2(w, U)``, ``w = xi_dot + b (1/2 - a) theta_dot``, ``V^2 = U^2 + w^2`` (as the
+  quasi-steady model); ``mean_drag = <d cos gamma>``;
+- pressure forward force ``f_x = S cos theta - (N_c + N_nc) sin theta`` (``mean_thrust``; linear:
+  Garrick's ``S - N theta``), force normal to the wing plane ``f_n = N_c cos theta + S sin theta
+  + N_nc + d sin gamma``, moment about the pitch axis ``M = x_e (N_c + d sin(theta + gamma))
+  + 1/2 rho V^2 c^2 C_mac + M_nc`` with ``x_e = b (a + 1/2)``.
 
-Input power follows from the same loads by virtual work (module ``dynamics``), so in the
-linear limit ``<P> - U <T> = pi rho U b (F - F^2 - G^2) |Q|^2 >= 0`` (the energy left in the
-wake, which depends on ``Q`` alone) plus the drag loss.
+Input power follows from the same loads by virtual work (module ``dynamics``). Per strip, for
+every periodic motion, ``<P> - U <T> = rho <sigma u_t Gamma_e (W - W_e)>`` plus the drag loss (the
+pitch-rate terms of suction and added mass cancel); with ``Gamma_e = a0 b W_e`` (inviscid) and
+the lag filter in the reduced time of ``sigma u_t`` this is
+``rho a0 b U^2 <sigma u_t (sum A_i e_i^2 - (sum A_i e_i)^2)> >= 0``, ``e_i = z - x_i`` (linear:
+``pi rho U b (F - F^2 - G^2) |Q|^2``, Garrick's energy left in the wake).
 """
 
 from __future__ import annotations
@@ -241,43 +248,53 @@ class UnsteadyLoads:
     lag_rate: ca.SX
     #: d/dt of the strips' induced angles (finite span; empty for 2-D strips), rad/s
     induced_rate: ca.SX
+    #: the lag filter's input (the normal wash over U, ``W / U``) and its speed ``u_t`` (m/s)
+    filter_input: ca.SX | None = None
+    chordwise_speed: ca.SX | None = None
 
 
-def lag_filter(alpha_qs: ca.SX, lag: ca.SX, airspeed: ca.SX, semi_chord: float, approx: RationalApproximation):
-    """Effective angle and lag-state rates for one strip (``lag``: its n states).
+def lag_filter(filter_input: ca.SX, lag: ca.SX, speed: ca.SX, semi_chord: float, approx: RationalApproximation):
+    """Effective value and lag-state rates for one strip (``lag``: its n states).
 
-    ``x_i_dot = beta_i (U / b) (alpha_qs - x_i)``, ``alpha_e = (1 - sum A) alpha_qs + sum A_i x_i``.
+    ``x_i_dot = beta_i (u_t / b) (z - x_i)``, ``z_e = (1 - sum A) z + sum A_i x_i`` with ``z`` the
+    filter input and ``u_t`` the speed whose reduced time the filter runs in.
     """
     gains = np.array(approx.gains)
     poles = np.array(approx.poles)
-    alpha_e = (1.0 - float(gains.sum())) * alpha_qs + ca.dot(ca.DM(gains), lag)
-    rate = ca.DM(poles) * (airspeed / semi_chord) * (alpha_qs - lag)
-    return alpha_e, rate
+    lagged = (1.0 - float(gains.sum())) * filter_input + ca.dot(ca.DM(gains), lag)
+    rate = ca.DM(poles) * (speed / semi_chord) * (filter_input - lag)
+    return lagged, rate
 
 
 @dataclass(frozen=True)
 class LagNodes:
     """Lag states at spanwise nodes other than the strips (``aero.lag_nodes``).
 
-    The filter is linear and time-invariant, so lagging the quasi-steady angle at ``M`` nodes and
-    interpolating the lag states to the strips (``interpolation``, Lagrange through the nodes) is
-    exact whenever the filter input is a polynomial of degree ``< M`` in ``y``; otherwise its error
-    is the interpolation error of the input (through ``atan2`` it is not a polynomial).
+    The filter is linear, so lagging the filter input at ``M`` nodes and interpolating the lag
+    states to the strips (``interpolation``, Lagrange through the nodes) is exact whenever the
+    filter input and its speed are polynomials of degree ``< M`` in ``y`` (a uniform speed and
+    an input of degree ``< M``); otherwise its error is the interpolation error of the input.
     """
 
-    #: the filter input at the nodes (rad), shape (M, 1)
+    #: the filter input at the nodes (the normal wash over U), shape (M, 1)
     filter_input: ca.SX
     #: lag state at strip s = sum_m interpolation[s, m] * lag state at node m
     interpolation: np.ndarray
+    #: the chordwise speed at the nodes (m/s), the filter's reduced time, shape (M, 1)
+    speed: ca.SX
 
 
 def three_quarter_chord_inflow(
-    plunge_rate: ca.SX, pitch_rate: ca.SX, airspeed: ca.SX, chord: float, a: float
+    plunge_rate: ca.SX, pitch: ca.SX, pitch_rate: ca.SX, airspeed: ca.SX, chord: float, a: float
 ) -> tuple[ca.SX, ca.SX]:
-    """``(w, gamma)``: the 3/4-chord inflow ``w = xi_dot + b (1/2 - a) theta_dot`` and its angle
-    ``gamma = atan2(w, U)``; the quasi-steady angle is ``alpha_qs = theta + gamma``."""
-    w34 = plunge_rate + 0.5 * chord * (0.5 - a) * pitch_rate
-    return w34, ca.atan2(w34, airspeed)
+    """``(W, u_t)``: the air's velocity relative to the 3/4-chord point of the plate, in the chord
+    frame (exact for the rigid motion of the section): the upwash normal to the chord
+    ``W = U sin theta + xi_dot cos theta + b (1/2 - a) theta_dot`` and the chordwise speed (from
+    the leading edge aft) ``u_t = U cos theta - xi_dot sin theta``; the quasi-steady angle is
+    ``alpha_qs = atan2(W, u_t)`` (linear: ``W = Q``, ``alpha_qs = Q / U``)."""
+    sin_t, cos_t = ca.sin(pitch), ca.cos(pitch)
+    wash = airspeed * sin_t + plunge_rate * cos_t + 0.5 * chord * (0.5 - a) * pitch_rate
+    return wash, airspeed * cos_t - plunge_rate * sin_t
 
 
 def lagrange_matrix(nodes: np.ndarray, points: np.ndarray) -> np.ndarray:
@@ -293,32 +310,64 @@ def lagrange_matrix(nodes: np.ndarray, points: np.ndarray) -> np.ndarray:
 
 def _lagged_angles(
     alpha_qs: ca.SX, lag: ca.SX, coeffs: AeroCoefficients, approx: RationalApproximation, induced: ca.SX | None,
-    nodes: LagNodes | None = None,
+    nodes: LagNodes | None = None, speed: ca.SX | None = None,
 ) -> tuple[ca.SX, ca.SX]:
-    """Effective angles and lag-state rates of all strips.
+    """Effective (lagged) filter outputs and lag-state rates of all strips.
 
-    2-D strips: every strip filters its own ``alpha_qs`` (:func:`lag_filter`). Finite span
-    (the strips' induced-angle states ``induced``): the filter input is
-    ``alpha_qs - alpha_i`` (``alpha_i`` relaxes to the lifting line's ``K c_l(alpha_e)``,
-    :meth:`~flapocp.model.lifting_line.LiftingLine.induced_angle_rate`).
+    ``alpha_qs`` is the filter input per strip (the normal wash over U, ``W / U``: the linear
+    3/4-chord angle), ``speed`` the chordwise speed ``u_t`` per strip (default U). 2-D strips: every
+    strip filters its own input (:func:`lag_filter`). Finite span (the strips' induced-angle states
+    ``induced``): the filter input is ``alpha_qs - alpha_i`` (``alpha_i`` relaxes to the lifting
+    line's ``K c_l(alpha_e)``, :meth:`~flapocp.model.lifting_line.LiftingLine.induced_angle_rate`).
     """
     n_strips = alpha_qs.numel()
     n_lag = approx.states
     b = 0.5 * coeffs.chord
+    speed = ca.repmat(coeffs.airspeed, n_strips, 1) if speed is None else speed
     filter_input = alpha_qs if induced is None else alpha_qs - induced
     if nodes is not None:
         gains, poles = np.array(approx.gains), np.array(approx.poles)
         n_nodes = nodes.interpolation.shape[1]
         lag_nodes = ca.reshape(lag, n_lag, n_nodes)  # column m: node m's states
-        rate = ca.DM(poles) * (coeffs.airspeed / b) * (ca.repmat(nodes.filter_input.T, n_lag, 1) - lag_nodes)
+        rate = ca.DM(poles) * (ca.repmat(nodes.speed.T, n_lag, 1) / b) * (ca.repmat(nodes.filter_input.T, n_lag, 1) - lag_nodes)
         lagged = ca.mtimes(ca.mtimes(ca.DM(gains).T, lag_nodes), ca.DM(nodes.interpolation.T)).T
         return (1.0 - float(gains.sum())) * filter_input + lagged, ca.vec(rate)
     alpha_e_list, rate_list = [], []
     for s in range(n_strips):
-        alpha_e_s, rate_s = lag_filter(filter_input[s], lag[s * n_lag : (s + 1) * n_lag], coeffs.airspeed, b, approx)
+        alpha_e_s, rate_s = lag_filter(filter_input[s], lag[s * n_lag : (s + 1) * n_lag], speed[s], b, approx)
         alpha_e_list.append(alpha_e_s)
         rate_list.append(rate_s)
     return ca.vertcat(*alpha_e_list), ca.vertcat(*rate_list)
+
+
+#: Half-width of the smoothed sign of the chordwise speed, as a fraction of U (:func:`reversed_flow_sign`).
+REVERSED_FLOW_WIDTH = 0.05
+
+
+def reversed_flow_sign(chordwise: ca.SX, airspeed: ca.SX) -> ca.SX:
+    """``sigma``: the sign of the chordwise speed ``u_t``, smoothed (C^1) on ``|u_t| < eps``,
+    ``eps = REVERSED_FLOW_WIDTH * U``: ``sigma = 1`` for ``u_t >= eps`` (forward flow: the model is
+    unchanged there), ``-1`` for ``u_t <= -eps`` (reversed flow, from the trailing edge),
+    ``sigma = r (3 - r^2) / 2`` with ``r = u_t / eps`` between; ``sigma u_t >= 0`` everywhere."""
+    eps = REVERSED_FLOW_WIDTH * airspeed
+    ratio = chordwise / eps
+    return ca.if_else(ratio >= 1, 1, ca.if_else(ratio <= -1, -1, 0.5 * ratio * (3 - ratio**2)))
+
+
+def _circulatory_loads(chordwise: ca.SX, wash_e: ca.SX, sign: ca.SX, pitch_rate: ca.SX, coeffs: AeroCoefficients):
+    """Chord-frame circulatory loads of the effective inflow ``(u_t, W_e)``: the effective angle
+    ``alpha_e = atan2(W_e, u_t)``, the circulation ``Gamma_e = b u_e c_l(alpha_e)``
+    (``u_e = |(u_t, W_e)|``), the normal force ``N_c = rho sigma u_t Gamma_e`` at the quarter chord
+    and the leading-edge suction ``S = rho sigma Gamma_e (W_e - b theta_dot) + pi/2 rho b^3 theta_dot^2``
+    (``sigma``: :func:`reversed_flow_sign`; inviscid forward flow, ``c_l = 2 pi sin alpha``:
+    ``S = 2 pi rho b (W_e - b theta_dot / 2)^2 >= 0``)."""
+    b = 0.5 * coeffs.chord
+    rho = coeffs.air_density
+    alpha_e = ca.atan2(wash_e, chordwise)
+    circulation = b * ca.sqrt(chordwise**2 + wash_e**2) * sinusoidal_lift_coefficient(alpha_e, coeffs)
+    normal_c = rho * sign * chordwise * circulation
+    suction = rho * sign * circulation * (wash_e - b * pitch_rate) + 0.5 * ca.pi * rho * b**3 * pitch_rate**2
+    return alpha_e, normal_c, suction
 
 
 def unsteady_loads(
@@ -339,43 +388,46 @@ def unsteady_loads(
     ``plunge_rate``, ``pitch``, ``pitch_rate`` are column vectors over the strips; ``lag`` holds
     the lag states strip by strip (``n_strips * n_lag``). ``lifting`` and ``induced`` (the
     strips' induced-angle states): the finite-span correction (``aero.model: finite_span``); the
-    lift stays normal to the effective inflow ``delta``, which then includes the induced
-    downwash, so its backward tilt is the induced drag.
+    induced angle is subtracted from the filter input, so the effective upwash ``W_e`` and with it
+    the suction drop: the lost suction is the induced drag.
     """
     b = 0.5 * coeffs.chord
     rho, u = coeffs.air_density, coeffs.airspeed
-    w34, gamma = three_quarter_chord_inflow(plunge_rate, pitch_rate, u, coeffs.chord, a)
-    speed_sq = u**2 + w34**2
-    alpha_qs = pitch + gamma
-    alpha_e, lag_rate = _lagged_angles(alpha_qs, lag, coeffs, approx, induced, nodes)
+    wash, chordwise = three_quarter_chord_inflow(plunge_rate, pitch, pitch_rate, u, coeffs.chord, a)
+    sign = reversed_flow_sign(chordwise, u)
+    # the filter runs in the reduced time of the chordwise speed sigma u_t >= 0
+    lagged, lag_rate = _lagged_angles(wash / u, lag, coeffs, approx, induced, nodes, sign * chordwise)
+    alpha_e, normal_c, suction = _circulatory_loads(chordwise, u * lagged, sign, pitch_rate, coeffs)
     cl = sinusoidal_lift_coefficient(alpha_e, coeffs)
     # the induced angles relax towards the lifting line's K c_l of the same lift coefficients
     induced_rate = ca.SX(0, 1) if lifting is None else lifting.induced_angle_rate(induced, cl, u)
-    cd = drag_coefficient(alpha_e, coeffs)
+    # profile drag along the wing-plane local wind (U, w34), as the quasi-steady model
+    w34 = plunge_rate + b * (0.5 - a) * pitch_rate
+    speed_sq = u**2 + w34**2
     dynamic = 0.5 * rho * speed_sq * coeffs.chord
-    lift = dynamic * cl
-    drag = dynamic * cd
-    delta = alpha_e - pitch - b * pitch_rate / u
+    drag = dynamic * drag_coefficient(alpha_e, coeffs)
     speed = ca.sqrt(speed_sq)
     cos_g, sin_g = u / speed, w34 / speed
-    # velocity part of the added-mass loads (the apparent-camber terms)
-    normal_nc = ca.pi * rho * b**2 * u * pitch_rate
-    moment_nc = -ca.pi * rho * b**3 * u * (0.5 - a) * pitch_rate
-    suction_rate = 0.5 * ca.pi * rho * b**3 * pitch_rate**2
     sin_t, cos_t = ca.sin(pitch), ca.cos(pitch)
-    normal = lift * ca.cos(delta) + suction_rate * sin_t + normal_nc + drag * sin_g
-    thrust = lift * ca.sin(delta) + suction_rate * cos_t - normal_nc * sin_t
-    chord_normal = lift * ca.cos(pitch + delta) + drag * ca.sin(pitch + gamma)
+    # velocity part of the added-mass loads (the apparent-camber terms), U -> U cos(theta)
+    mass = ca.pi * rho * b**2
+    normal_nc = mass * u * cos_t * pitch_rate
+    moment_nc = -mass * b * pitch_rate * (0.5 * chordwise - a * u * cos_t)
+    normal = normal_c * cos_t + suction * sin_t + normal_nc + drag * sin_g
+    thrust = suction * cos_t - (normal_c + normal_nc) * sin_t
+    chord_normal = normal_c + drag * ca.sin(pitch + ca.atan2(w34, u))
     moment = coeffs.quarter_chord_offset * chord_normal + dynamic * coeffs.chord * coeffs.cm_ac + moment_nc
     return UnsteadyLoads(
         normal=normal,
         thrust=thrust,
         drag_backward=drag * cos_g,
         moment=moment,
-        alpha_quasi_steady=alpha_qs,
+        alpha_quasi_steady=ca.atan2(wash, chordwise),
         alpha_effective=alpha_e,
         lag_rate=lag_rate,
         induced_rate=induced_rate,
+        filter_input=wash / u,
+        chordwise_speed=sign * chordwise,
     )
 
 
@@ -404,6 +456,8 @@ def with_added_mass(
         alpha_effective=loads.alpha_effective,
         lag_rate=loads.lag_rate,
         induced_rate=loads.induced_rate,
+        filter_input=loads.filter_input,
+        chordwise_speed=loads.chordwise_speed,
     )
 
 

@@ -1,19 +1,19 @@
 """Energy of the unsteady strips in inviscid flow: <P> - V <T> is the energy left in the wake, so
 the efficiency of an inviscid, stall-free, massless wing cannot exceed 1 (Garrick 1936 for the
-linear theory; docs/theory.md section 5).
+linear theory; docs/theory.md section 5.3, eqs. (5.10)-(5.14) for the nonlinear strips).
 
-The nonlinear strip model (local dynamic pressure, lift normal to the lagged inflow, rotational
-suction) keeps this at small amplitude but not at large, fast pitching: a known defect, recorded
-here as a strict xfail so that a fix shows up as an XPASS. Found by the collocated free-kinematics
-optimum under aero.model: theodorsen (strips eta 1.376 inviscid vs the UVLM's 0.507).
+The nonlinear strips used to create energy at large, fast pitching (inviscid eta 1.1767 at
+theta_A = 1.0 rad, 6 Hz; found by the collocated free-kinematics optimum under aero.model:
+theodorsen, strips eta 1.376 inviscid vs the UVLM's 0.507): the lift was tilted by -b theta_dot / U
+in the wing-plane frame and the added mass tilted with the chord. The chord-frame loads of
+docs/theory.md section 5.3 leave <P> - V <T> = rho <sigma u_t Gamma_e (W - W_e)> >= 0 for every
+periodic motion; tests/model/test_energy_property.py checks it over random motions.
 """
 
 from __future__ import annotations
 
 import json
 from pathlib import Path
-
-import pytest
 
 import flapocp
 from flapocp.spec import override_problem
@@ -34,11 +34,10 @@ def _inviscid_efficiency(pitch_amplitude: float) -> float:
 
 
 def test_moderate_pitching_leaves_energy_in_the_wake() -> None:
-    # measured: 0.7851 at theta_A = 0.6 rad, 0.9352 at 0.8 rad (6 Hz)
+    # measured: 0.7640 at theta_A = 0.6 rad, 0.7776 at 0.8 rad (6 Hz)
     assert _inviscid_efficiency(0.6) < 1.0 - ENERGY_SLACK
 
 
-@pytest.mark.xfail(strict=True, reason="the nonlinear Theodorsen strips create energy at large pitch amplitude "
-                                       "(measured inviscid eta 1.1767 at theta_A = 1.0 rad, 6 Hz)")
 def test_large_pitching_leaves_energy_in_the_wake() -> None:
+    # measured: 0.6741 at theta_A = 1.0 rad, 6 Hz (1.1767 before the chord-frame loads)
     assert _inviscid_efficiency(1.0) <= 1.0 + ENERGY_SLACK

@@ -138,7 +138,7 @@ def test_lag_nodes_at_the_strips_are_the_strip_model() -> None:
                               cd_max=1.0, cm_ac=0.0, quarter_chord_offset=0.0, chord=0.12)
     y = np.linspace(0.1, 0.4, strips)
     plain = unsteady_loads(plunge_rate, pitch, pitch_rate, lag, coeffs, approx, -0.5)
-    nodes = LagNodes(filter_input=plain.alpha_quasi_steady, interpolation=lagrange_matrix(y, y))
+    nodes = LagNodes(filter_input=plain.filter_input, interpolation=lagrange_matrix(y, y), speed=plain.chordwise_speed)
     noded = unsteady_loads(plunge_rate, pitch, pitch_rate, lag, coeffs, approx, -0.5, nodes=nodes)
     for name in ("normal", "thrust", "moment", "alpha_effective", "lag_rate"):
         np.testing.assert_allclose(np.array(ca.evalf(getattr(noded, name))), np.array(ca.evalf(getattr(plain, name))),
@@ -177,7 +177,8 @@ def test_lag_nodes_states_and_caps() -> None:
 
 def test_five_lag_nodes_change_the_orbit_metrics_by_little() -> None:
     """The flagship's periodic orbit at its guess, Theodorsen strips, 10 strips against 5 lag
-    nodes: every cycle average within 1e-4 (measured: 1e-6 at the optimum, docs/performance.md)."""
+    nodes: every cycle average within 2e-4 (measured at the guess: 1.4e-4 on mean_lift since the
+    filter runs in the reduced time of the chordwise speed u_t, which varies along the span)."""
     metrics = {}
     for nodes in (0, 5):
         solution = OCP(flapocp.load(FLAGSHIP, {"aero.model": "theodorsen", "aero.lag_nodes": nodes})).evaluate()
@@ -185,7 +186,7 @@ def test_five_lag_nodes_change_the_orbit_metrics_by_little() -> None:
         metrics[nodes] = solution.metrics
     changes = _relative_changes(metrics[5], metrics[0])
     for name in ("mean_lift", "mean_thrust", "mean_drag", "mean_power", "efficiency", "net_thrust"):
-        assert changes[name] < METRIC_TOLERANCE, changes
+        assert changes[name] < 2 * METRIC_TOLERANCE, changes
 
 
 @pytest.mark.slow

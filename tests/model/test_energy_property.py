@@ -1,0 +1,152 @@
+"""Property: with inviscid strips (no stall, no profile drag, massless wing) the energy left in the
+wake, <P> - V <T>, is >= 0 for every periodic motion (docs/theory.md section 5.3, eq. (5.14)).
+
+Random harmonic motions (flap amplitude <= 0.6 rad, pitch amplitude <= 1.2 rad, 2-10 Hz, any
+phase and mean pitch, so that the outer strips see reversed chordwise flow) and random Fourier
+motions (three harmonics of flap and pitch) of the rigid bird-scale wing at V = 6 m/s. The model's
+own ODE (``build_model(problem).ode``, built once, the motion in its parameter vector) is
+integrated over one period with classical Runge-Kutta (200 steps), and the periodic orbit of the
+lag (and induced-angle) states is found by Newton's method on the one-period map. Tolerance: the
+integrator's error (measured: the wake energy moves by <= 2e-9 of (|<P>| + V |<T>|) from 200 to
+800 steps; the smallest margin found over 600 random harmonic motions was +0.069 of it).
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import flapocp
+from flapocp.model.dynamics import PARAMETER_NAMES, QUADRATURE_NAMES, build_model
+from flapocp.studies.uvlm_check import INVISCID_STRIP_OVERRIDES
+
+STEPS = 200
+#: relative to |<P>| + V |<T>|: the Runge-Kutta error of the cycle averages, not a model slack
+SLACK = 1e-8
+HARMONICS = 3
+
+
+class PeriodicOrbit:
+    """The one-period map of a model's ODE under RK4, and the cycle averages on its periodic orbit."""
+
+    def __init__(self, problem: flapocp.Problem) -> None:
+        self.problem = problem
+        self.model = build_model(problem)
+        n, n_q = self.model.state_count, len(QUADRATURE_NAMES)
+        xq, tp = ca.SX.sym("xq", n + n_q), ca.SX.sym("tp", 1 + len(PARAMETER_NAMES))
+        tau, p = tp[0], tp[1:]
+        frequency = p[PARAMETER_NAMES.index("kinematics.frequency")]
+        h = 1.0 / STEPS
+
+        def rhs(x, t):
+            xdot, quad = self.model.ode(x, p, t)
+            return ca.vertcat(xdot / frequency, quad)
+
+        x = xq[:n]
+        k1 = rhs(x, tau)
+        k2 = rhs(x + h / 2 * k1[:n], tau + h / 2)
+        k3 = rhs(x + h / 2 * k2[:n], tau + h / 2)
+        k4 = rhs(x + h * k3[:n], tau + h)
+        step = ca.Function("step", [xq, tp], [xq + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)])
+        x0, pp = ca.MX.sym("x0", n), ca.MX.sym("p", len(PARAMETER_NAMES))
+        grid = ca.vertcat(ca.DM(np.arange(STEPS) * h).T, ca.repmat(pp, 1, STEPS))
+        end = step.mapaccum("period", STEPS)(ca.vertcat(x0, ca.MX.zeros(n_q)), grid)[:, -1]
+        self.period = ca.Function("period", [x0, pp], [end[:n], ca.jacobian(end[:n], x0), end[n:]])
+        self.base = self.model.parameter_values(problem)
+
+    def wake_energy(self, values: dict[str, float]) -> tuple[float, float]:
+        """``(<P> - V <T>, |<P>| + V |<T>|)`` on the periodic orbit of the motion ``values``."""
+        p = self.base.copy()
+        for name, value in values.items():
+            p[PARAMETER_NAMES.index(name)] = value
+        x = np.zeros(self.model.state_count)
+        for _ in range(8):
+            end, jac, _ = self.period(x, p)
+            residual = np.array(end).ravel() - x
+            x = x - np.linalg.solve(np.array(jac) - np.eye(x.size), residual)
+            if np.max(np.abs(residual)) < 1e-14:
+                break
+        end, _, quad = self.period(x, p)
+        assert np.max(np.abs(np.array(end).ravel() - x)) < 1e-10
+        averages = dict(zip(QUADRATURE_NAMES, np.array(quad).ravel()))
+        speed = p[PARAMETER_NAMES.index("aero.airspeed")]
+        return averages["power"] - speed * averages["thrust"], abs(averages["power"]) + speed * abs(averages["thrust"])
+
+
+def _orbit(aero_model: str, free: bool) -> PeriodicOrbit:
+    overrides = {**INVISCID_STRIP_OVERRIDES, "aero.model": aero_model, "aero.strips": 4}
+    if free:
+        overrides["kinematics.harmonics"] = HARMONICS
+    return PeriodicOrbit(flapocp.load("bird_scale_free_max_efficiency" if free else "bird_scale_max_efficiency", overrides))
+
+
+_ORBITS: dict[tuple[str, bool], PeriodicOrbit] = {}
+
+
+def orbit(aero_model: str, free: bool = False) -> PeriodicOrbit:
+    key = (aero_model, free)
+    if key not in _ORBITS:
+        _ORBITS[key] = _orbit(aero_model, free)
+    return _ORBITS[key]
+
+
+harmonic_motions = st.fixed_dictionaries({
+    "kinematics.frequency": st.floats(2.0, 10.0),
+    "kinematics.flap_amplitude": st.floats(0.0, 0.6),
+    "kinematics.pitch_amplitude": st.floats(0.0, 1.2),
+    "kinematics.phase": st.floats(0.0, 2 * np.pi),
+    "kinematics.pitch_mean": st.floats(-0.5, 0.5),
+})
+
+
+def _coefficients(series: str, amplitude: float) -> dict:
+    return {f"kinematics.{series}.{part}.{k}": st.floats(-amplitude / k, amplitude / k)
+            for part in ("sin", "cos") for k in range(1, HARMONICS + 1)}
+
+
+fourier_motions = st.fixed_dictionaries({
+    "kinematics.frequency": st.floats(2.0, 10.0),
+    "kinematics.pitch.mean": st.floats(-0.5, 0.5),
+    **_coefficients("flap", 0.4),
+    **_coefficients("pitch", 0.8),
+})
+
+
+def _assert_wake_energy_non_negative(aero_model: str, free: bool, motion: dict[str, float]) -> None:
+    energy, scale = orbit(aero_model, free).wake_energy(motion)
+    assert energy >= -SLACK * scale - 1e-12, (energy, scale, motion)
+
+
+@settings(derandomize=True, max_examples=200, deadline=None)
+@given(harmonic_motions)
+def test_theodorsen_harmonic_motions_leave_energy_in_the_wake(motion: dict[str, float]) -> None:
+    _assert_wake_energy_non_negative("theodorsen", False, motion)
+
+
+@settings(derandomize=True, max_examples=200, deadline=None)
+@given(fourier_motions)
+def test_theodorsen_fourier_motions_leave_energy_in_the_wake(motion: dict[str, float]) -> None:
+    _assert_wake_energy_non_negative("theodorsen", True, motion)
+
+
+@pytest.mark.slow
+@settings(derandomize=True, max_examples=200, deadline=None)
+@given(harmonic_motions)
+def test_finite_span_harmonic_motions_leave_energy_in_the_wake(motion: dict[str, float]) -> None:
+    _assert_wake_energy_non_negative("finite_span", False, motion)
+
+
+def test_the_orbit_is_the_evaluate_orbit() -> None:
+    """The RK4 orbit's wake energy is flapocp.evaluate's (Radau collocation, 40 x 3) to 1e-6, on a
+    large, fast motion in forward flow (through reversed flow, where the loads are only C^1 in the
+    chordwise speed, evaluate's collocation error is larger: 3.6e-4 at phi_A 0.5, theta_A 1.0)."""
+    motion = {"kinematics.frequency": 6.0, "kinematics.flap_amplitude": 0.3, "kinematics.pitch_amplitude": 0.8,
+              "kinematics.phase": 4.7124, "kinematics.pitch_mean": 0.2}
+    problem = orbit("theodorsen").problem.with_values(motion)
+    energy, _ = orbit("theodorsen").wake_energy(motion)
+    metrics = flapocp.evaluate(problem).metrics
+    expected = metrics["mean_power"] - problem.value("aero.airspeed") * metrics["mean_thrust"]
+    assert energy == pytest.approx(expected, rel=1e-6)

@@ -28,7 +28,7 @@ for the fit and its error). With ``aero.lag_nodes`` the lag states sit at fewer 
 than strips and the strips interpolate them (:class:`LagNodes`).
 
 Nonlinear strip model (bird-scale flapping, large plunge velocities and pitch angles; docs/theory.md
-section 5.3, eqs. (5.5)-(5.14)), chosen so that it is the seed's quasi-steady model at low
+section 5.3, eqs. (5.1)-(5.14)), chosen so that it is the seed's quasi-steady model at low
 frequency (in forward flow), exactly linear Theodorsen/Garrick at small amplitude (every change is
 of higher order in the amplitude), and leaves ``<P> - U <T> >= 0`` for every periodic motion of an
 inviscid strip:

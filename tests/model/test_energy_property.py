@@ -8,7 +8,7 @@ own ODE (``build_model(problem).ode``, built once, the motion in its parameter v
 integrated over one period with classical Runge-Kutta (200 steps), and the periodic orbit of the
 lag (and induced-angle) states is found by Newton's method on the one-period map. Tolerance: the
 integrator's error (measured: the wake energy moves by <= 2e-9 of (|<P>| + V |<T>|) from 200 to
-800 steps; the smallest margin found over 600 random harmonic motions was +0.069 of it).
+800 steps; the smallest margin found over 300 random harmonic motions was +0.069 of it).
 """
 
 from __future__ import annotations

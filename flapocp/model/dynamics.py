@@ -57,12 +57,13 @@ from flapocp.model.section import section_properties, thickness_scales
 from flapocp.model.unsteady import (
     LagNodes,
     added_mass_matrix,
+    filter_speed,
     lag_state_names,
     lag_state_scale,
     lagrange_matrix,
     pitch_axis_position,
     rational_approximation,
-    reversed_flow_sign,
+    speed_sign,
     three_quarter_chord_inflow,
     unsteady_loads,
     with_added_mass,
@@ -432,14 +433,16 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
         y_nodes = gauss_points(lag_nodes, wing.semi_span)[0]
         at_nodes = shape_functions(y_nodes, wing.semi_span, mats.bending_modes, mats.torsion_modes, plunge_shape)
         node_pitch = ca.mtimes(at_nodes.pitch.T, ca.vertcat(root.position, q))
-        node_wash, node_speed = three_quarter_chord_inflow(
+        node_wash, _ = three_quarter_chord_inflow(
             ca.mtimes(at_nodes.plunge.T, setup.rates), node_pitch, ca.mtimes(at_nodes.pitch.T, setup.rates),
             coeffs.airspeed, wing.chord, a,
         )
         node_input = node_wash / coeffs.airspeed
         if finite_span:
             node_input = node_input - ca.mtimes(ca.DM(lagrange_matrix(y_strip, y_nodes)), induced)
-        node_speed = reversed_flow_sign(node_speed, coeffs.airspeed) * node_speed
+        node_speed = filter_speed(node_pitch, ca.mtimes(at_nodes.pitch.T, setup.rates), coeffs.airspeed,
+                                  coeffs.quarter_chord_offset)
+        node_speed = speed_sign(node_speed, coeffs.airspeed) * node_speed
         nodes = LagNodes(filter_input=node_input, interpolation=lagrange_matrix(y_nodes, y_strip), speed=node_speed)
     partial = unsteady_loads(plunge_rate, pitch, pitch_rate, lag, coeffs, approx, a, lifting, induced, nodes)
     generalised_partial = _generalised_forces(shapes, partial.normal, partial.moment, w_strip)

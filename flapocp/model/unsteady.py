@@ -248,9 +248,9 @@ class UnsteadyLoads:
     lag_rate: ca.SX
     #: d/dt of the strips' induced angles (finite span; empty for 2-D strips), rad/s
     induced_rate: ca.SX
-    #: the lag filter's input (the normal wash over U, ``W / U``) and its speed ``u_t`` (m/s)
+    #: the lag filter's input (the normal wash over U, ``W / U``) and its speed ``sigma kappa`` (m/s)
     filter_input: ca.SX | None = None
-    chordwise_speed: ca.SX | None = None
+    filter_speed: ca.SX | None = None
 
 
 def lag_filter(filter_input: ca.SX, lag: ca.SX, speed: ca.SX, semi_chord: float, approx: RationalApproximation):
@@ -280,7 +280,7 @@ class LagNodes:
     filter_input: ca.SX
     #: lag state at strip s = sum_m interpolation[s, m] * lag state at node m
     interpolation: np.ndarray
-    #: the chordwise speed at the nodes (m/s), the filter's reduced time, shape (M, 1)
+    #: the filter speed ``sigma kappa`` at the nodes (m/s), shape (M, 1)
     speed: ca.SX
 
 
@@ -315,7 +315,7 @@ def _lagged_angles(
     """Effective (lagged) filter outputs and lag-state rates of all strips.
 
     ``alpha_qs`` is the filter input per strip (the normal wash over U, ``W / U``: the linear
-    3/4-chord angle), ``speed`` the chordwise speed ``u_t`` per strip (default U). 2-D strips: every
+    3/4-chord angle), ``speed`` the filter speed ``sigma kappa`` per strip (default U). 2-D strips: every
     strip filters its own input (:func:`lag_filter`). Finite span (the strips' induced-angle states
     ``induced``): the filter input is ``alpha_qs - alpha_i`` (``alpha_i`` relaxes to the lifting
     line's ``K c_l(alpha_e)``, :meth:`~flapocp.model.lifting_line.LiftingLine.induced_angle_rate`).
@@ -340,32 +340,41 @@ def _lagged_angles(
     return ca.vertcat(*alpha_e_list), ca.vertcat(*rate_list)
 
 
-#: Half-width of the smoothed sign of the chordwise speed, as a fraction of U (:func:`reversed_flow_sign`).
-REVERSED_FLOW_WIDTH = 0.05
+#: Half-width of the smoothed sign of the filter speed, as a fraction of U (:func:`speed_sign`).
+SIGN_WIDTH = 0.05
 
 
-def reversed_flow_sign(chordwise: ca.SX, airspeed: ca.SX) -> ca.SX:
-    """``sigma``: the sign of the chordwise speed ``u_t``, smoothed (C^1) on ``|u_t| < eps``,
-    ``eps = REVERSED_FLOW_WIDTH * U``: ``sigma = 1`` for ``u_t >= eps`` (forward flow: the model is
-    unchanged there), ``-1`` for ``u_t <= -eps`` (reversed flow, from the trailing edge),
-    ``sigma = r (3 - r^2) / 2`` with ``r = u_t / eps`` between; ``sigma u_t >= 0`` everywhere."""
-    eps = REVERSED_FLOW_WIDTH * airspeed
-    ratio = chordwise / eps
+def speed_sign(speed: ca.SX, airspeed: ca.SX) -> ca.SX:
+    """``sigma``: the sign of the filter speed ``kappa``, smoothed (C^1) on ``|kappa| < eps``,
+    ``eps = SIGN_WIDTH * U``: ``sigma = 1`` for ``kappa >= eps`` (every motion short of pitch rates
+    ``x_e theta_dot sin(theta) > 0.95 U``: the model is unchanged there), ``-1`` for ``kappa <= -eps``,
+    ``sigma = r (3 - r^2) / 2`` with ``r = kappa / eps`` between; ``sigma kappa >= 0`` everywhere."""
+    ratio = speed / (SIGN_WIDTH * airspeed)
     return ca.if_else(ratio >= 1, 1, ca.if_else(ratio <= -1, -1, 0.5 * ratio * (3 - ratio**2)))
 
 
-def _circulatory_loads(chordwise: ca.SX, wash_e: ca.SX, sign: ca.SX, pitch_rate: ca.SX, coeffs: AeroCoefficients):
-    """Chord-frame circulatory loads of the effective inflow ``(u_t, W_e)``: the effective angle
+def filter_speed(pitch: ca.SX, pitch_rate: ca.SX, airspeed: ca.SX, quarter_chord_offset: float) -> ca.SX:
+    """``kappa = U / cos(theta) - x_e theta_dot tan(theta)``: the speed whose reduced time the lag
+    filter runs in (linear: ``U``), the speed that multiplies the lag deficit in the power
+    (docs/theory.md eq. 5.10); ``x_e = b (a + 1/2)``. Defined for ``|theta| < pi/2``."""
+    return airspeed / ca.cos(pitch) - quarter_chord_offset * pitch_rate * ca.tan(pitch)
+
+
+def _circulatory_loads(
+    wash: ca.SX, chordwise: ca.SX, wash_e: ca.SX, sign: ca.SX, pitch: ca.SX, pitch_rate: ca.SX, coeffs: AeroCoefficients
+):
+    """Chord-frame circulatory loads of the effective inflow: the effective angle
     ``alpha_e = atan2(W_e, u_t)``, the circulation ``Gamma_e = b u_e c_l(alpha_e)``
-    (``u_e = |(u_t, W_e)|``), the normal force ``N_c = rho sigma u_t Gamma_e`` at the quarter chord
-    and the leading-edge suction ``S = rho sigma Gamma_e (W_e - b theta_dot) + pi/2 rho b^3 theta_dot^2``
-    (``sigma``: :func:`reversed_flow_sign`; inviscid forward flow, ``c_l = 2 pi sin alpha``:
-    ``S = 2 pi rho b (W_e - b theta_dot / 2)^2 >= 0``)."""
+    (``u_e = |(u_t, W_e)|``); Kutta-Joukowski with the effective wind, the 3/4-chord wind less the
+    lag deficit ``(W - W_e) / cos(theta)`` normal to the wing plane: the normal force
+    ``N_c = rho sigma Gamma_e (u_t + (W - W_e) tan theta)`` at the quarter chord and the leading-edge
+    suction ``S = rho sigma Gamma_e (W_e - b theta_dot) + pi/2 rho b^3 theta_dot^2`` (inviscid,
+    ``c_l = 2 pi sin alpha``, ``sigma = 1``: ``S = 2 pi rho b (W_e - b theta_dot / 2)^2 >= 0``)."""
     b = 0.5 * coeffs.chord
     rho = coeffs.air_density
     alpha_e = ca.atan2(wash_e, chordwise)
     circulation = b * ca.sqrt(chordwise**2 + wash_e**2) * sinusoidal_lift_coefficient(alpha_e, coeffs)
-    normal_c = rho * sign * chordwise * circulation
+    normal_c = rho * sign * circulation * (chordwise + (wash - wash_e) * ca.tan(pitch))
     suction = rho * sign * circulation * (wash_e - b * pitch_rate) + 0.5 * ca.pi * rho * b**3 * pitch_rate**2
     return alpha_e, normal_c, suction
 
@@ -394,10 +403,11 @@ def unsteady_loads(
     b = 0.5 * coeffs.chord
     rho, u = coeffs.air_density, coeffs.airspeed
     wash, chordwise = three_quarter_chord_inflow(plunge_rate, pitch, pitch_rate, u, coeffs.chord, a)
-    sign = reversed_flow_sign(chordwise, u)
-    # the filter runs in the reduced time of the chordwise speed sigma u_t >= 0
-    lagged, lag_rate = _lagged_angles(wash / u, lag, coeffs, approx, induced, nodes, sign * chordwise)
-    alpha_e, normal_c, suction = _circulatory_loads(chordwise, u * lagged, sign, pitch_rate, coeffs)
+    kappa = filter_speed(pitch, pitch_rate, u, coeffs.quarter_chord_offset)
+    sign = speed_sign(kappa, u)
+    # the filter runs in the reduced time of sigma kappa >= 0
+    lagged, lag_rate = _lagged_angles(wash / u, lag, coeffs, approx, induced, nodes, sign * kappa)
+    alpha_e, normal_c, suction = _circulatory_loads(wash, chordwise, u * lagged, sign, pitch, pitch_rate, coeffs)
     cl = sinusoidal_lift_coefficient(alpha_e, coeffs)
     # the induced angles relax towards the lifting line's K c_l of the same lift coefficients
     induced_rate = ca.SX(0, 1) if lifting is None else lifting.induced_angle_rate(induced, cl, u)
@@ -427,7 +437,7 @@ def unsteady_loads(
         lag_rate=lag_rate,
         induced_rate=induced_rate,
         filter_input=wash / u,
-        chordwise_speed=sign * chordwise,
+        filter_speed=sign * kappa,
     )
 
 
@@ -457,7 +467,7 @@ def with_added_mass(
         lag_rate=loads.lag_rate,
         induced_rate=loads.induced_rate,
         filter_input=loads.filter_input,
-        chordwise_speed=loads.chordwise_speed,
+        filter_speed=loads.filter_speed,
     )
 
 

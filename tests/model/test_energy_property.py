@@ -2,13 +2,14 @@
 wake, <P> - V <T>, is >= 0 for every periodic motion (docs/theory.md section 5.3, eq. (5.14)).
 
 Random harmonic motions (flap amplitude <= 0.6 rad, pitch amplitude <= 1.2 rad, 2-10 Hz, any
-phase and mean pitch, so that the outer strips see reversed chordwise flow) and random Fourier
-motions (three harmonics of flap and pitch) of the rigid bird-scale wing at V = 6 m/s. The model's
-own ODE (``build_model(problem).ode``, built once, the motion in its parameter vector) is
-integrated over one period with classical Runge-Kutta (200 steps), and the periodic orbit of the
-lag (and induced-angle) states is found by Newton's method on the one-period map. Tolerance: the
-integrator's error (measured: the wake energy moves by <= 2e-9 of (|<P>| + V |<T>|) from 200 to
-800 steps; the smallest margin found over 300 random harmonic motions was +0.069 of it).
+phase, mean pitch with |theta| <= 1.45 rad: the model is defined for |theta| < pi/2; the outer
+strips of the fast ones see reversed chordwise flow) and random Fourier motions (three harmonics
+of flap and pitch) of the rigid bird-scale wing at V = 6 m/s. The model's own ODE
+(``build_model(problem).ode``, built once, the motion in its parameter vector) is integrated over
+one period with classical Runge-Kutta (200 steps), and the periodic orbit of the lag (and
+induced-angle) states is found by Newton's method on the one-period map. Tolerance: the
+integrator's error (the wake energy moves by ~1e-9 of (|<P>| + V |<T>|) from 200 to 800 steps;
+the smallest margin found over 300 random harmonic motions was +0.078 of it).
 """
 
 from __future__ import annotations
@@ -93,13 +94,21 @@ def orbit(aero_model: str, free: bool = False) -> PeriodicOrbit:
     return _ORBITS[key]
 
 
-harmonic_motions = st.fixed_dictionaries({
-    "kinematics.frequency": st.floats(2.0, 10.0),
-    "kinematics.flap_amplitude": st.floats(0.0, 0.6),
-    "kinematics.pitch_amplitude": st.floats(0.0, 1.2),
-    "kinematics.phase": st.floats(0.0, 2 * np.pi),
-    "kinematics.pitch_mean": st.floats(-0.5, 0.5),
-})
+#: Largest pitch angle of the motions: the model is defined for |theta| < pi/2 (eq. 5.2).
+PITCH_MAX = 1.45
+
+
+@st.composite
+def harmonic_motions(draw) -> dict[str, float]:
+    pitch_amplitude = draw(st.floats(0.0, 1.2))
+    mean_range = min(0.5, PITCH_MAX - pitch_amplitude)
+    return {
+        "kinematics.frequency": draw(st.floats(2.0, 10.0)),
+        "kinematics.flap_amplitude": draw(st.floats(0.0, 0.6)),
+        "kinematics.pitch_amplitude": pitch_amplitude,
+        "kinematics.phase": draw(st.floats(0.0, 2 * np.pi)),
+        "kinematics.pitch_mean": draw(st.floats(-mean_range, mean_range)),
+    }
 
 
 def _coefficients(series: str, amplitude: float) -> dict:
@@ -111,7 +120,8 @@ fourier_motions = st.fixed_dictionaries({
     "kinematics.frequency": st.floats(2.0, 10.0),
     "kinematics.pitch.mean": st.floats(-0.5, 0.5),
     **_coefficients("flap", 0.4),
-    **_coefficients("pitch", 0.8),
+    # |theta| <= 0.5 + 2 * 0.25 * (1 + 1/2 + 1/3) = 1.42 < PITCH_MAX
+    **_coefficients("pitch", 0.25),
 })
 
 
@@ -121,7 +131,7 @@ def _assert_wake_energy_non_negative(aero_model: str, free: bool, motion: dict[s
 
 
 @settings(derandomize=True, max_examples=200, deadline=None)
-@given(harmonic_motions)
+@given(harmonic_motions())
 def test_theodorsen_harmonic_motions_leave_energy_in_the_wake(motion: dict[str, float]) -> None:
     _assert_wake_energy_non_negative("theodorsen", False, motion)
 
@@ -134,7 +144,7 @@ def test_theodorsen_fourier_motions_leave_energy_in_the_wake(motion: dict[str, f
 
 @pytest.mark.slow
 @settings(derandomize=True, max_examples=200, deadline=None)
-@given(harmonic_motions)
+@given(harmonic_motions())
 def test_finite_span_harmonic_motions_leave_energy_in_the_wake(motion: dict[str, float]) -> None:
     _assert_wake_energy_non_negative("finite_span", False, motion)
 

@@ -138,7 +138,7 @@ def test_lag_nodes_at_the_strips_are_the_strip_model() -> None:
                               cd_max=1.0, cm_ac=0.0, quarter_chord_offset=0.0, chord=0.12)
     y = np.linspace(0.1, 0.4, strips)
     plain = unsteady_loads(plunge_rate, pitch, pitch_rate, lag, coeffs, approx, -0.5)
-    nodes = LagNodes(filter_input=plain.filter_input, interpolation=lagrange_matrix(y, y), speed=plain.chordwise_speed)
+    nodes = LagNodes(filter_input=plain.filter_input, interpolation=lagrange_matrix(y, y), speed=plain.filter_speed)
     noded = unsteady_loads(plunge_rate, pitch, pitch_rate, lag, coeffs, approx, -0.5, nodes=nodes)
     for name in ("normal", "thrust", "moment", "alpha_effective", "lag_rate"):
         np.testing.assert_allclose(np.array(ca.evalf(getattr(noded, name))), np.array(ca.evalf(getattr(plain, name))),

@@ -20,7 +20,7 @@ Linear theory (Theodorsen 1935, Garrick 1936, NACA Reports 496 and 567), per uni
 Time domain. ``C(k)`` is realised by a rational approximation in ``s = i k`` (reduced time
 ``t U / b``), ``C(k) ~ 1 - sum_i A_i s / (s + beta_i)`` with ``sum_i A_i = 1/2`` (so
 ``C(inf) = 1/2`` exactly and ``C(0) = 1``), as lag states ``x_i`` per strip:
-``x_i_dot = beta_i (u / b) (z - x_i)``, ``z_e = (1 - sum A_i) z + sum A_i x_i`` — a low-pass
+``x_i_dot = beta_i (kappa / b) (z - x_i)``, ``z_e = (1 - sum A_i) z + sum A_i x_i`` — a low-pass
 filter of the 3/4-chord upwash over U, ``z = W / U`` (linear: ``Q / U``, the quasi-steady angle),
 whose frequency response is exactly the rational function. With two states these are R. T.
 Jones' constants; 4, 6 and 8 states use :data:`RATIONAL_APPROXIMATIONS` fitted here (see there
@@ -29,21 +29,23 @@ than strips and the strips interpolate them (:class:`LagNodes`).
 
 Nonlinear strip model (bird-scale flapping, large plunge velocities and pitch angles; docs/theory.md
 section 5.3, eqs. (5.1)-(5.14)), chosen so that it is the seed's quasi-steady model at low
-frequency (in forward flow), exactly linear Theodorsen/Garrick at small amplitude (every change is
-of higher order in the amplitude), and leaves ``<P> - U <T> >= 0`` for every periodic motion of an
-inviscid strip:
+frequency, exactly linear Theodorsen/Garrick at small amplitude (every change is of higher order
+in the amplitude), and leaves ``<P> - U <T> >= 0`` for every periodic motion of an inviscid strip
+with ``|theta| < pi/2``:
 
 - the air's velocity relative to the 3/4-chord point, in the chord frame (exact for the plate's
   rigid motion): upwash ``W = U sin theta + xi_dot cos theta + b (1/2 - a) theta_dot`` and
   chordwise speed ``u_t = U cos theta - xi_dot sin theta``; ``alpha_qs = atan2(W, u_t)``;
-- the lag filter acts on ``z = W / U`` in the reduced time of ``u = sigma u_t >= 0``, ``sigma``
-  the sign of ``u_t`` (:func:`reversed_flow_sign`, smoothed on ``|u_t| < 0.05 U``): the shed
-  wake convects along the chord at the chordwise speed; effective upwash ``W_e = U z_e``;
+- the lag filter acts on ``z = W / U`` in the reduced time of ``sigma kappa >= 0``,
+  ``kappa = U / cos theta - x_e theta_dot tan theta`` (:func:`filter_speed`; linear: ``U``),
+  ``sigma`` its smoothed sign (:func:`speed_sign`, 1 short of extreme pitch rates); effective
+  upwash ``W_e = U z_e``;
 - effective angle ``alpha_e = atan2(W_e, u_t)`` (the stall law and the drag law see it), the
   circulation ``Gamma_e = b u_e c_l(alpha_e)``, ``u_e = |(u_t, W_e)|``,
   ``c_l = (a0 / 2 pi) 4 alpha_s sin(pi alpha_e / (2 alpha_s))`` (inviscid ``alpha_s = pi/2``:
   ``Gamma_e = a0 b W_e``);
-- chord-frame circulatory loads: normal force ``N_c = rho sigma u_t Gamma_e`` at the quarter
+- Kutta-Joukowski with the 3/4-chord wind less the lag deficit ``(W - W_e) / cos theta`` normal to
+  the wing plane: normal force ``N_c = rho sigma Gamma_e (u_t + (W - W_e) tan theta)`` at the quarter
   chord and leading-edge suction ``S = rho sigma Gamma_e (W_e - b theta_dot) + pi/2 rho b^3
   theta_dot^2`` (linear: Garrick's ``2 pi rho b (C Q - b theta_dot / 2)^2``; quasi-steady:
   ``l cos alpha`` and ``l sin alpha``, the seed's lift normal to the local wind);
@@ -61,10 +63,10 @@ inviscid strip:
   + 1/2 rho V^2 c^2 C_mac + M_nc`` with ``x_e = b (a + 1/2)``.
 
 Input power follows from the same loads by virtual work (module ``dynamics``). Per strip, for
-every periodic motion, ``<P> - U <T> = rho <sigma u_t Gamma_e (W - W_e)>`` plus the drag loss (the
-pitch-rate terms of suction and added mass cancel); with ``Gamma_e = a0 b W_e`` (inviscid) and
-the lag filter in the reduced time of ``sigma u_t`` this is
-``rho a0 b U^2 <sigma u_t (sum A_i e_i^2 - (sum A_i e_i)^2)> >= 0``, ``e_i = z - x_i`` (linear:
+every periodic motion, ``<P> - U <T> = rho <sigma kappa Gamma_e (W - W_e)>`` plus the drag loss
+(the pitch-rate terms of suction and added mass cancel); with ``Gamma_e = a0 b W_e`` (inviscid) and
+the lag filter in the reduced time of ``sigma kappa`` this is
+``rho a0 b U^2 <sigma kappa (sum A_i e_i^2 - (sum A_i e_i)^2)> >= 0``, ``e_i = z - x_i`` (linear:
 ``pi rho U b (F - F^2 - G^2) |Q|^2``, Garrick's energy left in the wake).
 """
 

@@ -177,8 +177,7 @@ def test_lag_nodes_states_and_caps() -> None:
 
 def test_five_lag_nodes_change_the_orbit_metrics_by_little() -> None:
     """The flagship's periodic orbit at its guess, Theodorsen strips, 10 strips against 5 lag
-    nodes: every cycle average within 2e-4 (measured at the guess: 1.4e-4 on mean_lift since the
-    filter runs in the reduced time of the chordwise speed u_t, which varies along the span)."""
+    nodes: every cycle average within 1e-4 (measured: 1e-6 at the optimum, docs/performance.md)."""
     metrics = {}
     for nodes in (0, 5):
         solution = OCP(flapocp.load(FLAGSHIP, {"aero.model": "theodorsen", "aero.lag_nodes": nodes})).evaluate()
@@ -186,7 +185,7 @@ def test_five_lag_nodes_change_the_orbit_metrics_by_little() -> None:
         metrics[nodes] = solution.metrics
     changes = _relative_changes(metrics[5], metrics[0])
     for name in ("mean_lift", "mean_thrust", "mean_drag", "mean_power", "efficiency", "net_thrust"):
-        assert changes[name] < 2 * METRIC_TOLERANCE, changes
+        assert changes[name] < METRIC_TOLERANCE, changes
 
 
 @pytest.mark.slow

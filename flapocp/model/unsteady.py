@@ -481,8 +481,9 @@ def lag_state_names(strips: int, lag_states: int, nodes: bool = False) -> tuple[
 
 
 def lag_state_scale(problem: Problem, y_strip: np.ndarray, lag_states: int) -> np.ndarray:
-    """Nominal lag-state magnitude (rad): the strip's largest quasi-steady angle of attack,
-    ``|theta_0| + theta_A + atan(xi_dot_A / V)`` (floored at 1e-6 rad)."""
+    """Nominal lag-state magnitude (the filter input ``W / U``, rad in the linear limit): the
+    strip's largest quasi-steady angle of attack, ``|theta_0| + theta_A + atan(xi_dot_A / V)``
+    (floored at 1e-6 rad), a scale for the NLP only."""
     kin = problem.kinematics
     omega = 2 * np.pi * problem.value("kinematics.frequency")
     if kin.type == "heave":

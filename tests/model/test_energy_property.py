@@ -22,7 +22,7 @@ from hypothesis import strategies as st
 
 import flapocp
 from flapocp.model.dynamics import PARAMETER_NAMES, QUADRATURE_NAMES, build_model
-from flapocp.studies.uvlm_check import INVISCID_STRIP_OVERRIDES
+from flapocp.uvlm import INVISCID_STRIP_OVERRIDES
 
 STEPS = 200
 #: relative to |<P>| + V |<T>|: the Runge-Kutta error of the cycle averages, not a model slack

@@ -14,7 +14,7 @@ motions.
 from __future__ import annotations
 
 import flapocp
-from flapocp.studies.uvlm_check import INVISCID_STRIP_OVERRIDES
+from flapocp.uvlm import INVISCID_STRIP_OVERRIDES
 
 NAME = "bird_scale_max_efficiency_unsteady"
 #: The motion: the problem's optimum before the chord-frame loads (results/ at d93cea2), pinned

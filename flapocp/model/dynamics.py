@@ -27,8 +27,9 @@ lag i"``, after the elastic states; a rigid wing then has states too) and adds t
 (added) mass of the strips, ``rho A``, to the mass matrix; everything else — virtual work,
 root loads, power, quadratures — is the same. The quasi-steady path is untouched.
 ``aero.model: finite_span`` is the same model with the strips' angles corrected by the induced
-downwash of a lifting line (:mod:`flapocp.model.lifting_line`), one more state per strip (its
-induced angle, ``"strip s induced angle"``, after the lag states).
+downwash of a lifting line (:mod:`flapocp.model.lifting_line`): its induced angle in a few
+spanwise (Glauert) modes whatever the strip count, one state per mode (``"induced angle mode n"``,
+after the lag states).
 
 Free kinematics with ``representation: collocated`` (:func:`flapocp.model.kinematics.collocated_root_motion`)
 appends the root motion itself as the last six states, ``(phi, phi', a_phi, theta, theta', a_theta)``
@@ -398,7 +399,7 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
     States ``x = (q, q_dot, lag, induced)``: the lag states follow the elastic ones,
     ``aero.lag_states`` per strip (with ``0 < aero.lag_nodes < aero.strips``: per Gauss node of
     the span, filtering the quasi-steady angle there, and interpolated to the strips,
-    ``unsteady.LagNodes``); ``finite_span`` adds one induced-angle state per strip. Only the
+    ``unsteady.LagNodes``); ``finite_span`` adds the lifting line's induced-angle modes. Only the
     power model's own power integrand is formed (the others' smoothings are zero: unread, they
     coupled all strips in the Lagrangian Hessian). The acceleration-proportional (added-mass) part of the aerodynamic loads is the
     constant matrix ``rho A`` (``unsteady.added_mass_matrix``) and joins the structural mass:
@@ -413,7 +414,8 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
     lag_nodes = aero.lag_nodes if 0 < aero.lag_nodes < aero.strips else aero.strips
     n_lag = approx.states * lag_nodes
     finite_span = aero.model == "finite_span"
-    n_induced = aero.strips if finite_span else 0
+    lifting = lifting_line(*gauss_points(aero.strips, problem.wing.semi_span), problem.wing.chord) if finite_span else None
+    n_induced = lifting.modes if finite_span else 0
     setup = _wing_setup(problem, extra_states=n_lag + n_induced)
     wing, mats, shapes, w_strip, par = setup.wing, setup.mats, setup.shapes, setup.w_strip, setup.par
     x, p, tau, q, q_rate, root, coeffs = setup.x, setup.p, setup.tau, setup.q, setup.q_rate, setup.root, setup.coeffs
@@ -424,7 +426,6 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
     pitch_rate = ca.mtimes(shapes.pitch.T, setup.rates)
     rho = coeffs.air_density
     a = pitch_axis_position(wing.pitch_axis)
-    lifting = lifting_line(y_strip, w_strip, wing.chord) if finite_span else None
     nodes = None
     if lag_nodes != aero.strips:
         # the lag states at lag_nodes Gauss nodes of the span, interpolated to the strips
@@ -437,7 +438,7 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
         )
         node_input = node_pitch + node_gamma
         if finite_span:
-            node_input = node_input - ca.mtimes(ca.DM(lagrange_matrix(y_strip, y_nodes)), induced)
+            node_input = node_input - ca.mtimes(ca.DM(lifting.induced_angle_at(y_nodes)), induced)
         nodes = LagNodes(filter_input=node_input, interpolation=lagrange_matrix(y_nodes, y_strip))
     partial = unsteady_loads(plunge_rate, pitch, pitch_rate, lag, coeffs, approx, a, lifting, induced, nodes)
     generalised_partial = _generalised_forces(shapes, partial.normal, partial.moment, w_strip)
@@ -475,10 +476,9 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
     names = elastic_state_names(mats.bending_modes, mats.torsion_modes)
     names += lag_state_names(lag_nodes, approx.states, nodes is not None)
     if finite_span:
-        # induced angle ~ K a0 alpha: the lifting line's row sums times the strip's angle scale
-        strip_scale = lag_state_scale(problem, y_strip, 1)
-        scale.append(np.maximum(strip_scale * lifting.influence.sum(axis=1) * 2 * np.pi, 1e-8))
-        names += tuple(f"strip {s + 1} induced angle" for s in range(aero.strips))
+        # the modes of a wing whose strips all carry their largest angle at the 2-D slope
+        scale.append(lifting.state_scale(lag_state_scale(problem, y_strip, 1), 2 * np.pi))
+        names += lifting.state_names()
     states = with_collocated_states(problem.kinematics, setup.kinematic_rates, xdot, names, np.concatenate(scale))
     xdot = states.pop("xdot")
     ode, outputs = _functions(x, p, tau, xdot, root, root_loads, loads, w_strip, coeffs, wing, mats, q, plunge_shape, par,

@@ -239,7 +239,7 @@ class UnsteadyLoads:
     alpha_effective: ca.SX
     #: d/dt of the lag states, (n_strips, n_lag) flattened strip by strip, rad/s
     lag_rate: ca.SX
-    #: d/dt of the strips' induced angles (finite span; empty for 2-D strips), rad/s
+    #: d/dt of the lifting line's induced-angle mode amplitudes (finite span; empty for 2-D strips), rad/s
     induced_rate: ca.SX
 
 
@@ -298,9 +298,9 @@ def _lagged_angles(
     """Effective angles and lag-state rates of all strips.
 
     2-D strips: every strip filters its own ``alpha_qs`` (:func:`lag_filter`). Finite span
-    (the strips' induced-angle states ``induced``): the filter input is
-    ``alpha_qs - alpha_i`` (``alpha_i`` relaxes to the lifting line's ``K c_l(alpha_e)``,
-    :meth:`~flapocp.model.lifting_line.LiftingLine.induced_angle_rate`).
+    (``induced``: the strips' induced angles, read from the lifting line's mode states): the
+    filter input is ``alpha_qs - alpha_i`` (the modes relax to the lifting line's steady
+    amplitudes of ``c_l(alpha_e)``, :meth:`~flapocp.model.lifting_line.LiftingLine.induced_angle_rate`).
     """
     n_strips = alpha_qs.numel()
     n_lag = approx.states
@@ -338,7 +338,8 @@ def unsteady_loads(
 
     ``plunge_rate``, ``pitch``, ``pitch_rate`` are column vectors over the strips; ``lag`` holds
     the lag states strip by strip (``n_strips * n_lag``). ``lifting`` and ``induced`` (the
-    strips' induced-angle states): the finite-span correction (``aero.model: finite_span``); the
+    lifting line's induced-angle mode amplitudes, :mod:`flapocp.model.lifting_line`): the
+    finite-span correction (``aero.model: finite_span``); the
     lift stays normal to the effective inflow ``delta``, which then includes the induced
     downwash, so its backward tilt is the induced drag.
     """
@@ -347,9 +348,11 @@ def unsteady_loads(
     w34, gamma = three_quarter_chord_inflow(plunge_rate, pitch_rate, u, coeffs.chord, a)
     speed_sq = u**2 + w34**2
     alpha_qs = pitch + gamma
-    alpha_e, lag_rate = _lagged_angles(alpha_qs, lag, coeffs, approx, induced, nodes)
+    # finite span: ``induced`` holds the lifting line's mode amplitudes; the strips read alpha_i
+    induced_angle = None if lifting is None else lifting.induced_angle(induced)
+    alpha_e, lag_rate = _lagged_angles(alpha_qs, lag, coeffs, approx, induced_angle, nodes)
     cl = sinusoidal_lift_coefficient(alpha_e, coeffs)
-    # the induced angles relax towards the lifting line's K c_l of the same lift coefficients
+    # the modes relax towards the lifting line's steady amplitudes N P c_l of the same lift coefficients
     induced_rate = ca.SX(0, 1) if lifting is None else lifting.induced_angle_rate(induced, cl, u)
     cd = drag_coefficient(alpha_e, coeffs)
     dynamic = 0.5 * rho * speed_sq * coeffs.chord

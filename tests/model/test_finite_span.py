@@ -1,10 +1,11 @@
 """``aero.model: finite_span`` against lifting-line theory and its 2-D limit.
 
 References: the steady lift slope of a rectangular wing from Glauert's solution of Prandtl's
-lifting-line equation (the monoplane equation in a sine series, solved here independently of
-the model's discrete-vortex operator, with many terms); the 2-D Theodorsen strips (the model
-with the finite-span correction removed) as the aspect ratio grows. The comparison with
-PteraSoftware's vortex-lattice solver is in ``tests/uvlm``.
+lifting-line equation (the monoplane equation in a sine series collocated at 80 angles, solved
+here independently of the model's 4-mode Galerkin operator); the 2-D Theodorsen strips (the model
+with the finite-span correction removed) as the aspect ratio grows. The operator's own checks
+(elliptic loading, exact trailing-wake kernel) are in ``test_lifting_line.py``; the comparison
+with PteraSoftware's vortex-lattice solver is in ``tests/uvlm``.
 """
 
 from __future__ import annotations
@@ -14,17 +15,23 @@ import pytest
 
 import flapocp
 from flapocp.model.dynamics import build_model
-from flapocp.model.lifting_line import downwash_matrix, lifting_line, panel_edges
+from flapocp.model.lifting_line import lifting_line
 from flapocp.model.structure import gauss_points
 
-#: Steady lift of the model against Glauert's lifting line (the issue's target). Measured: 1.2 %
-#: (AR 4), 0.9 % (AR 8), 0.8 % (AR 12) with 10 strips; 0.55 / 0.42 / 0.35 % with 20.
-LIFTING_LINE_TOLERANCE = 0.03
+#: Steady lift of the model against Glauert's lifting line. Measured with 10 strips: +0.023 %
+#: (AR 4), +0.044 % (AR 8), +0.065 % (AR 12) (the 4 Glauert modes' truncation); the discrete-vortex
+#: version of the model was +1.2 / +0.9 / +0.8 % (+0.55 / +0.42 / +0.35 % with 20 strips).
+LIFTING_LINE_TOLERANCE = 2.0e-3
+#: Steady lift slope: relative change from 10 to 40 strips (measured 1e-13: the modes do not
+#: depend on the strips, and below stall the loading is a polynomial their Gauss rule integrates
+#: exactly; the discrete-vortex version moved 0.7 %).
+STRIP_CONVERGENCE_TOLERANCE = 2.0e-4
 #: 2-D limit (the issue's target): relative change of thrust, power and efficiency from the 2-D
-#: strips at AR 1e4. Measured 7.6e-8: at a fixed chord-based k the span-based frequency
+#: strips at AR 1e4. Measured 2.4e-7: at a fixed chord-based k the span-based frequency
 #: omega b / V = k AR grows with AR and the lagged trailing wake filters out the oscillating
-#: downwash, so the oscillating loads' correction falls as ~1/AR^2 (4.7e-2, 2.3e-4, 7.1e-6 at AR
-#: 10, 100, 1000); only the mean loads keep the steady 1/AR lifting-line correction.
+#: downwash, so the oscillating loads' correction falls faster than 1/AR (largest of the three:
+#: 7.0e-2, 1.6e-3, 2.4e-7 at AR 10, 100, 1e4); only the mean loads keep the steady 1/AR
+#: lifting-line correction.
 TWO_D_LIMIT_TOLERANCE = 1.0e-4
 #: small steady angle of attack, rad (the stall law 2 pi sin(alpha) is linear to 1e-4 there)
 STEADY_ANGLE = 0.02
@@ -50,23 +57,14 @@ def test_glauert_reference_itself() -> None:
     assert glauert_lift_slope(6.0) == pytest.approx(4.53, rel=0.01)
 
 
-def test_panels_hold_their_gauss_nodes() -> None:
-    for strips in (1, 2, 5, 10, 40, 200):
-        y, w = gauss_points(strips, 0.5)
-        edges = panel_edges(w)
-        assert edges[-1] == pytest.approx(0.5)
-        assert np.all(edges[:-1] < y) and np.all(y < edges[1:])
-
-
 def test_operator_is_positive_and_scales_as_one_over_aspect_ratio() -> None:
     y, w = gauss_points(10, 0.5)
     line = lifting_line(y, w, 0.12)
-    assert np.all(line.eigenvalues > 0)
-    # steady loading at a uniform angle: positive, falling from root to tip (tip loss), and
-    # the downwash of a uniformly loaded wing is largest near its tip vortex
+    # steady loading at a uniform angle: positive, falling from root to tip (tip loss)
     loading = np.linalg.solve(np.eye(y.size) + 2 * np.pi * line.influence, np.ones(y.size))
     assert np.all(loading > 0) and np.all(np.diff(loading) < 0)
-    uniform = downwash_matrix(y, w) @ np.ones(y.size)
+    # the downwash of a uniformly loaded wing is largest near its tip vortex
+    uniform = line.influence @ np.ones(y.size)
     assert np.all(uniform > 0) and np.argmax(uniform) == y.size - 1
     wider = lifting_line(y * 10, w * 10, 0.12)
     np.testing.assert_allclose(wider.influence, line.influence / 10, rtol=1e-12)
@@ -94,7 +92,11 @@ def _steady_lift_slope(aspect_ratio: float, strips: int) -> float:
 def test_steady_lift_matches_lifting_line_theory(aspect_ratio: float) -> None:
     slope = _steady_lift_slope(aspect_ratio, strips=10)
     assert slope == pytest.approx(glauert_lift_slope(aspect_ratio), rel=LIFTING_LINE_TOLERANCE)
-    assert slope < 2 * np.pi * aspect_ratio / (aspect_ratio + 2) * 1.02  # below the elliptic bound
+    assert slope < 2 * np.pi * aspect_ratio / (aspect_ratio + 2)  # below the elliptic wing's
+
+
+def test_steady_lift_does_not_move_with_the_strips() -> None:
+    assert _steady_lift_slope(8.0, strips=40) == pytest.approx(_steady_lift_slope(8.0, strips=10), rel=STRIP_CONVERGENCE_TOLERANCE)
 
 
 def test_steady_induced_drag_is_the_lift_tilt() -> None:
@@ -138,21 +140,21 @@ def test_large_aspect_ratio_gives_the_two_dimensional_strips() -> None:
     assert np.all(change[10] > 1e-2)
 
 
-def test_finite_span_has_the_theodorsen_states_and_one_induced_angle_per_strip() -> None:
+def test_finite_span_has_the_theodorsen_states_and_the_induced_angle_modes() -> None:
     problem = flapocp.load("bird_scale_rigid", overrides={"aero.model": "finite_span", "aero.lag_states": 4})
     model = build_model(problem)
     two_d = build_model(flapocp.load("bird_scale_rigid", overrides={"aero.model": "theodorsen", "aero.lag_states": 4}))
-    strips = problem.aero.strips
+    strips, modes = problem.aero.strips, 4
     assert model.state_names[: two_d.state_count] == two_d.state_names
-    assert model.state_names[two_d.state_count :] == tuple(f"strip {s + 1} induced angle" for s in range(strips))
-    assert model.state_count == 5 * strips and np.all(model.state_scale > 0)
+    assert model.state_names[two_d.state_count :] == tuple(f"induced angle mode {n}" for n in (1, 3, 5, 7))
+    assert model.state_count == 4 * strips + modes and np.all(model.state_scale > 0)
 
 
 def test_trailing_wake_lags_the_circulation() -> None:
-    """The induced-angle states relax towards K c_l at the rates of (4 pi V / c) K: the slowest
-    (elliptic) mode in about 2 b / (pi V)."""
+    """The modes relax towards N P c_l at the rates of (pi U / 2b) N Q^-1: the slowest (about
+    the elliptic one, 3 pi^2 U / (16 b)) in about b / (2 U), on any strips."""
     semi_span, chord, airspeed = 0.5, 0.12, 6.0
-    y, w = gauss_points(10, semi_span)
-    line = lifting_line(y, w, chord)
-    slowest = 4 * np.pi * airspeed / chord * line.eigenvalues[0]
-    assert 1 / slowest == pytest.approx(2 * semi_span / (np.pi * airspeed), rel=0.15)
+    for strips in (10, 40):
+        y, w = gauss_points(strips, semi_span)
+        slowest = lifting_line(y, w, chord).lag_rates(airspeed)[0]
+        assert 1 / slowest == pytest.approx(16 * semi_span / (3 * np.pi**2 * airspeed), rel=0.15)

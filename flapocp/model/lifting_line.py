@@ -54,10 +54,12 @@ a positive weight): real positive rates, growing as ``~ pi^2 U n / (4 b)`` (a mo
 wavelength ``4 b / n`` builds its downwash over a wake about as long), the slowest (elliptic)
 one ``3 pi^2 U / (16 b)``, none depending on the strips. The earlier discrete-vortex version of
 this model (one induced angle per strip on horseshoes over the Gauss panels) had the same area and
-first moment per strip, but its rates grew as ``S^4`` (``(4 pi U / c) K^2``, ``K ~ 1/panel``): 0.8
-to 2900 times the collocation step's inverse from 4 to 40 strips on the bird-scale wing, and no
-converged orbit beyond 14 strips (docs/finite-span.md). Against the exact kernel the two lags
-are equally accurate (lift transfer within 5.5 % up to ``omega b / U = 5``, docs/finite-span.md).
+first moment per strip, but its rates grew as ``S^4`` (``(4 pi U / c) K^2``, ``K ~ 1/panel``): with
+the lifting-line feedback 0.6 to 1460 times the collocation step's inverse (40 x 3 points, 4 Hz)
+from 4 to 40 strips on the bird-scale wing, and no converged orbit beyond 14 strips
+(docs/finite-span.md). Against the exact kernel the two lags
+are equally accurate (lift transfer within 6.2 % up to ``omega b / U = 5``,
+tests/model/test_lifting_line.py).
 """
 
 from __future__ import annotations
@@ -68,10 +70,11 @@ import casadi as ca
 import numpy as np
 
 #: Symmetric Glauert modes carried as induced-angle states (n = 1, 3, ..., 2M - 1), capped by the
-#: strip count (their Gauss rule resolves no more). 4 is the measured trade-off: the steady
-#: rectangular-wing lift slope within 6e-4 of Glauert's 80-term solution at AR 4-12 (3 modes:
-#: 2e-3, 6 modes: 1.1e-4), the fastest rate (with the lifting-line feedback) 3.4 / h on the
-#: bird-scale wing at 40 x 3 collocation points (6 modes: 14 / h).
+#: strip count (their Gauss rule resolves no more). 4 is the measured trade-off (docs/finite-span.md):
+#: the steady rectangular-wing lift slope within 6.5e-4 of Glauert's 80-term solution at AR 4-12
+#: (3 modes: 2e-3, 6 modes: 1.1e-4); the bird-scale rigid wing's metrics within 0.3 % of 8 modes;
+#: the fastest rate (with the lifting-line feedback) 2.0 / h on the bird-scale wing at 40 x 3
+#: collocation points, 4 Hz (6 modes: 7.8 / h; 8 modes: 22 / h, where that orbit ends at max_iter).
 INDUCED_MODES = 4
 #: Smallest nominal magnitude of an induced-angle state, rad (a wing at zero angle).
 _SCALE_FLOOR = 1.0e-8

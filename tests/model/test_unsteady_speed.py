@@ -167,7 +167,8 @@ def test_lag_nodes_states_and_caps() -> None:
     assert model.state_count == 12 + 2 * 5
     assert model.state_names[12] == "lag node 1 aero lag 1" and model.state_names[-1] == "lag node 5 aero lag 2"
     finite = build_model(flapocp.load(FLAGSHIP, {"aero.model": "finite_span", "aero.lag_nodes": 5}))
-    assert finite.state_count == 12 + 2 * 5 + 10
+    # finite span: the lifting line's 4 induced-angle modes, whatever the strips and nodes
+    assert finite.state_count == 12 + 2 * 5 + 4 and finite.state_names[-1] == "induced angle mode 7"
     # the Garrick case has one strip: nothing to interpolate
     garrick = build_model(flapocp.load("garrick_heave", {"aero.lag_nodes": 5}))
     assert garrick.state_names == ("strip 1 aero lag 1", "strip 1 aero lag 2")

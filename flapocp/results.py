@@ -227,14 +227,15 @@ TRAJECTORY_UNITS: dict[str, str] = {
 def trajectory_unit(name: str) -> str | None:
     """The SI unit of a trajectories column: the named ones (:data:`TRAJECTORY_UNITS`); modal
     amplitudes are their mode's tip deflection (``bending_k``, m) or tip twist (``torsion_k``,
-    rad), ``_rate`` per second; the aerodynamic lag and induced-angle states are angles (rad);
+    rad), ``_rate`` per second; the aerodynamic lag and induced-angle states (finite span: its
+    modes, ``induced_angle_n``) are angles (rad);
     None for a column this does not know."""
     if name in TRAJECTORY_UNITS:
         return TRAJECTORY_UNITS[name]
     base, rate = (name[: -len("_rate")], True) if name.endswith("_rate") else (name, False)
     if base.startswith("bending_"):
         unit = "m"
-    elif base.startswith("torsion_") or "_aero_lag_" in base or base.endswith("induced_angle"):
+    elif base.startswith("torsion_") or "_aero_lag_" in base or base.startswith("induced_angle_"):
         unit = "rad"
     else:
         return None

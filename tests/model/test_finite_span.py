@@ -17,6 +17,7 @@ import flapocp
 from flapocp.model.dynamics import build_model
 from flapocp.model.lifting_line import lifting_line
 from flapocp.model.structure import gauss_points
+from flapocp.results import trajectory_unit
 
 #: Steady lift of the model against Glauert's lifting line. Measured with 10 strips: +0.023 %
 #: (AR 4), +0.044 % (AR 8), +0.065 % (AR 12) (the 4 Glauert modes' truncation); the discrete-vortex
@@ -148,6 +149,15 @@ def test_finite_span_has_the_theodorsen_states_and_the_induced_angle_modes() -> 
     assert model.state_names[: two_d.state_count] == two_d.state_names
     assert model.state_names[two_d.state_count :] == tuple(f"induced angle mode {n}" for n in (1, 3, 5, 7))
     assert model.state_count == 4 * strips + modes and np.all(model.state_scale > 0)
+
+
+def test_induced_angle_modes_have_their_unit_in_trajectories() -> None:
+    """trajectories.csv names a state ``"induced angle mode 3"`` ``induced_angle_3``: an angle."""
+    model = build_model(flapocp.load("bird_scale_rigid", overrides={"aero.model": "finite_span"}))
+    columns = [name.replace(" mode ", "_").replace(" ", "_") for name in model.state_names]  # verify.py's rule
+    induced = [name for name in columns if name.startswith("induced_angle")]
+    assert induced == ["induced_angle_1", "induced_angle_3", "induced_angle_5", "induced_angle_7"]
+    assert all(trajectory_unit(name) == "rad" and trajectory_unit(name + "_rate") == "rad/s" for name in induced)
 
 
 def test_trailing_wake_lags_the_circulation() -> None:

@@ -76,6 +76,24 @@ def test_elliptic_loading_has_uniform_downwash() -> None:
     assert w @ induced / SEMI_SPAN == pytest.approx(quadrature_lift / (np.pi * 2 * SEMI_SPAN / CHORD), rel=ELLIPTIC_MEAN_TOLERANCE)
 
 
+@pytest.mark.parametrize("aspect_ratio", [4.0, 8.0, 12.0, 1.0e4])
+def test_elliptic_wing_has_prandtl_lift_slope(aspect_ratio: float) -> None:
+    """Prandtl: an elliptic planform at a uniform angle lifts ``C_L = 2 pi alpha / (1 + 2 / AR)``.
+    The operator with the chord of each strip (``P_ns`` scales with the section's chord, eq. 2)
+    on ``c(y) = c0 sqrt(1 - eta^2)``; the remaining error is the strips' Gauss rule on that
+    square root (measured +1.1e-4 to +1.6e-4 at 10 strips, 1.9e-6 to 2.8e-6 at 40, as at AR 1e4,
+    where the lifting line has no part)."""
+    chord_root = 8 * SEMI_SPAN / (np.pi * aspect_ratio)  # full-span area pi c0 b / 2
+    for strips, tolerance in ((10, 3.0e-4), (40, 5.0e-6)):
+        y, w = gauss_points(strips, SEMI_SPAN)
+        chord = chord_root * np.sqrt(1 - (y / SEMI_SPAN) ** 2)
+        line = lifting_line(y, w, 1.0)
+        influence = line.basis @ (line.projection * chord[None, :])
+        cl = np.linalg.solve(np.eye(strips) + SLOPE * influence, SLOPE * np.ones(strips))
+        lift_slope = (w * chord) @ cl / (np.pi * chord_root * SEMI_SPAN / 4)
+        assert lift_slope == pytest.approx(SLOPE / (1 + 2 / aspect_ratio), rel=tolerance)
+
+
 def _fastest_rate(strips: int) -> float:
     """Largest rate (1/s) of the induced-angle modes with the lifting line's instantaneous feedback
     through the shed-wake filter's direct part ``1 - sum A_i`` (the stiffest row of the model)."""

@@ -1,0 +1,34 @@
+"""``aero.model: finite_span`` converges with the strip count (issue #26, deliverable 1).
+
+What ``flapocp evaluate NAME --set aero.model=finite_span --set aero.strips=S`` computes, on the
+rigid and the flexible bird-scale wings: every metric within 0.5 % from 20 to 40 strips, and the
+orbit found at 40 strips (the discrete-vortex version of the model ended at max_iter from 16
+strips on). The whole table, 4 to 40 strips, with times: docs/finite-span.md.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+import flapocp
+
+#: The issue's target: relative change of every metric from 20 to 40 strips. Measured (modal
+#: lifting line, 4 modes): at most 3.0e-12 on the rigid wing and 7.0e-10 on the flexible one
+#: (docs/finite-span.md): the convergence is exponential, the strips' Gauss rule integrating a
+#: smooth loading on modes that do not depend on the strips (10 strips: 2e-5 and 2.8e-4).
+STRIP_CONVERGENCE_TOLERANCE = 5.0e-3
+
+
+def _evaluated(name: str, strips: int) -> flapocp.Solution:
+    return flapocp.evaluate(flapocp.load(name, {"aero.model": "finite_span", "aero.strips": strips}))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["bird_scale_rigid", "bird_scale_flexible"])
+def test_metrics_converge_from_20_to_40_strips(name: str) -> None:
+    coarse, fine = _evaluated(name, 20), _evaluated(name, 40)
+    for solution in (coarse, fine):
+        assert solution.status == "converged", solution.status  # not max_iter
+    assert fine.metrics.keys() == coarse.metrics.keys()
+    for metric, value in fine.metrics.items():
+        assert value == pytest.approx(coarse.metrics[metric], rel=STRIP_CONVERGENCE_TOLERANCE), metric

@@ -158,7 +158,9 @@ def main(argv: list[str] | None = None) -> int:
     # every study ratio divides by this run's flagship solve
     base = flagship_row(args.repeats) if sections & {"studies", "finite_span"} else None
     if base is not None:
-        add([base])
+        # without the studies section that section's rows (and the base they divide by) are kept:
+        # this run's base then belongs to the finite_span rows, not a second studies row
+        add([base if "studies" in sections else {**base, "section": "finite_span"}])
     if "studies" in sections:
         rows.extend(study_rows(base["median_s"], args.repeats, args.quick, rigid, report=say, flexible=flexible))
     if "finite_span" in sections:

@@ -248,7 +248,7 @@ class UnsteadyLoads:
     alpha_effective: ca.SX
     #: d/dt of the lag states, (n_strips, n_lag) flattened strip by strip, rad/s
     lag_rate: ca.SX
-    #: d/dt of the strips' induced angles (finite span; empty for 2-D strips), rad/s
+    #: d/dt of the lifting line's induced-angle mode amplitudes (finite span; empty for 2-D strips), rad/s
     induced_rate: ca.SX
     #: the lag filter's input (the normal wash over U, ``W / U``) and its speed ``sigma kappa`` (m/s)
     filter_input: ca.SX | None = None
@@ -318,9 +318,10 @@ def _lagged_angles(
 
     ``alpha_qs`` is the filter input per strip (the normal wash over U, ``W / U``: the linear
     3/4-chord angle), ``speed`` the filter speed ``sigma kappa`` per strip (default U). 2-D strips: every
-    strip filters its own input (:func:`lag_filter`). Finite span (the strips' induced-angle states
-    ``induced``): the filter input is ``alpha_qs - alpha_i`` (``alpha_i`` relaxes to the lifting
-    line's ``K c_l(alpha_e)``, :meth:`~flapocp.model.lifting_line.LiftingLine.induced_angle_rate`).
+    strip filters its own input (:func:`lag_filter`). Finite span (``induced``: the strips' induced
+    angles, read from the lifting line's mode states): the filter input is ``alpha_qs - alpha_i``
+    (the modes relax to the lifting line's steady amplitudes of ``c_l(alpha_e)``,
+    :meth:`~flapocp.model.lifting_line.LiftingLine.induced_angle_rate`).
     """
     n_strips = alpha_qs.numel()
     n_lag = approx.states
@@ -398,20 +399,23 @@ def unsteady_loads(
 
     ``plunge_rate``, ``pitch``, ``pitch_rate`` are column vectors over the strips; ``lag`` holds
     the lag states strip by strip (``n_strips * n_lag``). ``lifting`` and ``induced`` (the
-    strips' induced-angle states): the finite-span correction (``aero.model: finite_span``); the
-    induced angle is subtracted from the filter input, so the effective upwash ``W_e`` and with it
-    the suction drop: the lost suction is the induced drag.
+    lifting line's induced-angle mode amplitudes, :mod:`flapocp.model.lifting_line`): the
+    finite-span correction (``aero.model: finite_span``); the induced angle is subtracted from the
+    filter input, so the effective upwash ``W_e`` and with it the suction drop: the lost suction is
+    the induced drag.
     """
     b = 0.5 * coeffs.chord
     rho, u = coeffs.air_density, coeffs.airspeed
     wash, chordwise = three_quarter_chord_inflow(plunge_rate, pitch, pitch_rate, u, coeffs.chord, a)
     kappa = filter_speed(pitch, pitch_rate, u, coeffs.quarter_chord_offset)
     sign = speed_sign(kappa, u)
+    # finite span: ``induced`` holds the lifting line's mode amplitudes; the strips read alpha_i
+    induced_angle = None if lifting is None else lifting.induced_angle(induced)
     # the filter runs in the reduced time of sigma kappa >= 0
-    lagged, lag_rate = _lagged_angles(wash / u, lag, coeffs, approx, induced, nodes, sign * kappa)
+    lagged, lag_rate = _lagged_angles(wash / u, lag, coeffs, approx, induced_angle, nodes, sign * kappa)
     alpha_e, normal_c, suction = _circulatory_loads(wash, chordwise, u * lagged, sign, pitch, pitch_rate, coeffs)
     cl = sinusoidal_lift_coefficient(alpha_e, coeffs)
-    # the induced angles relax towards the lifting line's K c_l of the same lift coefficients
+    # the modes relax towards the lifting line's steady amplitudes N P c_l of the same lift coefficients
     induced_rate = ca.SX(0, 1) if lifting is None else lifting.induced_angle_rate(induced, cl, u)
     # profile drag along the wing-plane local wind (U, w34), as the quasi-steady model
     w34 = plunge_rate + b * (0.5 - a) * pitch_rate

@@ -21,11 +21,12 @@ import flapocp
 
 REFERENCES = Path(__file__).resolve().parents[2] / "results" / "uvlm_reference.json"
 #: Largest |finite_span / UVLM - 1| per metric over the moderate cases (measured, rounded up).
-#: Measured with the modal lifting line (strip-converged, issue #26): lift 0.079 (k0.3_pitch),
-#: power 0.050 (k0.3_pitch), thrust 0.154 (k0.1_flap), efficiency 0.172 (AR6_flap). The
-#: discrete-vortex version at 10 strips, 0.14 and 0.17 on thrust and efficiency, was not converged
-#: in the strips, and its strip error leaned towards the UVLM's thrust (docs/finite-span.md).
-TOLERANCE = {"mean_lift": 0.10, "mean_power": 0.08, "mean_thrust": 0.16, "efficiency": 0.18}
+#: Measured with the modal, strip-converged lifting line under the energy-consistent strips
+#: (issue #26): lift 0.044 (AR12_pitch), power 0.083 (AR6_k0.6_pitch), thrust 0.164 (k0.1_flap),
+#: efficiency 0.146 (AR6_flap). Before the energy-consistent strips: 0.079, 0.050, 0.154, 0.172;
+#: the discrete-vortex version at 10 strips, 0.14 and 0.17 on thrust and efficiency, was not
+#: converged in the strips, and its strip error leaned towards the UVLM's thrust (docs/finite-span.md).
+TOLERANCE = {"mean_lift": 0.05, "mean_power": 0.09, "mean_thrust": 0.17, "efficiency": 0.15}
 #: A case the fast test runs (the rest run in the slow one).
 FAST_CASES = ("k0.2_flap", "k0.3_pitch", "AR12_pitch")
 

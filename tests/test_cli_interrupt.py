@@ -42,7 +42,7 @@ def test_a_swallowed_ctrl_c_keeps_only_what_succeeded(tmp_path: Path, capsys: py
                                                  monkeypatch: pytest.MonkeyPatch) -> None:
     """CasADi turns a KeyboardInterrupt inside IPOPT into a failed solve; the layers above go
     on. The command must still end with 130, and keep no point that failed after the Ctrl-C
-    (the failure may be the interrupt's): only optima, the others interrupted."""
+    (the failure may be the interrupt's): only converged points, the others interrupted."""
     import flapocp.studies.sweep
 
     real_sweep = flapocp.studies.sweep.sweep
@@ -62,7 +62,7 @@ def test_a_swallowed_ctrl_c_keeps_only_what_succeeded(tmp_path: Path, capsys: py
     if out.exists():  # a point can succeed before a re-delivered Ctrl-C lands
         with (out / "sweep.csv").open() as handle:
             statuses = {row["status"] for row in csv.DictReader(handle)}
-        assert statuses <= {"optimal", "interrupted"} and "interrupted" in statuses
+        assert statuses <= {"converged", "interrupted"} and "interrupted" in statuses
 
 
 def test_interrupted_pareto_and_evaluate_are_130(tmp_path: Path, capsys: pytest.CaptureFixture,

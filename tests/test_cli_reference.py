@@ -16,7 +16,7 @@ import pytest
 
 from flapocp.cli import main
 from flapocp.cli.main import EXIT_BAD_INPUT, EXIT_INTERNAL_ERROR, EXIT_INTERRUPTED, EXIT_OK, EXIT_SOLVER_FAILED
-from flapocp.cli.main import _parser, _subcommands
+from flapocp.cli.parser import _parser, _subcommands
 from flapocp.cli.reference import BLOCKS, TRAJECTORY_DOCS, render, statuses
 from flapocp.cli.reference import main as reference_main
 from flapocp.results import TRAJECTORY_UNITS

@@ -1,6 +1,6 @@
 """Command line (docs/cli.md): ``main`` parses arguments, calls the library and prints.
 
-``flapocp.cli.main`` runs the commands; ``interrupt`` handles Ctrl-C; ``output`` writes ``--out``
+``flapocp.cli.main`` runs the commands; ``parser`` is their argument parser; ``interrupt`` handles Ctrl-C; ``output`` writes ``--out``
 folders and prints tables. Nothing below this package prints.
 """
 

@@ -52,7 +52,7 @@ def _wrap(text: str) -> str:
 
 def _synopsis() -> str:
     """Every command's usage, from the parser, wrapped with its continuation lines indented."""
-    from flapocp.cli.main import _parser, _subcommands, _usage_tokens
+    from flapocp.cli.parser import _parser, _subcommands, _usage_tokens
 
     lines = ["```", "flapocp --version"]
     for name, sub in _subcommands(_parser()).items():

@@ -21,11 +21,9 @@ power is ``P = Q_act . r_R_dot`` (DESIGN.md §2). Generalised aerodynamic forces
 virtual work: ``Q = sum_s w_s (-f_n,s d xi_s/dr + M_s d theta_s/dr)`` (``f_n`` is positive up,
 ``xi`` positive down).
 
-``aero.model: theodorsen`` (:mod:`flapocp.model.unsteady`, built by ``_build_unsteady_model``)
-appends ``aero.lag_states`` aerodynamic lag states per strip to ``x`` (named ``"strip s aero
-lag i"``, after the elastic states; a rigid wing then has states too) and adds the apparent
-(added) mass of the strips, ``rho A``, to the mass matrix; everything else — virtual work,
-root loads, power, quadratures — is the same. The quasi-steady path is untouched.
+``aero.model: theodorsen`` (:mod:`flapocp.model.unsteady`, ``_build_unsteady_model``) appends
+``aero.lag_states`` lag states per strip to ``x`` after the elastic ones and adds the strips'
+added mass ``rho A`` to the mass matrix; virtual work, root loads, power and quadratures stay.
 ``aero.model: finite_span`` is the same model with the strips' angles corrected by the induced
 downwash of a lifting line (:mod:`flapocp.model.lifting_line`): its induced angle in a few
 spanwise (Glauert) modes whatever the strip count, one state per mode (``"induced angle mode n"``,
@@ -53,7 +51,7 @@ from flapocp.model.kinematics import (
     prescribed_root_motion,
     with_collocated_states,
 )
-from flapocp.model.lifting_line import lifting_line
+from flapocp.model.lifting_line import LiftingLine, lifting_line
 from flapocp.model.section import section_properties, thickness_scales
 from flapocp.model.unsteady import (
     LagNodes,
@@ -398,18 +396,12 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
     loads of :mod:`flapocp.model.unsteady` (for ``finite_span`` with the lifting-line induced
     angle of :mod:`flapocp.model.lifting_line`).
 
-    States ``x = (q, q_dot, lag, induced)``: the lag states follow the elastic ones,
-    ``aero.lag_states`` per strip (with ``0 < aero.lag_nodes < aero.strips``: per Gauss node of
-    the span, filtering the quasi-steady angle there, and interpolated to the strips,
-    ``unsteady.LagNodes``); ``finite_span`` adds the lifting line's induced-angle modes. Only the
-    power model's own power integrand is formed (the others' smoothings are zero: unread, they
-    coupled all strips in the Lagrangian Hessian). The acceleration-proportional (added-mass) part of the aerodynamic loads is the
-    constant matrix ``rho A`` (``unsteady.added_mass_matrix``) and joins the structural mass:
-    ``(M_ee + rho A_ee) q_ddot = Q_e' - C q_dot - K q - (M_eR + rho A_eR) r_R_ddot`` with ``Q'``
-    the loads without it. ``(mu M_ee + rho A_ee)^-1 = G diag(1 / (mu + rho lambda)) G^T`` from the
-    eigenvalues ``lambda`` of ``L^-1 A_ee L^-T`` (``M_ee = L L^T``, ``G = L^-T V``), exact for
-    a symbolic density. The root loads and the power use the complete loads, as in the
-    quasi-steady model.
+    States ``x = (q, q_dot, lag, induced)``: ``aero.lag_states`` lag states per strip (or per
+    Gauss node with ``0 < aero.lag_nodes < aero.strips``, :func:`_lag_nodes`), then the lifting
+    line's induced-angle modes. The added-mass part of the loads joins the structural mass
+    (:func:`_elastic_acceleration`); the root loads and the power use the complete loads, as in
+    the quasi-steady model; only the power model's own power integrand is formed
+    (:func:`_own_power_only`).
     """
     aero = problem.aero
     approx = rational_approximation(aero.lag_states)
@@ -420,62 +412,23 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
     n_induced = lifting.modes if finite_span else 0
     setup = _wing_setup(problem, extra_states=n_lag + n_induced)
     wing, mats, shapes, w_strip, par = setup.wing, setup.mats, setup.shapes, setup.w_strip, setup.par
-    x, p, tau, q, q_rate, root, coeffs = setup.x, setup.p, setup.tau, setup.q, setup.q_rate, setup.root, setup.coeffs
-    plunge_shape, n_e, y_strip = setup.plunge_shape, mats.elastic_count, setup.y_strip
-    plunge_rate, pitch = setup.plunge_rate, setup.pitch
+    x, p, tau, q, root, coeffs = setup.x, setup.p, setup.tau, setup.q, setup.root, setup.coeffs
+    n_e, y_strip = mats.elastic_count, setup.y_strip
     lag = x[2 * n_e : 2 * n_e + n_lag]
     induced = x[2 * n_e + n_lag : 2 * n_e + n_lag + n_induced] if finite_span else None
     pitch_rate = ca.mtimes(shapes.pitch.T, setup.rates)
     rho = coeffs.air_density
     a = pitch_axis_position(wing.pitch_axis)
-    nodes = None
-    if lag_nodes != aero.strips:
-        # the lag states at lag_nodes Gauss nodes of the span, interpolated to the strips
-        y_nodes = gauss_points(lag_nodes, wing.semi_span)[0]
-        at_nodes = shape_functions(y_nodes, wing.semi_span, mats.bending_modes, mats.torsion_modes, plunge_shape)
-        node_pitch = ca.mtimes(at_nodes.pitch.T, ca.vertcat(root.position, q))
-        node_wash, _ = three_quarter_chord_inflow(
-            ca.mtimes(at_nodes.plunge.T, setup.rates), node_pitch, ca.mtimes(at_nodes.pitch.T, setup.rates),
-            coeffs.airspeed, wing.chord, a,
-        )
-        node_input = node_wash / coeffs.airspeed
-        if finite_span:
-            node_input = node_input - ca.mtimes(ca.DM(lifting.induced_angle_at(y_nodes)), induced)
-        node_speed = filter_speed(node_pitch, ca.mtimes(at_nodes.pitch.T, setup.rates), coeffs.airspeed,
-                                  coeffs.quarter_chord_offset)
-        node_speed = speed_sign(node_speed, coeffs.airspeed) * node_speed
-        nodes = LagNodes(filter_input=node_input, interpolation=lagrange_matrix(y_nodes, y_strip), speed=node_speed)
-    partial = unsteady_loads(plunge_rate, pitch, pitch_rate, lag, coeffs, approx, a, lifting, induced, nodes)
+    nodes, y_nodes = _lag_nodes(setup, lag_nodes, a, lifting, induced) if lag_nodes != aero.strips else (None, None)
+    partial = unsteady_loads(setup.plunge_rate, setup.pitch, pitch_rate, lag, coeffs, approx, a, lifting, induced, nodes)
     generalised_partial = _generalised_forces(shapes, partial.normal, partial.moment, w_strip)
     added = added_mass_matrix(shapes.plunge, shapes.pitch, w_strip, wing.chord, a)
-
-    mass = mats.mass
-    mu, internal = _internal_forces(setup)
-    if n_e:
-        chol_inv = np.linalg.inv(np.linalg.cholesky(mass[2:, 2:]))
-        lam, vectors = np.linalg.eigh(chol_inv @ added[2:, 2:] @ chol_inv.T)
-        g_matrix = chol_inv.T @ vectors
-        elastic_force = (
-            generalised_partial[2:] - internal - ca.mtimes(mu * mass[2:, :2] + rho * added[2:, :2], root.acceleration)
-        )
-        modal = ca.mtimes(g_matrix.T, elastic_force) / (mu + rho * ca.DM(lam))
-        q_accel = ca.mtimes(g_matrix, modal)
-        accel = ca.vertcat(root.acceleration, q_accel)
-        xdot = ca.vertcat(q_rate, q_accel, partial.lag_rate, partial.induced_rate)
-    else:
-        accel = root.acceleration
-        xdot = ca.vertcat(partial.lag_rate, partial.induced_rate)
-    loads = with_added_mass(
-        partial,
-        ca.mtimes(shapes.plunge.T, accel),
-        ca.mtimes(shapes.pitch.T, accel),
-        pitch,
-        rho,
-        wing.chord,
-        a,
-    )
+    mu, accel, q_accel = _elastic_acceleration(setup, generalised_partial, added)
+    xdot = ca.vertcat(*([setup.q_rate, q_accel] if n_e else []), partial.lag_rate, partial.induced_rate)
+    loads = with_added_mass(partial, ca.mtimes(shapes.plunge.T, accel), ca.mtimes(shapes.pitch.T, accel), setup.pitch,
+                            rho, wing.chord, a)
     generalised = generalised_partial - rho * ca.mtimes(added, accel)
-    root_loads = mu * ca.mtimes(mass[:2, :], accel) - generalised[:2]
+    root_loads = mu * ca.mtimes(mats.mass[:2, :], accel) - generalised[:2]
     lag_scale = lag_state_scale(problem, y_strip if nodes is None else y_nodes, approx.states)
     scale = [_state_scale(mats, problem), lag_scale]
     names = elastic_state_names(mats.bending_modes, mats.torsion_modes)
@@ -486,21 +439,61 @@ def _build_unsteady_model(problem: Problem) -> WingModel:
         names += lifting.state_names()
     states = with_collocated_states(problem.kinematics, setup.kinematic_rates, xdot, names, np.concatenate(scale))
     xdot = states.pop("xdot")
-    ode, outputs = _functions(x, p, tau, xdot, root, root_loads, loads, w_strip, coeffs, wing, mats, q, plunge_shape, par,
-                             partial.alpha_effective)
-    # only this power model's power integrand is read (metrics, verification); the smoothed
-    # max(P, 0) and |P| of the others couple every state of the wing in the Lagrangian
-    # Hessian (P sums all strips), which made MUMPS' fronts dense: they are zero here
-    xdot_sx, quad_sx = ode(x, p, tau)
-    unused = {"power_positive", "power_absolute"} - {f"power_{problem.power_model}"}
-    quad_sx = ca.vertcat(*(ca.SX(0) if name in unused else quad_sx[i] for i, name in enumerate(QUADRATURE_NAMES)))
-    ode = ca.Function("ode", [x, p, tau], [xdot_sx, quad_sx], ["x", "p", "tau"], ["xdot", "quad"])
+    ode, outputs = _functions(x, p, tau, xdot, root, root_loads, loads, w_strip, coeffs, wing, mats, q, setup.plunge_shape,
+                              par, partial.alpha_effective)
+    ode = _own_power_only(ode, x, p, tau, problem.power_model)
     return WingModel(
         ode=ode,
         outputs=outputs,
         matrices=mats,
-        plunge_shape=plunge_shape,
+        plunge_shape=setup.plunge_shape,
         semi_span=wing.semi_span,
         chord=wing.chord,
         **states,
     )
+
+
+def _lag_nodes(setup: _WingSetup, count: int, a: float, lifting: LiftingLine | None,
+               induced: ca.SX | None) -> tuple[LagNodes, np.ndarray]:
+    """The lag filter's input and speed at ``count`` Gauss nodes of the span, interpolated to the
+    strips (``aero.lag_nodes``), and the nodes' spanwise positions."""
+    wing, mats, coeffs = setup.wing, setup.mats, setup.coeffs
+    y_nodes = gauss_points(count, wing.semi_span)[0]
+    at_nodes = shape_functions(y_nodes, wing.semi_span, mats.bending_modes, mats.torsion_modes, setup.plunge_shape)
+    node_pitch = ca.mtimes(at_nodes.pitch.T, ca.vertcat(setup.root.position, setup.q))
+    node_pitch_rate = ca.mtimes(at_nodes.pitch.T, setup.rates)
+    node_wash, _ = three_quarter_chord_inflow(ca.mtimes(at_nodes.plunge.T, setup.rates), node_pitch, node_pitch_rate,
+                                              coeffs.airspeed, wing.chord, a)
+    node_input = node_wash / coeffs.airspeed
+    if lifting is not None:
+        node_input = node_input - ca.mtimes(ca.DM(lifting.induced_angle_at(y_nodes)), induced)
+    speed = filter_speed(node_pitch, node_pitch_rate, coeffs.airspeed, coeffs.quarter_chord_offset)
+    speed = speed_sign(speed, coeffs.airspeed) * speed
+    return LagNodes(filter_input=node_input, interpolation=lagrange_matrix(y_nodes, setup.y_strip), speed=speed), y_nodes
+
+
+def _elastic_acceleration(setup: _WingSetup, generalised_partial: ca.SX, added: np.ndarray) -> tuple[ca.SX, ca.SX, ca.SX]:
+    """``(mu, accel, q_ddot)``: the generalised accelerations with the added mass ``rho A`` in the
+    structural mass, ``(M_ee + rho A_ee) q_ddot = Q_e' - C q_dot - K q - (M_eR + rho A_eR) r_R_ddot``.
+    ``(mu M_ee + rho A_ee)^-1 = G diag(1 / (mu + rho lambda)) G^T`` from the eigenvalues of
+    ``L^-1 A_ee L^-T`` (``M_ee = L L^T``, ``G = L^-T V``): exact for a symbolic density."""
+    mass, rho, root = setup.mats.mass, setup.coeffs.air_density, setup.root
+    mu, internal = _internal_forces(setup)
+    if not setup.mats.elastic_count:
+        return mu, root.acceleration, ca.SX(0, 1)
+    chol_inv = np.linalg.inv(np.linalg.cholesky(mass[2:, 2:]))
+    lam, vectors = np.linalg.eigh(chol_inv @ added[2:, 2:] @ chol_inv.T)
+    g_matrix = chol_inv.T @ vectors
+    force = generalised_partial[2:] - internal - ca.mtimes(mu * mass[2:, :2] + rho * added[2:, :2], root.acceleration)
+    q_accel = ca.mtimes(g_matrix, ca.mtimes(g_matrix.T, force) / (mu + rho * ca.DM(lam)))
+    return mu, ca.vertcat(root.acceleration, q_accel), q_accel
+
+
+def _own_power_only(ode: ca.Function, x: ca.SX, p: ca.SX, tau: ca.SX, power_model: str) -> ca.Function:
+    """``ode`` with the other power models' integrands zero: only this one is read (metrics,
+    verification), and the smoothed max(P, 0) and |P| couple every state of the wing in the
+    Lagrangian Hessian (P sums all strips), which made MUMPS' fronts dense."""
+    xdot_sx, quad_sx = ode(x, p, tau)
+    unused = {"power_positive", "power_absolute"} - {f"power_{power_model}"}
+    quad_sx = ca.vertcat(*(ca.SX(0) if name in unused else quad_sx[i] for i, name in enumerate(QUADRATURE_NAMES)))
+    return ca.Function("ode", [x, p, tau], [xdot_sx, quad_sx], ["x", "p", "tau"], ["xdot", "quad"])

@@ -57,17 +57,13 @@ with ``|theta| < pi/2``:
 - profile drag ``d = 1/2 rho V^2 c (cd0 + cd_max sin^2 alpha_e)`` along the wing-plane local wind
   ``gamma = atan2(w, U)``, ``w = xi_dot + b (1/2 - a) theta_dot``, ``V^2 = U^2 + w^2`` (as the
   quasi-steady model); ``mean_drag = <d cos gamma>``;
-- pressure forward force ``f_x = S cos theta - (N_c + N_nc) sin theta`` (``mean_thrust``; linear:
-  Garrick's ``S - N theta``), force normal to the wing plane ``f_n = N_c cos theta + S sin theta
-  + N_nc + d sin gamma``, moment about the pitch axis ``M = x_e (N_c + d sin(theta + gamma))
-  + 1/2 rho V^2 c^2 C_mac + M_nc`` with ``x_e = b (a + 1/2)``.
+- forward force ``f_x = S cos theta - (N_c + N_nc) sin theta`` (linear: Garrick's ``S - N theta``),
+  normal force ``f_n = N_c cos theta + S sin theta + N_nc + d sin gamma``, moment about the pitch
+  axis ``M = x_e (N_c + d sin(theta + gamma)) + 1/2 rho V^2 c^2 C_mac + M_nc``, ``x_e = b (a + 1/2)``.
 
-Input power follows from the same loads by virtual work (module ``dynamics``). Per strip, for
-every periodic motion, ``<P> - U <T> = rho <sigma kappa Gamma_e (W - W_e)>`` plus the drag loss
-(the pitch-rate terms of suction and added mass cancel); with ``Gamma_e = a0 b W_e`` (inviscid) and
-the lag filter in the reduced time of ``sigma kappa`` this is
-``rho a0 b U^2 <sigma kappa (sum A_i e_i^2 - (sum A_i e_i)^2)> >= 0``, ``e_i = z - x_i`` (linear:
-``pi rho U b (F - F^2 - G^2) |Q|^2``, Garrick's energy left in the wake).
+Energy (docs/theory.md §5.3): per strip, for every periodic motion, ``<P> - U <T> = rho <sigma
+kappa Gamma_e (W - W_e)>`` plus the drag loss; inviscid, with the filter in the reduced time of
+``sigma kappa``: ``rho a0 b U^2 <sigma kappa (sum A_i e_i^2 - (sum A_i e_i)^2)> >= 0``, ``e_i = z - x_i``.
 """
 
 from __future__ import annotations

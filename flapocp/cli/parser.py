@@ -100,6 +100,13 @@ def _parser() -> argparse.ArgumentParser:
                               "evaluated from the collocation polynomials (an integer >= 2; default: the collocation grid)")
 
     workers_help = "processes (default: the cores this process may use)"
+
+    def study_options(sub: argparse.ArgumentParser, out_help: str, resume_help: str) -> None:
+        """The flags sweep and pareto share: workers, dask, --out and --resume."""
+        sub.add_argument("--workers", type=int, default=None, metavar="N", help=workers_help)
+        sub.add_argument("--dask", metavar="ADDRESS", help="run the points on a dask.distributed scheduler")
+        out_options(sub, out_help)
+        sub.add_argument("--resume", type=Path, metavar="DIR", help=resume_help)
     evaluate = problem_command("evaluate", "periodic orbit and metrics with every variable at its guess")
     out_options(evaluate, "write solution.json, trajectories.csv, cycle.png, cycle.gif here (uvlm.json with --aero uvlm)")
     exaggerate_option(evaluate)
@@ -125,21 +132,14 @@ def _parser() -> argparse.ArgumentParser:
     sweep.add_argument("--param", required=True, metavar="KEY", help="dotted key path, e.g. kinematics.frequency")
     sweep.add_argument("--values", required=True, metavar="A:B:N|v1,v2,...",
                        help="N numbers from A to B, or a list: numbers, or the key's words (aero.model: quasi_steady,theodorsen)")
-    sweep.add_argument("--workers", type=int, default=None, metavar="N", help=workers_help)
-    sweep.add_argument("--dask", metavar="ADDRESS", help="run the points on a dask.distributed scheduler")
-    out_options(sweep, "folder for sweep.csv and sweep.png (default: sweep-PROBLEM)")
-    sweep.add_argument("--resume", type=Path, metavar="DIR",
-                       help="run only the points of DIR/sweep.csv that did not succeed (same --param and --values); "
-                            "writes DIR")
+    study_options(sweep, "folder for sweep.csv and sweep.png (default: sweep-PROBLEM)",
+                  "run only the points of DIR/sweep.csv that did not succeed (same --param and --values); writes DIR")
     pareto = problem_command("pareto", "Pareto front of two metrics by the epsilon-constraint method")
     pareto.add_argument("--objectives", required=True, metavar="M1,M2", help="e.g. efficiency,net_thrust (prefix max:/min: to choose a sense)")
     pareto.add_argument("--points", type=int, default=20, metavar="N", help="points on the front (default 20)")
-    pareto.add_argument("--workers", type=int, default=None, metavar="N", help=workers_help)
-    pareto.add_argument("--dask", metavar="ADDRESS", help="run the points on a dask.distributed scheduler")
-    out_options(pareto, "folder for front.csv, front.png and points/NN/ (default: pareto-PROBLEM)")
-    pareto.add_argument("--resume", type=Path, metavar="DIR",
-                        help="solve only the points of DIR/front.csv that did not succeed (same problem, --objectives "
-                             "and --points); writes DIR")
+    study_options(pareto, "folder for front.csv, front.png and points/NN/ (default: pareto-PROBLEM)",
+                  "solve only the points of DIR/front.csv that did not succeed (same problem, --objectives and "
+                  "--points); writes DIR")
     check = commands.add_parser("check", help="re-solve named problems and compare with results/")
     check.add_argument("problems", nargs="*", metavar="NAME", help="names (default: every named problem)")
     check.add_argument("--update", action="store_true", help="rewrite the references deliberately")

@@ -30,6 +30,7 @@ from flapocp.model.dynamics import PARAMETER_NAMES, WingModel, build_model
 from flapocp.ocp.collocation import CollocationScheme
 from flapocp.spec import Problem
 from flapocp.stdio import stdout_to_stderr
+from flapocp.model.unsteady import lagrange_matrix
 
 #: Relative/absolute tolerance of :meth:`OrbitSampler.simulate` (the re-simulation's).
 SIMULATION_TOLERANCE = 1e-11
@@ -38,16 +39,9 @@ SIMULATION_TOLERANCE = 1e-11
 NODE_SNAP = 1e-9
 
 
-def lagrange_basis(nodes: np.ndarray, s: np.ndarray) -> np.ndarray:
-    """``L_r(s)`` for every node ``r`` and point ``s``, shape ``(len(s), len(nodes))``, as
-    products (exact at the nodes: ``L_r(node_r) = 1``, the others 0)."""
-    s = np.asarray(s, dtype=float)
-    basis = np.ones((s.size, nodes.size))
-    for r in range(nodes.size):
-        for q in range(nodes.size):
-            if q != r:
-                basis[:, r] *= (s - nodes[q]) / (nodes[r] - nodes[q])
-    return basis
+#: ``L_r(s)`` for every node ``r`` and point ``s``, shape ``(len(s), len(nodes))`` (exact at the
+#: nodes): the strips' Lagrange interpolation serves the collocation polynomials too
+lagrange_basis = lagrange_matrix
 
 
 def interval_positions(tau: np.ndarray, intervals: int) -> tuple[np.ndarray, np.ndarray]:

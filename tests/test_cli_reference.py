@@ -214,14 +214,18 @@ def test_render_refuses_unknown_and_missing_blocks() -> None:
         render(bogus)
 
 
-def test_write(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_write(tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch) -> None:
+    import flapocp.cli.reference
+
     target = tmp_path / "cli.md"
+    # the default page is docs/cli.md beside the package: in a source checkout only (CI installs a wheel)
+    monkeypatch.setattr(flapocp.cli.reference, "DOC_PATH", target)
     stale = text()
     for name in BLOCKS:  # empty every block: --write fills them again
         stale = re.sub(rf"(<!-- generated: {name} .*?-->\n).*?(<!-- end generated: {name} -->)", r"\1\2", stale,
                        flags=re.DOTALL)
     target.write_text(stale, encoding="utf-8")
-    assert reference_main(["--write", str(target)]) == 0
+    assert reference_main(["--write"]) == 0
     assert target.read_text(encoding="utf-8") == render(text())
     assert reference_main([]) == 0
     assert capsys.readouterr().out.endswith(render(text()))

@@ -217,10 +217,12 @@ def render(text: str) -> str:
 def main(argv: Sequence[str] | None = None) -> int:
     """Print docs/cli.md with its blocks regenerated, or rewrite it with ``--write [PATH]``."""
     parser = argparse.ArgumentParser(prog="python -m flapocp.cli.reference", description=__doc__.splitlines()[0])
-    parser.add_argument("--write", nargs="?", const=str(DOC_PATH), metavar="PATH",
+    parser.add_argument("--write", nargs="?", const="", metavar="PATH",
                         help=f"rewrite the generated blocks of PATH (default {DOC_PATH})")
     args = parser.parse_args(argv)
-    path = Path(args.write) if args.write else DOC_PATH
+    path = Path(args.write) if args.write else DOC_PATH  # DOC_PATH read now: a test points it elsewhere
+    if not path.is_file():  # an installed wheel has no docs/: the page lives in the source checkout
+        parser.error(f"{path}: no such file (allowed: docs/cli.md of a source checkout, or --write PATH)")
     text = render(path.read_text(encoding="utf-8"))
     if args.write is None:
         sys.stdout.write(text)

@@ -19,8 +19,16 @@ import flapocp
 STRIP_CONVERGENCE_TOLERANCE = 5.0e-3
 
 
+#: The flexible wing at the flagship optimum's modulus: its tip deflects 13 % of the semi-span,
+#: inside the linear beam's range. At the file's own 0.05 GPa guess (tip 104 % of the semi-span)
+#: the orbit converges too, but since the energy-consistent strips in 91 and 134 IPOPT iterations
+#: at 20 and 40 strips (64 s and 212 s; 10 and 12 iterations here): docs/finite-span.md.
+OVERRIDES = {"bird_scale_rigid": {}, "bird_scale_flexible": {"structure.youngs_modulus": 5.0e8}}
+
+
 def _evaluated(name: str, strips: int) -> flapocp.Solution:
-    return flapocp.evaluate(flapocp.load(name, {"aero.model": "finite_span", "aero.strips": strips}))
+    overrides = {"aero.model": "finite_span", "aero.strips": strips, **OVERRIDES[name]}
+    return flapocp.evaluate(flapocp.load(name, overrides))
 
 
 @pytest.mark.slow

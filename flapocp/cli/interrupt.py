@@ -130,6 +130,18 @@ class _CtrlC:
             os.close(saved)
 
 
+class _Unchecked:
+    """A Ctrl-C flag whose :meth:`check` never raises: the write of an interrupted command's
+    partial result (the finished points or starts) must finish."""
+
+    def check(self) -> None:
+        """Never raises."""
+
+
+#: the flag that lets a partial result's write finish
+UNCHECKED = _Unchecked()
+
+
 def _let_pending_signals_run() -> None:
     """Python runs pending signal handlers between bytecodes of the main thread; a call is one."""
     for _ in range(3):

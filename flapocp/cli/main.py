@@ -22,7 +22,7 @@ from pathlib import Path
 from typing import Any, Sequence
 
 from flapocp.spec import ProblemError, load_problem, problem_names
-from flapocp.cli.interrupt import _CtrlC, _stdout_to_devnull
+from flapocp.cli.interrupt import UNCHECKED, _CtrlC, _stdout_to_devnull
 from flapocp.cli.parser import EXIT_BAD_INPUT, EXIT_INTERNAL_ERROR, EXIT_OK, EXIT_SOLVER_FAILED, _parser, _subcommands
 from flapocp.cli.output import _check_out, _print_solution, _print_uvlm, _staged
 from flapocp.cli.study import PARETO_FILES, SWEEP_FILES, run_pareto, run_sweep
@@ -326,17 +326,10 @@ def _write_interrupted_starts(problem: Any, finished: list[dict], count: int, ar
     best.violations = [*best.violations, f"interrupted after {len(finished)} of {count} starts: the best finished one, "
                        "not verified (no CVODES or Floquet check)"]
     with shielded():
-        with _staged(args.out, ("solution.json",), _NoCtrlC()) as stage:
+        with _staged(args.out, ("solution.json",), UNCHECKED) as stage:
             atomic_write_text(stage / "solution.json", json.dumps(best.to_json(include_warm_start=True), indent=2) + "\n")
     args.ctrl_c.tell(f"interrupted after {len(finished)} of {count} starts: {args.out}/solution.json holds the best "
                      "(status interrupted, unverified)")
-
-
-class _NoCtrlC:
-    """A Ctrl-C flag that lets the write of an interrupted command's partial result finish."""
-
-    def check(self) -> None:
-        """Never raises."""
 
 
 def _start_line(problem: Any, starts: int, workers: int) -> None:

@@ -10,7 +10,7 @@ import time
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
-from flapocp.cli.interrupt import _CtrlC
+from flapocp.cli.interrupt import UNCHECKED, _CtrlC
 from flapocp.cli.output import _check_out, _key_unit, _staged, _study_document, price_unit, unit_headers
 from flapocp.results import with_unit
 from flapocp.spec import METRIC_UNITS, ProblemError, override_problem
@@ -68,7 +68,7 @@ def run_sweep(problem: Any, args: argparse.Namespace) -> int:
             from flapocp.executors import shielded
 
             with shielded():  # the Ctrl-C's re-deliveries must not stop this write half-way
-                _write_sweep(with_interrupted(finished, values), problem, args, out, numeric, _UNCHECKED, summary=False)
+                _write_sweep(with_interrupted(finished, values), problem, args, out, numeric, UNCHECKED, summary=False)
             args.ctrl_c.tell(f"interrupted after {len(finished)} of {len(values)} points: {out}/sweep.csv holds them "
                              f"(the others have status interrupted; --resume {out} runs them)")
         raise KeyboardInterrupt from None
@@ -81,16 +81,6 @@ def with_interrupted(finished: Sequence[dict], values: Sequence[Any], key: str =
     done = {row["index"]: row for row in finished}
     return [done.get(index, {"index": index, key: value, "status": INTERRUPTED, "success": False})
             for index, value in enumerate(values)]
-
-
-class _Unchecked:
-    """A Ctrl-C flag that lets a write finish (the partial result of an interrupted sweep)."""
-
-    def check(self) -> None:
-        """Never raises."""
-
-
-_UNCHECKED = _Unchecked()
 
 
 def _write_sweep(rows: list[dict], problem: Any, args: argparse.Namespace, out: Path, numeric: bool, ctrl_c: Any,
@@ -159,7 +149,7 @@ def run_pareto(problem: Any, args: argparse.Namespace) -> int:
             partial = [{**row, "eps": row["value"]} for row in finished]
             with shielded():
                 _write_front(with_interrupted(partial + list(kept.values()), range(args.points), key="index"),
-                             problem, args, out, first, second, _UNCHECKED, kept_from=args.resume)
+                             problem, args, out, first, second, UNCHECKED, kept_from=args.resume)
             args.ctrl_c.tell(f"interrupted after {len(finished)} of {args.points - len(kept)} points: {out}/front.csv "
                              f"holds them (the others have status interrupted; --resume {out} solves them)")
         raise KeyboardInterrupt from None

@@ -153,7 +153,7 @@ def _relative_change(refined: UvlmResult, base: UvlmResult) -> dict[str, float]:
     return out
 
 
-def _strip(case: Case, model: str, uvlm: UvlmResult) -> dict[str, Any]:
+def strip_result(case: Case, model: str, uvlm: UvlmResult) -> dict[str, Any]:
     """A strip model's metrics and gaps for ``case``; empty when the spec refuses the model."""
     try:
         problem = case_problem(case, model)
@@ -177,7 +177,7 @@ def run_case(case: Case) -> dict[str, Any]:
           file=sys.stderr)
     return {"case": case, "problem": problem, "uvlm": refined, "uvlm_base": base,
             "convergence": _relative_change(refined, base),
-            "strip": {model: _strip(case, model, refined) for model in STRIP_MODELS}}
+            "strip": {model: strip_result(case, model, refined) for model in STRIP_MODELS}}
 
 
 def _unit(name: str) -> str:
@@ -212,13 +212,19 @@ def csv_row(result: dict[str, Any]) -> dict[str, Any]:
     row[with_unit("uvlm_steps_per_cycle", "")] = uvlm.settings["steps_per_cycle"]
     row[with_unit("uvlm_base_time", "s")] = base.wall_time_s
     row[with_unit("uvlm_time", "s")] = uvlm.wall_time_s
+    return {**row, **strip_cells(result["strip"])}
+
+
+def strip_cells(strips: dict[str, dict[str, Any]]) -> dict[str, Any]:
+    """The strip models' metric and gap cells of one row (empty cells for a model the spec refused)."""
+    cells: dict[str, Any] = {}
     for model in STRIP_MODELS:
-        strip = result["strip"][model]
+        strip = strips[model]
         for name in METRICS:
-            row[with_unit(f"{PREFIX[model]}_{name}", _unit(name))] = strip["metrics"][name] if strip else None
+            cells[with_unit(f"{PREFIX[model]}_{name}", _unit(name))] = strip["metrics"][name] if strip else None
         for name in METRICS:
-            row[with_unit(f"{PREFIX[model]}_gap_{name}", "")] = strip["gap"][name] if strip else None
-    return row
+            cells[with_unit(f"{PREFIX[model]}_gap_{name}", "")] = strip["gap"][name] if strip else None
+    return cells
 
 
 def reference_document(results: list[dict[str, Any]]) -> dict[str, Any]:
@@ -361,7 +367,7 @@ def flexible_row(result: dict[str, Any]) -> dict[str, Any]:
     return row
 
 
-def _read_rows(path: Path) -> list[dict[str, str]]:
+def read_rows(path: Path) -> list[dict[str, str]]:
     """The rows of an existing CSV (empty when there is none)."""
     if not path.exists():
         return []
@@ -409,9 +415,9 @@ def main_flexible(out: Path) -> int:
         print(f"{name:<22} uvlm(fs orbit) L {result['uvlm'].mean_lift:.4f} T {result['uvlm'].mean_thrust:.4f} "
               f"P {result['uvlm'].mean_power:.4f} eta {result['uvlm'].efficiency:.4f}  gaps {gaps}")
     path = out / "uvlm_comparison.csv"
-    header, merged = merge_rows(_read_rows(path), rows)
+    header, merged = merge_rows(read_rows(path), rows)
     write_rows(path, header, merged)
-    plot(_read_rows(path), out / "uvlm_comparison.png")
+    plot(read_rows(path), out / "uvlm_comparison.png")
     print(f"done in {time.perf_counter() - start:.0f} s", file=sys.stderr)
     return 0
 
@@ -437,8 +443,8 @@ def main(argv: list[str] | None = None) -> int:
               f"phi_A {case.flap_amplitude}, theta {case.pitch_mean} + {case.pitch_amplitude}", file=sys.stderr)
         results.append(run_case(case))
     path = args.out / "uvlm_comparison.csv"  # rows of other cases (the flexible ones) are kept
-    write_rows(path, *merge_rows(_read_rows(path), [csv_row(r) for r in results]))
-    plot(_read_rows(path), args.out / "uvlm_comparison.png")
+    write_rows(path, *merge_rows(read_rows(path), [csv_row(r) for r in results]))
+    plot(read_rows(path), args.out / "uvlm_comparison.png")
     atomic_write_text(args.out / "uvlm_reference.json", json.dumps(reference_document(results), indent=2) + "\n")
     for r in results:
         gaps = "  ".join(f"{PREFIX[m]} " + " ".join(f"{r['strip'][m]['gap'][n]:+.3f}" for n in METRICS)

@@ -49,12 +49,8 @@ def run_sweep(problem: Any, args: argparse.Namespace) -> int:
     numeric = is_numeric(values)
     report = progress(len(again), workers, lambda row: f"{args.param}={_show(row['value'])}")
     finished: list[dict] = list(kept.values())
-
-    def collect(rows: list[dict]) -> None:
-        rows = [{**row, "index": again[row["index"]]} for row in args.ctrl_c.passed_on(rows)]  # whole sweep's indices
-        finished.extend(rows)
-        report(rows)
-        args.ctrl_c.check()
+    # the rows carry the whole sweep's indices
+    collect = _collector(args.ctrl_c, finished, report, lambda row: {**row, "index": again[row["index"]]})
 
     try:
         ran = sweep(problem, args.param, [values[index] for index in again], workers, args.dask, collect) if again else []
@@ -126,12 +122,7 @@ def run_pareto(problem: Any, args: argparse.Namespace) -> int:
     _check_out(out, PARETO_FILES, args.force)
     report = progress(args.points - len(kept), workers, lambda row: f"{second.metric} bound {row['value']:.6g}")
     finished: list[dict] = []
-
-    def collect(rows: list[dict]) -> None:
-        rows = args.ctrl_c.passed_on(rows)
-        finished.extend(rows)
-        report(rows)
-        args.ctrl_c.check()
+    collect = _collector(args.ctrl_c, finished, report)
 
     try:
         rows = front(problem, first, second, args.points, workers, args.dask, collect,
@@ -268,6 +259,20 @@ def _write_files(out: Path, files: Sequence[str], columns: dict[str, list], extr
     with _staged(out, files, ctrl_c) as stage:
         extra(stage)
         atomic_write_text(stage / files[0], csv_text(columns))
+
+
+def _collector(ctrl_c: _CtrlC, finished: list[dict], report: Callable[[list[dict]], None],
+               relabel: Callable[[dict], dict] = lambda row: row) -> Callable[[list[dict]], None]:
+    """The callback a sweep or a front hands each finished batch to: the rows Ctrl-C lets through,
+    relabelled, kept in ``finished`` (what an interruption writes) and reported; then Ctrl-C is checked."""
+
+    def collect(rows: list[dict]) -> None:
+        rows = [relabel(row) for row in ctrl_c.passed_on(rows)]
+        finished.extend(rows)
+        report(rows)
+        ctrl_c.check()
+
+    return collect
 
 
 def progress(total: int, workers: int, label: Callable[[dict], str]) -> Callable[[list[dict]], None]:

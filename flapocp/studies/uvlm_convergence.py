@@ -1,6 +1,7 @@
 """How converged is the UVLM reference? Richardson extrapolation of the rigid cases over three meshes.
 
     python -m flapocp.studies.uvlm_convergence [--out results] [--cases NAME,...] [--meshes 6x3,18x9]
+    python -m flapocp.studies.uvlm_convergence --refit   # no UVLM runs: today's strip columns
 
 The UVLM references of :mod:`flapocp.studies.uvlm_comparison` are runs at 12 x 6 panels per
 half-wing (:data:`~flapocp.studies.uvlm_comparison.REFINED`, 75 steps per cycle on the bird
@@ -130,13 +131,30 @@ def _resolution(text: str) -> Resolution:
     return Resolution(spanwise, chordwise)
 
 
+def flown_before(path: Path) -> dict[str, dict[Resolution, dict[str, float]]]:
+    """The extra meshes' UVLM values of an earlier run's CSV: case -> mesh -> metric -> value."""
+    if not path.exists():
+        return {}
+    stored_meshes = {_label(BASE), _label(REFINED)}
+    out: dict[str, dict[Resolution, dict[str, float]]] = {}
+    with path.open(newline="") as handle:
+        for row in csv.DictReader(handle):
+            for column, cell in row.items():
+                if column.startswith("uvlm_") and column not in stored_meshes and cell not in ("", None):
+                    mesh = _resolution(column[5:])
+                    out.setdefault(row["case"], {}).setdefault(mesh, {})[row["metric"]] = float(cell)
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Fly the coarse mesh for every wanted case, fit, write the CSV, print a summary."""
+    """Fly the extra meshes for every wanted case (or re-fit an earlier run's), write the CSV, print a summary."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=Path("results"))
     parser.add_argument("--cases", default="", help="comma-separated case names (default: every rigid case)")
     parser.add_argument("--meshes", default=",".join(_label(m)[5:] for m in EXTRA_MESHES),
                         help="comma-separated extra meshes SPANWISExCHORDWISE (default: %(default)s)")
+    parser.add_argument("--refit", action="store_true",
+                        help="fly nothing: re-fit the CSV's earlier runs against today's uvlm_comparison.csv")
     args = parser.parse_args(argv)
     try:
         extra = [_resolution(text) for text in args.meshes.split(",") if text.strip()]
@@ -147,25 +165,40 @@ def main(argv: list[str] | None = None) -> int:
     if unknown:
         parser.error(f"unknown case(s) {', '.join(unknown)} (allowed: {', '.join(c.name for c in CASES)})")
     stored, rows = _stored(args.out)
-    start, out = time.perf_counter(), []
+    path = args.out / "uvlm_convergence.csv"
+    # cases of an earlier run are kept (a long study may run in parts)
+    flown = flown_before(path)
+    start = time.perf_counter()
     for case in CASES:
-        if wanted and case.name not in wanted:
+        if args.refit or (wanted and case.name not in wanted):
             continue
-        flown = {}
+        flown[case.name] = {}
         for mesh in extra:
             run = evaluate_uvlm(case_problem(case), spanwise_panels=mesh.spanwise_panels,
                                 chordwise_panels=mesh.chordwise_panels, cycles=cycles(case))
             print(f"{case.name}: {_label(mesh)} {run.wall_time_s:.1f} s", file=sys.stderr)
-            flown[mesh] = run.metrics()
-        out += case_rows(case.name, flown, stored[case.name], rows[case.name])
-        # written after every case: a long run keeps what it finished
-        atomic_write_text(args.out / "uvlm_convergence.csv", csv_text(rows_to_columns(out)))
+            flown[case.name][mesh] = run.metrics()
+        _write(path, flown, stored, rows)
+    out = _write(path, flown, stored, rows)
     for row in out:
+        if wanted and row["case"] not in wanted:
+            continue
         print(f"{row['case']:<18} {row['metric']:<12} p {row['order']:5.2f}  finest err {row['finest_error']:+.3f}"
               f"  fs gap refined {row['fs_gap_refined']:+.3f} finest {row['fs_gap_finest']:+.3f}"
               f" extrapolated {row['fs_gap_extrapolated']:+.3f}")
     print(f"done in {time.perf_counter() - start:.0f} s", file=sys.stderr)
     return 0
+
+
+def _write(path: Path, flown: dict[str, dict[Resolution, dict[str, float]]], stored: dict[str, Any],
+           rows: dict[str, dict[str, str]]) -> list[dict]:
+    """Every flown case's rows, in the order of CASES, written atomically; the rows."""
+    out = []
+    for case in CASES:
+        if case.name in flown:
+            out += case_rows(case.name, flown[case.name], stored[case.name], rows[case.name])
+    atomic_write_text(path, csv_text(rows_to_columns(out)))
+    return out
 
 
 if __name__ == "__main__":

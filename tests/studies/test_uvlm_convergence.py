@@ -47,3 +47,18 @@ def test_case_rows_fit_on_the_three_finest_meshes() -> None:
         assert r["order"] == pytest.approx(1.5, abs=1e-6) and r["extrapolated"] == pytest.approx(1.0, abs=1e-9)
         assert r["fs_gap_extrapolated"] == pytest.approx(0.1, abs=1e-9)
         assert r["fs_gap_finest"] == pytest.approx(1.1 / (1 + 0.5 * (1 / 9) ** 1.5) - 1, abs=1e-12)
+
+
+def test_an_earlier_runs_meshes_are_read_back_for_a_refit(tmp_path) -> None:
+    from flapocp.studies import uvlm_convergence as study
+
+    fine = Resolution(18, 9)
+    metrics = ("mean_lift", "mean_thrust", "net_thrust", "mean_power", "efficiency")
+    flown = {"AR6_flap": {Resolution(6, 3): {m: 1.5 for m in metrics}, fine: {m: 1.25 for m in metrics}}}
+    stored = {"uvlm": {m: 1.3 for m in metrics}, "uvlm_base": {m: 1.4 for m in metrics},
+              "settings": {"spanwise_panels": 12, "chordwise_panels": 6},
+              "settings_base": {"spanwise_panels": 8, "chordwise_panels": 4}}
+    row = {f"fs_{m} [{u}]": "1.2" for m, u in zip(metrics, ("N", "N", "N", "W", "-"))}
+    study._write(tmp_path / "c.csv", flown, {"AR6_flap": stored}, {"AR6_flap": row})
+    assert study.flown_before(tmp_path / "c.csv") == flown
+    assert study.flown_before(tmp_path / "absent.csv") == {}

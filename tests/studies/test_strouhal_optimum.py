@@ -100,3 +100,24 @@ def test_bad_options_stop_with_a_message(capsys: pytest.CaptureFixture) -> None:
         study.main(["--aero", "vortex_lattice"])
     assert stop.value.code == 2
     assert "allowed: quasi_steady, theodorsen, finite_span" in capsys.readouterr().err
+
+
+def _curve(case: str, model: str, speeds: tuple[float, ...]) -> list[dict]:
+    return study.run_curve(study.Curve(study.CASES[study.CASE_KEYS.index(case)], model, speeds))
+
+
+@pytest.mark.slow
+def test_finite_span_moves_the_pigeon_into_the_band_and_the_rigid_wing_above_it() -> None:
+    # the study's two headline answers on the named problems' own 40-interval grids (docs/strouhal.md)
+    low, high = study.TAYLOR_BAND
+    pigeon = {model: _curve("pigeon", model, (9.0, 10.0, 11.0)) for model in ("quasi_steady", "finite_span")}
+    for quasi, finite in zip(pigeon["quasi_steady"], pigeon["finite_span"]):
+        assert quasi["success"] and finite["success"]
+        # 2-D strips flap far below the birds' band; the finite-span strips inside it, at twice the St or more
+        assert quasi["strouhal_peak_to_peak [-]"] < low <= finite["strouhal_peak_to_peak [-]"] <= high
+        assert finite["strouhal_peak_to_peak [-]"] > 2 * quasi["strouhal_peak_to_peak [-]"]
+    rigid = {model: _curve("rigid", model, (6.0, 8.0)) for model in ("theodorsen", "finite_span")}
+    for theodorsen, finite in zip(rigid["theodorsen"], rigid["finite_span"]):
+        assert theodorsen["success"] and finite["success"]
+        # the rigid wing at fixed lift: 2-D Theodorsen strips inside the band, finite span above it
+        assert low <= theodorsen["strouhal_peak_to_peak [-]"] <= high < finite["strouhal_peak_to_peak [-]"]

@@ -42,6 +42,10 @@ def test_quick_pigeon_csv_rows_and_strouhal_columns(tmp_path: Path) -> None:
     for column in ("airspeed [m/s]", "frequency [Hz]", "flap_amplitude [rad]", "semi_span [m]", "strouhal [-]",
                    "strouhal_peak_to_peak [-]", "mean_power [W]", "status", "status_cold", "status_warm"):
         assert column in header
+    # every number carries its unit: only words, flags and counts go without brackets
+    unitless = {"case", "problem", "aero_model", "status", "success", "start", "objective", "in_taylor_band_pp",
+                "at_bound", "active_constraints", "iterations", "status_cold", "status_warm"}
+    assert [name for name in header if not name.endswith("]") and name not in unitless] == []
     speeds = study.CASES[study.CASE_KEYS.index("pigeon")].quick_airspeeds
     assert [(r["aero_model"], float(r["airspeed [m/s]"])) for r in rows] == [
         (model, speed) for model in study.AERO_MODELS for speed in speeds]

@@ -25,7 +25,9 @@ statuses are written. A point that fails both ways is a row with its status, nev
 Writes ``strouhal_optimum.csv`` (one row per case, model and airspeed; headers carry units:
 ``strouhal [-]`` is the seed's ``f phi_A b / V``, ``strouhal_peak_to_peak [-]`` Taylor's
 ``f 2 b sin(phi_A) / V``; docs/metrics.md §2.5) and ``strouhal_optimum.png`` (both St against
-airspeed, the 0.2-0.4 band shaded). ``--quick``: two airspeeds per case on 20 intervals (tests).
+airspeed, the 0.2-0.4 band shaded; hollow: frequency on its bound). ``warm_gain [-]`` says how
+much the continuation gained over the cold solve. ``--quick``: two airspeeds per case on 20
+intervals (tests).
 """
 
 from __future__ import annotations
@@ -108,6 +110,13 @@ def _better(a: Solution, b: Solution, sense: str) -> Solution:
     return b if pick_b else a
 
 
+def _gain(cold: Solution, warm: Solution, sense: str) -> float:
+    """How much better the warm optimum is than the cold one, relative to the cold one's objective
+    (positive: warm better; 0: the same optimum)."""
+    sign = 1.0 if sense == "maximize" else -1.0
+    return sign * (warm.objective["value"] - cold.objective["value"]) / abs(cold.objective["value"])
+
+
 def _attempt(ocp: OCP, airspeed: float, warm: Solution | None) -> tuple[Solution | None, str]:
     """One solve at ``airspeed`` (from ``warm`` when given): the Solution and its status, or
     None and ``error: ...`` when the solve raised."""
@@ -144,6 +153,7 @@ def run_curve(curve: Curve) -> list[dict]:
         row = point_row(curve, airspeed, semi_span, chosen, how if chosen is not None else "")
         if chosen is None:
             row["status"] = cold_status
+        row["warm_gain [-]"] = _gain(cold, warm, sense) if len(good) == 2 else None
         row.update({"status_cold": cold_status, "status_warm": warm_status,
                     "warm_from [m/s]": neighbour if warm_from is not None else None,
                     "point_time [s]": time.perf_counter() - start})
@@ -219,6 +229,10 @@ def plot(rows: list[dict], path: Path) -> None:
             speeds = [r["airspeed [m/s]"] for r in good]
             ax.plot(speeds, [r["strouhal_peak_to_peak [-]"] for r in good], "-o", color=f"C{index}", markersize=4,
                     label=f"{model}: St_pp (tip, peak-to-peak)")
+            held = [r for r in good if "kinematics.frequency" in r["at_bound"].split(";")]
+            ax.plot([r["airspeed [m/s]"] for r in held], [r["strouhal_peak_to_peak [-]"] for r in held], "o",
+                    markerfacecolor="white", markeredgecolor=f"C{index}", markersize=7,
+                    label=f"{model}: frequency on its bound" if held else None)
             ax.plot(speeds, [r["strouhal [-]"] for r in good], "--s", color=f"C{index}", markersize=3,
                     label=f"{model}: St (seed, f phi_A b / V)")
             failed = [r["airspeed [m/s]"] for r in mine if not r["success"]]

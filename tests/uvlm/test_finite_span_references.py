@@ -80,7 +80,7 @@ def _theodorsen_gaps() -> dict[str, dict[str, float]]:
 
 #: Where theodorsen's power is closer to the UVLM than finite_span's (measured on the regenerated
 #: table, python -m flapocp.studies.uvlm_strips): finite_span under-predicts the power there, by
-#: 17.4 % on the large-amplitude bird case (phi_A 0.6, theta 0.3 + 0.1 rad) and 8.1 % on AR12_pitch,
+#: 17.5 % on the large-amplitude bird case (phi_A 0.6, theta 0.3 + 0.1 rad) and 8.1 % on AR12_pitch,
 #: against theodorsen's +10.7 % and +6.3 % (docs/uvlm.md §10). The bound is that gap, rounded up.
 POWER_EXCEPTIONS = {"bird_scale_rigid": 0.18, "AR12_pitch": 0.09}
 

@@ -195,6 +195,15 @@ class Structure(_Section):
         hashed_default=False)
 
 
+#: ``aero.lag_nodes`` of ``finite_span`` at the default 0: the lag states on 5 spanwise Gauss
+#: nodes, not on every strip (issue #26: the flagship's solve 4.2x -> 2.5x the quasi-steady one,
+#: its optimum's efficiency -0.064 %; the strips still converge, docs/finite-span.md). Under
+#: finite_span the induced angle is modal (smooth in the span), so the nodes read it exactly and
+#: only the lagged part is interpolated. theodorsen keeps one set per strip, where the energy
+#: identity holds to round-off.
+FINITE_SPAN_LAG_NODES = 5
+
+
 @dataclass(frozen=True)
 class Aero(_Section):
     """Aerodynamic model and flight condition."""
@@ -218,9 +227,17 @@ class Aero(_Section):
         "Aerodynamic lag states per strip (theodorsen, finite_span; accepted for any model)."))
     lag_nodes: int = _int(0, 0, 200, unit="", doc=(
         "Spanwise Gauss nodes that carry the lag states, interpolated to the strips (theodorsen, "
-        "finite_span); 0 or >= strips: one set per strip. Fewer states, a cheaper NLP: 5 nodes moved "
-        "the flagship's theodorsen optimum by < 1e-6 (finite_span: 4e-3, see docs/performance.md)."),
+        "finite_span); >= strips: one set per strip; 0 (the default): one set per strip under theodorsen, "
+        "5 nodes (FINITE_SPAN_LAG_NODES) under finite_span. Fewer states, a cheaper NLP: 5 nodes moved the "
+        "flagship's theodorsen optimum by < 1e-6 and its finite_span optimum's efficiency by -6e-4, and "
+        "halved the finite_span solve (docs/finite-span.md)."),
         hashed_default=False)
+
+    def _check(self) -> None:
+        """``lag_nodes`` 0 under finite_span is :data:`FINITE_SPAN_LAG_NODES` (written out, so
+        that the problem's sha256 says which model it is)."""
+        if self.model == "finite_span" and self.lag_nodes == 0:
+            object.__setattr__(self, "lag_nodes", FINITE_SPAN_LAG_NODES)
 
 
 @dataclass(frozen=True)

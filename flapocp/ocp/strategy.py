@@ -285,6 +285,11 @@ def _solve(
         report("solving the one-harmonic problem under the same limits first (its optimum starts the free one)")
         harmonic, problem = harmonic_start(problem, ocps, deadline)
     count = starts or problem.solver.starts
+    presolve = None
+    if count <= 1 and harmonic is None and warm_start is None and problem.aero.model == "finite_span" \
+            and problem.free_variables():
+        report("solving with quasi-steady strips first (its optimum starts the finite-span solve)")
+        presolve, problem = quasi_steady_start(problem, ocps, deadline)
     if count > 1:
         report(f"solving from {count} starts")
         solution = _best_of_starts(problem, count, workers, dask_address, ocps, deadline, on_start)
@@ -296,6 +301,8 @@ def _solve(
             solution = _rescue(problem, solution, workers, dask_address, ocps, report, deadline)
     if harmonic is not None:
         _attach_harmonic(solution, harmonic, problem)
+    if presolve is not None:
+        solution.solver["quasi_steady_start"] = presolve
     if not solution.success and deadline.passed:
         report(f"solver.time_limit ({problem.solver.time_limit:g} s) reached: stopping with what the solve has")
         solution.status = TIME_LIMIT
@@ -364,6 +371,20 @@ def harmonic_start(problem: Problem, ocps: OCPCache, deadline: Deadline = Deadli
             lambda tau: fourier.series(0.0, np.array(flap["sin"]), np.array(flap["cos"]), tau),
             lambda tau: fourier.series(pitch["mean"], np.array(pitch["sin"]), np.array(pitch["cos"]), tau)))
     return harmonic, start
+
+
+def quasi_steady_start(problem: Problem, ocps: OCPCache, deadline: Deadline = Deadline()) -> tuple[dict, Problem]:
+    """The quasi-steady optimum, and the finite_span ``problem`` started from it (issue #26): from
+    the problem's own guess the finite-span NLP crossed ~3 rad of phase far from feasible in its
+    first barrier problem, 17-72 of its 24-104 iterations on 10 perturbed flagships; from the
+    quasi-steady optimum 19-26. What it cost is the solution's ``solver.quasi_steady_start``;
+    should it fail, the solve starts from the guess."""
+    easier = deadline.capped(override_problem(problem, {"aero.model": "quasi_steady"}))
+    start = time.perf_counter()
+    solution = ocps.for_problem(easier).optimize(easier).unverified()  # a start: the answer is verified
+    block = {"status": solution.status, "iterations": int(solution.solver.get("iterations") or 0),
+             "wall_time_s": time.perf_counter() - start}
+    return block, started_from(problem, solution) if solution.success else problem
 
 
 def fallback_paths(problem: Problem) -> list[tuple[str, dict]]:

@@ -13,6 +13,7 @@ Every reported orbit is checked by methods independent of the NLP that produced 
 from __future__ import annotations
 
 import time
+from contextvars import ContextVar
 from dataclasses import dataclass, replace
 from functools import lru_cache
 from importlib.metadata import PackageNotFoundError, version
@@ -58,6 +59,13 @@ RESIMULATION_TOLERANCE = 1e-11
 #: discretisation error (~2e-5 relative at N = 40, Radau 3 on the wing); the NLP's bound is
 #: conservative by ~0.1 %, which normally absorbs it.
 STABILITY_CHECK_RTOL = 1e-6
+
+
+#: Whether the Floquet check integrates CVODES' variational equations (method b): False inside
+#: :func:`flapocp.studies.pareto.run_front_chunk` for a front's interior points (issue #26: 1.4 of
+#: their 1.6 s of verification under finite_span), unless a spectral-radius bound needs it;
+#: ``spectral_radius_check`` is then None and ``verification.floquet_check`` says why.
+CVODES_FLOQUET = ContextVar("cvodes_floquet", default=True)
 
 
 def spectral_radius_limit(problem: Problem) -> float | None:
@@ -140,6 +148,8 @@ def verified_solution(
     verification = _resimulation_defects(nlp, outcome, p_value, p_full, x_start, x_colloc)
     period = 1.0 / p_full[PARAMETER_NAMES.index("kinematics.frequency")]
     stability = _stability(nlp, w, x_start, p_full, period)
+    if stability.get("spectral_radius_check", 0.0) is None:
+        verification["floquet_check"] = "collocation multipliers only: CVODES' variational equations skipped (a front point)"
     status, success = outcome.status, outcome.success
     violations = _violation_lines(outcome)
     if spectral_radius_limit(problem) is not None and orbit_nlp is not None \
@@ -428,9 +438,10 @@ def _stability(nlp: PeriodicNLP, w: np.ndarray, x_start: np.ndarray, p_full: np.
         phi_cvodes = monodromy_from_cvodes(
             model.ode, x_start[0] if x_start.size else np.zeros(0), p_full, period, nlp.transcription.state_scale,
             controls=controls, control_values=x_start[:, controls] if controls else None,
-        )
+        ) if CVODES_FLOQUET.get() or spectral_radius_limit(nlp.problem) is not None else None
         wing = model.wing_state_count
-        return floquet_summary(phi_collocation[:wing, :wing], phi_cvodes[:wing, :wing], model.state_names[:wing])
+        return floquet_summary(phi_collocation[:wing, :wing], None if phi_cvodes is None else phi_cvodes[:wing, :wing],
+                               model.state_names[:wing])
     except (RuntimeError, np.linalg.LinAlgError, ValueError) as error:
         return {"spectral_radius": float("nan"), "spectral_radius_check": float("nan"), "multipliers": [],
                 "error": error_summary(error)}

@@ -47,6 +47,7 @@ import numpy as np
 from flapocp.executors import report_item, run_chunks, split_chunks
 from flapocp.ocp import strategy
 from flapocp.ocp.optimal_control import OCPCache
+from flapocp.ocp.verify import CVODES_FLOQUET
 from flapocp.results import Solution
 from flapocp.spec import OBJECTIVE_METRICS, Objective, Problem, ProblemError, override_problem
 from flapocp.studies.sweep import point_row, public
@@ -118,7 +119,19 @@ class FrontChunk:
 
 def run_front_chunk(chunk: FrontChunk, ocps: OCPCache | None = None) -> list[dict]:
     """Solve the chunk's points in order, each from its given start or its solved neighbour's
-    variables (else the given start)."""
+    variables (else the given start). Each point is verified as a solve is (the evaluate path's
+    orbit, the CVODES re-simulation, the collocation's Floquet multipliers) but for the CVODES
+    variational equations of the multipliers' cross-check (``verify.CVODES_FLOQUET``, run where a
+    spectral-radius bound needs it): under finite_span they were 1.4 of a point's ~1.6 s of
+    verification, ~60 % of the front; the anchors keep the whole check."""
+    token = CVODES_FLOQUET.set(False)
+    try:
+        return _run_front_chunk(chunk, ocps)
+    finally:
+        CVODES_FLOQUET.reset(token)
+
+
+def _run_front_chunk(chunk: FrontChunk, ocps: OCPCache | None = None) -> list[dict]:
     ocps = ocps or OCPCache()
     rows, neighbour, warm = [], None, None
     for offset, (index, value, start) in enumerate(zip(chunk.indices, chunk.values, chunk.starts)):

@@ -155,16 +155,15 @@ def main(argv: list[str] | None = None) -> int:
     rigid = rigid_front(full_sizes(args.quick)["front"]) if sections & {"studies", "nsga"} else None
     # and the flagship's front the studies and nsga_flexible sections
     flexible = flexible_front(full_sizes(args.quick)["front"]) if sections & {"studies", "nsga_flexible"} else None
-    # every study ratio divides by this run's flagship solve
-    base = flagship_row(args.repeats) if sections & {"studies", "finite_span"} else None
+    # every study ratio divides by this run's flagship solve (the finite_span section measures
+    # its own, alternated with the finite-span flagship)
+    base = flagship_row(args.repeats) if "studies" in sections else None
     if base is not None:
-        # without the studies section that section's rows (and the base they divide by) are kept:
-        # this run's base then belongs to the finite_span rows, not a second studies row
-        add([base if "studies" in sections else {**base, "section": "finite_span"}])
+        add([base])
     if "studies" in sections:
         rows.extend(study_rows(base["median_s"], args.repeats, args.quick, rigid, report=say, flexible=flexible))
     if "finite_span" in sections:
-        add(finite_span_rows(base["median_s"], args.repeats, args.quick))
+        add(finite_span_rows(args.repeats, args.quick))
     if "nsga" in sections:
         add(nsga_rows(*rigid, quick=args.quick))
     if "nsga_flexible" in sections:

@@ -36,7 +36,6 @@ from flapocp.executors import report_item, run_chunks, split_chunks
 from flapocp.model import fourier
 from flapocp.model.kinematics import is_collocated
 from flapocp.model.piecewise import resampled, sampled_trajectory
-from flapocp.ocp.ipopt import DEFAULT_IPOPT_OPTIONS
 from flapocp.ocp.optimal_control import OCPCache
 from flapocp.ocp.prescribed import pitch_mean_guess, with_trajectory
 from flapocp.results import Solution, error_summary
@@ -378,28 +377,14 @@ def quasi_steady_start(problem: Problem, ocps: OCPCache, deadline: Deadline = De
     """The quasi-steady optimum, and the finite_span ``problem`` started from it (issue #26): from
     the problem's own guess the finite-span NLP crossed ~3 rad of phase far from feasible in its
     first barrier problem, 17-72 of its 24-104 iterations on 10 perturbed flagships; from the
-    quasi-steady optimum 15-26. It is a start, solved to ``START_TOL`` on half the intervals
-    (harmonic kinematics; the flagship's 47 -> 33 iterations, the finite-span solve from it the
-    same 16). What it cost is the solution's ``solver.quasi_steady_start``; should it fail, the
-    solve starts from the guess."""
-    easier = {"aero.model": "quasi_steady", "solver.ipopt.tol": max(START_TOL, ipopt_tolerance(problem))}
-    if problem.kinematics.type != "free":  # (a free motion's trajectory is on the problem's grid)
-        easier["discretization.intervals"] = max(problem.discretization.intervals // 2, 1)
-    easier = deadline.capped(override_problem(problem, easier))
+    quasi-steady optimum 19-26. What it cost is the solution's ``solver.quasi_steady_start``;
+    should it fail, the solve starts from the guess."""
+    easier = deadline.capped(override_problem(problem, {"aero.model": "quasi_steady"}))
     start = time.perf_counter()
     solution = ocps.for_problem(easier).optimize(easier).unverified()  # a start: the answer is verified
     block = {"status": solution.status, "iterations": int(solution.solver.get("iterations") or 0),
              "wall_time_s": time.perf_counter() - start}
     return block, started_from(problem, solution) if solution.success else problem
-
-
-#: IPOPT's ``tol`` of :func:`quasi_steady_start` (the problem's own when looser).
-START_TOL = 1e-4
-
-
-def ipopt_tolerance(problem: Problem) -> float:
-    """IPOPT's ``tol`` of ``problem`` (its file's, else the default of ``ocp.ipopt``)."""
-    return float(dict(problem.solver.ipopt).get("tol", DEFAULT_IPOPT_OPTIONS["tol"]))
 
 
 def fallback_paths(problem: Problem) -> list[tuple[str, dict]]:

@@ -377,7 +377,7 @@ def quasi_steady_start(problem: Problem, ocps: OCPCache, deadline: Deadline = De
     """The quasi-steady optimum, and the finite_span ``problem`` started from it (issue #26): from
     the problem's own guess the finite-span NLP crossed ~3 rad of phase far from feasible in its
     first barrier problem, 17-72 of its 24-104 iterations on 10 perturbed flagships; from the
-    quasi-steady optimum 19-26. What it cost is the solution's ``solver.quasi_steady_start``;
+    quasi-steady optimum 15-26. What it cost is the solution's ``solver.quasi_steady_start``;
     should it fail, the solve starts from the guess."""
     easier = deadline.capped(override_problem(problem, {"aero.model": "quasi_steady"}))
     start = time.perf_counter()

@@ -18,6 +18,7 @@ from flapocp.model.dynamics import build_model
 from flapocp.model.lifting_line import lifting_line
 from flapocp.model.structure import gauss_points
 from flapocp.results import trajectory_unit
+from flapocp.spec.schema import FINITE_SPAN_LAG_NODES
 
 #: Steady lift of the model against Glauert's lifting line. Measured with 10 strips: +0.023 %
 #: (AR 4), +0.044 % (AR 8), +0.065 % (AR 12) (the 4 Glauert modes' truncation); the discrete-vortex
@@ -144,11 +145,15 @@ def test_large_aspect_ratio_gives_the_two_dimensional_strips() -> None:
 def test_finite_span_has_the_theodorsen_states_and_the_induced_angle_modes() -> None:
     problem = flapocp.load("bird_scale_rigid", overrides={"aero.model": "finite_span", "aero.lag_states": 4})
     model = build_model(problem)
-    two_d = build_model(flapocp.load("bird_scale_rigid", overrides={"aero.model": "theodorsen", "aero.lag_states": 4}))
-    strips, modes = problem.aero.strips, 4
+    # finite_span's default lag layout (FINITE_SPAN_LAG_NODES spanwise nodes) on the 2-D strips
+    nodes = FINITE_SPAN_LAG_NODES
+    assert problem.aero.lag_nodes == nodes < problem.aero.strips
+    two_d = build_model(flapocp.load("bird_scale_rigid", overrides={"aero.model": "theodorsen", "aero.lag_states": 4,
+                                                                     "aero.lag_nodes": nodes}))
+    modes = 4
     assert model.state_names[: two_d.state_count] == two_d.state_names
     assert model.state_names[two_d.state_count :] == tuple(f"induced angle mode {n}" for n in (1, 3, 5, 7))
-    assert model.state_count == 4 * strips + modes and np.all(model.state_scale > 0)
+    assert model.state_count == 4 * nodes + modes and np.all(model.state_scale > 0)
 
 
 def test_induced_angle_modes_have_their_unit_in_trajectories() -> None:

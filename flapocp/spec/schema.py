@@ -229,7 +229,7 @@ class Aero(_Section):
         "Spanwise Gauss nodes that carry the lag states, interpolated to the strips (theodorsen, "
         "finite_span); >= strips: one set per strip; 0 (the default): one set per strip under theodorsen, "
         "5 nodes (FINITE_SPAN_LAG_NODES) under finite_span. Fewer states, a cheaper NLP: 5 nodes moved the "
-        "flagship's theodorsen optimum by < 1e-6 and its finite_span optimum's efficiency by -6e-4, and "
+        "flagship's theodorsen optimum by < 1e-6 and its finite_span optimum's efficiency by -2.7e-4, and "
         "halved the finite_span solve (docs/finite-span.md)."),
         hashed_default=False)
 

@@ -17,7 +17,7 @@ from collections.abc import Callable
 import numpy as np
 
 from bench_common import FLAGSHIP, median_solve
-from flapocp.model.dynamics import PARAMETER_NAMES
+from flapocp.model.dynamics import build_model
 from flapocp.model.fourier import limit_margins
 from flapocp.ocp.metric_rows import angle_limits
 from flapocp.ocp.orbit import OrbitEvaluator
@@ -96,7 +96,7 @@ def _slsqp_constraints(problem: Problem, metrics: Callable[[np.ndarray], dict]) 
         # the pointwise angle limits of free kinematics, one inequality each on its grid maximum
         paths, scale = list(problem.free_variables()), np.array(
             [max(abs(b.min), abs(b.max)) for b in problem.free_variables().values()])
-        fixed = {path: problem.value(path) for path in PARAMETER_NAMES}
+        fixed = {path: problem.value(path) for path in build_model(problem).parameters.names}
 
         tau = np.arange(LIMIT_GRID) / LIMIT_GRID
         harmonics = problem.kinematics.harmonics

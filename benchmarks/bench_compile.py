@@ -109,7 +109,7 @@ def levels() -> None:
 
     problem = load_problem(FLAGSHIP, _overrides(None, False))
     nlp = build_nlp(problem, build_model(problem))
-    blocks = orbit_interval_rows(nlp.transcription, decision_parameters(problem))
+    blocks = orbit_interval_rows(nlp.transcription, decision_parameters(problem, nlp.model.parameters))
     jac, hess, _, _ = family_derivatives(blocks, nlp.v.numel())
     rng, n = np.random.default_rng(0), blocks.intervals
     print(f"load average {_load()}; mapped over N = {n}, median of 5 x 60 calls")

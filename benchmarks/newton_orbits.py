@@ -93,7 +93,7 @@ class NewtonOrbits:
         problem = load_problem(name, overrides or {})
         model = build_model(problem)
         self.nlp = build_nlp(problem, model, free=False)
-        self.decisions = decision_parameters(problem)
+        self.decisions = decision_parameters(problem, model.parameters)
         self.lower = np.array([d.lower for d in self.decisions])
         self.upper = np.array([d.upper for d in self.decisions])
         self.paths = tuple(d.path for d in self.decisions)

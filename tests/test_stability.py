@@ -247,7 +247,7 @@ def test_no_states() -> None:
 # ------------------------------------------------------------------ the flexible wing
 def wing_stability(overrides: list[str]) -> tuple[dict, float, np.ndarray, np.ndarray]:
     """(summary, exp(-zeta omega_1 T), Phi_a, Phi_b) of bird_scale_flexible's orbit at its guess."""
-    from flapocp.model.dynamics import PARAMETER_NAMES, build_model
+    from flapocp.model.dynamics import build_model
     from flapocp.ocp.orbit import solve_orbit
     from flapocp.ocp.nlp import build_nlp
     from flapocp.spec import load_problem
@@ -258,12 +258,12 @@ def wing_stability(overrides: list[str]) -> tuple[dict, float, np.ndarray, np.nd
     p = model.parameter_values(problem)
     orbit = solve_orbit(nlp, p)
     assert orbit.outcome.success
-    period = 1.0 / p[PARAMETER_NAMES.index("kinematics.frequency")]
+    period = 1.0 / p[model.parameters.index("kinematics.frequency")]
     tr = nlp.transcription
     phi_a = st.monodromy_from_collocation(model.ode, tr, orbit.w, p, period)
     x0 = tr.states(orbit.w)[0][0]
     phi_b = st.monodromy_from_cvodes(model.ode, x0, p, period, tr.state_scale)
-    youngs = p[PARAMETER_NAMES.index("structure.youngs_modulus")]
+    youngs = p[model.parameters.index("structure.youngs_modulus")]
     omega_1 = math.sqrt(youngs) * model.matrices.coupled_omega_per_sqrt_e[0]
     vacuum = math.exp(-problem.structure.damping_ratio * omega_1 * period)
     return st.floquet_summary(phi_a, phi_b, model.state_names), vacuum, phi_a, phi_b

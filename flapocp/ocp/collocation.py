@@ -28,6 +28,7 @@ from typing import Sequence
 import casadi as ca
 import numpy as np
 
+from flapocp.model.components import ParameterRegistry
 from flapocp.ocp.layout import Layout
 
 
@@ -95,6 +96,8 @@ class Transcription:
     #: -> r_k`` (mapped over the intervals in ``residuals``; ``ocp.interval_rows`` differentiates
     #: it for the NLP, :func:`variational_residual` linearises it for the spectral-radius rows)
     interval: ca.Function | None = None
+    #: the model's parameter registry (the names of ``p``), for the row families built on this grid
+    parameters: ParameterRegistry | None = None
 
     def collocation_times(self) -> np.ndarray:
         """tau of every collocation point, interval by interval, shape (N, d)."""
@@ -133,8 +136,9 @@ def transcribe(
     scheme: str,
     state_scale: np.ndarray,
     quad_scale: np.ndarray,
+    parameters: ParameterRegistry | None = None,
 ) -> Transcription:
-    """Collocation equations of ``ode`` with parameters ``p`` (MX).
+    """Collocation equations of ``ode`` with parameters ``p`` (MX); ``parameters``: the names of ``p``.
 
     ``p`` is one column (the same parameters in every interval) or one column per interval
     (per-interval copies of the decision parameters, see ``ocp.problem``); ``period`` is
@@ -174,6 +178,7 @@ def transcribe(
         state_scale=state_scale,
         quad_scale=quad_scale,
         interval=interval,
+        parameters=parameters,
     )
 
 

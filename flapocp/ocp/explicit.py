@@ -35,7 +35,7 @@ from typing import Sequence
 import casadi as ca
 import numpy as np
 
-from flapocp.model.dynamics import PARAMETER_NAMES, WingModel
+from flapocp.model.dynamics import WingModel
 from flapocp.ocp.collocation import Transcription, collocation_scheme
 from flapocp.ocp.derivatives import IntervalRows
 from flapocp.ocp.explicit_derivatives import explicit_derivatives
@@ -79,8 +79,8 @@ def average_shares(model: WingModel, grid: Transcription, decisions: Sequence[De
     """Interval k's share ``h sum_j B_j g(p(u), tau_k + h c_j)`` of the cycle averages, as an
     interval family whose every interval reads the one copy ``u`` (``v = u``)."""
     n, scheme = grid.layout.intervals, grid.scheme
-    u, p, tau_start = ca.SX.sym("u", len(decisions)), ca.SX.sym("p", len(PARAMETER_NAMES)), ca.SX.sym("tau0")
-    p_local, _ = local_parameters(p, u, decisions)
+    u, p, tau_start = ca.SX.sym("u", len(decisions)), ca.SX.sym("p", len(model.parameters)), ca.SX.sym("tau0")
+    p_local, _ = local_parameters(p, u, decisions, model.parameters)
     share = ca.SX.zeros(model.ode.size1_out(1))
     for weight, point in zip(scheme.quadrature, scheme.points):
         share += weight / n * model.ode(ca.SX(0, 1), p_local, tau_start + point / n)[1]
@@ -112,19 +112,18 @@ def build_explicit_nlp(
         raise ValueError("the explicit averages need a model without states (rigid, quasi-steady)")
     if problem.objective is None:
         raise ValueError("the explicit-averages NLP is an optimisation: the problem needs an objective")
-    decisions = decision_parameters(problem)
+    decisions = decision_parameters(problem, model.parameters)
     n_dec, nq = len(decisions), model.ode.size1_out(1)
-    v, p_nlp = ca.MX.sym("u", n_dec), ca.MX.sym("p_model", len(PARAMETER_NAMES))
-    grid = explicit_grid(problem)
+    v, p_nlp = ca.MX.sym("u", n_dec), ca.MX.sym("p_model", len(model.parameters))
+    grid = replace(explicit_grid(problem), parameters=model.parameters)
     shares = average_shares(model, grid, decisions)
     averages = ca.sum2(ca.reshape(mapped_rows(shares, v, p_nlp), nq, shares.intervals))
     grid = replace(grid, averages=averages)
     # the metrics as SX functions of z = [A; u]: their derivatives are taken once, symbolically
-    z, p_sx = ca.SX.sym("z", nq + n_dec), ca.SX.sym("p", len(PARAMETER_NAMES))
-    p_local, _ = local_parameters(p_sx, z[nq:], decisions)
-    flap_amplitude = "kinematics.flap.sin.1" if problem.kinematics.type == "free" else "kinematics.flap_amplitude"
-    metrics = orbit_metrics(z[:nq], p_local, problem.power_model, model.semi_span, model.chord, model.plunge_shape,
-                            flap_amplitude, problem.flight)
+    z, p_sx = ca.SX.sym("z", nq + n_dec), ca.SX.sym("p", len(model.parameters))
+    p_local, _ = local_parameters(p_sx, z[nq:], decisions, model.parameters)
+    metrics = orbit_metrics(z[:nq], p_local, problem.power_model, model, model.kinematics.strouhal_amplitude,
+                            problem.flight)
     place = partial(shared_copy, decision_count=n_dec)
     if references is None or not set(metrics) <= set(references):
         # the metrics at the guess; a peak's only when a constraint scales its rows by it (a warm
@@ -141,7 +140,7 @@ def build_explicit_nlp(
     add_pointwise_rows(rows, peaks, problem, model, grid, decisions, v, p_nlp, references, True, place)
     families = len(rows.families)
     objective, sign, objective_reference = objective_expression(problem, metrics, references)
-    add_metric_rows(rows, metrics, problem, p_local, references)
+    add_metric_rows(rows, metrics, problem, model, p_local, references)
     outer_rows = rows.expressions[families:]
     outer = ca.Function("outer", [z, p_sx], [objective, ca.vertcat(*outer_rows) if outer_rows else ca.SX(0, 1)])
     f, g_outer = outer(ca.vertcat(averages, v), p_nlp)

@@ -316,6 +316,7 @@ def floquet_summary(
     phi_coll: np.ndarray,
     phi_cvodes: np.ndarray | None,
     state_names: Sequence[str],
+    labels: Sequence[str] | None = None,
 ) -> dict:
     """The DESIGN.md §5 ``stability`` block.
 
@@ -326,7 +327,10 @@ def floquet_summary(
     phi_cvodes : numpy.ndarray or None
         Monodromy from CVODES (method b): ``spectral_radius_check`` (``None`` if not computed).
     state_names : sequence of str
-        Names of the states (for the mode labels).
+        Names of the states.
+    labels : sequence of str, optional
+        The mode label of every state (``model.layout.mode_labels``: each component labels its
+        own states); default :func:`mode_label` of the names.
 
     Returns
     -------
@@ -338,7 +342,7 @@ def floquet_summary(
     if phi_coll.size == 0:
         return {"spectral_radius": 0.0, "spectral_radius_check": 0.0, "multipliers": [], "multiplier_modes": []}
     values, participation = floquet_multipliers(phi_coll)
-    labels = [mode_label(name) for name in state_names]
+    labels = list(labels) if labels is not None else [mode_label(name) for name in state_names]
     modes = list(dict.fromkeys(labels))
     member = np.array([[label == mode for label in labels] for mode in modes], dtype=float)
     owner = np.argmax(member @ participation, axis=0)

@@ -24,20 +24,22 @@ from typing import Callable, Sequence
 import casadi as ca
 import numpy as np
 
-from flapocp.model.dynamics import PARAMETER_NAMES
+from flapocp.model.components import ParameterRegistry
 from flapocp.ocp.collocation import Transcription
 from flapocp.ocp.derivatives import IntervalRows, interval_inputs, local_index
 from flapocp.ocp.layout import DecisionParameter
 
 
 
-def local_parameters(p: ca.SX, u: ca.SX, decisions: Sequence[DecisionParameter]) -> tuple[ca.SX, ca.SX]:
-    """Interval parameters ``p_k`` (free entries ``scale * u``) and the period ``T = 1 / f``."""
-    parts = [p[i] for i in range(len(PARAMETER_NAMES))]
+def local_parameters(p: ca.SX, u: ca.SX, decisions: Sequence[DecisionParameter],
+                     parameters: ParameterRegistry) -> tuple[ca.SX, ca.SX]:
+    """Interval parameters ``p_k`` (free entries ``scale * u``) and the period ``T = 1 / f``
+    (``parameters``: the model's registry, the names of ``p``)."""
+    parts = [p[i] for i in range(len(parameters))]
     for i, decision in enumerate(decisions):
         parts[decision.index] = decision.scale * u[i]
     p_local = ca.vertcat(*parts)
-    return p_local, 1.0 / p_local[PARAMETER_NAMES.index("kinematics.frequency")]
+    return p_local, 1.0 / p_local[parameters.index("kinematics.frequency")]
 
 
 def decision_columns(transcription: Transcription, decisions: Sequence[DecisionParameter], k: int) -> list[int]:
@@ -53,8 +55,8 @@ def orbit_interval_rows(transcription: Transcription, decisions: Sequence[Decisi
     z = ca.SX.sym("z", nx * (d + 2) + 2 * nq + n_dec)
     cuts = np.cumsum([0, nx, nx * d, nx, nq, nq, n_dec])
     x_start, x_colloc, x_next, z_prev, z_here, u = (z[cuts[i] : cuts[i + 1]] for i in range(6))
-    p_sx, tau_start = ca.SX.sym("p", len(PARAMETER_NAMES)), ca.SX.sym("tau0")
-    p_local, period = local_parameters(p_sx, u, decisions)
+    p_sx, tau_start = ca.SX.sym("p", len(transcription.parameters)), ca.SX.sym("tau0")
+    p_local, period = local_parameters(p_sx, u, decisions, transcription.parameters)
     residual = transcription.interval(x_start, x_colloc, x_next, z_prev, z_here, p_local, period, tau_start)
     function = ca.Function("orbit_interval", [z, p_sx, tau_start], [residual], ["z", "p", "tau0"], ["r"])
     index = tuple(
@@ -80,8 +82,8 @@ def point_rows(
     n, d, nx, n_dec = layout.intervals, layout.degree, layout.state_count, len(decisions)
     z = ca.SX.sym("z", nx * d + n_dec)
     x_colloc, u = z[: nx * d], z[nx * d :]
-    p_sx, tau_start = ca.SX.sym("p", len(PARAMETER_NAMES)), ca.SX.sym("tau0")
-    p_local, _ = local_parameters(p_sx, u, decisions)
+    p_sx, tau_start = ca.SX.sym("p", len(transcription.parameters)), ca.SX.sym("tau0")
+    p_local, _ = local_parameters(p_sx, u, decisions, transcription.parameters)
     scale = ca.DM(transcription.state_scale) if nx else ca.DM(0, 1)
     rows = []
     for j in range(d):

@@ -16,7 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from flapocp.model.dynamics import PARAMETER_NAMES, QUADRATURE_NAMES
+from flapocp.model.components import ParameterRegistry
+from flapocp.model.dynamics import QUADRATURE_NAMES
 from flapocp.spec import Problem
 
 
@@ -65,15 +66,16 @@ class DecisionParameter:
     scale: float
 
 
-def decision_parameters(problem: Problem) -> tuple[DecisionParameter, ...]:
-    """The problem's free scalars, each scaled by ``max(|min|, |max|)`` so that ``|u| <= 1``."""
+def decision_parameters(problem: Problem, parameters: ParameterRegistry) -> tuple[DecisionParameter, ...]:
+    """The problem's free scalars, each scaled by ``max(|min|, |max|)`` so that ``|u| <= 1``
+    (``parameters``: the model's registry, where each sits in ``p``)."""
     decisions = []
     for path, bounded in problem.free_variables().items():
         scale = max(abs(bounded.min), abs(bounded.max)) or 1.0
         decisions.append(
             DecisionParameter(
                 path=path,
-                index=PARAMETER_NAMES.index(path),
+                index=parameters.index(path),
                 lower=bounded.min,
                 upper=bounded.max,
                 guess=bounded.guess,

@@ -24,6 +24,7 @@ from typing import Any, Sequence
 import casadi as ca
 import numpy as np
 
+from flapocp.model.components import kinematics_component
 from flapocp.model.dynamics import WingModel
 from flapocp.ocp.collocation import Transcription
 from flapocp.ocp.derivatives import IntervalRows
@@ -142,7 +143,8 @@ def add_pointwise_rows(
         rows.add(mapped_rows(limit_blocks, v, p_nlp), lower, upper, labels, family=limit_blocks)
 
 
-def add_metric_rows(rows: ConstraintRows, metrics: dict[str, Any], problem: Problem, p_expr: Any, scale: dict[str, float]) -> None:
+def add_metric_rows(rows: ConstraintRows, metrics: dict[str, Any], problem: Problem, model: WingModel, p_expr: Any,
+                    scale: dict[str, float]) -> None:
     """The cycle-average metric constraints (not the pointwise ones, not the spectral radius,
     whose rows the collocation NLP appends last) and the trim rows of ``problem``."""
     for metric, bound in problem.constraints:
@@ -154,7 +156,8 @@ def add_metric_rows(rows: ConstraintRows, metrics: dict[str, Any], problem: Prob
                  metric=(metric, reference))
     if problem.trim:
         # trimmed level flight: the weight and the body's drag shared by the two wings
-        lift_residual, thrust_residual, trim_labels = trim_rows(metrics, p_expr, problem.flight)
+        body = type(model.components.body).from_spec(problem.aero, problem.flight)
+        lift_residual, thrust_residual, trim_labels = trim_rows(metrics, p_expr, model, body)
         for residual, metric, label in zip((lift_residual, thrust_residual), ("mean_lift", "net_thrust"), trim_labels):
             rows.trim.append(BoundedRows(metric, rows.count, 1, metric_reference(scale, metric)))
             rows.add(residual / metric_reference(scale, metric), [0.0], [0.0], [label])
@@ -221,16 +224,7 @@ def peak_quantities(problem: Problem, model: WingModel) -> dict[str, Callable[[d
 
 def angle_limits(problem: Problem) -> dict[str, tuple[float, float]]:
     """``kinematics.limits`` of free kinematics as ``(lower, upper)`` per bounded quantity."""
-    kin = problem.kinematics
-    if kin.type != "free":
-        return {}
-    limits = kin.limits
-    out = {"flap_angle": (-limits.flap_angle, limits.flap_angle), "pitch_angle": tuple(limits.pitch_angle)}
-    for key in ("flap_rate", "pitch_rate", "flap_acceleration", "pitch_acceleration"):
-        value = getattr(limits, key)
-        if value is not None:
-            out[key] = (-value, value)
-    return out
+    return kinematics_component(problem.kinematics).angle_limits()
 
 
 def pointwise_labels(metric: str, limit: float, transcription: Transcription) -> list[str]:

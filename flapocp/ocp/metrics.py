@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import casadi as ca
 
-from flapocp.model.dynamics import PARAMETER_NAMES, QUADRATURE_NAMES
+from flapocp.model.components import FixedBody
+from flapocp.model.dynamics import QUADRATURE_NAMES, WingModel
 from flapocp.spec import Flight
 
 #: Which quadrature integrand is the mean power of each power model.
@@ -19,9 +20,7 @@ def orbit_metrics(
     averages: ca.MX,
     p: ca.MX,
     power_model: str,
-    semi_span: float,
-    chord: float,
-    plunge_shape: str,
+    model: WingModel,
     flap_amplitude: str | ca.MX = "kinematics.flap_amplitude",
     flight: Flight | None = None,
 ) -> dict[str, ca.MX]:
@@ -37,12 +36,13 @@ def orbit_metrics(
     and ``body_drag_power = 1/2 rho V_inf^3 (C_D S)_body / 2`` (per wing, W).
     """
     avg = {name: averages[i] for i, name in enumerate(QUADRATURE_NAMES)}
-    par = {name: p[i] for i, name in enumerate(PARAMETER_NAMES)}
+    par = model.parameters.entries(p)
+    semi_span, chord = model.semi_span, model.chord
     airspeed = par["aero.airspeed"]
     frequency = par["kinematics.frequency"]
     net_thrust = avg["thrust"] - avg["drag"]
     mean_power = avg[POWER_QUADRATURE[power_model]]
-    if plunge_shape == "heave":
+    if model.plunge_shape == "heave":
         strouhal = frequency * par["kinematics.heave_amplitude"] / airspeed
         peak_to_peak = 2 * par["kinematics.heave_amplitude"]
     else:
@@ -70,15 +70,10 @@ def orbit_metrics(
     }
 
 
-def trim_rows(metrics: dict[str, ca.MX], p: ca.MX, flight: Flight) -> tuple[ca.MX, ca.MX, tuple[str, str]]:
+def trim_rows(metrics: dict[str, ca.MX], p: ca.MX, model: WingModel, body: FixedBody) -> tuple[ca.MX, ca.MX, tuple[str, str]]:
     """``constraints: {trim: true}``: per wing mean_lift = m g / 2 and net_thrust = 1/2 rho V^2
-    (C_D S)_body / 2, as the residuals of the two targets (N) and their labels."""
-    par = {name: p[i] for i, name in enumerate(PARAMETER_NAMES)}
-    weight_share = flight.weight / 2
-    drag_share = flight.body_drag(par["aero.air_density"], par["aero.airspeed"]) / 2
-    return (
-        metrics["mean_lift"] - weight_share,
-        metrics["net_thrust"] - drag_share,
-        (f"trim: mean_lift = m g / 2 = {weight_share:g} N",
-         f"trim: net_thrust = body drag / 2 (C_D S = {flight.body_drag_area:g} m^2)"),
-    )
+    (C_D S)_body / 2 (the targets of ``body``, built from the problem the rows are for:
+    ``FixedBody.trim_targets``), as the residuals of the two targets (N) and their labels."""
+    par = model.parameters.entries(p)
+    weight_share, drag_share, labels = body.trim_targets(par["aero.air_density"], par["aero.airspeed"])
+    return metrics["mean_lift"] - weight_share, metrics["net_thrust"] - drag_share, labels

@@ -6,7 +6,7 @@ u_i``, ``scale_i = max(|min|, |max|)``), chained by ``u_{k+1} = u_k``. The copie
 equation local to one interval: with a single ``u`` shared by all intervals, the Lagrangian
 Hessian has dense rows, its star colouring needs O(N) colours and building it grew as N^2
 (44 s at N = 160 on the flagship); with copies the KKT matrix is banded. The NLP
-parameter vector is the full model parameter vector ``p`` (``PARAMETER_NAMES``); entries
+parameter vector is the full model parameter vector ``p`` (``model.parameters``); entries
 that are decision variables are ignored there, so a sweep over any fixed scalar re-uses the
 same solver. With no free parameter and no objective the NLP is square: the periodic orbit
 for fixed kinematics (``flapocp evaluate``). Objective and metric constraints are divided
@@ -34,7 +34,8 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from flapocp.model.dynamics import PARAMETER_NAMES, QUADRATURE_NAMES, WingModel
+from flapocp.model.components import ParameterRegistry
+from flapocp.model.dynamics import QUADRATURE_NAMES, WingModel
 from flapocp.ocp.collocation import Transcription, transcribe
 from flapocp.ocp.derivatives import assembled_derivatives
 from flapocp.ocp.interval_rows import orbit_interval_rows
@@ -231,8 +232,8 @@ class PeriodicNLP:
             if d.lower == d.upper:
                 rows = self.chain_start + i + layout.decision_count * np.arange(max(layout.copies - 1, 0))
                 lbg[rows], ubg[rows] = -np.inf, np.inf
-        if self.square and self.model.prescribed_states:
-            fixed_motion_bounds(self.model, self.transcription, lbv, ubv, trajectory_of(problem),
+        if self.square:  # a no-op without motion states
+            fixed_motion_bounds(self.model, self.transcription, lbv, ubv, lambda: trajectory_of(problem),
                                 problem.value("kinematics.frequency"))
         constraints = dict(problem.constraints)
         for rows in self.bounded_rows:
@@ -274,16 +275,15 @@ def build_nlp(
     Both only matter with a ``spectral_radius`` constraint; without one (or with
     ``stability=False``, which drops it) the NLP has no extra unknown or row.
     """
-    decisions = decision_parameters(problem) if free else ()
-    p_nlp = ca.MX.sym("p_model", len(PARAMETER_NAMES))
+    decisions = decision_parameters(problem, model.parameters) if free else ()
+    p_nlp = ca.MX.sym("p_model", len(model.parameters))
     copies = problem.discretization.intervals if decisions else 0
     u = ca.MX.sym("u", len(decisions), copies)
-    p_intervals, period = _interval_parameters(p_nlp, u, decisions, copies)
+    p_intervals, period = _interval_parameters(p_nlp, u, decisions, copies, model.parameters)
     transcription = _transcribe(problem, model, p_intervals, period, state_scale)
     p_expr = p_intervals[:, 0]
     metrics = orbit_metrics(
-        transcription.averages, p_expr, problem.power_model, model.semi_span, model.chord, model.plunge_shape,
-        _flap_amplitude(problem, model, transcription), problem.flight,
+        transcription.averages, p_expr, problem.power_model, model, _flap_amplitude(model, transcription), problem.flight,
     )
     v = ca.vertcat(transcription.w, ca.vec(u))
     scale = metric_scale or {}
@@ -295,7 +295,7 @@ def build_nlp(
     spectral = _spectral_rows(problem, model, transcription, p_intervals, period, similarity, modes, leading) \
         if free and stability else None
     if free:
-        add_metric_rows(rows, metrics, problem, p_expr, scale)
+        add_metric_rows(rows, metrics, problem, model, p_expr, scale)
         add_power_floor_row(rows, metrics, problem, scale)
     v, derivatives = _derivatives(rows, transcription, decisions, spectral, v, p_nlp, objective,
                                   free and problem.solver.compile)
@@ -333,15 +333,15 @@ def build_nlp(
 
 
 def _interval_parameters(
-    p_nlp: ca.MX, u: ca.MX, decisions: tuple[DecisionParameter, ...], copies: int
+    p_nlp: ca.MX, u: ca.MX, decisions: tuple[DecisionParameter, ...], copies: int, parameters: ParameterRegistry
 ) -> tuple[ca.MX, ca.MX]:
     """Interval k's model parameters (one column per copy: ``p_nlp`` with the free entries
     ``scale * u_k``; one column without copies) and its period ``T = 1 / f``."""
-    param_rows = [ca.repmat(p_nlp[i], 1, max(copies, 1)) for i in range(len(PARAMETER_NAMES))]
+    param_rows = [ca.repmat(p_nlp[i], 1, max(copies, 1)) for i in range(len(parameters))]
     for i, decision in enumerate(decisions):
         param_rows[decision.index] = decision.scale * u[i, :]
     p_intervals = ca.vertcat(*param_rows)
-    return p_intervals, 1.0 / p_intervals[PARAMETER_NAMES.index("kinematics.frequency"), :]
+    return p_intervals, 1.0 / p_intervals[parameters.index("kinematics.frequency"), :]
 
 
 def _transcribe(
@@ -351,7 +351,7 @@ def _transcribe(
     disc = problem.discretization
     return transcribe(
         model.ode, p_intervals, period, disc.intervals, disc.degree, disc.scheme,
-        model.state_scale if state_scale is None else state_scale, quadrature_scale(problem),
+        model.state_scale if state_scale is None else state_scale, quadrature_scale(problem), model.parameters,
     )
 
 
@@ -453,19 +453,19 @@ def _variable_bounds(
         lower.append(spectral.lower_unknowns)
         upper.append(spectral.upper_unknowns)
     lbv, ubv = np.concatenate(lower), np.concatenate(upper)
-    if model.prescribed_states and free:
+    # the kinematics' hooks: no-ops without motion states
+    if free:
         anchor_bounds(model, transcription, lbv, ubv)
-    elif model.prescribed_states:
-        fixed_motion_bounds(model, transcription, lbv, ubv, trajectory_of(problem), problem.value("kinematics.frequency"))
+    else:
+        fixed_motion_bounds(model, transcription, lbv, ubv, lambda: trajectory_of(problem), problem.value("kinematics.frequency"))
     return lbv, ubv
 
 
-def _flap_amplitude(problem: Problem, model: WingModel, transcription: Transcription) -> str | ca.MX:
-    """What the Strouhal numbers take as the flap amplitude: a parameter's path, or (collocated) the
-    first harmonic's amplitude of the flap states."""
-    if model.prescribed_states:
-        return first_harmonic_amplitude(model, transcription)
-    return "kinematics.flap.sin.1" if problem.kinematics.type == "free" else "kinematics.flap_amplitude"
+def _flap_amplitude(model: WingModel, transcription: Transcription) -> str | ca.MX:
+    """What the Strouhal numbers take as the flap amplitude: the kinematics' parameter, or (none:
+    collocated) the first harmonic's amplitude of the flap states."""
+    path = model.kinematics.strouhal_amplitude
+    return first_harmonic_amplitude(model, transcription) if path is None else path
 
 
 def residual_labels(model: WingModel, transcription: Transcription) -> list[str]:

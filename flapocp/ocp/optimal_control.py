@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from flapocp.model.dynamics import PARAMETER_NAMES, build_model
+from flapocp.model.dynamics import build_model
 from flapocp.ocp.explicit import build_explicit_nlp, explicit_applies
 from flapocp.ocp.ipopt import IpoptOutcome, run_ipopt, without_active_floor
 from flapocp.ocp.layout import VectorLayout
@@ -261,7 +261,7 @@ class OCP:
         if self.model.prescribed_states and np.all(np.isfinite(w_optimum)):
             # collocated kinematics: the evaluate path flies the optimal trajectory
             # (the trajectory carries the optimum's frequency: its accelerations are fixed per unit tau)
-            frequency = float(optimum[PARAMETER_NAMES.index("kinematics.frequency")])
+            frequency = float(optimum[self.model.parameters.index("kinematics.frequency")])
             orbit_nlp = orbit_nlp.rebound(with_trajectory(problem, trajectory_from_w(self.model, nlp.transcription,
                                                                                      w_optimum, frequency)))
         check = solve_orbit(orbit_nlp, optimum, _rescaled(nlp, orbit_nlp, w_optimum) if w_optimum.size else None)

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from flapocp.model.dynamics import PARAMETER_NAMES, QUADRATURE_NAMES, build_model
+from flapocp.model.dynamics import QUADRATURE_NAMES, build_model
 from flapocp.ocp.ipopt import IpoptOutcome, run_ipopt
 from flapocp.ocp.layout import quadrature_scale
 from flapocp.ocp.nlp import PeriodicNLP, build_nlp
@@ -68,7 +68,7 @@ class OrbitEvaluator:
         """The model parameter vector with ``values`` (dotted path -> number) substituted."""
         p = self.base.copy()
         for path, value in values.items():
-            p[PARAMETER_NAMES.index(path)] = value
+            p[self.model.parameters.index(path)] = value
         return p
 
     def __call__(self, values: dict[str, float], w0: np.ndarray | None = None) -> tuple[dict[str, float], Orbit]:

@@ -19,24 +19,20 @@ accelerations (rad/s^2) at the interval starts ``tau_k = k / N``, physical units
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import replace
 
 import casadi as ca
 import numpy as np
 
 from flapocp.model.dynamics import WingModel
+from flapocp.model.kinematics import COLLOCATED_STATE_NAMES
 from flapocp.model.piecewise import sampled_trajectory
 from flapocp.ocp.collocation import Transcription
 from flapocp.spec import TRAJECTORY_KEYS, NodeTrajectory, Problem
 
-#: Offsets of the angle, tau-rate and control states of each angle among the six prescribed states.
-_ANGLE, _RATE, _CONTROL = 0, 1, 2
-_FLAP, _PITCH = 0, 3
-
-
-def _first(model: WingModel) -> int:
-    """Index of the first prescribed state (the kinematic flap angle)."""
-    return model.state_count - model.prescribed_states
+#: The angle, tau-rate and control states of the flap and the pitch, by name.
+_STATES = {angle: tuple(COLLOCATED_STATE_NAMES[3 * i + j] for j in range(3)) for i, angle in enumerate(("flap", "pitch"))}
 
 
 def _continuity_row(transcription: Transcription, interval: int, state: int) -> int:
@@ -55,23 +51,22 @@ def prescribed_row_bounds(model: WingModel, transcription: Transcription, lbg: n
                           square: bool) -> None:
     """Free the controls' continuity rows (and, for the square system, the rate periodicity rows)
     in place."""
-    if not model.prescribed_states:
-        return
-    n, first = transcription.layout.intervals, _first(model)
+    n = transcription.layout.intervals
     rows = [_continuity_row(transcription, k, i) for k in range(n) for i in model.control_states]
-    if square:
-        rows += [_continuity_row(transcription, n - 1, first + angle + _RATE) for angle in (_FLAP, _PITCH)]
+    if square and model.prescribed_states:
+        rows += [_continuity_row(transcription, n - 1, model.layout.index(rate)) for _, rate, _ in _STATES.values()]
     lbg[rows], ubg[rows] = -np.inf, np.inf
 
 
+def _entry(model: WingModel, transcription: Transcription):
+    """``entry(interval, state name)``: the kinematics hooks' index into ``w``."""
+    return lambda interval, name: _start_entry(transcription, interval, model.layout.index(name))
+
+
 def anchor_bounds(model: WingModel, transcription: Transcription, lbv: np.ndarray, ubv: np.ndarray) -> None:
-    """The phase anchor ``phi(0) = 0``, ``phi'(0) >= 0`` as bounds on ``w`` (in place)."""
-    if not model.prescribed_states:
-        return
-    first = _first(model)
-    angle, rate = _start_entry(transcription, 0, first + _FLAP + _ANGLE), _start_entry(transcription, 0, first + _FLAP + _RATE)
-    lbv[angle] = ubv[angle] = 0.0
-    lbv[rate] = 0.0
+    """The kinematics' time-origin anchor as bounds on ``w`` (in place; collocated: ``phi(0) = 0``,
+    ``phi'(0) >= 0``; none for the other types)."""
+    model.kinematics.anchor_bounds(_entry(model, transcription), lbv, ubv)
 
 
 def default_trajectory(problem: Problem) -> NodeTrajectory:
@@ -101,32 +96,26 @@ def trajectory_of(problem: Problem) -> NodeTrajectory:
 
 
 def fixed_motion_bounds(model: WingModel, transcription: Transcription, lbv: np.ndarray, ubv: np.ndarray,
-                        trajectory: NodeTrajectory, frequency: float) -> None:
-    """Fix the accelerations and ``phi(0)``, ``theta(0)`` of ``trajectory`` on ``w``'s bounds (in place;
-    scaled like the transcription's unknowns). The accelerations are per unit ``tau`` at the
-    trajectory's own frequency (else ``frequency``): its shape in ``tau`` is what is flown."""
-    first, scale = _first(model), transcription.state_scale
-    frequency = trajectory.frequency or frequency
-    for angle, name in ((_FLAP, "flap"), (_PITCH, "pitch")):
-        start = first + angle + _ANGLE
-        entry = _start_entry(transcription, 0, start)
-        lbv[entry] = ubv[entry] = getattr(trajectory, f"{name}_angle")[0] / scale[start]
-        control = first + angle + _CONTROL
-        for k, value in enumerate(getattr(trajectory, f"{name}_acceleration")):
-            entry = _start_entry(transcription, k, control)
-            lbv[entry] = ubv[entry] = value / frequency**2 / scale[control]
+                        trajectory: Callable[[], NodeTrajectory], frequency: float) -> None:
+    """Fix the accelerations and ``phi(0)``, ``theta(0)`` of ``trajectory()`` on ``w``'s bounds (in place;
+    scaled like the transcription's unknowns; a no-op for kinematics without motion states). The
+    accelerations are per unit ``tau`` at the trajectory's own frequency (else ``frequency``): its
+    shape in ``tau`` is what is flown."""
+    scale = transcription.state_scale
+    model.kinematics.fixed_motion_bounds(_entry(model, transcription), lambda name: scale[model.layout.index(name)],
+                                         lbv, ubv, trajectory, frequency)
 
 
 def trajectory_from_w(model: WingModel, transcription: Transcription, w: np.ndarray, frequency: float) -> NodeTrajectory:
     """The collocated trajectory (physical units) at the interval starts of a solved ``w``."""
     starts, _ = transcription.states(w)
-    first = _first(model)
     values = {}
-    for angle, name in ((_FLAP, "flap"), (_PITCH, "pitch")):
+    for name, states in _STATES.items():
+        angle, rate, control = (model.layout.index(state) for state in states)
         # IPOPT may end an active +-pi/2 limit a hair outside: the spec's range is closed there
-        values[f"{name}_angle"] = np.clip(starts[:, first + angle + _ANGLE], -np.pi / 2, np.pi / 2)
-        values[f"{name}_rate"] = frequency * starts[:, first + angle + _RATE]
-        acceleration = frequency**2 * starts[:, first + angle + _CONTROL]
+        values[f"{name}_angle"] = np.clip(starts[:, angle], -np.pi / 2, np.pi / 2)
+        values[f"{name}_rate"] = frequency * starts[:, rate]
+        acceleration = frequency**2 * starts[:, control]
         values[f"{name}_acceleration"] = acceleration - acceleration.mean()  # the zero sum to round-off
     return NodeTrajectory(**{key: tuple(float(x) for x in values[key]) for key in TRAJECTORY_KEYS},
                           frequency=frequency)
@@ -142,7 +131,7 @@ def first_harmonic_amplitude(model: WingModel, transcription: Transcription) -> 
     by the collocation quadrature (what the Fourier representation's ``flap.sin.1`` is under its
     anchor), as an expression of ``w``: the amplitude of the Strouhal numbers."""
     layout, scheme = transcription.layout, transcription.scheme
-    state = _first(model) + _FLAP + _ANGLE
+    state = model.layout.index(_STATES["flap"][0])
     blocks = ca.reshape(transcription.w, layout.block, layout.intervals)
     rows = [layout.state_count * (j + 1) + state for j in range(layout.degree)]
     phi = blocks[rows, :] * transcription.state_scale[state]  # (d, N)

@@ -26,7 +26,8 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from flapocp.model.dynamics import PARAMETER_NAMES, WingModel, build_model
+from flapocp.model.components import ParameterRegistry
+from flapocp.model.dynamics import WingModel, build_model
 from flapocp.ocp.collocation import CollocationScheme
 from flapocp.spec import Problem
 from flapocp.stdio import stdout_to_stderr
@@ -103,14 +104,14 @@ def output_columns(model: WingModel, outputs: ca.Function, stall_angle: float, p
     return columns
 
 
-def resimulation_dae(ode: ca.Function, parameters: int) -> dict[str, ca.SX]:
+def resimulation_dae(ode: ca.Function, parameters: ParameterRegistry) -> dict[str, ca.SX]:
     """``dx/dtau = T xdot(x, p, tau0 + t)`` with the quadratures, for CVODES: parameters
     ``(p, tau0)``, local time ``t`` from the start ``tau0`` of a piece. A wing without states
     integrates a dummy zero state (CVODES needs one)."""
     nx = ode.size1_in(0)
     t, tau0 = ca.SX.sym("t"), ca.SX.sym("tau0")
-    p = ca.SX.sym("p", parameters)
-    period = 1.0 / p[PARAMETER_NAMES.index("kinematics.frequency")]
+    p = ca.SX.sym("p", len(parameters))
+    period = 1.0 / p[parameters.index("kinematics.frequency")]
     x = ca.SX.sym("x", max(nx, 1))
     xdot, quad = ode(x[:nx] if nx else ca.SX(0, 1), p, tau0 + t)
     dxdt = period * xdot if nx else ca.SX.zeros(1)
@@ -166,7 +167,7 @@ class OrbitSampler:
         nx, controls = model.ode.size1_in(0), list(model.control_states)
         if not nx:
             return np.zeros((tau.size, 0))
-        dae = resimulation_dae(model.ode, self.p_full.size)
+        dae = resimulation_dae(model.ode, model.parameters)
         opts = {"abstol": SIMULATION_TOLERANCE, "reltol": SIMULATION_TOLERANCE, "max_num_steps": 200000}
         n = self.x_start.shape[0]
         if controls:

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from flapocp.model.dynamics import PARAMETER_NAMES
 from flapocp.ocp.floquet import monodromy_from_collocation
 from flapocp.ocp.ipopt import IpoptOutcome, run_ipopt
 from flapocp.ocp.nlp import PeriodicNLP, build_nlp
@@ -68,7 +67,7 @@ def spectral_rounds(
         # bound the multipliers to first order in the change of Phi since the start: repeat)
         p_opt = nlp.full_parameters(outcome.v, parameters)
         w_opt = nlp.layout.orbit_part(outcome.v)
-        period = 1.0 / p_opt[PARAMETER_NAMES.index("kinematics.frequency")]
+        period = 1.0 / p_opt[model.parameters.index("kinematics.frequency")]
         phi = monodromy_from_collocation(model.ode, nlp.transcription, w_opt, p_opt, period)
         radius = float(np.max(np.abs(np.linalg.eigvals(phi)), initial=0.0))
         if radius <= limit * (1 + STABILITY_CHECK_RTOL):

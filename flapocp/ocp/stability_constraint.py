@@ -49,7 +49,6 @@ from typing import Sequence
 import casadi as ca
 import numpy as np
 
-from flapocp.model.dynamics import PARAMETER_NAMES
 from flapocp.ocp.collocation import CollocationScheme, Transcription, as_mx, variational_residual
 from flapocp.ocp.derivatives import IntervalRows, SliceRows, Trailing
 from flapocp.ocp.floquet import CollocationGrid, interval_sensitivities
@@ -359,8 +358,8 @@ def spectral_radius_families(
     z = ca.SX.sym("z", nx * d + n_dec + block + size)
     cuts = np.cumsum([0, nx * d, n_dec, d * size, size, size])
     xc, u, sens, y_next, y = (z[cuts[i] : cuts[i + 1]] for i in range(5))
-    p_sx, constants = ca.SX.sym("p", len(PARAMETER_NAMES)), ca.SX.sym("c", 1 + size)
-    p_local, period = local_parameters(p_sx, u, decisions)
+    p_sx, constants = ca.SX.sym("p", len(transcription.parameters)), ca.SX.sym("c", 1 + size)
+    p_local, period = local_parameters(p_sx, u, decisions, transcription.parameters)
     residual = stability.interval(xc, p_local, period, constants[0], y + constants[1:], sens, y_next)
     function = ca.Function("variational_rows", [z, p_sx, constants], [residual], ["z", "p", "c"], ["r"])
     index = []

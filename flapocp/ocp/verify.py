@@ -21,7 +21,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from flapocp.model.dynamics import PARAMETER_NAMES, QUADRATURE_NAMES
+from flapocp.model.dynamics import QUADRATURE_NAMES
 from flapocp.model.fourier import free_kinematics_metrics, kinematics_document, limit_excess
 from flapocp.model.piecewise import collocated_metrics
 from flapocp.model.piecewise import limit_excess as piecewise_limit_excess
@@ -99,7 +99,7 @@ def resimulate(nlp: PeriodicNLP, x0: np.ndarray, p_full: np.ndarray, amplitude: 
             # the integrator depends only on the NLP's model and the span: built once per NLP; CVODES
             # needs a state, a rigid quasi-steady wing has none: it integrates a dummy zero state
             integrator = nlp.cached(("resimulate", len(pieces)), lambda: ca.integrator(
-                "resimulate", "cvodes", resimulation_dae(ode, p_full.size), 0.0, span, opts))
+                "resimulate", "cvodes", resimulation_dae(ode, nlp.model.parameters), 0.0, span, opts))
             for k, values in enumerate(pieces):
                 if values is not None:
                     state[controls] = values
@@ -138,7 +138,7 @@ def verified_solution(
     w = nlp.layout.orbit_part(outcome.v)
     x_start, x_colloc = nlp.transcription.states(w)
     verification = _resimulation_defects(nlp, outcome, p_value, p_full, x_start, x_colloc)
-    period = 1.0 / p_full[PARAMETER_NAMES.index("kinematics.frequency")]
+    period = 1.0 / p_full[nlp.model.parameters.index("kinematics.frequency")]
     stability = _stability(nlp, w, x_start, p_full, period)
     status, success = outcome.status, outcome.success
     violations = _violation_lines(outcome)
@@ -293,14 +293,14 @@ def _free_kinematics(nlp: PeriodicNLP, w: np.ndarray, p_full: np.ndarray, metric
     problem, model = nlp.problem, nlp.model
     limits = angle_limits(problem)
     if model.prescribed_states:
-        frequency = float(p_full[PARAMETER_NAMES.index("kinematics.frequency")])
+        frequency = float(p_full[model.parameters.index("kinematics.frequency")])
         trajectory = trajectory_from_w(model, nlp.transcription, w, frequency)
         metrics.update(collocated_metrics(trajectory, frequency))
         # exact between the points: the angles are piecewise quadratic
         verification["limit_excess_between_points"] = piecewise_limit_excess(trajectory, frequency, limits)
         return {"type": "free", "representation": "collocated", "frequency": frequency,
                 "trajectory": trajectory.as_dict()}
-    value = dict(zip(PARAMETER_NAMES, p_full)).__getitem__
+    value = dict(zip(model.parameters.names, p_full)).__getitem__
     metrics.update(free_kinematics_metrics(value, problem.kinematics.harmonics))
     verification["limit_excess_between_points"] = limit_excess(value, problem.kinematics.harmonics, limits)
     return kinematics_document(value, problem.kinematics.harmonics)
@@ -430,7 +430,8 @@ def _stability(nlp: PeriodicNLP, w: np.ndarray, x_start: np.ndarray, p_full: np.
             controls=controls, control_values=x_start[:, controls] if controls else None,
         )
         wing = model.wing_state_count
-        return floquet_summary(phi_collocation[:wing, :wing], phi_cvodes[:wing, :wing], model.state_names[:wing])
+        return floquet_summary(phi_collocation[:wing, :wing], phi_cvodes[:wing, :wing], model.state_names[:wing],
+                               model.layout.mode_labels)
     except (RuntimeError, np.linalg.LinAlgError, ValueError) as error:
         return {"spectral_radius": float("nan"), "spectral_radius_check": float("nan"), "multipliers": [],
                 "error": error_summary(error)}

@@ -35,7 +35,7 @@ from __future__ import annotations
 
 from flapocp.spec.errors import PYTHON_SOURCE, ProblemError, SpecError
 from flapocp.spec.checks import VARIABLE_KEYS
-from flapocp.spec.fields import Bounded, FrozenMap, Value
+from flapocp.spec.fields import AERO_MODELS, Bounded, FrozenMap, Value
 from flapocp.spec.free_kinematics import FOURIER_PATHS, TRAJECTORY_KEYS, AngleLimits, FourierSeries, NodeTrajectory
 from flapocp.spec.schema import (
     BOUND_KEYS, FLEXIBLE_METRICS, FLIGHT_METRICS, LONGITUDINAL_METRICS, FREE_ALLOWED, METRIC_DOCS, METRIC_UNITS, METRICS, REPORTED_METRIC_UNITS, efficiency_regime, price_unit,

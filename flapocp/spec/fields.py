@@ -15,7 +15,7 @@ from typing import Any, TypeAlias
 
 from flapocp.spec.checks import _bounded, _Range, _ranged
 
-__all__ = ["FrozenMap", "Bounded", "Value"]
+__all__ = ["AERO_MODELS", "Choices", "FrozenMap", "Bounded", "Value"]
 
 
 def _real(default: float, label: str, lo: float, hi: float, *, unit: str, doc: str, hashed_default: bool = True) -> Any:
@@ -78,6 +78,43 @@ def _enum(default: str, *choices: str, unit: str = "", doc: str, hashed_default:
     """A string field taking one of ``choices`` (``hashed_default``: as :func:`_real`)."""
     return field(default=default, metadata={"kind": "enum", "choices": choices, "unit": unit, "doc": doc,
                                             "hashed_default": hashed_default})
+
+
+class Choices(Sequence[str]):
+    """The strings a field may take, open to registration: model/ adds the name of each aerodynamic
+    model it registers (``flapocp.model.components.aero.register_aero_model``), so a new model is
+    valid in a problem file without an edit of the schema."""
+
+    __slots__ = ("_names",)
+
+    def __init__(self, *names: str) -> None:
+        self._names = list(names)
+
+    def __getitem__(self, index):  # type: ignore[override]
+        return self._names[index]
+
+    def __len__(self) -> int:
+        return len(self._names)
+
+    def add(self, name: str) -> None:
+        """Accept ``name`` from now on (idempotent)."""
+        if name not in self._names:
+            self._names.append(name)
+
+    def discard(self, name: str) -> None:
+        """Stop accepting ``name`` (a test's temporary model)."""
+        if name in self._names:
+            self._names.remove(name)
+
+
+#: ``aero.model``: the built-in aerodynamic models; model/ registers any other.
+AERO_MODELS = Choices("quasi_steady", "theodorsen", "finite_span")
+
+
+def _registered_enum(default: str, choices: Choices, *, unit: str = "", doc: str) -> Any:
+    """A string field taking one of the (registered) ``choices``."""
+    return field(default=default, metadata={"kind": "enum", "choices": choices, "unit": unit, "doc": doc,
+                                            "hashed_default": True})
 
 
 def _options(*, unit: str = "", doc: str) -> Any:

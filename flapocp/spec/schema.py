@@ -30,6 +30,7 @@ from flapocp.spec.checks import (
 )
 from flapocp.spec.errors import PYTHON_SOURCE, _filed, _Invalid, _unfiled
 from flapocp.spec.fields import (
+    AERO_MODELS, _registered_enum,
     Bounded, FrozenMap, Value, _bool, _enum, _int, _options, _real, _record, _required_real, _required_value,
     _value, _value_leaf,
 )
@@ -201,7 +202,7 @@ class Aero(_Section):
 
     key: ClassVar[str] = "aero"
 
-    model: str = _enum("quasi_steady", "quasi_steady", "theodorsen", "finite_span", doc=(
+    model: str = _registered_enum("quasi_steady", AERO_MODELS, doc=(
         "Aerodynamic model: quasi_steady strips (the seed's), theodorsen (unsteady 2-D strips, lag "
         "states) or finite_span (theodorsen corrected by a lifting line: induced downwash and drag, "
         "tip loss)."))

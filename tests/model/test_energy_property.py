@@ -21,7 +21,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import flapocp
-from flapocp.model.dynamics import PARAMETER_NAMES, QUADRATURE_NAMES, build_model
+from flapocp.model.dynamics import QUADRATURE_NAMES, build_model
 from flapocp.uvlm import INVISCID_STRIP_OVERRIDES
 
 STEPS = 200
@@ -37,9 +37,9 @@ class PeriodicOrbit:
         self.problem = problem
         self.model = build_model(problem)
         n, n_q = self.model.state_count, len(QUADRATURE_NAMES)
-        xq, tp = ca.SX.sym("xq", n + n_q), ca.SX.sym("tp", 1 + len(PARAMETER_NAMES))
+        xq, tp = ca.SX.sym("xq", n + n_q), ca.SX.sym("tp", 1 + len(self.model.parameters))
         tau, p = tp[0], tp[1:]
-        frequency = p[PARAMETER_NAMES.index("kinematics.frequency")]
+        frequency = p[self.model.parameters.index("kinematics.frequency")]
         h = 1.0 / STEPS
 
         def rhs(x, t):
@@ -52,7 +52,7 @@ class PeriodicOrbit:
         k3 = rhs(x + h / 2 * k2[:n], tau + h / 2)
         k4 = rhs(x + h * k3[:n], tau + h)
         step = ca.Function("step", [xq, tp], [xq + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)])
-        x0, pp = ca.MX.sym("x0", n), ca.MX.sym("p", len(PARAMETER_NAMES))
+        x0, pp = ca.MX.sym("x0", n), ca.MX.sym("p", len(self.model.parameters))
         grid = ca.vertcat(ca.DM(np.arange(STEPS) * h).T, ca.repmat(pp, 1, STEPS))
         end = step.mapaccum("period", STEPS)(ca.vertcat(x0, ca.MX.zeros(n_q)), grid)[:, -1]
         self.period = ca.Function("period", [x0, pp], [end[:n], ca.jacobian(end[:n], x0), end[n:]])
@@ -62,7 +62,7 @@ class PeriodicOrbit:
         """``(<P> - V <T>, |<P>| + V |<T>|)`` on the periodic orbit of the motion ``values``."""
         p = self.base.copy()
         for name, value in values.items():
-            p[PARAMETER_NAMES.index(name)] = value
+            p[self.model.parameters.index(name)] = value
         x = np.zeros(self.model.state_count)
         for _ in range(8):
             end, jac, _ = self.period(x, p)
@@ -73,7 +73,7 @@ class PeriodicOrbit:
         end, _, quad = self.period(x, p)
         assert np.max(np.abs(np.array(end).ravel() - x)) < 1e-10
         averages = dict(zip(QUADRATURE_NAMES, np.array(quad).ravel()))
-        speed = p[PARAMETER_NAMES.index("aero.airspeed")]
+        speed = p[self.model.parameters.index("aero.airspeed")]
         return averages["power"] - speed * averages["thrust"], abs(averages["power"]) + speed * abs(averages["thrust"])
 
 

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import flapocp
-from flapocp.model.dynamics import PARAMETER_NAMES, build_model
+from flapocp.model.dynamics import build_model
 
 FLAGSHIP = "bird_scale_flexible_max_efficiency"
 #: Scaled model at t = 1.5 t0 against the exact section: largest state-derivative difference over
@@ -27,7 +27,7 @@ THICKNESS = "wing.thickness"
 def _ode(problem, thickness: float, x: np.ndarray, tau: float) -> tuple[np.ndarray, np.ndarray]:
     model = build_model(problem)
     p = model.parameter_values(problem)
-    p[PARAMETER_NAMES.index(THICKNESS)] = thickness
+    p[model.parameters.index(THICKNESS)] = thickness
     xdot, quad = model.ode(x, p, tau)
     return np.array(xdot).ravel(), np.array(quad).ravel()
 
@@ -51,7 +51,7 @@ def test_inertial_root_loads_scale_with_the_mass() -> None:
     model = build_model(problem)
     p = model.parameter_values(problem)
     thick = p.copy()
-    thick[PARAMETER_NAMES.index(THICKNESS)] = 2 * problem.value(THICKNESS)
+    thick[model.parameters.index(THICKNESS)] = 2 * problem.value(THICKNESS)
     for tau in (0.05, 0.3):
         loads = np.array(model.outputs(np.zeros(0), p, tau)[1]).ravel()
         doubled = np.array(model.outputs(np.zeros(0), thick, tau)[1]).ravel()

@@ -67,7 +67,7 @@ def _interval_derivatives(name: str, overrides: dict) -> tuple[ca.Function, ca.F
     """The orbit residual, interval Jacobian and interval Hessian of a problem's collocation NLP."""
     problem = load_problem(name, overrides)
     nlp = build_nlp(problem, build_model(problem))
-    blocks = orbit_interval_rows(nlp.transcription, decision_parameters(problem))
+    blocks = orbit_interval_rows(nlp.transcription, decision_parameters(problem, nlp.model.parameters))
     jac, hess, _, _ = family_derivatives(blocks, nlp.v.numel())
     return blocks.function, jac, hess
 

@@ -1,0 +1,39 @@
+"""``aero.model: finite_span``: the Theodorsen strips corrected by a lifting line.
+
+The strips' filter input is reduced by the induced angle of Prandtl's lifting line in a few
+Glauert modes (:mod:`flapocp.model.lifting_line`), one state per mode after the lag states.
+"""
+
+from __future__ import annotations
+
+from functools import cached_property
+from typing import Callable
+
+import numpy as np
+
+from flapocp.model.components.aero import register_aero_model
+from flapocp.model.components.base import StateBlock
+from flapocp.model.components.theodorsen import TheodorsenAero
+from flapocp.model.lifting_line import LiftingLine, lifting_line
+
+
+@register_aero_model
+class FiniteSpanAero(TheodorsenAero):
+    """Theodorsen strips with the lifting line's induced angle (its modes are states)."""
+
+    name = "finite_span"
+
+    @cached_property
+    def lifting(self) -> LiftingLine | None:  # type: ignore[override]
+        """The lifting line through the strips' Gauss points."""
+        return lifting_line(*self.strip_points(), self.wing.chord)
+
+    def states(self, y: np.ndarray, nominal_angle: Callable[[np.ndarray], np.ndarray]) -> StateBlock:
+        """The lag states, then the induced-angle modes, scaled as the modes of a wing whose strips
+        all carry their largest angle at the 2-D slope."""
+        lag = super().states(y, nominal_angle)
+        lifting = self.lifting
+        names = lifting.state_names()
+        scale = lifting.state_scale(np.maximum(nominal_angle(y), 1e-6), 2 * np.pi)
+        return StateBlock(owner="aero", names=lag.names + names, scale=np.concatenate([lag.scale, scale]),
+                          modes=lag.modes + names)

@@ -80,3 +80,97 @@ def test_layout_answers_by_name(case, name, overrides):
         assert model.state_names[layout.span(block.owner)] == block.names
     for i in layout.controls:
         assert "(control)" in model.state_names[i]
+
+
+# ------------------------------------------------------------------ a new aero model in a test
+#: relative tolerance of the toy model's cycle averages from ``flapocp.evaluate`` against the
+#: independent numpy quadrature below (the collocation grid's quadrature error of a smooth
+#: periodic integrand, far below this)
+TOY_RTOL = 1e-6
+#: the toy model's name (registered for the test only)
+TOY = "flat_plate_test"
+#: time samples of the numpy oracle (trapezoid rule on a periodic integrand: spectrally accurate)
+ORACLE_SAMPLES = 4000
+
+
+def _flat_plate_class():
+    """A flat plate with the thin-aerofoil slope ``c_l = 2 pi alpha``, no stall, no drag, no
+    moment and no states: lift normal to the local wind of each strip."""
+    import casadi as ca
+
+    from flapocp.model.components import AeroLoads, AeroModel
+
+    class FlatPlate(AeroModel):
+        name = TOY
+
+        def loads(self, motion, states, coeffs):
+            v = coeffs.airspeed
+            gamma = ca.atan2(motion.plunge_rate, v)
+            alpha = motion.pitch + gamma
+            lift = 0.5 * coeffs.air_density * (v**2 + motion.plunge_rate**2) * coeffs.chord * 2 * ca.pi * alpha
+            zero = 0 * alpha
+            return AeroLoads(normal=lift * ca.cos(gamma), thrust=lift * ca.sin(gamma), drag_backward=zero, moment=zero,
+                             alpha=alpha, state_rates=ca.SX(0, 1))
+
+    return FlatPlate
+
+
+def _flat_plate_oracle(problem) -> dict[str, float]:
+    """Mean lift, thrust and power of the flat plate on ``problem``'s rigid flapping wing, by numpy
+    alone: ``phi = phi_A sin(2 pi tau)``, ``theta = theta_0 + theta_A sin(2 pi tau + psi)``,
+    ``xi_dot = y phi_dot`` at Gauss strips; power ``-Q_phi phi_dot`` (the inertial part has zero mean)."""
+    v, rho, chord, span = (problem.value(k) for k in ("aero.airspeed", "aero.air_density", "wing.chord", "wing.semi_span"))
+    f, phi_a, theta_0, theta_a, psi = (problem.value(f"kinematics.{k}") for k in
+                                       ("frequency", "flap_amplitude", "pitch_mean", "pitch_amplitude", "phase"))
+    nodes, weights = np.polynomial.legendre.leggauss(problem.aero.strips)
+    y, w = 0.5 * span * (nodes + 1), 0.5 * span * weights
+    tau = np.arange(ORACLE_SAMPLES)[:, None] / ORACLE_SAMPLES
+    phi = phi_a * np.sin(2 * np.pi * tau)
+    phi_dot = 2 * np.pi * f * phi_a * np.cos(2 * np.pi * tau)
+    theta = theta_0 + theta_a * np.sin(2 * np.pi * tau + psi)
+    xi_dot = y * phi_dot
+    gamma = np.arctan2(xi_dot, v)
+    lift = 0.5 * rho * (v**2 + xi_dot**2) * chord * 2 * np.pi * (theta + gamma)
+    normal = lift * np.cos(gamma)
+    return {"mean_lift": float(np.mean(np.cos(phi[:, 0]) * (normal @ w))),
+            "mean_thrust": float(np.mean((lift * np.sin(gamma)) @ w)),
+            "mean_power": float(np.mean(phi_dot[:, 0] * ((normal * y) @ w)))}
+
+
+@pytest.fixture
+def flat_plate():
+    """The toy model registered for one test (and forgotten after: other tests see the built-ins)."""
+    from flapocp.model.components import register_aero_model, unregister_aero_model
+
+    cls = register_aero_model(_flat_plate_class())
+    try:
+        yield cls
+    finally:
+        unregister_aero_model(TOY)
+
+
+def test_a_new_aero_model_is_one_class_and_one_registration(flat_plate):
+    """The flat plate, defined and registered here (no file of flapocp/ edited), is a valid
+    ``aero.model`` and flies through ``flapocp.evaluate``: its averages match the numpy oracle,
+    and differ from the quasi-steady strips' (so the toy, not a fallback, was flown)."""
+    from flapocp.model.components import AERO_REGISTRY
+
+    problem = flapocp.load("bird_scale_max_efficiency", {"aero.model": TOY})
+    assert AERO_REGISTRY[problem.aero.model] is flat_plate
+    model = build_model(problem)
+    assert isinstance(model.components.aero, flat_plate) and model.state_count == 0
+    solution = flapocp.evaluate(problem)
+    assert solution.success
+    oracle = _flat_plate_oracle(problem)
+    for metric, expected in oracle.items():
+        assert solution.metrics[metric] == pytest.approx(expected, rel=TOY_RTOL), metric
+    # without drag, lift normal to the local wind does no net work on the air: P = V T
+    assert solution.metrics["efficiency"] == pytest.approx(1.0, rel=TOY_RTOL)
+    seed = flapocp.evaluate(flapocp.load("bird_scale_max_efficiency")).metrics
+    assert abs(seed["mean_thrust"] - oracle["mean_thrust"]) > 100 * TOY_RTOL * abs(oracle["mean_thrust"])
+
+
+def test_an_unregistered_aero_model_is_a_problem_error():
+    """Once forgotten, the toy's name is no valid ``aero.model`` again."""
+    with pytest.raises(flapocp.ProblemError, match="aero.model"):
+        flapocp.load("bird_scale_max_efficiency", {"aero.model": TOY})

@@ -132,48 +132,6 @@ def collocated_state_scale(limits: object) -> np.ndarray:
     return np.array([flap, w * flap, w * w * flap, pitch, w * pitch, w * w * pitch])
 
 
-def prescribed_root_motion(kin: Kinematics, par: dict, tau: ca.SX, plunge_shape: str) -> RootMotion:
-    """The prescribed root motion of ``kin`` in the parameter symbols ``par``."""
-    if kin.type == "free":
-        def series(angle: str, mean: ca.SX) -> FourierCoefficients:
-            k_range = range(1, kin.harmonics + 1)
-            return FourierCoefficients(
-                mean=mean,
-                sin=tuple(par[f"kinematics.{angle}.sin.{k}"] for k in k_range),
-                cos=tuple(par[f"kinematics.{angle}.cos.{k}"] for k in k_range),
-            )
-
-        return fourier_root_motion(
-            tau, par["kinematics.frequency"], series("flap", ca.SX(0)), series("pitch", par["kinematics.pitch.mean"])
-        )
-    plunge_amplitude = par["kinematics.heave_amplitude" if plunge_shape == "heave" else "kinematics.flap_amplitude"]
-    return harmonic_root_motion(
-        tau,
-        par["kinematics.frequency"],
-        plunge_amplitude,
-        par["kinematics.pitch_mean"],
-        par["kinematics.pitch_amplitude"],
-        par["kinematics.phase"],
-    )
-
-
 def is_collocated(kin: Kinematics) -> bool:
     """Free kinematics whose root motion is states of the model (``representation: collocated``)."""
     return kin.type == "free" and kin.representation == "collocated"
-
-
-def with_collocated_states(kin: Kinematics, kinematic_rates: ca.SX, xdot: ca.SX, names: tuple[str, ...],
-                           scale: np.ndarray) -> dict:
-    """``xdot``, state names and scales (and, for collocated kinematics, the WingModel fields
-    ``prescribed_states`` and ``control_states``) with the root-motion states appended after the
-    wing's; unchanged for the other kinematics."""
-    if not is_collocated(kin):
-        return {"xdot": xdot, "state_names": names, "state_scale": scale}
-    first = len(names)
-    return {
-        "xdot": ca.vertcat(xdot, kinematic_rates),
-        "state_names": names + COLLOCATED_STATE_NAMES,
-        "state_scale": np.concatenate([scale, collocated_state_scale(kin.limits)]),
-        "prescribed_states": len(COLLOCATED_STATE_NAMES),
-        "control_states": tuple(first + i for i in COLLOCATED_CONTROLS),
-    }

@@ -75,7 +75,6 @@ import numpy as np
 
 from flapocp.model.aero import AeroCoefficients, drag_coefficient, sinusoidal_lift_coefficient
 from flapocp.model.lifting_line import LiftingLine
-from flapocp.spec import Problem
 
 
 @dataclass(frozen=True)
@@ -478,21 +477,3 @@ def lag_state_names(strips: int, lag_states: int, nodes: bool = False) -> tuple[
     or node by node with ``nodes`` (``aero.lag_nodes``: ``"lag node m aero lag i"``)."""
     where = "lag node" if nodes else "strip"
     return tuple(f"{where} {s + 1} aero lag {i + 1}" for s in range(strips) for i in range(lag_states))
-
-
-def lag_state_scale(problem: Problem, y_strip: np.ndarray, lag_states: int) -> np.ndarray:
-    """Nominal lag-state magnitude (the filter input ``W / U``, rad in the linear limit): the
-    strip's largest quasi-steady angle of attack, ``|theta_0| + theta_A + atan(xi_dot_A / V)``
-    (floored at 1e-6 rad), a scale for the NLP only."""
-    kin = problem.kinematics
-    omega = 2 * np.pi * problem.value("kinematics.frequency")
-    if kin.type == "heave":
-        plunge_rate = np.full(y_strip.size, problem.value("kinematics.heave_amplitude") * omega)
-    else:
-        plunge_rate = y_strip * problem.value("kinematics.flap_amplitude") * omega
-    angle = (
-        abs(problem.value("kinematics.pitch_mean"))
-        + problem.value("kinematics.pitch_amplitude")
-        + np.arctan(plunge_rate / problem.value("aero.airspeed"))
-    )
-    return np.repeat(np.maximum(angle, 1e-6), lag_states)

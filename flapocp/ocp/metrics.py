@@ -42,13 +42,8 @@ def orbit_metrics(
     frequency = par["kinematics.frequency"]
     net_thrust = avg["thrust"] - avg["drag"]
     mean_power = avg[POWER_QUADRATURE[power_model]]
-    if model.plunge_shape == "heave":
-        strouhal = frequency * par["kinematics.heave_amplitude"] / airspeed
-        peak_to_peak = 2 * par["kinematics.heave_amplitude"]
-    else:
-        amplitude = par[flap_amplitude] if isinstance(flap_amplitude, str) else flap_amplitude
-        strouhal = frequency * amplitude * semi_span / airspeed
-        peak_to_peak = 2 * semi_span * ca.sin(amplitude)
+    amplitude = par[flap_amplitude] if isinstance(flap_amplitude, str) else flap_amplitude
+    strouhal, peak_to_peak = model.kinematics.strouhal(frequency, amplitude, semi_span, airspeed)
     extra = {}
     if flight is not None:
         density = par["aero.air_density"]

@@ -87,12 +87,12 @@ def output_columns(model: WingModel, outputs: ca.Function, stall_angle: float, p
     columns: dict[str, list[float]] = {"tau": tau.tolist()}
     for i, name in enumerate(model.state_names[: model.wing_state_count]):  # the root motion has its own columns
         columns[name.replace(" mode ", "_").replace(" ", "_")] = x_all[:, i].tolist()
-    plunge = "heave" if model.plunge_shape == "heave" else "flap_angle"
+    plunge, plunge_load = model.kinematics.plunge_columns
     names = dict(zip(model.outputs.name_out(), out))
     angles, loads = np.array(names["root_angles"]), np.array(names["root_loads"])
     columns[plunge] = angles[0].tolist()
     columns["pitch_angle_root"] = angles[1].tolist()
-    columns["heave_force" if plunge == "heave" else "flap_moment"] = loads[0].tolist()
+    columns[plunge_load] = loads[0].tolist()
     columns["feathering_moment"] = loads[1].tolist()
     for key in ("power", "lift", "thrust", "drag", "tip_deflection", "tip_twist", "root_stress"):
         columns[key] = np.array(names[key]).ravel().tolist()

@@ -34,6 +34,7 @@ import numpy as np
 
 from flapocp.executors import report_item, run_chunks, split_chunks
 from flapocp.model import fourier
+from flapocp.model.components import AERO_REGISTRY
 from flapocp.model.kinematics import is_collocated
 from flapocp.model.piecewise import resampled, sampled_trajectory
 from flapocp.ocp.optimal_control import OCPCache
@@ -376,10 +377,9 @@ def fallback_paths(problem: Problem) -> list[tuple[str, dict]]:
     free = problem.free_variables()
     if problem.structure.model == "flexible" and "structure.youngs_modulus" in free:
         paths.append(("continuation from the stiff wing", {"structure.youngs_modulus": free["structure.youngs_modulus"].max}))
-    if problem.aero.model == "finite_span":
-        paths.append(("continuation from the 2-D strips", {"aero.model": "theodorsen"}))
-    if problem.aero.model in ("theodorsen", "finite_span"):
-        paths.append(("continuation from quasi-steady aerodynamics", {"aero.model": "quasi_steady"}))
+    for simpler in AERO_REGISTRY[problem.aero.model].continuation_from:
+        # the aero model's simpler neighbours, as it declares them
+        paths.append((f"continuation from {AERO_REGISTRY[simpler].label}", {"aero.model": simpler}))
     if problem.constraints or problem.trim:
         dropped = {f"constraints.{metric}": None for metric, _ in problem.constraints}
         if problem.trim:

@@ -74,6 +74,10 @@ class AeroModel:
 
     #: the ``aero.model`` value that selects this model
     name: ClassVar[str] = ""
+    #: how a fallback's label names it ("continuation from <label>")
+    label: ClassVar[str] = ""
+    #: simpler models whose optimum may start a failed solve of this one, in the order tried
+    continuation_from: ClassVar[tuple[str, ...]] = ()
     parameters: ClassVar[tuple[str, ...]] = AERO_PARAMETERS
     #: zero the other power models' integrands in ``ode`` (models with states: the smoothed
     #: max(P, 0) and |P| would couple every state in the Lagrangian Hessian, dense MUMPS fronts)

@@ -22,6 +22,8 @@ class FiniteSpanAero(TheodorsenAero):
     """Theodorsen strips with the lifting line's induced angle (its modes are states)."""
 
     name = "finite_span"
+    label = "the lifting-line strips"
+    continuation_from = ("theodorsen", "quasi_steady")
 
     @cached_property
     def lifting(self) -> LiftingLine | None:  # type: ignore[override]

@@ -3,7 +3,8 @@
 One class per kinematics type, built from the ``kinematics`` section alone
 (:func:`kinematics_component`):
 
-- :class:`HarmonicKinematics` (``harmonic``: flapping about the root; ``heave``: a 2-D plunge),
+- :class:`HarmonicKinematics` (``harmonic``: flapping about the root), :class:`HeaveKinematics`
+  (``heave``: a 2-D plunge of every section),
   :class:`FourierKinematics` (``free``, ``representation: fourier``): the root motion a function of
   ``tau`` and the parameters, no states;
 - :class:`CollocatedKinematics` (``free``, ``representation: collocated``): the root motion is six
@@ -29,8 +30,10 @@ from flapocp.model.kinematics import (
     COLLOCATED_STATE_NAMES,
     RootMotion,
     collocated_root_motion,
+    FourierCoefficients,
     collocated_state_scale,
-    prescribed_root_motion,
+    fourier_root_motion,
+    harmonic_root_motion,
 )
 from flapocp.spec import FOURIER_PATHS, Kinematics, NodeTrajectory
 
@@ -52,23 +55,24 @@ StartEntry = Callable[[int, str], int]
 
 @dataclass(frozen=True)
 class HarmonicKinematics:
-    """``harmonic`` (flap) or ``heave`` root motion: ``A sin(w t)`` and ``theta_0 + theta_A sin(w t + psi)``."""
+    """``harmonic`` root motion: flap ``phi_A sin(w t)`` and feathering ``theta_0 + theta_A sin(w t + psi)``."""
 
     spec: Kinematics
     name: ClassVar[str] = "kinematics"
     parameters: ClassVar[tuple[str, ...]] = KINEMATICS_PARAMETERS
     #: whether the motion is itself optimised under angle limits (free kinematics)
     free: ClassVar[bool] = False
+    #: ``"flap"`` (rotation about the root) or ``"heave"`` (every section plunges alike)
+    plunge_shape: ClassVar[str] = "flap"
+    #: trajectories.csv's columns of the plunge coordinate and of its root load
+    plunge_columns: ClassVar[tuple[str, str]] = ("flap_angle", "flap_moment")
+    #: the parameter of the plunge coordinate's amplitude
+    plunge_amplitude: ClassVar[str] = "kinematics.flap_amplitude"
 
     @classmethod
     def from_spec(cls, kinematics: Kinematics) -> HarmonicKinematics:
         """The component of the ``kinematics`` section."""
         return cls(spec=kinematics)
-
-    @property
-    def plunge_shape(self) -> str:
-        """``"heave"`` (every section plunges alike) or ``"flap"`` (rotation about the root)."""
-        return "heave" if self.spec.type == "heave" else "flap"
 
     def value(self, name: str) -> float:
         """The number (a variable's guess) of the kinematics leaf ``"kinematics.<name>"``."""
@@ -80,19 +84,18 @@ class HarmonicKinematics:
 
     def root_motion(self, x_block: ca.SX, par: dict, tau: ca.SX) -> tuple[RootMotion, ca.SX]:
         """The root motion and the rates of the block's states (none)."""
-        return prescribed_root_motion(self.spec, par, tau, self.plunge_shape), ca.SX(0, 1)
+        root = harmonic_root_motion(tau, par["kinematics.frequency"], par[self.plunge_amplitude], par["kinematics.pitch_mean"],
+                                    par["kinematics.pitch_amplitude"], par["kinematics.phase"])
+        return root, ca.SX(0, 1)
 
     def lift_projection(self, root: RootMotion) -> ca.SX | float:
-        """Factor from the strips' normal force to the vertical force: ``cos(phi)`` of a flapping
-        wing, 1 for a heaving one."""
-        return ca.cos(root.position[0]) if self.plunge_shape == "flap" else 1.0
+        """Factor from the strips' normal force to the vertical force: ``cos(phi)`` of the flapping wing."""
+        return ca.cos(root.position[0])
 
     def nominal_plunge_rate(self, y: np.ndarray) -> np.ndarray:
         """The guess's largest plunge velocity (m/s) at span stations ``y``: the lag states' scale.
         It reads the harmonic amplitudes for every type (a scale for the NLP only)."""
         omega = 2 * np.pi * self.value("frequency")
-        if self.spec.type == "heave":
-            return np.full(y.size, self.value("heave_amplitude") * omega)
         return y * self.value("flap_amplitude") * omega
 
     def nominal_pitch_reach(self) -> float:
@@ -103,6 +106,11 @@ class HarmonicKinematics:
     def strouhal_amplitude(self) -> str | None:
         """The parameter the Strouhal numbers take as the flap amplitude (``None``: from the states)."""
         return "kinematics.flap_amplitude"
+
+    def strouhal(self, frequency, amplitude, semi_span: float, airspeed) -> tuple[object, object]:
+        """``(f A b / V, A_tip)``: the Strouhal number of the flap amplitude ``amplitude`` and the
+        peak-to-peak tip excursion ``2 b sin A`` (Taylor, Nudds & Thomas 2003)."""
+        return frequency * amplitude * semi_span / airspeed, 2 * semi_span * ca.sin(amplitude)
 
     def angle_limits(self) -> dict[str, tuple[float, float]]:
         """``kinematics.limits`` as ``(lower, upper)`` per bounded quantity (free kinematics only)."""
@@ -117,10 +125,48 @@ class HarmonicKinematics:
 
 
 @dataclass(frozen=True)
+class HeaveKinematics(HarmonicKinematics):
+    """``heave``: the uniform plunge ``h_A sin(w t)`` of every section (2-D validation) and feathering."""
+
+    plunge_shape: ClassVar[str] = "heave"
+    plunge_columns: ClassVar[tuple[str, str]] = ("heave", "heave_force")
+    plunge_amplitude: ClassVar[str] = "kinematics.heave_amplitude"
+
+    def lift_projection(self, root: RootMotion) -> ca.SX | float:
+        """1: a heaving wing's normal force is vertical."""
+        return 1.0
+
+    def nominal_plunge_rate(self, y: np.ndarray) -> np.ndarray:
+        """The guess's plunge velocity amplitude ``h_A omega``, alike at every station."""
+        omega = 2 * np.pi * self.value("frequency")
+        return np.full(y.size, self.value("heave_amplitude") * omega)
+
+    @property
+    def strouhal_amplitude(self) -> str | None:
+        """The heave amplitude ``h_A``."""
+        return "kinematics.heave_amplitude"
+
+    def strouhal(self, frequency, amplitude, semi_span: float, airspeed) -> tuple[object, object]:
+        """``(f h_A / V, 2 h_A)``."""
+        return frequency * amplitude / airspeed, 2 * amplitude
+
+
+@dataclass(frozen=True)
 class FourierKinematics(HarmonicKinematics):
     """``free`` kinematics in the Fourier representation: flap and pitch series in ``tau``."""
 
     free: ClassVar[bool] = True
+
+    def root_motion(self, x_block: ca.SX, par: dict, tau: ca.SX) -> tuple[RootMotion, ca.SX]:
+        """The flap series (no mean) and the pitch series about ``kinematics.pitch.mean``; no states."""
+        def series(angle: str, mean: ca.SX) -> FourierCoefficients:
+            k_range = range(1, self.spec.harmonics + 1)
+            return FourierCoefficients(mean=mean, sin=tuple(par[f"kinematics.{angle}.sin.{k}"] for k in k_range),
+                                       cos=tuple(par[f"kinematics.{angle}.cos.{k}"] for k in k_range))
+
+        root = fourier_root_motion(tau, par["kinematics.frequency"], series("flap", ca.SX(0)),
+                                   series("pitch", par["kinematics.pitch.mean"]))
+        return root, ca.SX(0, 1)
 
     @property
     def strouhal_amplitude(self) -> str | None:
@@ -185,7 +231,7 @@ class CollocatedKinematics(FourierKinematics):
 def kinematics_component(kinematics: Kinematics) -> HarmonicKinematics:
     """The component of a ``kinematics`` section: harmonic/heave, Fourier or collocated."""
     if kinematics.type != "free":
-        return HarmonicKinematics.from_spec(kinematics)
+        return (HeaveKinematics if kinematics.type == "heave" else HarmonicKinematics).from_spec(kinematics)
     if kinematics.representation == "collocated":
         return CollocatedKinematics.from_spec(kinematics)
     return FourierKinematics.from_spec(kinematics)

@@ -18,6 +18,7 @@ class QuasiSteadyAero(AeroModel):
     """Quasi-steady strips: lift normal to the local wind, the seed's stall and drag laws."""
 
     name = "quasi_steady"
+    label = "quasi-steady aerodynamics"
 
     def loads(self, motion: StripMotion, states: ca.SX, coeffs: AeroCoefficients) -> AeroLoads:
         """The seed's strip loads (no states, so no rates)."""

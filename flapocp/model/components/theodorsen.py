@@ -39,6 +39,8 @@ class TheodorsenAero(AeroModel):
     """Nonlinear Theodorsen strips (module docstring); :class:`FiniteSpanAero` adds the lifting line."""
 
     name = "theodorsen"
+    label = "the 2-D strips"
+    continuation_from = ("quasi_steady",)
     own_power_only = True
 
     def __init__(self, aero: Aero, wing: Wing) -> None:

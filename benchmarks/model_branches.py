@@ -1,9 +1,9 @@
 """Count the branches on the model's configuration in flapocp/ocp and flapocp/model (issue #25).
 
 A *branch* is an ``if`` statement, conditional expression, comprehension filter or ``match``
-whose test reads the configuration: an attribute ``type``, ``model``, ``representation``,
+whose test reads the configuration: an attribute ``type``, a section's ``model``, ``representation``,
 ``plunge_shape``, ``prescribed_states``, ``power_model``, a call of ``is_collocated``, a local
-flag that stands for one (``finite_span``, ``n_kin``, ``collocated``, ``free``), or a
+flag that stands for one (``finite_span``, ``n_kin``, ``collocated``), or a
 comparison with one of the configuration's names ("heave", "flap", "free", "collocated",
 "quasi_steady", "theodorsen", "finite_span", "rigid", "flexible"). Run
 ``python benchmarks/model_branches.py``: one line per file with a branch, then the totals.
@@ -16,10 +16,14 @@ import sys
 from pathlib import Path
 
 PACKAGE = Path(__file__).resolve().parents[1] / "flapocp"
-ATTRIBUTES = {"type", "model", "representation", "plunge_shape", "prescribed_states", "power_model"}
+ATTRIBUTES = {"type", "representation", "plunge_shape", "prescribed_states", "power_model"}
+#: ``.model`` counts only as a section's model (``problem.aero.model``, ``structure.model``), not
+#: as an object's model attribute (``nlp.model``)
+SECTIONS = {"aero", "structure", "flight"}
 CALLS = {"is_collocated"}
-#: local flags that stand for a configuration test (dynamics.py's ``finite_span``, ``n_kin``)
-FLAGS = {"finite_span", "n_kin", "collocated", "free"}
+#: local flags that stand for a configuration test (dynamics.py's ``finite_span``, ``n_kin``; not
+#: ``free``, which in ocp/ names the optimisation switch or the free variables)
+FLAGS = {"finite_span", "n_kin", "collocated"}
 NAMES = {"heave", "flap", "free", "collocated", "quasi_steady", "theodorsen", "finite_span", "rigid", "flexible"}
 
 
@@ -27,6 +31,9 @@ def _reads_configuration(test: ast.AST) -> bool:
     """Whether an ``if`` test reads the model's configuration (module docstring)."""
     for node in ast.walk(test):
         if isinstance(node, ast.Attribute) and node.attr in ATTRIBUTES:
+            return True
+        if isinstance(node, ast.Attribute) and node.attr == "model" and (
+                getattr(node.value, "attr", None) in SECTIONS or getattr(node.value, "id", None) in SECTIONS):
             return True
         if isinstance(node, ast.Call) and getattr(node.func, "id", getattr(node.func, "attr", None)) in CALLS:
             return True

@@ -210,7 +210,7 @@ def peak_quantities(problem: Problem, model: WingModel) -> dict[str, Callable[[d
     wings); ``peak_tip_deflection`` / ``peak_tip_twist``: the elastic tip deflection w(b, t) (m)
     and tip twist (rad) of a flexible wing.
     """
-    if model.plunge_shape != "flap":
+    if not model.kinematics.root_bending:
         return {}
     out: dict[str, Callable[[dict[str, ca.SX]], ca.SX]] = {
         "peak_root_stress": lambda values: values["root_stress"][0],

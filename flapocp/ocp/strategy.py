@@ -34,7 +34,7 @@ import numpy as np
 
 from flapocp.executors import report_item, run_chunks, split_chunks
 from flapocp.model import fourier
-from flapocp.model.components import AERO_REGISTRY
+from flapocp.model.components import aero_model_class
 from flapocp.model.kinematics import is_collocated
 from flapocp.model.piecewise import resampled, sampled_trajectory
 from flapocp.ocp.optimal_control import OCPCache
@@ -377,9 +377,9 @@ def fallback_paths(problem: Problem) -> list[tuple[str, dict]]:
     free = problem.free_variables()
     if problem.structure.model == "flexible" and "structure.youngs_modulus" in free:
         paths.append(("continuation from the stiff wing", {"structure.youngs_modulus": free["structure.youngs_modulus"].max}))
-    for simpler in AERO_REGISTRY[problem.aero.model].continuation_from:
+    for simpler in aero_model_class(problem.aero.model).continuation_from:
         # the aero model's simpler neighbours, as it declares them
-        paths.append((f"continuation from {AERO_REGISTRY[simpler].label}", {"aero.model": simpler}))
+        paths.append((f"continuation from {aero_model_class(simpler).label}", {"aero.model": simpler}))
     if problem.constraints or problem.trim:
         dropped = {f"constraints.{metric}": None for metric, _ in problem.constraints}
         if problem.trim:

@@ -155,7 +155,7 @@ def verified_solution(
         )
         objective = _objective(problem, metrics)
     kinematics = None
-    if problem.kinematics.type == "free":
+    if nlp.model.kinematics.free:
         # how non-sinusoidal the motion is, and the limits between the collocation points
         kinematics = _free_kinematics(nlp, w, p_full, metrics, verification)
         kinematics["limits"] = problem.to_dict()["kinematics"]["limits"]  # so that a paste-back replays them

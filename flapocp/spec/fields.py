@@ -107,7 +107,8 @@ class Choices(Sequence[str]):
             self._names.remove(name)
 
 
-#: ``aero.model``: the built-in aerodynamic models; model/ registers any other.
+#: ``aero.model``: the built-in aerodynamic models, each the module ``flapocp.model.components.<name>``
+#: (a new built-in adds its name here: the one registration line); ``register_aero_model`` adds any other.
 AERO_MODELS = Choices("quasi_steady", "theodorsen", "finite_span")
 
 

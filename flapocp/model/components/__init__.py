@@ -12,7 +12,9 @@
 Each component is built from its own sections (``from_spec``), declares its parameters and its
 :class:`~flapocp.model.components.base.StateBlock` and its equations; :func:`assemble` stacks them
 (docs/architecture.md, "The model's components"). Importing this package registers the built-in
-aerodynamic models (one line each below): a new one is its module and one such line.
+aerodynamic models (one line each below, so that the import-linter sees them); a new built-in
+model is its module ``<name>.py`` here and its name in :data:`flapocp.spec.AERO_MODELS`
+(``aero.aero_model_class`` imports it on first use).
 """
 
 from flapocp.model.components import finite_span, quasi_steady, theodorsen  # noqa: F401  (registration)
@@ -22,6 +24,7 @@ from flapocp.model.components.aero import (
     AeroModel,
     Inflow,
     aero_component,
+    aero_model_class,
     register_aero_model,
     unregister_aero_model,
 )
@@ -35,5 +38,6 @@ from flapocp.model.components.structure import WingStructure
 __all__ = [
     "AERO_REGISTRY", "AeroLoads", "AeroModel", "Components", "FixedBody", "Inflow", "ParameterRegistry",
     "QUADRATURE_NAMES", "StateBlock", "StateLayout", "StripMotion", "WingModel", "WingStructure", "aero_component",
+    "aero_model_class",
     "assemble", "kinematics_component", "register_aero_model", "unregister_aero_model",
 ]

@@ -2,7 +2,10 @@
 
 Every aerodynamic model is one class derived from :class:`AeroModel`, built from the ``aero`` and
 ``wing`` sections only, and registered under its ``aero.model`` name (:func:`register_aero_model`;
-the name then is valid in a problem file too). The assembler asks it for
+the name then is valid in a problem file too). A built-in model is the module
+``flapocp.model.components.<name>`` with its name in :data:`flapocp.spec.AERO_MODELS` (so that a
+problem file naming it parses before CasADi is loaded, as ``flapocp`` on the command line does);
+:func:`aero_model_class` imports the module on first use. The assembler asks it for
 
 - its strips (:meth:`AeroModel.strip_points`) and its block of states (:meth:`AeroModel.states`:
   none for the quasi-steady strips; lag states, induced-angle modes for the unsteady ones);
@@ -18,6 +21,7 @@ A new aerodynamic model is its own module with one such class and one registrati
 
 from __future__ import annotations
 
+import importlib
 from dataclasses import dataclass
 from typing import Callable, ClassVar
 
@@ -146,10 +150,20 @@ def unregister_aero_model(name: str) -> None:
     AERO_MODELS.discard(name)
 
 
+def aero_model_class(name: str) -> type[AeroModel]:
+    """The class registered as ``name``; a built-in one not imported yet is the module
+    ``flapocp.model.components.<name>``, imported here (its import registers it)."""
+    if name not in AERO_REGISTRY:
+        try:
+            importlib.import_module(f"{__package__}.{name}")
+        except ModuleNotFoundError:
+            pass
+    try:
+        return AERO_REGISTRY[name]
+    except KeyError:
+        raise ValueError(f"no aerodynamic model registered as {name!r}: {sorted(AERO_REGISTRY)}") from None
+
+
 def aero_component(aero: Aero, wing: Wing) -> AeroModel:
     """The registered model of the ``aero`` section."""
-    try:
-        cls = AERO_REGISTRY[aero.model]
-    except KeyError:
-        raise ValueError(f"no aerodynamic model registered as {aero.model!r}: {sorted(AERO_REGISTRY)}") from None
-    return cls.from_spec(aero, wing)
+    return aero_model_class(aero.model).from_spec(aero, wing)

@@ -24,7 +24,7 @@ from typing import Callable, ClassVar
 import casadi as ca
 import numpy as np
 
-from flapocp.model.components.base import StateBlock, section_value
+from flapocp.model.components.base import StateBlock
 from flapocp.model.kinematics import (
     COLLOCATED_CONTROLS,
     COLLOCATED_STATE_NAMES,
@@ -35,7 +35,7 @@ from flapocp.model.kinematics import (
     fourier_root_motion,
     harmonic_root_motion,
 )
-from flapocp.spec import FOURIER_PATHS, Kinematics, NodeTrajectory
+from flapocp.spec import FOURIER_PATHS, Bounded, Kinematics, NodeTrajectory
 
 #: Every kinematics leaf that may be an entry of ``p``: the harmonic ones, then the Fourier series'.
 KINEMATICS_PARAMETERS: tuple[str, ...] = (
@@ -68,6 +68,8 @@ class HarmonicKinematics:
     plunge_columns: ClassVar[tuple[str, str]] = ("flap_angle", "flap_moment")
     #: the parameter of the plunge coordinate's amplitude
     plunge_amplitude: ClassVar[str] = "kinematics.flap_amplitude"
+    #: whether the root carries a flap (bending) moment: root stress and tip metrics exist
+    root_bending: ClassVar[bool] = True
 
     @classmethod
     def from_spec(cls, kinematics: Kinematics) -> HarmonicKinematics:
@@ -76,7 +78,8 @@ class HarmonicKinematics:
 
     def value(self, name: str) -> float:
         """The number (a variable's guess) of the kinematics leaf ``"kinematics.<name>"``."""
-        return section_value(self.spec, name)
+        v = getattr(self.spec, name)
+        return v.guess if isinstance(v, Bounded) else float(v)
 
     def states(self) -> StateBlock:
         """No states: the motion is a function of ``tau``."""
@@ -131,6 +134,7 @@ class HeaveKinematics(HarmonicKinematics):
     plunge_shape: ClassVar[str] = "heave"
     plunge_columns: ClassVar[tuple[str, str]] = ("heave", "heave_force")
     plunge_amplitude: ClassVar[str] = "kinematics.heave_amplitude"
+    root_bending: ClassVar[bool] = False
 
     def lift_projection(self, root: RootMotion) -> ca.SX | float:
         """1: a heaving wing's normal force is vertical."""

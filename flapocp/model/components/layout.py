@@ -21,9 +21,12 @@ class StateLayout:
     blocks: tuple[StateBlock, ...]
 
     def __post_init__(self) -> None:
-        prescribed = [b.prescribed for b in self.blocks if b.size]
+        prescribed = [b.prescribed for b in self.blocks if b.names]
         if prescribed != sorted(prescribed):
             raise ValueError("prescribed state blocks must come after the wing's own")
+        # offsets once: every answer below is a lookup (the layout is asked per NLP row family)
+        starts = np.cumsum([0] + [len(b.names) for b in self.blocks])
+        object.__setattr__(self, "_starts", tuple(int(s) for s in starts))
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -33,7 +36,7 @@ class StateLayout:
     @property
     def size(self) -> int:
         """Number of states."""
-        return sum(b.size for b in self.blocks)
+        return self._starts[-1]
 
     @property
     def scale(self) -> np.ndarray:
@@ -42,12 +45,10 @@ class StateLayout:
 
     def span(self, owner: str) -> slice:
         """The range of ``x`` that component ``owner`` contributed (empty if it has no states)."""
-        start = 0
-        for b in self.blocks:
+        for b, start, end in zip(self.blocks, self._starts, self._starts[1:]):
             if b.owner == owner:
-                return slice(start, start + b.size)
-            start += b.size
-        return slice(start, start)
+                return slice(start, end)
+        return slice(self.size, self.size)
 
     def index(self, name: str) -> int:
         """Position in ``x`` of the state ``name``."""
@@ -56,12 +57,8 @@ class StateLayout:
     @property
     def prescribed(self) -> tuple[int, ...]:
         """Indices of the states that prescribe the root motion (collocated kinematics)."""
-        out, start = [], 0
-        for b in self.blocks:
-            if b.prescribed:
-                out += range(start, start + b.size)
-            start += b.size
-        return tuple(out)
+        return tuple(i for b, start, end in zip(self.blocks, self._starts, self._starts[1:]) if b.prescribed
+                     for i in range(start, end))
 
     @property
     def wing_count(self) -> int:
@@ -71,11 +68,7 @@ class StateLayout:
     @property
     def controls(self) -> tuple[int, ...]:
         """Indices of the states held on each interval whose continuity is free (controls)."""
-        out, start = [], 0
-        for b in self.blocks:
-            out += [start + i for i in b.controls]
-            start += b.size
-        return tuple(out)
+        return tuple(start + i for b, start in zip(self.blocks, self._starts) for i in b.controls)
 
     @property
     def mode_labels(self) -> tuple[str, ...]:

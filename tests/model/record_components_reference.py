@@ -5,7 +5,7 @@ Run once, before a refactor of model/, from a checkout whose ``build_model`` is 
 tests/model/data/components_reference.npz: for every case of :data:`CASES` (a named problem and
 ``--set`` overrides covering rigid/flexible, quasi_steady/theodorsen/finite_span,
 harmonic/heave/fourier/collocated, lag nodes and power models), a few random ``(x, p, tau)`` and
-every output of both Functions there.
+every output of both Functions there, and the Functions' instruction counts.
 """
 
 from __future__ import annotations
@@ -67,6 +67,8 @@ def record() -> dict[str, np.ndarray]:
         data[f"{case}/state_scale"] = np.asarray(model.state_scale, dtype=float)
         data[f"{case}/prescribed_states"] = np.array(model.prescribed_states)
         data[f"{case}/control_states"] = np.array(model.control_states, dtype=int)
+        # the SX graphs' size: the same operations, not only the same values
+        data[f"{case}/instructions"] = np.array([model.ode.n_instructions(), model.outputs.n_instructions()])
     return data
 
 

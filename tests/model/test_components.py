@@ -50,6 +50,8 @@ def test_assembled_model_reproduces_build_model(reference, case, name, overrides
     np.testing.assert_array_equal(model.state_scale, reference[f"{case}/state_scale"])
     assert model.prescribed_states == int(reference[f"{case}/prescribed_states"])
     assert model.control_states == tuple(reference[f"{case}/control_states"])
+    # the same SX graphs (instruction counts), so the same derivative and compiled code
+    assert [model.ode.n_instructions(), model.outputs.n_instructions()] == list(reference[f"{case}/instructions"])
     old = _old_names()
     assert sorted(model.parameters.names) == sorted(old)
     order = [old.index(n) for n in model.parameters.names]

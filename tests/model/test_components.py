@@ -176,3 +176,20 @@ def test_an_unregistered_aero_model_is_a_problem_error():
     """Once forgotten, the toy's name is no valid ``aero.model`` again."""
     with pytest.raises(flapocp.ProblemError, match="aero.model"):
         flapocp.load("bird_scale_max_efficiency", {"aero.model": TOY})
+
+
+def test_registry_and_layout_refuse_inconsistent_blocks():
+    """A parameter declared by two components, or prescribed states before the wing's own, is an error."""
+    from flapocp.model.components import ParameterRegistry, StateBlock, StateLayout
+
+    with pytest.raises(ValueError, match="twice"):
+        ParameterRegistry.stacked([("a", ("x.y",)), ("b", ("x.y",))])
+    registry = ParameterRegistry.stacked([("a", ("x.y", "x.z")), ("b", ("w.v",))])
+    assert registry.index("w.v") == 2 and registry.of("a") == ("x.y", "x.z")
+    wing = StateBlock(owner="structure", names=("q",), scale=np.ones(1), modes=("bending 1",))
+    motion = StateBlock(owner="kinematics", names=("r",), scale=np.ones(1), modes=("r",), prescribed=True)
+    assert StateLayout((wing, motion)).prescribed == (1,)
+    with pytest.raises(ValueError, match="prescribed"):
+        StateLayout((motion, wing))
+    with pytest.raises(ValueError, match="length"):
+        StateBlock(owner="aero", names=("a", "b"), scale=np.ones(1), modes=("a", "b"))

@@ -25,7 +25,7 @@ import numpy as np
 from flapocp.model.aero import AeroCoefficients
 from flapocp.model.components.aero import AeroLoads, AeroModel
 from flapocp.model.components.base import ParameterRegistry, StripMotion
-from flapocp.model.components.body import FixedBody
+from flapocp.model.components.body import FixedBody, RootLoads
 from flapocp.model.components.kinematics import HarmonicKinematics
 from flapocp.model.components.layout import StateLayout
 from flapocp.model.components.structure import WingStructure
@@ -173,8 +173,9 @@ def assemble(components: Components, power_model: str) -> WingModel:
     else:
         elastic_rates, root_loads, loads = _added_mass_dynamics(structure, aero, sym, root, shapes, motion, loads,
                                                                 generalised, added, coeffs)
-    xdot = ca.vertcat(elastic_rates, loads.state_rates, body.equations(sym.par, sym.body, None), kinematic_rates)
-    ode, outputs = _functions(sym, xdot, root, root_loads, loads, weights, coeffs, components)
+    wing_loads = _wing_loads(root_loads, loads, weights, components.kinematics.lift_projection(root))
+    xdot = ca.vertcat(elastic_rates, loads.state_rates, body.equations(sym.par, sym.body, wing_loads), kinematic_rates)
+    ode, outputs = _functions(sym, xdot, root, wing_loads, loads, coeffs, components)
     if aero.own_power_only:
         ode = _own_power_only(ode, sym.x, sym.p, sym.tau, power_model)
     return WingModel(ode=ode, outputs=outputs, layout=layout, parameters=registry, components=components)
@@ -249,19 +250,23 @@ def _added_mass_dynamics(structure: WingStructure, aero: AeroModel, sym: _Symbol
     return elastic_rates, mu * ca.mtimes(mass[:2, :], accel) - generalised[:2], loads
 
 
-def _functions(sym: _Symbols, xdot: ca.SX, root: RootMotion, root_loads: ca.SX, loads: AeroLoads, w_strip: np.ndarray,
+def _wing_loads(root_loads: ca.SX, loads: AeroLoads, w_strip: np.ndarray, projection) -> RootLoads:
+    """What the wing hands the body: the root actuator loads and the strips' summed vertical force
+    (the normal force tilted by the flap angle: ``projection``), thrust and drag."""
+    return RootLoads(actuator=root_loads, lift=ca.sum1(loads.normal * w_strip) * projection,
+                     thrust=ca.sum1(loads.thrust * w_strip), drag=ca.sum1(loads.drag_backward * w_strip))
+
+
+def _functions(sym: _Symbols, xdot: ca.SX, root: RootMotion, wing_loads: RootLoads, loads: AeroLoads,
                coeffs: AeroCoefficients, components: Components) -> tuple[ca.Function, ca.Function]:
     """The ``ode`` and ``outputs`` Functions.
 
-    Input power ``P = Q_act . r_root_dot``; the quadratures are the vertical force (the normal
-    force tilted by the flap angle), thrust, drag, power and its smoothed positive part and
-    modulus (``POWER_SMOOTHING``).
+    Input power ``P = Q_act . r_root_dot``; the quadratures are the vertical force, thrust, drag,
+    power and its smoothed positive part and modulus (``POWER_SMOOTHING``).
     """
     structure, wing = components.structure, components.structure.wing
+    root_loads, lift, thrust, drag = wing_loads.actuator, wing_loads.lift, wing_loads.thrust, wing_loads.drag
     power = ca.dot(root_loads, root.velocity)
-    lift = ca.sum1(loads.normal * w_strip) * components.kinematics.lift_projection(root)
-    thrust = ca.sum1(loads.thrust * w_strip)
-    drag = ca.sum1(loads.drag_backward * w_strip)
     eps = (
         POWER_SMOOTHING * 0.5 * coeffs.air_density * coeffs.airspeed**3 * wing.chord * wing.semi_span
         + _POWER_SMOOTHING_FLOOR_W

@@ -287,10 +287,10 @@ def _solve(
         harmonic, problem = harmonic_start(problem, ocps, deadline)
     count = starts or problem.solver.starts
     presolve = None
-    if count <= 1 and harmonic is None and warm_start is None and problem.aero.model == "finite_span" \
-            and problem.free_variables():
-        report("solving with quasi-steady strips first (its optimum starts the finite-span solve)")
-        presolve, problem = quasi_steady_start(problem, ocps, deadline)
+    simpler = aero_model_class(problem.aero.model).started_from
+    if count <= 1 and harmonic is None and warm_start is None and simpler and problem.free_variables():
+        report(f"solving with {simpler} strips first (its optimum starts the {problem.aero.model} solve)")
+        presolve, problem = quasi_steady_start(problem, ocps, deadline, simpler)
     if count > 1:
         report(f"solving from {count} starts")
         solution = _best_of_starts(problem, count, workers, dask_address, ocps, deadline, on_start)
@@ -374,13 +374,15 @@ def harmonic_start(problem: Problem, ocps: OCPCache, deadline: Deadline = Deadli
     return harmonic, start
 
 
-def quasi_steady_start(problem: Problem, ocps: OCPCache, deadline: Deadline = Deadline()) -> tuple[dict, Problem]:
-    """The quasi-steady optimum, and the finite_span ``problem`` started from it (issue #26): from
+def quasi_steady_start(problem: Problem, ocps: OCPCache, deadline: Deadline = Deadline(),
+                       simpler: str = "quasi_steady") -> tuple[dict, Problem]:
+    """The optimum under the ``simpler`` aero model (the aero model's ``started_from``), and
+    ``problem`` started from it (issue #26, finite_span from quasi_steady): from
     the problem's own guess the finite-span NLP crossed ~3 rad of phase far from feasible in its
     first barrier problem, 17-72 of its 24-104 iterations on 10 perturbed flagships; from the
     quasi-steady optimum 15-26. What it cost is the solution's ``solver.quasi_steady_start``;
     should it fail, the solve starts from the guess."""
-    easier = deadline.capped(override_problem(problem, {"aero.model": "quasi_steady"}))
+    easier = deadline.capped(override_problem(problem, {"aero.model": simpler}))
     start = time.perf_counter()
     solution = ocps.for_problem(easier).optimize(easier).unverified()  # a start: the answer is verified
     block = {"status": solution.status, "iterations": int(solution.solver.get("iterations") or 0),

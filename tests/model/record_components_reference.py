@@ -22,7 +22,9 @@ CASES: tuple[tuple[str, str, dict], ...] = (
     ("rigid_theodorsen_heave", "garrick_heave", {}),
     ("flexible_theodorsen_lagnodes", "bird_scale_flexible_max_efficiency",
      {"aero.model": "theodorsen", "aero.strips": 8, "aero.lag_nodes": 4, "power_model": "positive"}),
-    ("flexible_finite_span", "bird_scale_flexible_max_efficiency", {"aero.model": "finite_span", "aero.strips": 6}),
+    ("flexible_finite_span", "bird_scale_flexible_max_efficiency", {"aero.model": "finite_span", "aero.strips": 6,
+                                                                   # one lag set per strip, as recorded
+                                                                   "aero.lag_nodes": 6}),
     ("rigid_finite_span_lagnodes", "bird_scale_max_efficiency",
      {"aero.model": "finite_span", "aero.strips": 8, "aero.lag_nodes": 3, "power_model": "absolute"}),
     ("flexible_qs_fourier", "bird_scale_flexible_free_max_efficiency", {}),

@@ -82,6 +82,8 @@ class AeroModel:
     label: ClassVar[str] = ""
     #: simpler models whose optimum may start a failed solve of this one, in the order tried
     continuation_from: ClassVar[tuple[str, ...]] = ()
+    #: a simpler model whose optimum starts every single solve of this one (None: from the guess)
+    started_from: ClassVar[str | None] = None
     parameters: ClassVar[tuple[str, ...]] = AERO_PARAMETERS
     #: zero the other power models' integrands in ``ode`` (models with states: the smoothed
     #: max(P, 0) and |P| would couple every state in the Lagrangian Hessian, dense MUMPS fronts)

@@ -24,6 +24,9 @@ class FiniteSpanAero(TheodorsenAero):
     name = "finite_span"
     label = "the lifting-line strips"
     continuation_from = ("theodorsen", "quasi_steady")
+    # issue #26: from the file's guess the finite-span NLP crossed ~3 rad of phase far from
+    # feasible (17-72 of 24-104 iterations on 10 perturbed flagships); from the quasi-steady optimum 15-26
+    started_from = "quasi_steady"
 
     @cached_property
     def lifting(self) -> LiftingLine | None:  # type: ignore[override]

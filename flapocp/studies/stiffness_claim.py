@@ -2,6 +2,8 @@
 
     python -m flapocp.studies.stiffness_claim [--out results] [--aero quasi_steady,finite_span]
 
+``--aero`` names the aero models solved; the CSV's rows of the other models are kept.
+
 The seed's abstract: a critical wing elasticity maximises propulsive efficiency, "driven
 primarily by the dynamics of the bending motion of the wing rather than twisting". On the
 flagship wing, Young's modulus E is left free (over 1e6-5e9 Pa, wide enough for the shifted
@@ -19,6 +21,7 @@ without the 10 % tip-deflection bound. Writes ``results/stiffness_claim.csv``.
 from __future__ import annotations
 
 import argparse
+import csv
 from pathlib import Path
 
 from flapocp.api import OCP
@@ -67,6 +70,17 @@ def solve_one(config: tuple[str, str, bool, str, float, float]) -> dict:
     }
 
 
+def merged_rows(path: Path, rows: list[dict]) -> list[dict]:
+    """``rows`` in place of the existing file's rows of the same aero models (the others kept, in
+    front): ``--aero finite_span`` adds or redoes the finite-span rows alone."""
+    models = {row["aero_model"] for row in rows}
+    if not path.exists():
+        return rows
+    with path.open(newline="") as handle:
+        kept = [row for row in csv.DictReader(handle) if row["aero_model"] not in models]
+    return kept + rows
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=Path("results"))
@@ -78,7 +92,8 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"--aero: {args.aero}: allowed: {', '.join(AERO_MODELS)}")
     configs = configurations(aero)
     rows = [row for _, row in run_chunks(solve_one, configs, args.workers or default_workers())]
-    atomic_write_text(args.out / "stiffness_claim.csv", csv_text(rows_to_columns(rows)))
+    path = args.out / "stiffness_claim.csv"
+    atomic_write_text(path, csv_text(rows_to_columns(merged_rows(path, rows))))
     for row in rows:
         bound = f"|w| <= {TIP_BOUND:g} m" if row["tip_bound"] else "no bound"
         print(f"{row['power_model']:>8} {row['aero_model']:>12} {bound:>12} {row['stiffer']:>12}: "

@@ -39,3 +39,18 @@ def test_optimal_elasticity_follows_the_bending_stiffness(monkeypatch: pytest.Mo
                                                                rel=BENDING_STIFFNESS_TOLERANCE)
     ratio = torsion["youngs_modulus [Pa]"] / bending["youngs_modulus [Pa]"]
     assert ratio == pytest.approx(10.0, rel=BENDING_STIFFNESS_TOLERANCE + TORSION_SHIFT_TOLERANCE)
+
+
+def test_a_run_of_one_aero_model_keeps_the_other_models_rows(tmp_path) -> None:
+    from flapocp.results import csv_text
+    from flapocp.studies.sweep import rows_to_columns
+
+    path = tmp_path / "stiffness_claim.csv"
+    old = [{"aero_model": "quasi_steady", "stiffer": "as is", "efficiency [-]": 0.75},
+           {"aero_model": "finite_span", "stiffer": "as is", "efficiency [-]": 0.1}]
+    path.write_text(csv_text(rows_to_columns(old)))
+    new = [{"aero_model": "finite_span", "stiffer": "as is", "efficiency [-]": 0.42}]
+    merged = stiffness_claim.merged_rows(path, new)
+    assert [(row["aero_model"], float(row["efficiency [-]"])) for row in merged] == [("quasi_steady", 0.75),
+                                                                                     ("finite_span", 0.42)]
+    assert stiffness_claim.merged_rows(tmp_path / "absent.csv", new) == new

@@ -44,30 +44,69 @@ from __future__ import annotations
 
 from flapocp.model.components import (
     QUADRATURE_NAMES,
+    AeroModel,
     Components,
     FixedBody,
+    LongitudinalBody,
     WingModel,
     WingStructure,
     aero_component,
     assemble,
     kinematics_component,
 )
-from flapocp.model.components.assembler import POWER_SMOOTHING
+from flapocp.model.components.assembler import POWER_SMOOTHING, Body
+from flapocp.model.components.kinematics import HarmonicKinematics
 from flapocp.model.components.structure import elastic_state_names
-from flapocp.spec import Problem
+from flapocp.spec import Problem, ProblemError
 
 __all__ = ["POWER_SMOOTHING", "QUADRATURE_NAMES", "WingModel", "build_model", "components_of", "elastic_state_names"]
 
 
 def components_of(problem: Problem) -> Components:
-    """The four components of ``problem``'s wing, each from its own sections."""
+    """The four components of ``problem``'s wing, each from its own sections; the body is free
+    (:class:`LongitudinalBody`) with ``flight.model: longitudinal``, else fixed.
+
+    Raises
+    ------
+    ProblemError
+        For a free body with what it does not take yet (:func:`_check_free_flight`).
+    """
     kinematics = kinematics_component(problem.kinematics)
+    aero = aero_component(problem.aero, problem.wing)
     return Components(
         structure=WingStructure.from_spec(problem.wing, problem.structure, kinematics.plunge_shape),
         kinematics=kinematics,
-        aero=aero_component(problem.aero, problem.wing),
-        body=FixedBody.from_spec(problem.aero, problem.flight),
+        aero=aero,
+        body=_body(problem, aero, kinematics),
     )
+
+
+def _body(problem: Problem, aero: AeroModel, kinematics: HarmonicKinematics) -> Body:
+    """The body component of ``problem`` (a free one checked by :func:`_check_free_flight`)."""
+    flight = problem.flight
+    if flight is None or flight.model != "longitudinal":
+        return FixedBody.from_spec(problem.aero, flight)
+    _check_free_flight(problem, aero, kinematics)
+    return LongitudinalBody.from_spec(problem.aero, flight)
+
+
+def _check_free_flight(problem: Problem, aero: AeroModel, kinematics: HarmonicKinematics) -> None:
+    """Refuse what the free body does not take yet (one line each, at the key to change):
+    an aero model that assumes one airspeed along the span (theodorsen, finite_span: their lag
+    filters and added mass are written for it), a wing with mass (its inertial reaction on the
+    body is not built) and heave kinematics (no flapping hinge to sit the strips at)."""
+    file = problem.error_file
+    if not aero.strip_inflow:
+        raise ProblemError(file, "aero.model", f"{problem.aero.model} is not yet available with flight.model: "
+                           "longitudinal (its formulation assumes one free-stream speed along the span)",
+                           "quasi_steady")
+    if problem.wing.density > 0:
+        raise ProblemError(file, "wing.density", f"{problem.wing.density:g} kg/m^3: flight.model: longitudinal "
+                           "flies massless wings only for now (the wings' inertial reaction on the body is not "
+                           "built)", "0")
+    if kinematics.plunge_shape != "flap":
+        raise ProblemError(file, "kinematics.type", f"{problem.kinematics.type} is not available with "
+                           "flight.model: longitudinal (the strips sit on a flapping wing)", "harmonic, free")
 
 
 def build_model(problem: Problem) -> WingModel:

@@ -6,6 +6,7 @@
     problem.kinematics ────────> *Kinematics ─────── root motion r_R(tau) (collocated: 6 states)
     problem.aero, .wing ───────> AeroModel (registry) strip loads; lag / induced-angle states
     problem.aero, .flight ─────> FixedBody ───────── inflow at the strips; receives the root loads
+                                 or LongitudinalBody (flight.model: longitudinal): u, w, q, theta_b
                                      │
                       assemble(): ParameterRegistry (p), StateLayout (x), ode, outputs
 
@@ -33,10 +34,11 @@ from flapocp.model.components.base import ParameterRegistry, StateBlock, StripMo
 from flapocp.model.components.body import FixedBody
 from flapocp.model.components.kinematics import kinematics_component
 from flapocp.model.components.layout import StateLayout
+from flapocp.model.components.longitudinal import LongitudinalBody
 from flapocp.model.components.structure import WingStructure
 
 __all__ = [
-    "AERO_REGISTRY", "AeroLoads", "AeroModel", "Components", "FixedBody", "Inflow", "ParameterRegistry",
+    "AERO_REGISTRY", "AeroLoads", "AeroModel", "Components", "FixedBody", "Inflow", "LongitudinalBody", "ParameterRegistry",
     "QUADRATURE_NAMES", "StateBlock", "StateLayout", "StripMotion", "WingModel", "WingStructure", "aero_component",
     "aero_model_class",
     "assemble", "kinematics_component", "register_aero_model", "unregister_aero_model",

@@ -47,10 +47,13 @@ AERO_PARAMETERS: tuple[str, ...] = (
 @dataclass(frozen=True)
 class Inflow:
     """What the body tells the strips about the air: the free-stream speed at the strips (m/s),
-    in the wing plane along the flight direction (a scalar for today's fixed body; a column over
-    the strips for a body whose rotation makes it vary along the span)."""
+    in the wing plane along the flight direction (a scalar for the fixed body; a column over the
+    strips for a body whose pitch rate makes it vary along the span), and the body's own velocity
+    along the wing normal (m/s, positive down as the strips' plunge rate, alike at every strip;
+    ``None``: the body adds none), which the assembler adds to every strip's plunge rate."""
 
     speed: ca.SX
+    plunge_rate: ca.SX | None = None
 
 
 @dataclass(frozen=True)
@@ -88,6 +91,11 @@ class AeroModel:
     #: zero the other power models' integrands in ``ode`` (models with states: the smoothed
     #: max(P, 0) and |P| would couple every state in the Lagrangian Hessian, dense MUMPS fronts)
     own_power_only: ClassVar[bool] = False
+    #: whether :meth:`loads` takes a free stream that differs strip by strip and a body plunge
+    #: added to the strips' (a free-flying body, ``flight.model: longitudinal``); a model whose
+    #: formulation assumes one airspeed along the span (its lag filters, its added mass at the
+    #: body's acceleration) says no and is refused under free flight
+    strip_inflow: ClassVar[bool] = False
 
     def __init__(self, aero: Aero, wing: Wing) -> None:
         self.spec, self.wing = aero, wing

@@ -7,7 +7,8 @@ their state blocks into the :class:`~flapocp.model.components.layout.StateLayout
 (:mod:`flapocp.model.dynamics` for the equations and the Functions' signatures):
 
 - the kinematics gives the root motion (from ``tau`` or from its states), the structure the
-  strips' motion through its mode shapes, the body the inflow;
+  strips' motion through its mode shapes, the body the inflow (its free stream, and for a free
+  body its own velocity along the wing normal, added to the strips' plunge rate);
 - the aerodynamics the strip loads and its states' rates; their virtual work the generalised
   forces; with the aerodynamics' added mass (if any) in the mass matrix, the elastic accelerations
   and the root actuator loads;
@@ -16,18 +17,19 @@ their state blocks into the :class:`~flapocp.model.components.layout.StateLayout
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import NamedTuple
+from dataclasses import dataclass, replace
+from typing import NamedTuple, Union
 
 import casadi as ca
 import numpy as np
 
 from flapocp.model.aero import AeroCoefficients
-from flapocp.model.components.aero import AeroLoads, AeroModel
+from flapocp.model.components.aero import AeroLoads, AeroModel, Inflow
 from flapocp.model.components.base import ParameterRegistry, StripMotion
-from flapocp.model.components.body import FixedBody, RootLoads
+from flapocp.model.components.body import FixedBody, RootLoads, StripForces
 from flapocp.model.components.kinematics import HarmonicKinematics
 from flapocp.model.components.layout import StateLayout
+from flapocp.model.components.longitudinal import LongitudinalBody
 from flapocp.model.components.structure import WingStructure
 from flapocp.model.kinematics import RootMotion
 from flapocp.model.structure import ShapeFunctions, StructuralMatrices
@@ -52,6 +54,9 @@ QUADRATURE_NAMES: tuple[str, ...] = (
 POWER_SMOOTHING = 1.0e-3
 _POWER_SMOOTHING_FLOOR_W = 1.0e-9
 
+#: The body components: fixed (straight flight at ``aero.airspeed``) or free (longitudinal).
+Body = Union[FixedBody, LongitudinalBody]
+
 
 @dataclass(frozen=True)
 class Components:
@@ -60,7 +65,7 @@ class Components:
     structure: WingStructure
     kinematics: HarmonicKinematics
     aero: AeroModel
-    body: FixedBody
+    body: Body
 
 
 @dataclass(frozen=True)
@@ -163,8 +168,9 @@ def assemble(components: Components, power_model: str) -> WingModel:
                           kin.states()))
     sym = _symbols(layout, registry, structure.elastic_count)
     root, kinematic_rates = kin.root_motion(sym.kinematics, sym.par, sym.tau)
-    motion = _strip_motion(structure, shapes, root, sym, y, weights)
-    coeffs = aero.coefficients(sym.par, body.inflow(sym.par, sym.body, y))
+    inflow = body.inflow(sym.par, sym.body, y, root)
+    motion = _relative_motion(_strip_motion(structure, shapes, root, sym, y, weights), inflow)
+    coeffs = aero.coefficients(sym.par, inflow)
     loads = aero.loads(motion, sym.aero, coeffs)
     generalised = _generalised_forces(shapes, loads.normal, loads.moment, weights)
     added = aero.added_mass(shapes, weights)
@@ -173,7 +179,7 @@ def assemble(components: Components, power_model: str) -> WingModel:
     else:
         elastic_rates, root_loads, loads = _added_mass_dynamics(structure, aero, sym, root, shapes, motion, loads,
                                                                 generalised, added, coeffs)
-    wing_loads = _wing_loads(root_loads, loads, weights, components.kinematics.lift_projection(root))
+    wing_loads = _wing_loads(root_loads, loads, y, weights, root, components.kinematics.lift_projection(root))
     xdot = ca.vertcat(elastic_rates, loads.state_rates, body.equations(sym.par, sym.body, wing_loads), kinematic_rates)
     ode, outputs = _functions(sym, xdot, root, wing_loads, loads, coeffs, components)
     if aero.own_power_only:
@@ -204,6 +210,16 @@ def _strip_motion(structure: WingStructure, shapes: ShapeFunctions, root: RootMo
     return StripMotion(y=y, weights=weights, plunge_rate=ca.mtimes(shapes.plunge.T, rates),
                        pitch=ca.mtimes(shapes.pitch.T, coords), pitch_rate_of=lambda: ca.mtimes(shapes.pitch.T, rates),
                        at=at)
+
+
+def _relative_motion(motion: StripMotion, inflow: Inflow) -> StripMotion:
+    """The strips' motion relative to the air: their plunge rate plus the body's along the wing
+    normal (a free body's ``inflow.plunge_rate``; the fixed body adds nothing, the same graph).
+    Only the strips' own plunge rate changes: a model that reads ``motion.at`` other stations
+    does not take a free body's inflow (``AeroModel.strip_inflow``)."""
+    if inflow.plunge_rate is None:
+        return motion
+    return replace(motion, plunge_rate=motion.plunge_rate + inflow.plunge_rate)
 
 
 def _generalised_forces(shapes: ShapeFunctions, normal: ca.SX, moment: ca.SX, w_strip: np.ndarray) -> ca.SX:
@@ -250,11 +266,17 @@ def _added_mass_dynamics(structure: WingStructure, aero: AeroModel, sym: _Symbol
     return elastic_rates, mu * ca.mtimes(mass[:2, :], accel) - generalised[:2], loads
 
 
-def _wing_loads(root_loads: ca.SX, loads: AeroLoads, w_strip: np.ndarray, projection) -> RootLoads:
-    """What the wing hands the body: the root actuator loads and the strips' summed vertical force
-    (the normal force tilted by the flap angle: ``projection``), thrust and drag."""
+def _wing_loads(root_loads: ca.SX, loads: AeroLoads, y: np.ndarray, w_strip: np.ndarray, root: RootMotion,
+                projection) -> RootLoads:
+    """What the wing hands the body: the root actuator loads, the strips' summed vertical force
+    (the normal force tilted by the flap angle: ``projection``), thrust and drag, and the strips'
+    loads one by one (a free body sums them about its centre of mass; unused, they add nothing to
+    the Functions' graphs)."""
+    strips = StripForces(y=y, weights=w_strip, normal=loads.normal, forward=loads.thrust - loads.drag_backward,
+                         moment=loads.moment, flap=root.position[0])
     return RootLoads(actuator=root_loads, lift=ca.sum1(loads.normal * w_strip) * projection,
-                     thrust=ca.sum1(loads.thrust * w_strip), drag=ca.sum1(loads.drag_backward * w_strip))
+                     thrust=ca.sum1(loads.thrust * w_strip), drag=ca.sum1(loads.drag_backward * w_strip),
+                     strips=strips)
 
 
 def _functions(sym: _Symbols, xdot: ca.SX, root: RootMotion, wing_loads: RootLoads, loads: AeroLoads,
@@ -268,7 +290,8 @@ def _functions(sym: _Symbols, xdot: ca.SX, root: RootMotion, wing_loads: RootLoa
     root_loads, lift, thrust, drag = wing_loads.actuator, wing_loads.lift, wing_loads.thrust, wing_loads.drag
     power = ca.dot(root_loads, root.velocity)
     eps = (
-        POWER_SMOOTHING * 0.5 * coeffs.air_density * coeffs.airspeed**3 * wing.chord * wing.semi_span
+        POWER_SMOOTHING * 0.5 * coeffs.air_density * components.body.reference_speed(sym.par)**3 * wing.chord
+        * wing.semi_span
         + _POWER_SMOOTHING_FLOOR_W
     )
     power_abs = ca.sqrt(power**2 + eps**2)

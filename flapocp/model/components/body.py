@@ -5,10 +5,11 @@ so it may be a decision variable), has no states, and receives the wing root's l
 the cycle-mean trim rows (``constraints: {trim: true}``: the weight and the body's drag shared by
 the two wings, :meth:`FixedBody.trim_targets`).
 
-A free-flying body (the longitudinal bird of issue #28) is one more class with the same methods:
-its :meth:`states` (``u, w, q, theta_b``), an :meth:`inflow` that differs strip by strip (the
-body's velocity and pitch rate seen at each strip's own point), and :meth:`equations` that take
-the root's forces and moments (with tail, drag and gravity) to the rates of its states.
+The free-flying body (the longitudinal bird of issue #28,
+:class:`~flapocp.model.components.longitudinal.LongitudinalBody`) has the same methods: its
+states ``u, w, q, theta_b``, an inflow that differs strip by strip (the body's velocity and pitch
+rate seen at each strip's own point) and equations that take the strips' forces and moments
+(:class:`StripForces`, with tail, drag and gravity) to the rates of its states.
 """
 
 from __future__ import annotations
@@ -21,19 +22,39 @@ import numpy as np
 
 from flapocp.model.components.aero import Inflow
 from flapocp.model.components.base import StateBlock, section_value
+from flapocp.model.kinematics import RootMotion
 from flapocp.spec import Aero, Flight
 
 
 @dataclass(frozen=True)
+class StripForces:
+    """One wing's strip loads as the body receives them (per unit span, columns root to tip).
+
+    ``normal`` is the force normal to the wing plane (N/m, up), ``forward`` the force along the
+    body's x axis (thrust less the drag's backward part, N/m), ``moment`` the section moment about
+    the pitch axis (N m/m, nose up); ``flap`` the root flap angle (rad, tip down positive) that
+    tilts the wing plane.
+    """
+
+    y: np.ndarray
+    weights: np.ndarray
+    normal: ca.SX
+    forward: ca.SX
+    moment: ca.SX
+    flap: ca.SX
+
+
+@dataclass(frozen=True)
 class RootLoads:
-    """What the wing hands the body: the actuator loads at the root, per wing (N m or N, N m)
-    and the strips' summed forces (N): the vertical force and the thrust and drag along the flight
-    direction."""
+    """What the wing hands the body: the actuator loads at the root, per wing (N m or N, N m),
+    the strips' summed forces (N): the vertical force and the thrust and drag along the flight
+    direction, and the strips' loads one by one (what a free body sums about its centre of mass)."""
 
     actuator: ca.SX
     lift: ca.SX
     thrust: ca.SX
     drag: ca.SX
+    strips: StripForces | None = None
 
 
 @dataclass(frozen=True)
@@ -55,9 +76,13 @@ class FixedBody:
         """No states: the body's motion is prescribed."""
         return StateBlock(owner=self.name)
 
-    def inflow(self, par: dict, x_block: ca.SX, y: np.ndarray) -> Inflow:
-        """The free stream at strips ``y``: the airspeed, alike at every strip."""
+    def inflow(self, par: dict, x_block: ca.SX, y: np.ndarray, root: RootMotion) -> Inflow:
+        """The free stream at strips ``y``: the airspeed, alike at every strip (whatever the root motion)."""
         return Inflow(speed=par["aero.airspeed"])
+
+    def reference_speed(self, par: dict) -> ca.SX:
+        """The speed that scales the power's smoothing (``assembler.POWER_SMOOTHING``): the airspeed."""
+        return par["aero.airspeed"]
 
     def equations(self, par: dict, x_block: ca.SX, loads: RootLoads) -> ca.SX:
         """Rates of the body's states under the wing's ``loads``: none (the body does not move)."""

@@ -19,6 +19,8 @@ class QuasiSteadyAero(AeroModel):
 
     name = "quasi_steady"
     label = "quasi-steady aerodynamics"
+    # every strip's loads follow from its own free stream and plunge rate at the same instant
+    strip_inflow = True
 
     def loads(self, motion: StripMotion, states: ca.SX, coeffs: AeroCoefficients) -> AeroLoads:
         """The seed's strip loads (no states, so no rates)."""

@@ -1,0 +1,130 @@
+"""The free-flying body (``flight.model: longitudinal``, DESIGN.md §2 "Free flight", issue #28).
+
+:class:`LongitudinalBody` is the body component of a bird that flies: four states
+``u, w, q, theta_b`` (CoM velocity in body axes, nose-up pitch rate and attitude), the strips'
+inflow at each strip's own point and the rigid-body equations under the wings' loads, the
+horizontal tail, the body drag and gravity. The equations themselves are the pure functions of
+:mod:`flapocp.model.flight`; this class reads its sections, declares its states and parameters
+and sums the strips' loads about the centre of mass.
+
+- Inflow (:func:`flapocp.model.flight.strip_inflow`): a strip at span ``y`` of a wing hinged at
+  ``(x_r, z_r)`` sits at ``z_s = z_r - y sin(phi)``; its free stream is ``U_s = u - q z_s`` and the
+  body adds ``-(w + q x_r) cos(phi)`` to its plunge rate (``phi`` the root flap angle).
+- Loads on the body, both wings alike (the pair is symmetric): ``X = 2 sum w_s f_x,s``,
+  ``Z = 2 sum w_s f_n,s cos(phi)``, ``M = 2 sum w_s (x_r f_z,s - z_s f_x,s + M_s cos(phi))``.
+- The wings are massless here: the components' builder (``model.dynamics``) refuses a wing
+  with mass, whose inertial reaction on the body is not built.
+
+Every number of the flight block that may be a decision variable is an entry of ``p``; the mass,
+gravity and body drag area are constants (plain numbers of the spec). ``aero.airspeed`` is only
+the guess (and scale) of ``u``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import ClassVar
+
+import casadi as ca
+import numpy as np
+
+from flapocp.model.components.aero import Inflow
+from flapocp.model.components.base import StateBlock, section_value
+from flapocp.model.components.body import RootLoads
+from flapocp.model.flight import (
+    BODY_STATE_NAMES,
+    BodyState,
+    TailNumbers,
+    body_drag,
+    rigid_body_rates,
+    strip_inflow,
+    tail_loads,
+)
+from flapocp.model.kinematics import RootMotion
+from flapocp.spec import Aero, Flight
+
+#: Scale of ``w`` relative to the airspeed guess: the body's incidence is a few degrees.
+NORMAL_SPEED_FRACTION = 0.1
+#: Scale of the pitch rate (rad/s): a flapping bird's body pitches at about a rad/s.
+PITCH_RATE_SCALE = 2.0
+#: Scale of the attitude (rad).
+PITCH_SCALE = 0.1
+#: The Floquet label of the body states: its modes (phugoid, short period) mix all four.
+BODY_MODE = "flight"
+#: Both wings load the body alike.
+WINGS = 2
+
+#: The flight block's leaves that are entries of ``p`` (the tail's only with a tail; its lift slope
+#: only when given).
+_BODY_PARAMETERS = ("flight.pitch_inertia", "flight.wing_root.x", "flight.wing_root.z")
+_TAIL_PARAMETERS = ("area", "aspect_ratio", "x", "z", "incidence", "cd0")
+
+
+@dataclass(frozen=True)
+class LongitudinalBody:
+    """The body in free longitudinal flight (module docstring)."""
+
+    #: the guess of ``u`` (``aero.airspeed``), m/s: the states' scale and the power smoothing's
+    airspeed: float
+    flight: Flight
+    parameters: tuple[str, ...]
+    name: ClassVar[str] = "body"
+
+    @classmethod
+    def from_spec(cls, aero: Aero, flight: Flight) -> LongitudinalBody:
+        """The body of the ``flight`` section (``aero``: the airspeed, the guess of ``u``)."""
+        names = list(_BODY_PARAMETERS)
+        if flight.tail is not None:
+            names += [f"flight.tail.{n}" for n in _TAIL_PARAMETERS]
+            if flight.tail.lift_slope is not None:
+                names.append("flight.tail.lift_slope")
+        return cls(airspeed=section_value(aero, "airspeed"), flight=flight, parameters=tuple(names))
+
+    def states(self) -> StateBlock:
+        """``u, w, q, theta_b``, scaled by the airspeed guess, a tenth of it, a few rad/s and 0.1 rad."""
+        scale = np.array([self.airspeed, NORMAL_SPEED_FRACTION * self.airspeed, PITCH_RATE_SCALE, PITCH_SCALE])
+        return StateBlock(owner=self.name, names=BODY_STATE_NAMES, scale=scale, modes=(BODY_MODE,) * 4)
+
+    def inflow(self, par: dict, x_block: ca.SX, y: np.ndarray, root: RootMotion) -> Inflow:
+        """Each strip's own free stream ``u - q z_s`` and the body's plunge ``-(w + q x_r) cos(phi)``."""
+        stream, plunge = strip_inflow(BodyState.of(x_block), ca.DM(y), root.position[0], par["flight.wing_root.x"],
+                                      par["flight.wing_root.z"])
+        return Inflow(speed=stream, plunge_rate=plunge)
+
+    def reference_speed(self, par: dict) -> float:
+        """The airspeed guess: a constant scale of the power's smoothing (the speed is a state here)."""
+        return self.airspeed
+
+    def tail(self, par: dict) -> TailNumbers | None:
+        """The tail's numbers in the parameter symbols ``par`` (``None`` without a tail)."""
+        if self.flight.tail is None:
+            return None
+        numbers = {n: par[f"flight.tail.{n}"] for n in _TAIL_PARAMETERS}
+        return TailNumbers(**numbers, lift_slope=par.get("flight.tail.lift_slope"))
+
+    def wing_loads(self, par: dict, loads: RootLoads) -> tuple[ca.SX, ca.SX, ca.SX]:
+        """Both wings' ``(X, Z, M)`` on the body, about the centre of mass (module docstring)."""
+        strips = loads.strips
+        root_x, root_z = par["flight.wing_root.x"], par["flight.wing_root.z"]
+        cos_flap = ca.cos(strips.flap)
+        z_strip = root_z - ca.DM(strips.y) * ca.sin(strips.flap)
+        weights = ca.DM(strips.weights)
+        up = strips.normal * cos_flap
+        force_x = ca.dot(weights, strips.forward)
+        force_z = ca.dot(weights, up)
+        moment = ca.dot(weights, root_x * up - z_strip * strips.forward + strips.moment * cos_flap)
+        return WINGS * force_x, WINGS * force_z, WINGS * moment
+
+    def equations(self, par: dict, x_block: ca.SX, loads: RootLoads) -> ca.SX:
+        """``(u', w', q', theta_b')`` under the wings' loads, the tail, the body drag and gravity."""
+        body = BodyState.of(x_block)
+        rho = par["aero.air_density"]
+        force_x, force_z, moment = self.wing_loads(par, loads)
+        drag_x, drag_z = body_drag(body, rho, self.flight.body_drag_area)
+        force_x, force_z = force_x + drag_x, force_z + drag_z
+        tail = self.tail(par)
+        if tail is not None:
+            tail_x, tail_z, tail_m = tail_loads(body, tail, rho)
+            force_x, force_z, moment = force_x + tail_x, force_z + tail_z, moment + tail_m
+        return rigid_body_rates(body, force_x, force_z, moment, self.flight.mass, self.flight.gravity,
+                                par["flight.pitch_inertia"])

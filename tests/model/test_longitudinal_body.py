@@ -4,29 +4,42 @@ Each oracle case (tests/flight_oracle.py ``CASES``: a rigid, massless, quasi-ste
 as a problem with free flight switched on (``LONGITUDINAL_AVAILABLE``, monkeypatched: the feature
 is not yet offered to users) and built by ``build_model``. Its wing has no states, so ``x`` is the
 body's ``(u, w, q, theta_b)``; at random states and times ``ode(x, p, tau)`` must give the
-oracle's ``rhs(tau / f, x)`` and its per-wing power. The flight block's numbers are entries of
-``p`` (changing one there is changing it in the oracle), and what the body does not take yet is
-refused at its key.
+oracle's ``rhs(tau / f, x)`` and its per-wing power. The oracle's stored orbits
+(results/flight_oracle_reference.json) are orbits of the model too (CVODES on ``ode`` returns to
+``x0`` after one period) with the oracle's Floquet multipliers (flapocp's CVODES monodromy). The
+flight block's numbers are entries of ``p`` (changing one there is changing it in the oracle), and
+what the body does not take yet is refused at its key.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import json
 
+import casadi as ca
 import numpy as np
 import pytest
 
 import flight_oracle as fo
 from flapocp.model.dynamics import QUADRATURE_NAMES, build_model
 from flapocp.model.flight import BODY_STATE_NAMES
+from flapocp.ocp.floquet import monodromy_from_cvodes
 from flapocp.spec import ProblemError, parse_problem
 from flapocp.spec import problem as problem_module
 
 #: The model and the oracle evaluate the same formulas in another order: agreement to round-off
-#: (measured ~3e-14 relative at worst over the three cases).
+#: (measured 1.6e-14 relative at worst, states and power, over the three cases).
 ORACLE_RTOL = 1e-10
 #: Absolute floor for state derivatives that vanish (theta_b' = q near q = 0), 1/s units.
 ORACLE_ATOL = 1e-12
+#: The stored orbit's periodicity defect under the model's flow, relative to the state's scale
+#: (the oracle's Newton stops at 1e-11, both integrations run at 1e-10; measured <= 2.2e-9).
+PERIODICITY_RTOL = 1e-7
+#: flapocp's CVODES multipliers against the oracle's central differences (the issue asks 1e-4;
+#: measured <= 7.3e-9).
+MULTIPLIER_TOL = 1e-6
+#: CVODES tolerance of the flow.
+FLOW_TOL = 1e-11
 #: Random body states and times per case.
 POINTS = 25
 SEED = 2028
@@ -119,3 +132,27 @@ def test_what_the_body_does_not_take_yet_is_refused(sections: dict, key: str, av
     with pytest.raises(ProblemError) as error:
         build_model(problem)
     assert error.value.key_path == key and "longitudinal" in error.value.message
+
+
+def _flow(model, p: np.ndarray, x0: np.ndarray, frequency: float) -> np.ndarray:
+    """The state one period after ``x0`` at ``tau = 0`` under ``model.ode`` (CVODES)."""
+    x, t = ca.SX.sym("x", model.state_count), ca.SX.sym("t")
+    dae = {"x": x, "t": t, "ode": model.ode(x, p, frequency * t)[0]}
+    flow = ca.integrator("flow", "cvodes", dae, 0.0, 1.0 / frequency, {"abstol": FLOW_TOL, "reltol": FLOW_TOL})
+    return np.asarray(flow(x0=x0)["xf"]).ravel()
+
+
+@pytest.mark.parametrize("name", list(fo.CASES))
+def test_oracle_orbits_are_the_models(name: str, available: None) -> None:
+    """The stored orbit closes under the model's flow; its multipliers are the oracle's."""
+    reference = json.loads(fo.REFERENCE.read_text(encoding="utf-8"))["cases"][name]
+    problem = _problem(name)
+    model = build_model(problem)
+    p, frequency = model.parameter_values(problem), problem.value("kinematics.frequency")
+    x0 = np.array([reference["x0"][n] for n in fo.STATE_NAMES])
+    scale = fo.state_scale(x0)
+    assert np.max(np.abs(_flow(model, p, x0, frequency) - x0) / scale) < PERIODICITY_RTOL
+    ours = fo.multipliers(monodromy_from_cvodes(model.ode, x0, p, 1.0 / frequency, model.state_scale))
+    theirs = np.array([complex(*m) for m in reference["multipliers"]])
+    np.testing.assert_allclose(ours, theirs, rtol=0, atol=MULTIPLIER_TOL)
+    assert max(abs(ours)) == pytest.approx(reference["spectral_radius"], abs=MULTIPLIER_TOL)

@@ -60,13 +60,29 @@ def structure_signature(problem: Problem) -> str:
         data.pop(key, None)
     for path in (*FREE_ALLOWED, *_NUMERIC_OUTSIDE_GRAPH):
         section, name = path.split(".", 1)
-        data.get(section, {}).pop(name, None)
+        if "." in name:
+            _mark_record_leaf(data.get(section, {}), name)
+        else:
+            data.get(section, {}).pop(name, None)
     # the spectral-radius bound and the trim rows are built into the graph, and so are the
     # power floor (ocp.metric_rows) and compiled derivatives (solver.compile)
     data["constraints"] = {m: b for m, b in data.get("constraints", {}).items() if m in ("spectral_radius", "trim")}
     data["power_floor"] = needs_power_floor(problem)
     data["compiled"] = problem.solver.compile
     return json.dumps(data, sort_keys=True, default=str)
+
+
+def _mark_record_leaf(section: dict, name: str) -> None:
+    """Replace the leaf ``name`` (``"tail.area"``) of a record inside ``section`` by a marker, in
+    place: its value is an entry of ``p``, but whether it is there (a tail, a given lift slope) is
+    part of the graph, so the key stays."""
+    record, leaf = name.rsplit(".", 1)
+    for part in record.split("."):
+        section = section.get(part)
+        if not isinstance(section, dict):
+            return
+    if leaf in section:
+        section[leaf] = "<parameter>"
 
 
 def _warm_start_block(warm_start: Solution | Mapping[str, Any] | None) -> Mapping[str, Any] | None:

@@ -156,3 +156,17 @@ def test_oracle_orbits_are_the_models(name: str, available: None) -> None:
     theirs = np.array([complex(*m) for m in reference["multipliers"]])
     np.testing.assert_allclose(ours, theirs, rtol=0, atol=MULTIPLIER_TOL)
     assert max(abs(ours)) == pytest.approx(reference["spectral_radius"], abs=MULTIPLIER_TOL)
+
+
+def test_flight_numbers_do_not_change_the_nlp_structure(available: None) -> None:
+    """ocp's structure signature: the flight record's numbers (fixed or ``{min, max, guess}``) are
+    entries of ``p``, not the graph; whether there is a tail or a given tail slope is the graph."""
+    from flapocp.ocp.optimal_control import structure_signature
+
+    tail = fo.CASES["tail_stable"][0]["flight"]["tail"]
+    base = structure_signature(_problem("tail_stable"))
+    moved = _problem("tail_stable", flight={"pitch_inertia": 4e-3, "wing_root": {"x": 0.0, "z": 0.02},
+                                            "tail": {**tail, "area": {"min": 0.01, "max": 0.05, "guess": 0.03}}})
+    assert structure_signature(moved) == base
+    assert structure_signature(_problem("tail_stable", flight={"tail": {**tail, "lift_slope": 3.0}})) != base
+    assert structure_signature(_problem("tailless_unstable", flight={"wing_root": {"x": -0.01, "z": 0.03}})) != base

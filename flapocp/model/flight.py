@@ -12,7 +12,9 @@ body axes. A body point at ``(x, z)`` from the CoM moves at ``(u - q z, w + q x)
 - :func:`strip_inflow`: what a wing strip at span ``y`` sees of the body's motion (its own free
   stream and the body's velocity along the wing normal);
 - :func:`surface_force`: lift normal to and drag along the local relative wind of a surface;
-  :func:`tail_loads` (the horizontal tail, no wing downwash) and :func:`body_drag` use it.
+  :func:`tail_loads` (the horizontal tail, no wing downwash) and :func:`body_drag` use it;
+  :func:`drag_power` and :func:`tail_drag_power`: the power body and tail dissipate (free-flight
+  efficiency).
 
 Every argument may be a float or a CasADi expression (a decision variable).
 """
@@ -43,6 +45,8 @@ class BodyState:
 
 #: Names of the body states, in state order.
 BODY_STATE_NAMES: tuple[str, ...] = ("body u", "body w", "body pitch rate", "body pitch")
+#: Their columns in trajectories.csv.
+BODY_STATE_COLUMNS: tuple[str, ...] = ("u", "w", "q", "theta_b")
 
 
 def point_velocity(body: BodyState, x: Any, z: Any) -> tuple[Any, Any]:
@@ -112,15 +116,31 @@ class TailNumbers:
         return 2 * np.pi * self.aspect_ratio / (self.aspect_ratio + 2)
 
 
+def _tail_aero(body: BodyState, tail: TailNumbers) -> tuple[Any, Any, Any, Any]:
+    """The tail's own velocity ``(v_x, v_z)`` and its ``(C_L, C_D)`` (:func:`tail_loads`)."""
+    velocity_x, velocity_z = point_velocity(body, tail.x, tail.z)
+    lift_coefficient = tail.slope * (tail.incidence + ca.atan2(-velocity_z, velocity_x))
+    return velocity_x, velocity_z, lift_coefficient, tail.cd0 + lift_coefficient**2 / (np.pi * tail.aspect_ratio)
+
+
 def tail_loads(body: BodyState, tail: TailNumbers, air_density: Any) -> tuple[Any, Any, Any]:
     """``(X, Z, M)`` of the tail: ``alpha_t = i_t + atan2(-(w + q x_t), u - q z_t)``,
     ``C_L = a_t alpha_t``, ``C_D = cd0 + C_L^2 / (pi AR)``, at the tail's own speed."""
-    velocity_x, velocity_z = point_velocity(body, tail.x, tail.z)
-    lift_coefficient = tail.slope * (tail.incidence + ca.atan2(-velocity_z, velocity_x))
-    drag_coefficient = tail.cd0 + lift_coefficient**2 / (np.pi * tail.aspect_ratio)
+    velocity_x, velocity_z, lift_coefficient, drag_coefficient = _tail_aero(body, tail)
     force_x, force_z = surface_force(air_density, tail.area, lift_coefficient, drag_coefficient, velocity_x,
                                      velocity_z)
     return force_x, force_z, tail.x * force_z - tail.z * force_x
+
+
+def drag_power(air_density: Any, drag_area: Any, velocity_x: Any, velocity_z: Any) -> Any:
+    """The power ``1/2 rho |v|^3 (C_D S)`` (W) a drag area moving at ``(velocity_x, velocity_z)`` dissipates."""
+    return 0.5 * air_density * drag_area * (velocity_x**2 + velocity_z**2) ** 1.5
+
+
+def tail_drag_power(body: BodyState, tail: TailNumbers, air_density: Any) -> Any:
+    """The tail's drag power ``1/2 rho |v_t|^3 S C_D`` (W) at its own speed (:func:`tail_loads`' ``C_D``)."""
+    velocity_x, velocity_z, _, drag_coefficient = _tail_aero(body, tail)
+    return drag_power(air_density, tail.area * drag_coefficient, velocity_x, velocity_z)
 
 
 def body_drag(body: BodyState, air_density: Any, drag_area: Any) -> tuple[Any, Any]:

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from flapocp.model.components import ParameterRegistry
-from flapocp.model.dynamics import QUADRATURE_NAMES
+from flapocp.model.dynamics import QUADRATURE_NAMES, WingModel
 from flapocp.spec import Problem
 
 
@@ -85,12 +85,21 @@ def decision_parameters(problem: Problem, parameters: ParameterRegistry) -> tupl
     return tuple(decisions)
 
 
-def quadrature_scale(problem: Problem) -> np.ndarray:
-    """Reference magnitudes of the averaged quantities: 1/2 rho V^2 c b (N) and times V (W)."""
+#: Scale of an averaged angle (a free body's attitude), rad.
+ANGLE_SCALE = 0.1
+
+
+def quadrature_scale(problem: Problem, model: WingModel | None = None) -> np.ndarray:
+    """Reference magnitudes of the averaged quantities: 1/2 rho V^2 c b (N) and times V (W); with
+    ``model``, its body's own averages too (``quadrature_kinds``: a speed ``V``, an angle
+    :data:`ANGLE_SCALE`, a power as the wing's), V the airspeed (under free flight its guess)."""
     rho, speed = problem.value("aero.air_density"), problem.value("aero.airspeed")
     force = max(0.5 * rho * speed**2 * problem.wing.chord * problem.wing.semi_span, 1e-3)
     scales = {"lift": force, "thrust": force, "drag": force}
-    return np.array([scales.get(name, force * speed) for name in QUADRATURE_NAMES])
+    wing = [scales.get(name, force * speed) for name in QUADRATURE_NAMES]
+    kinds = {} if model is None else model.components.body.quadrature_kinds
+    by_kind = {"speed": speed, "angle": ANGLE_SCALE, "power": force * speed}
+    return np.array(wing + [by_kind[kind] for kind in kinds.values()])
 
 
 @dataclass(frozen=True)

@@ -35,7 +35,7 @@ import casadi as ca
 import numpy as np
 
 from flapocp.model.components import ParameterRegistry
-from flapocp.model.dynamics import QUADRATURE_NAMES, WingModel
+from flapocp.model.dynamics import WingModel
 from flapocp.ocp.collocation import Transcription, transcribe
 from flapocp.ocp.derivatives import assembled_derivatives
 from flapocp.ocp.interval_rows import orbit_interval_rows
@@ -51,7 +51,7 @@ from flapocp.ocp.metric_rows import (
     objective_expression,
     pointwise_labels,
 )
-from flapocp.ocp.metrics import orbit_metrics
+from flapocp.ocp.metrics import orbit_metrics, state_ranges
 from flapocp.ocp.prescribed import (
     anchor_bounds,
     first_harmonic_amplitude,
@@ -285,6 +285,7 @@ def build_nlp(
     metrics = orbit_metrics(
         transcription.averages, p_expr, problem.power_model, model, _flap_amplitude(model, transcription), problem.flight,
     )
+    metrics.update(state_ranges(model, transcription))
     v = ca.vertcat(transcription.w, ca.vec(u))
     scale = metric_scale or {}
     rows, objective, (sign, objective_reference) = _orbit_rows(
@@ -351,7 +352,7 @@ def _transcribe(
     disc = problem.discretization
     return transcribe(
         model.ode, p_intervals, period, disc.intervals, disc.degree, disc.scheme,
-        model.state_scale if state_scale is None else state_scale, quadrature_scale(problem), model.parameters,
+        model.state_scale if state_scale is None else state_scale, quadrature_scale(problem, model), model.parameters,
     )
 
 
@@ -480,5 +481,5 @@ def residual_labels(model: WingModel, transcription: Transcription) -> list[str]
                 labels += [f"periodicity of {name}" for name in model.state_names]
             else:
                 labels += [f"continuity, interval {k + 1}, {name}" for name in model.state_names]
-        labels += [f"cycle average of {name}, interval {k + 1}" for name in QUADRATURE_NAMES]
+        labels += [f"cycle average of {name}, interval {k + 1}" for name in model.quadrature_names]
     return labels

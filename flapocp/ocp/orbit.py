@@ -44,9 +44,24 @@ class Orbit:
         return self.nlp.metrics(self.outcome.v, self.parameters)
 
 
+def start_w(orbit_nlp: PeriodicNLP) -> np.ndarray:
+    """The orbit solve's default start: every state at its component's guess (``StateLayout.guess``:
+    zero for the wing, level flight at the airspeed guess for a free body) at every node, the
+    averages zero."""
+    transcription = orbit_nlp.transcription
+    layout = transcription.layout
+    guess = orbit_nlp.model.layout.guess
+    if not layout.size or not np.any(guess):  # the wing's rest: zero (a zero state scale stays harmless)
+        return np.zeros(orbit_nlp.layout.size)
+    x_start = np.tile(guess, (layout.intervals, 1))
+    x_colloc = np.tile(guess, (layout.intervals, layout.degree, 1))
+    w = transcription.initial_w(x_start, x_colloc, np.zeros((layout.intervals, layout.quad_count)))
+    return np.concatenate([w, np.zeros(orbit_nlp.layout.size - w.size)])
+
+
 def solve_orbit(orbit_nlp: PeriodicNLP, parameters: np.ndarray, w0: np.ndarray | None = None) -> Orbit:
-    """Periodic orbit of the square system at ``parameters`` (from zero or ``w0``)."""
-    start = np.zeros(orbit_nlp.layout.size) if w0 is None else np.asarray(w0, dtype=float)
+    """Periodic orbit of the square system at ``parameters`` (from :func:`start_w` or ``w0``)."""
+    start = start_w(orbit_nlp) if w0 is None else np.asarray(w0, dtype=float)
     outcome = run_ipopt(orbit_nlp, start, parameters, overrides=ORBIT_IPOPT_OPTIONS)
     return Orbit(nlp=orbit_nlp, parameters=parameters, outcome=outcome)
 

@@ -85,8 +85,8 @@ def output_columns(model: WingModel, outputs: ca.Function, stall_angle: float, p
     count = tau.size
     out = outputs(x_all.T if nx else ca.DM(0, count), ca.repmat(ca.DM(p_full), 1, count), tau.reshape(1, -1))
     columns: dict[str, list[float]] = {"tau": tau.tolist()}
-    for i, name in enumerate(model.state_names[: model.wing_state_count]):  # the root motion has its own columns
-        columns[name.replace(" mode ", "_").replace(" ", "_")] = x_all[:, i].tolist()
+    for i, name in enumerate(model.layout.column_names[: model.wing_state_count]):  # the root motion: its own columns
+        columns[name] = x_all[:, i].tolist()
     plunge, plunge_load = model.kinematics.plunge_columns
     names = dict(zip(model.outputs.name_out(), out))
     angles, loads = np.array(names["root_angles"]), np.array(names["root_loads"])

@@ -205,9 +205,11 @@ def _resimulation_defects(nlp: PeriodicNLP, outcome: IpoptOutcome, p_value: np.n
     controls = x_start[:, list(nlp.model.control_states)] if nlp.model.control_states else None
     sim = resimulate(nlp, x_start[0] if x_start.size else np.zeros(0), p_full, amplitude, controls)
     averages = nlp.cycle_averages(outcome.v, p_value)
-    # the averages that enter the metrics: lift, thrust, drag and this power model's power
-    used = [0, 1, 2, QUADRATURE_NAMES.index(POWER_QUADRATURE[nlp.problem.power_model])]
-    floor = 1e-6 * quadrature_scale(nlp.problem)[used]
+    # the averages that enter the metrics: lift, thrust, drag, this power model's power and the body's own
+    names = nlp.model.quadrature_names
+    used = [0, 1, 2, QUADRATURE_NAMES.index(POWER_QUADRATURE[nlp.problem.power_model]),
+            *range(len(QUADRATURE_NAMES), len(names))]
+    floor = 1e-6 * quadrature_scale(nlp.problem, nlp.model)[used]
     relative = np.abs(sim.averages[used] - averages[used]) / np.maximum(np.abs(averages[used]), floor)
     return {"periodicity_defect": sim.periodicity_defect, "quadrature_defect": float(np.max(relative))}
 

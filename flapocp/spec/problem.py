@@ -46,7 +46,7 @@ _FLAPPING_METRICS: tuple[str, ...] = ("peak_root_stress", *FLEXIBLE_METRICS)
 _FLIGHT_TEXT = "a flight block {mass, gravity, body_drag_area}"
 #: Whether ``flight.model: longitudinal`` may be flown: False until the body model of DESIGN.md §2
 #: "Free flight" exists (issue 28); its keys are checked either way.
-LONGITUDINAL_AVAILABLE = False
+LONGITUDINAL_AVAILABLE = True
 _PAIRS_TEXT = "(metric, Bound) pairs, or a mapping {metric: Bound}"
 
 

@@ -1,8 +1,8 @@
 """The free-flight keys of the flight block (flight.model: longitudinal, DESIGN.md §2 and §4).
 
-Until the body model exists a problem refuses ``model: longitudinal`` with one line; the keys are
-checked all the same. The tests that need a longitudinal :class:`Problem` lift that gate with
-:func:`available` (``flapocp.spec.problem.LONGITUDINAL_AVAILABLE``).
+The body model exists, so the gate ``flapocp.spec.problem.LONGITUDINAL_AVAILABLE`` is open; closed
+(monkeypatched), a problem refuses ``model: longitudinal`` with one line and the keys are checked
+all the same. What the free body does not take yet is refused at its key (exit code 2 from the CLI).
 """
 
 from __future__ import annotations
@@ -40,9 +40,18 @@ def available(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(problem_module, "LONGITUDINAL_AVAILABLE", True)
 
 
-# ------------------------------------------------------------------ not yet available
+# ------------------------------------------------------------------ the gate
 
-def test_longitudinal_is_not_yet_available() -> None:
+def test_longitudinal_is_available() -> None:
+    """The body model exists: free flight parses (the gate is open)."""
+    assert problem_module.LONGITUDINAL_AVAILABLE
+    problem = parse_problem(longitudinal(wing_root={"x": -0.01, "z": 0.03}, tail=TAIL), "p.yaml")
+    assert problem.flight.model == "longitudinal" and problem.flight.tail.area == TAIL["area"]
+
+
+def test_the_gate_closed_refuses_with_one_line(monkeypatch: pytest.MonkeyPatch) -> None:
+    """With the gate closed (``LONGITUDINAL_AVAILABLE`` False) free flight is refused at its key."""
+    monkeypatch.setattr(problem_module, "LONGITUDINAL_AVAILABLE", False)
     e = parse_error(longitudinal(wing_root={"x": -0.01, "z": 0.03}, tail=TAIL))
     assert str(e) == NOT_YET
     flight = Flight(mass=0.4, model="longitudinal", pitch_inertia=3e-3)  # the section itself is valid
@@ -52,18 +61,31 @@ def test_longitudinal_is_not_yet_available() -> None:
                                                   "constraints.trim=null"])
 
 
-def test_longitudinal_keys_are_checked_before_the_gate() -> None:
+def test_longitudinal_keys_are_checked_before_the_gate(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(problem_module, "LONGITUDINAL_AVAILABLE", False)
     e = parse_error(longitudinal(tail={**TAIL, "area": -1}))
     assert str(e) == "p.yaml: flight.tail.area: must be in (0, 100], got -1 (allowed: (0, 100])"
 
 
-def test_cli_exits_2_with_one_line(tmp_path, capsys: pytest.CaptureFixture) -> None:
+@pytest.mark.parametrize("sets, message", [
+    ([], "wing.density: 100 kg/m^3: flight.model: longitudinal flies massless wings only for now (the wings' "
+         "inertial reaction on the body is not built) (allowed: 0)"),
+    (["--set", "wing.density=0", "--set", "aero.model=theodorsen"],
+     "aero.model: theodorsen is not yet available with flight.model: longitudinal (its formulation assumes one "
+     "free-stream speed along the span) (allowed: quasi_steady)"),
+    (["--set", "wing.density=0", "--set", "constraints.trim=true"],
+     "constraints.trim: balances cycle means (flight.model: trim); free flight is trimmed by its own orbit "
+     "(allowed: constraints {climb_rate: {equal: 0}, flight_speed: {equal: V}})"),
+])
+def test_cli_refuses_what_free_flight_does_not_take_with_one_line(tmp_path, capsys: pytest.CaptureFixture,
+                                                                   sets: list[str], message: str) -> None:
+    """What the free body does not take (a wing with mass, unsteady strips, the trim rows): exit 2, one line."""
     from cli_runner import run_main
     path = tmp_path / "p.yaml"
     path.write_text(yaml.safe_dump(longitudinal(tail=TAIL)), encoding="utf-8")
-    code, out, err = run_main(["evaluate", str(path)], capsys)
+    code, out, err = run_main(["evaluate", str(path), *sets], capsys)
     assert code == 2 and out == ""
-    assert err == f"error: {NOT_YET.replace('p.yaml', str(path), 1)}\n"
+    assert err == f"error: {path}: {message}\n"
 
 
 # ------------------------------------------------------------------ bad values: one line, (allowed: ...)

@@ -79,6 +79,12 @@ class WingModel:
     components: Components
 
     @property
+    def quadrature_names(self) -> tuple[str, ...]:
+        """Names of the ``quad`` output of ``ode``: :data:`QUADRATURE_NAMES`, then the body's own
+        (a free body's horizontal speed, climb rate, attitude and drag powers)."""
+        return QUADRATURE_NAMES + tuple(self.components.body.quadrature_kinds)
+
+    @property
     def state_names(self) -> tuple[str, ...]:
         """Names of the states, in the order of ``x``."""
         return self.layout.names
@@ -183,7 +189,7 @@ def assemble(components: Components, power_model: str) -> WingModel:
     xdot = ca.vertcat(elastic_rates, loads.state_rates, body.equations(sym.par, sym.body, wing_loads), kinematic_rates)
     ode, outputs = _functions(sym, xdot, root, wing_loads, loads, coeffs, components)
     if aero.own_power_only:
-        ode = _own_power_only(ode, sym.x, sym.p, sym.tau, power_model)
+        ode = _own_power_only(ode, sym.x, sym.p, sym.tau, power_model, QUADRATURE_NAMES + tuple(body.quadrature_kinds))
     return WingModel(ode=ode, outputs=outputs, layout=layout, parameters=registry, components=components)
 
 
@@ -284,7 +290,8 @@ def _functions(sym: _Symbols, xdot: ca.SX, root: RootMotion, wing_loads: RootLoa
     """The ``ode`` and ``outputs`` Functions.
 
     Input power ``P = Q_act . r_root_dot``; the quadratures are the vertical force, thrust, drag,
-    power and its smoothed positive part and modulus (``POWER_SMOOTHING``).
+    power and its smoothed positive part and modulus (``POWER_SMOOTHING``), then the body's own
+    (``WingModel.quadrature_names``; none for the fixed body).
     """
     structure, wing = components.structure, components.structure.wing
     root_loads, lift, thrust, drag = wing_loads.actuator, wing_loads.lift, wing_loads.thrust, wing_loads.drag
@@ -295,7 +302,8 @@ def _functions(sym: _Symbols, xdot: ca.SX, root: RootMotion, wing_loads: RootLoa
         + _POWER_SMOOTHING_FLOOR_W
     )
     power_abs = ca.sqrt(power**2 + eps**2)
-    quad = ca.vertcat(lift, thrust, drag, power, 0.5 * (power + power_abs), power_abs)
+    body_quads = components.body.quadratures(sym.par, sym.body)
+    quad = ca.vertcat(lift, thrust, drag, power, 0.5 * (power + power_abs), power_abs, *body_quads.values())
     inputs, names = [sym.x, sym.p, sym.tau], ["x", "p", "tau"]
     ode = ca.Function("ode", inputs, [xdot, quad], names, ["xdot", "quad"])
     tip_deflection, tip_twist = structure.tip_motion(sym.q)
@@ -311,11 +319,12 @@ def _functions(sym: _Symbols, xdot: ca.SX, root: RootMotion, wing_loads: RootLoa
     return ode, outputs
 
 
-def _own_power_only(ode: ca.Function, x: ca.SX, p: ca.SX, tau: ca.SX, power_model: str) -> ca.Function:
+def _own_power_only(ode: ca.Function, x: ca.SX, p: ca.SX, tau: ca.SX, power_model: str,
+                    names: tuple[str, ...]) -> ca.Function:
     """``ode`` with the other power models' integrands zero: only this one is read (metrics,
     verification), and the smoothed max(P, 0) and |P| couple every state of the wing in the
     Lagrangian Hessian (P sums all strips), which made MUMPS' fronts dense."""
     xdot_sx, quad_sx = ode(x, p, tau)
     unused = {"power_positive", "power_absolute"} - {f"power_{power_model}"}
-    quad_sx = ca.vertcat(*(ca.SX(0) if name in unused else quad_sx[i] for i, name in enumerate(QUADRATURE_NAMES)))
+    quad_sx = ca.vertcat(*(ca.SX(0) if name in unused else quad_sx[i] for i, name in enumerate(names)))
     return ca.Function("ode", [x, p, tau], [xdot_sx, quad_sx], ["x", "p", "tau"], ["xdot", "quad"])

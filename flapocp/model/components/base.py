@@ -50,10 +50,27 @@ class StateBlock:
     modes: tuple[str, ...] = ()
     controls: tuple[int, ...] = ()
     prescribed: bool = False
+    #: the orbit solve's start value of every state (None: zero, the wing's rest)
+    guess: np.ndarray | None = None
+    #: trajectories.csv's column of every state (empty: the name with ``_`` for spaces)
+    columns: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         if not (len(self.names) == len(self.modes) == np.size(self.scale)):
             raise ValueError(f"state block {self.owner!r}: names, modes and scales differ in length")
+        if (self.guess is not None and np.size(self.guess) != len(self.names)) or (
+                self.columns and len(self.columns) != len(self.names)):
+            raise ValueError(f"state block {self.owner!r}: guesses or columns differ in length from the names")
+
+    @property
+    def start(self) -> np.ndarray:
+        """The start value of every state (:attr:`guess`, zero without one)."""
+        return np.zeros(self.size) if self.guess is None else np.asarray(self.guess, dtype=float)
+
+    @property
+    def column_names(self) -> tuple[str, ...]:
+        """trajectories.csv's column of every state (:attr:`columns`, else the names with ``_``)."""
+        return self.columns or tuple(n.replace(" mode ", "_").replace(" ", "_") for n in self.names)
 
     @property
     def size(self) -> int:

@@ -66,6 +66,9 @@ class FixedBody:
     flight: Flight | None = None
     name: ClassVar[str] = "body"
     parameters: ClassVar[tuple[str, ...]] = ("aero.airspeed",)
+    #: no cycle averages of its own, no state ranges (it has no states)
+    quadrature_kinds: ClassVar[dict[str, str]] = {}
+    ranges: ClassVar[dict[str, str]] = {}
 
     @classmethod
     def from_spec(cls, aero: Aero, flight: Flight | None) -> FixedBody:
@@ -87,6 +90,10 @@ class FixedBody:
     def equations(self, par: dict, x_block: ca.SX, loads: RootLoads) -> ca.SX:
         """Rates of the body's states under the wing's ``loads``: none (the body does not move)."""
         return ca.SX(0, 1)
+
+    def quadratures(self, par: dict, x_block: ca.SX) -> dict[str, ca.SX]:
+        """The body's own cycle-average integrands: none."""
+        return {}
 
     def trim_targets(self, density, airspeed) -> tuple[float, object, tuple[str, str]]:
         """Per wing: the weight share ``m g / 2`` (N), the body-drag share ``1/2 rho V^2 (C_D S)_body / 2``

@@ -43,6 +43,16 @@ class StateLayout:
         """Nominal magnitude of every state (the NLP's scaling)."""
         return np.concatenate([np.asarray(b.scale, dtype=float) for b in self.blocks] or [np.zeros(0)])
 
+    @property
+    def guess(self) -> np.ndarray:
+        """The orbit solve's start value of every state (zero unless a block gives one)."""
+        return np.concatenate([b.start for b in self.blocks] or [np.zeros(0)])
+
+    @property
+    def column_names(self) -> tuple[str, ...]:
+        """trajectories.csv's column of every state, in the order of ``x``."""
+        return tuple(c for b in self.blocks for c in b.column_names)
+
     def span(self, owner: str) -> slice:
         """The range of ``x`` that component ``owner`` contributed (empty if it has no states)."""
         for b, start, end in zip(self.blocks, self._starts, self._starts[1:]):

@@ -32,12 +32,16 @@ from flapocp.model.components.aero import Inflow
 from flapocp.model.components.base import StateBlock, section_value
 from flapocp.model.components.body import RootLoads
 from flapocp.model.flight import (
+    BODY_STATE_COLUMNS,
     BODY_STATE_NAMES,
     BodyState,
     TailNumbers,
     body_drag,
+    drag_power,
+    path_rates,
     rigid_body_rates,
     strip_inflow,
+    tail_drag_power,
     tail_loads,
 )
 from flapocp.model.kinematics import RootMotion
@@ -69,6 +73,14 @@ class LongitudinalBody:
     flight: Flight
     parameters: tuple[str, ...]
     name: ClassVar[str] = "body"
+    #: the body's cycle averages (integrands of :meth:`quadratures`) and the kind of each one's
+    #: scale (``ocp.layout.quadrature_scale``): horizontal speed and climb rate (m/s), attitude
+    #: (rad), the drag power of the body and of the tail (W, both whole, not per wing)
+    quadrature_kinds: ClassVar[dict[str, str]] = {
+        "horizontal_speed": "speed", "climb_rate": "speed", "body_pitch": "angle", "body_drag_power": "power",
+        "tail_drag_power": "power"}
+    #: metrics that are a state's max - min over the collocation grid: metric -> state name
+    ranges: ClassVar[dict[str, str]] = {"body_pitch_range": BODY_STATE_NAMES[3]}
 
     @classmethod
     def from_spec(cls, aero: Aero, flight: Flight) -> LongitudinalBody:
@@ -81,9 +93,11 @@ class LongitudinalBody:
         return cls(airspeed=section_value(aero, "airspeed"), flight=flight, parameters=tuple(names))
 
     def states(self) -> StateBlock:
-        """``u, w, q, theta_b``, scaled by the airspeed guess, a tenth of it, a few rad/s and 0.1 rad."""
+        """``u, w, q, theta_b``, scaled by the airspeed guess, a tenth of it, a few rad/s and 0.1 rad; the
+        orbit solve starts from level flight at the airspeed guess (``u = aero.airspeed``, the rest 0)."""
         scale = np.array([self.airspeed, NORMAL_SPEED_FRACTION * self.airspeed, PITCH_RATE_SCALE, PITCH_SCALE])
-        return StateBlock(owner=self.name, names=BODY_STATE_NAMES, scale=scale, modes=(BODY_MODE,) * 4)
+        return StateBlock(owner=self.name, names=BODY_STATE_NAMES, scale=scale, modes=(BODY_MODE,) * 4,
+                          guess=np.array([self.airspeed, 0.0, 0.0, 0.0]), columns=BODY_STATE_COLUMNS)
 
     def inflow(self, par: dict, x_block: ca.SX, y: np.ndarray, root: RootMotion) -> Inflow:
         """Each strip's own free stream ``u - q z_s`` and the body's plunge ``-(w + q x_r) cos(phi)``."""
@@ -128,3 +142,15 @@ class LongitudinalBody:
             force_x, force_z, moment = force_x + tail_x, force_z + tail_z, moment + tail_m
         return rigid_body_rates(body, force_x, force_z, moment, self.flight.mass, self.flight.gravity,
                                 par["flight.pitch_inertia"])
+
+    def quadratures(self, par: dict, x_block: ca.SX) -> dict[str, ca.SX]:
+        """The integrands of :attr:`quadrature_kinds`: ``u cos theta_b - w sin theta_b``,
+        ``u sin theta_b + w cos theta_b``, ``theta_b``, ``1/2 rho |v|^3 (C_D S)_body`` and the
+        tail's ``1/2 rho |v_t|^3 S C_D`` (0 without a tail)."""
+        body = BodyState.of(x_block)
+        rho = par["aero.air_density"]
+        climb, horizontal = path_rates(body)
+        tail = self.tail(par)
+        return {"horizontal_speed": horizontal, "climb_rate": climb, "body_pitch": body.theta,
+                "body_drag_power": drag_power(rho, self.flight.body_drag_area, body.u, body.w),
+                "tail_drag_power": ca.SX(0) if tail is None else tail_drag_power(body, tail, rho)}

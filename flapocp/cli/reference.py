@@ -133,6 +133,10 @@ def statuses() -> dict[str, tuple[str, str]]:
 #: in the order the file has them.
 TRAJECTORY_DOCS: dict[str, str] = {
     "tau": "τ = f t, 0 … 1",
+    "u": "free flight (`flight.model: longitudinal`): the centre of mass's forward velocity in body axes",
+    "w": "free flight: the centre of mass's upward velocity in body axes",
+    "q": "free flight: the body's nose-up pitch rate",
+    "theta_b": "free flight: the body's nose-up pitch attitude θ_b",
     "flap_angle": "root flap angle φ (positive tip down)",
     "heave": "heave displacement h (kinematics.type: heave, in place of flap_angle)",
     "pitch_angle_root": "root feathering angle θ_root (positive nose up)",

@@ -72,6 +72,21 @@ def structure_signature(problem: Problem) -> str:
     return json.dumps(data, sort_keys=True, default=str)
 
 
+#: Metrics reported by evaluate and solve that a solve may not yet constrain: a free body's pitch
+#: range is a max - min over the cycle (``ocp.metrics.state_ranges``), which needs rows of its own
+#: (a bound at every point of the grid) before it may bound an optimisation.
+_REPORTED_ONLY = ("body_pitch_range",)
+
+
+def _check_solvable_constraints(problem: Problem) -> None:
+    """Refuse a solve that constrains a metric of :data:`_REPORTED_ONLY` (one line, at its key)."""
+    for metric, _ in problem.constraints:
+        if metric in _REPORTED_ONLY:
+            raise ProblemError(problem.error_file, f"constraints.{metric}", "is reported by evaluate and solve but "
+                               "not yet available as a constraint of a solve (a max - min over the cycle)",
+                               "flight_speed, climb_rate, body_pitch_mean and the cycle-average metrics")
+
+
 def _mark_record_leaf(section: dict, name: str) -> None:
     """Replace the leaf ``name`` (``"tail.area"``) of a record inside ``section`` by a marker, in
     place: its value is an entry of ``p``, but whether it is there (a tail, a given lift slope) is
@@ -241,6 +256,7 @@ class OCP:
         if problem.objective is None:
             raise ProblemError(problem.error_file, "objective", "solve needs an objective (use evaluate otherwise)",
                                "maximize: METRIC or minimize: METRIC")
+        _check_solvable_constraints(problem)
         start = time.perf_counter()
         self._prepare(problem)
         orbit_nlp = self._orbit_nlp.rebound(problem)

@@ -1,0 +1,149 @@
+"""``flapocp.evaluate`` of a free-flying bird (flight.model: longitudinal) against the oracle.
+
+Each case of the independent oracle (tests/flight_oracle.py ``CASES``, stored in
+results/flight_oracle_reference.json: scipy solve_ivp + Newton on x(T) - x(0), multipliers by
+central differences) is evaluated by flapocp as a problem: the periodic orbit of the whole bird
+by collocation (40 Radau-3 intervals, the default grid) from the level-flight guess
+``u = aero.airspeed``. Its flight speed, climb rate, mean power, cost of transport, body pitch mean
+and range, its orbit at tau = 0 and every Floquet multiplier must be the oracle's (the issue asks
+1e-4). The named problem ``pigeon_free_flight`` is the tail_stable case: the CLI's
+``evaluate --json`` gives its metrics with exit code 0. ``solve`` of a free-flying problem with a
+free variable works (an optimisation on the same orbit system).
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import flight_oracle as fo
+import flapocp
+from flapocp.spec import load_problem, parse_problem
+
+#: The issue's tolerance on the cycle metrics (relative) and on every multiplier (absolute).
+METRIC_RTOL = 1e-4
+MULTIPLIER_TOL = 1e-4
+#: Absolute floors of metrics near zero, in their units (m/s, rad): the tailless bird's mean
+#: attitude is -2.0e-3 rad, so 1e-4 of it would test round-off of the collocation, not the physics.
+ABSOLUTE_FLOOR = {"climb_rate": 1e-4, "body_pitch_mean": 1e-6, "body_pitch_range": 1e-6}
+#: The collocation's orbit at tau = 0 against the oracle's, relative to the speed (u, w) or one
+#: (q, theta_b) as the oracle's own scale (measured <= 1e-7 on the three cases).
+ORBIT_TOL = 1e-5
+#: What the CVODES re-simulation must confirm: periodicity defect and quadrature defect.
+DEFECT_TOL = 1e-6
+METRICS = ("flight_speed", "climb_rate", "mean_power", "cost_of_transport", "body_pitch_mean", "body_pitch_range")
+REFERENCE = json.loads(fo.REFERENCE.read_text(encoding="utf-8"))["cases"]
+
+
+def _evaluate(name: str) -> flapocp.Solution:
+    """flapocp's evaluate of the oracle case ``name``."""
+    return flapocp.evaluate(parse_problem({"name": name, **fo.CASES[name][0]}, f"{name}.yaml"))
+
+
+def _sorted(values: np.ndarray) -> np.ndarray:
+    """Multipliers by decreasing modulus, then decreasing imaginary part (the oracle's order)."""
+    return values[np.lexsort((-values.imag.round(8), -np.abs(values).round(8)))]
+
+
+@pytest.fixture(scope="module", params=list(fo.CASES))
+def case(request: pytest.FixtureRequest) -> tuple[str, flapocp.Solution]:
+    """Each oracle case and flapocp's evaluate of it (once per module)."""
+    return request.param, _evaluate(request.param)
+
+
+def test_metrics_are_the_oracles(case: tuple[str, flapocp.Solution]) -> None:
+    name, solution = case
+    assert solution.success and solution.status == "converged"
+    for metric in METRICS:
+        theirs = REFERENCE[name]["metrics"][metric]
+        tolerance = max(METRIC_RTOL * abs(theirs), ABSOLUTE_FLOOR.get(metric, 0.0))
+        assert solution.metrics[metric] == pytest.approx(theirs, abs=tolerance), metric
+    assert solution.verification["periodicity_defect"] < DEFECT_TOL
+    assert solution.verification["quadrature_defect"] < DEFECT_TOL
+
+
+def test_orbit_at_tau_zero_is_the_oracles(case: tuple[str, flapocp.Solution]) -> None:
+    name, solution = case
+    x0 = REFERENCE[name]["x0"]
+    columns = solution.trajectories
+    assert columns["tau"][0] == 0.0
+    speed = np.hypot(x0["u"], x0["w"])
+    for column, scale in (("u", speed), ("w", speed), ("q", 1.0), ("theta_b", 1.0)):
+        assert columns[column][0] == pytest.approx(x0[column], abs=ORBIT_TOL * scale), column
+
+
+def test_multipliers_are_the_oracles(case: tuple[str, flapocp.Solution]) -> None:
+    """Every multiplier, from the collocation's monodromy and CVODES', within 1e-4 of the oracle's."""
+    name, solution = case
+    theirs = _sorted(np.array([complex(*m) for m in REFERENCE[name]["multipliers"]]))
+    ours = _sorted(np.array([complex(*m) for m in solution.stability["multipliers"]]))
+    assert ours.size == theirs.size == 4
+    np.testing.assert_allclose(ours, theirs, rtol=0, atol=MULTIPLIER_TOL)
+    for key in ("spectral_radius", "spectral_radius_check"):
+        assert solution.stability[key] == pytest.approx(REFERENCE[name]["spectral_radius"], abs=MULTIPLIER_TOL)
+    assert (solution.stability["spectral_radius"] < 1.0) == REFERENCE[name]["stable"]
+
+
+def test_free_flight_metrics_are_defined_as_documented(case: tuple[str, flapocp.Solution]) -> None:
+    """cost_of_transport = 2 <P> / (m g flight_speed); the Strouhal number at the flight speed."""
+    name, solution = case
+    problem = fo.CASES[name][0]
+    m = solution.metrics
+    weight = problem["flight"]["mass"] * problem["flight"]["gravity"]
+    assert m["cost_of_transport"] == pytest.approx(2 * m["mean_power"] / (weight * m["flight_speed"]), rel=1e-12)
+    kin, semi_span = problem["kinematics"], problem["wing"]["semi_span"]
+    assert m["strouhal"] == pytest.approx(kin["frequency"] * kin["flap_amplitude"] * semi_span / m["flight_speed"],
+                                          rel=1e-12)
+    assert 0.0 < m["efficiency"] < 1.0 and m["body_drag_power"] > 0.0
+
+
+def test_the_named_problem_is_the_tail_stable_case() -> None:
+    """problems/pigeon_free_flight.yaml flies the oracle's tail_stable bird."""
+    named = load_problem("pigeon_free_flight")
+    case = parse_problem({"name": "pigeon_free_flight", **fo.CASES["tail_stable"][0]}, "p.yaml")
+    for path in ("flight.pitch_inertia", "flight.wing_root.x", "flight.wing_root.z", "flight.tail.area",
+                 "flight.tail.incidence", "kinematics.frequency", "kinematics.phase", "aero.cm_ac", "wing.pitch_axis"):
+        assert named.value(path) == case.value(path), path
+
+
+def test_cli_evaluate_json(capsys: pytest.CaptureFixture) -> None:
+    """``flapocp evaluate pigeon_free_flight --json``: exit 0, one JSON document, the oracle's metrics."""
+    from cli_runner import run_main
+
+    code, out, _ = run_main(["evaluate", "pigeon_free_flight", "--json"], capsys)
+    assert code == 0
+    document = json.loads(out)
+    assert document["status"] == "converged" and "objective" not in document
+    reference = REFERENCE["tail_stable"]
+    for metric in METRICS:
+        theirs = reference["metrics"][metric]
+        assert document["metrics"][metric] == pytest.approx(theirs, abs=max(METRIC_RTOL * abs(theirs),
+                                                                            ABSOLUTE_FLOOR.get(metric, 0.0)))
+    assert document["stability"]["spectral_radius"] == pytest.approx(reference["spectral_radius"], abs=MULTIPLIER_TOL)
+
+
+def test_solve_with_a_free_variable_works() -> None:
+    """solve of a free-flying bird with a free variable: an optimisation on the same orbit system,
+    verified (CVODES, the evaluate path at the optimum) like any other."""
+    problem = load_problem("pigeon_free_flight", ["objective={minimize: mean_power}",
+                                                  "kinematics.frequency={min: 5.5, max: 6.5, guess: 6.0}"])
+    solution = flapocp.solve(problem)
+    assert solution.success, solution.status
+    assert solution.variables["kinematics.frequency"] == pytest.approx(5.5, rel=1e-6)  # less flapping, less power
+    assert solution.verification["evaluate_mismatch"] < 1e-6
+    assert solution.verification["periodicity_defect"] < DEFECT_TOL
+
+
+def test_solve_refuses_a_pitch_range_constraint(capsys: pytest.CaptureFixture) -> None:
+    """body_pitch_range is reported, not yet a solve's constraint: one line, exit code 2."""
+    from cli_runner import run_main
+
+    code, out, err = run_main(["solve", "pigeon_free_flight", "--set", "objective={minimize: mean_power}",
+                               "--set", "kinematics.frequency={min: 5.5, max: 6.5, guess: 6.0}",
+                               "--set", "constraints={body_pitch_range: {max: 0.3}}"], capsys)
+    assert code == 2 and out == ""
+    assert err.splitlines()[-1] + "\n" == ("error: problems/pigeon_free_flight.yaml: constraints.body_pitch_range: is reported by evaluate "
+                   "and solve but not yet available as a constraint of a solve (a max - min over the cycle) (allowed: "
+                   "flight_speed, climb_rate, body_pitch_mean and the cycle-average metrics)\n")

@@ -19,7 +19,6 @@ import numpy as np
 from flapocp.model.components import FixedBody, LongitudinalBody
 from flapocp.model.dynamics import WingModel
 from flapocp.model.unsteady import lagrange_matrix
-from flapocp.ocp.collocation import Transcription
 from flapocp.spec import Flight
 
 #: Which quadrature integrand is the mean power of each power model.
@@ -113,8 +112,9 @@ def orbit_metrics(
     }
 
 
-def state_ranges(model: WingModel, transcription: Transcription) -> dict[str, ca.MX]:
-    """The body's range metrics (``ranges``: metric -> state): ``max - min`` of the state's
+def state_ranges(model: WingModel, transcription: Any) -> dict[str, ca.MX]:
+    """On the grid of ``transcription`` (an ``ocp.collocation.Transcription``, a sibling module
+    this one may not import), the body's range metrics (``ranges``: metric -> state): ``max - min`` of the state's
     collocation polynomials, sampled at :data:`RANGE_SAMPLES` uniform points of every interval
     (both ends included), in the state's own unit. The nodes alone would miss the extrema by
     1.0e-4 of the oracle's range (tail_stable, 40 Radau-3 intervals); the samples are a fixed

@@ -74,9 +74,10 @@ METRIC_DOCS: dict[str, str] = {
     "mean_drag": "cycle-averaged drag D",
     "net_thrust": "T - D",
     "mean_power": "cycle-averaged aerodynamic power <P> (per power_model)",
-    "efficiency": "propulsive efficiency V (T - D) / <P>",
-    "strouhal": "Strouhal number f phi_A b / V (heave: f h_A / V)",
-    "reduced_frequency": "reduced frequency omega c / (2 V)",
+    "efficiency": ("propulsive efficiency V (T - D) / <P>; free flight: the body's and tail's drag power over both "
+                   "wings' power <P_drag,body + P_drag,tail> / 2 <P>"),
+    "strouhal": "Strouhal number f phi_A b / V (heave: f h_A / V; free flight: V the flight speed)",
+    "reduced_frequency": "reduced frequency omega c / (2 V) (free flight: V the flight speed)",
     "peak_root_stress": "largest root bending face stress |sigma| over the collocation points",
     "spectral_radius": "largest modulus of the Floquet multipliers of the periodic orbit",
     "strouhal_peak_to_peak": (
@@ -86,9 +87,11 @@ METRIC_DOCS: dict[str, str] = {
         "largest elastic tip deflection |w(b, t)| over the collocation points (flexible wing)"),
     "peak_tip_twist": "largest elastic twist at the tip |theta_e(b, t)| over the collocation points (flexible wing)",
     "cost_of_transport": (
-        "cost of transport 2 <P> / (m g V): <P> the mean_power of one wing (two wings), m and g of the flight block"),
+        "cost of transport 2 <P> / (m g V): <P> the mean_power of one wing (two wings), m and g of the flight block; "
+        "free flight: V the flight speed"),
     "body_drag_power": (
-        "body drag power per wing 1/2 rho V^3 body_drag_area / 2 (the body's drag power shared by the two wings)"),
+        "body drag power per wing 1/2 rho V^3 body_drag_area / 2 (the body's drag power shared by the two wings); "
+        "free flight: <1/2 rho |v|^3 body_drag_area> / 2 at the body's own velocity"),
     "flight_speed": "free flight: cycle-averaged horizontal speed <u cos(theta_b) - w sin(theta_b)> of the body",
     "climb_rate": "free flight: cycle-averaged climb rate <dh/dt> = <u sin(theta_b) + w cos(theta_b)>",
     "body_pitch_mean": "free flight: cycle mean of the body's nose-up pitch attitude theta_b",

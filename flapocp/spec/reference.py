@@ -284,9 +284,12 @@ def _flight_lines() -> list[str]:
 def _longitudinal_lines() -> list[str]:
     """Free flight (``flight.model: longitudinal``): its keys, its records and its example."""
     rules = [
-        "**Not yet available**: a problem with `flight.model: longitudinal` stops with `flight.model: "
-        "longitudinal (free flight) is not yet available` (exit code 2) until the body model exists; "
-        "its keys are checked all the same.",
+        "**What it flies today**: rigid, massless wings (`wing.density: 0`) with quasi-steady strips "
+        "(`aero.model: quasi_steady`) and `harmonic` or `free` kinematics. A wing with mass (its inertial "
+        "reaction on the body is not built), `aero.model: theodorsen` or `finite_span` (written for one "
+        "free stream along the span) and `kinematics.type: heave` stop with one line at their key "
+        "(exit code 2), and so does `constraints.body_pitch_range` in a solve (reported only). "
+        "`flapocp evaluate` finds the orbit of the whole bird (problems/pigeon_free_flight.yaml).",
         "The body flies in the longitudinal plane (DESIGN.md §2 \"Free flight\"): states `u, w, q, "
         "theta_b` (CoM velocity in body axes, x forward and z up, nose-up pitch rate and attitude), "
         "every wing strip seeing the body's motion at its own point, a horizontal tail, body drag "
@@ -321,7 +324,7 @@ def _needs(metric: str) -> str:
     if metric == "peak_root_stress":
         return "a flapping wing (`harmonic` or `free`)"
     if metric in LONGITUDINAL_METRICS:
-        return "`flight.model: longitudinal` (not yet available)"
+        return "`flight.model: longitudinal`"
     return "a `flight` block" if metric in FLIGHT_METRICS else "-"
 
 

@@ -37,12 +37,14 @@ REUSE_TOLERANCE = 1e-7
 
 def _rigid_quasi_steady() -> list[str]:
     """Named problems whose wing has no states (``grep -l "model: rigid" problems/*.yaml``,
-    quasi-steady aerodynamics; collocated free kinematics makes the root motion states)."""
+    quasi-steady aerodynamics; collocated free kinematics makes the root motion states, free flight
+    the body's)."""
     names = []
     for name, _ in problem_names():
         problem = load_problem(name)
         collocated = problem.kinematics.type == "free" and problem.kinematics.representation == "collocated"
-        if problem.structure.model == "rigid" and problem.aero.model == "quasi_steady" and not collocated:
+        flying = problem.flight is not None and problem.flight.model == "longitudinal"
+        if problem.structure.model == "rigid" and problem.aero.model == "quasi_steady" and not (collocated or flying):
             names.append(name)
     return names
 

@@ -44,8 +44,9 @@ CONSTRAINT_KEYS: tuple[str, ...] = (*METRICS, TRIM_KEY)
 #: The metrics measured at the wing root or tip: they need a wing flapping about its root.
 _FLAPPING_METRICS: tuple[str, ...] = ("peak_root_stress", *FLEXIBLE_METRICS)
 _FLIGHT_TEXT = "a flight block {mass, gravity, body_drag_area}"
-#: Whether ``flight.model: longitudinal`` may be flown: False until the body model of DESIGN.md §2
-#: "Free flight" exists (issue 28); its keys are checked either way.
+#: Whether ``flight.model: longitudinal`` may be flown: True since the body model of DESIGN.md §2
+#: "Free flight" exists (issue 28; what it does not take yet, ``model.dynamics`` refuses at its key);
+#: its keys are checked either way.
 LONGITUDINAL_AVAILABLE = True
 _PAIRS_TEXT = "(metric, Bound) pairs, or a mapping {metric: Bound}"
 
@@ -135,8 +136,8 @@ def _check_needs(structure: Structure, kinematics: Kinematics, flight: Flight | 
 
 
 def _check_flight_model(flight: Flight | None) -> None:
-    """``flight.model: longitudinal`` is refused until the free-flight model exists
-    (:data:`LONGITUDINAL_AVAILABLE`): no problem is flown with a body model that is not there."""
+    """``flight.model: longitudinal`` is refused while :data:`LONGITUDINAL_AVAILABLE` is False: no
+    problem is flown with a body model that is not there."""
     if flight is not None and flight.model == "longitudinal" and not LONGITUDINAL_AVAILABLE:
         raise _Invalid("flight.model", "longitudinal (free flight) is not yet available: the body model "
                        "of DESIGN.md §2 is not built", "trim")

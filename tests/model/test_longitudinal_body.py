@@ -1,8 +1,8 @@
 """model/components/longitudinal: the free-flying body's model against the independent oracle.
 
 Each oracle case (tests/flight_oracle.py ``CASES``: a rigid, massless, quasi-steady bird) is read
-as a problem with free flight switched on (``LONGITUDINAL_AVAILABLE``, monkeypatched: the feature
-is not yet offered to users) and built by ``build_model``. Its wing has no states, so ``x`` is the
+as a problem with free flight switched on (``LONGITUDINAL_AVAILABLE``, monkeypatched so that these
+tests do not depend on the gate) and built by ``build_model``. Its wing has no states, so ``x`` is the
 body's ``(u, w, q, theta_b)``; at random states and times ``ode(x, p, tau)`` must give the
 oracle's ``rhs(tau / f, x)`` and its per-wing power. The oracle's stored orbits
 (results/flight_oracle_reference.json) are orbits of the model too (CVODES on ``ode`` returns to

@@ -26,7 +26,7 @@ from flapocp.spec import load_problem, parse_problem
 METRIC_RTOL = 1e-4
 MULTIPLIER_TOL = 1e-4
 #: Absolute floors of metrics near zero, in their units (m/s, rad): the tailless bird's mean
-#: attitude is -2.0e-3 rad, so 1e-4 of it would test round-off of the collocation, not the physics.
+#: attitude is -2.0e-3 rad, where 1e-4 relative is 2e-7 rad (measured error 6.8e-8 rad, 3.4e-5 of it).
 ABSOLUTE_FLOOR = {"climb_rate": 1e-4, "body_pitch_mean": 1e-6, "body_pitch_range": 1e-6}
 #: The collocation's orbit at tau = 0 against the oracle's, relative to the speed (u, w) or one
 #: (q, theta_b) as the oracle's own scale (measured <= 1e-7 on the three cases).

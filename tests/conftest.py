@@ -14,6 +14,7 @@ are not free (whose solve starts from the one-harmonic optimum).
 from __future__ import annotations
 
 import copy
+import signal
 from collections.abc import Callable
 
 import pytest
@@ -48,3 +49,15 @@ def named_ocp_optimum(named_optimum: Callable[[str], flapocp.Solution]) -> Calla
     """``OCP(flapocp.load(name)).solve()`` of a named problem (the refinement flag does not enter
     an OCP solve), shared with :func:`named_optimum`."""
     return lambda name: single_ocp_solve(named_optimum(name))
+
+
+@pytest.fixture
+def sigint_delivered() -> object:
+    """SIGINT handled as a terminal's Ctrl-C is, even when pytest was started with it ignored (a
+    background job, nohup): the interrupt tests send real SIGINTs to this process and to children,
+    which inherit an ignored SIGINT."""
+    previous = signal.getsignal(signal.SIGINT)
+    if previous == signal.SIG_IGN:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)

@@ -16,6 +16,9 @@ from flapocp import cli
 from flapocp.executors import shielded
 from cli_runner import run_main
 
+# real SIGINTs: delivered even under a harness that started pytest with SIGINT ignored
+pytestmark = pytest.mark.usefixtures("sigint_delivered")
+
 SWEEP = ["sweep", "bird_scale_rigid", "--param", "kinematics.frequency", "--values", "2:8:4", "--workers", "1"]
 
 

@@ -15,6 +15,9 @@ import pytest
 from flapocp.cli import main
 import flapocp.studies.sweep as sweep_module
 
+# real SIGINTs: delivered even under a harness that started pytest with SIGINT ignored
+pytestmark = pytest.mark.usefixtures("sigint_delivered")
+
 
 def test_interrupted_sweep_writes_the_finished_rows(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
                                                      capsys: pytest.CaptureFixture[str]) -> None:

@@ -13,7 +13,7 @@ import pytest
 
 import flapocp
 from flapocp.model.dynamics import build_model
-from tests.model.record_components_reference import CASES, PATH, POINTS
+from record_components_reference import CASES, PATH, POINTS
 
 #: relative tolerance of the reassembled Functions against the recorded values (the same SX
 #: operations in the same order: equal to round-off)

@@ -71,16 +71,21 @@ def path_rates(body: BodyState) -> tuple[Any, Any]:
     return body.u * sin + body.w * cos, body.u * cos - body.w * sin
 
 
+def strip_height(y: Any, flap: Any, root_z: Any) -> Any:
+    """``z_s = root_z - y sin(flap)`` (m, up from the CoM) of the strips at span ``y`` of a wing
+    hinged at height ``root_z`` with flap angle ``flap`` (tip down positive)."""
+    return root_z - y * ca.sin(flap)
+
+
 def strip_inflow(body: BodyState, y: Any, flap: Any, root_x: Any, root_z: Any) -> tuple[Any, Any]:
     """``(U_s, xi_dot_body)`` of the strips at span ``y`` (m) of a wing hinged at ``(root_x, root_z)``
     with flap angle ``flap`` (tip down positive): ``U_s`` per strip, ``xi_dot_body`` one value for all.
 
-    The strip sits at ``z_s = root_z - y sin(flap)``: its chordwise free stream is
+    The strip sits at ``z_s`` (:func:`strip_height`): its chordwise free stream is
     ``U_s = u - q z_s`` (in place of V∞) and the body's velocity along the wing normal, positive
     down as the plunge rate, ``-(w + q root_x) cos(flap)``, adds to the strip's plunge rate.
     """
-    z_strip = root_z - y * ca.sin(flap)
-    stream, _ = point_velocity(body, root_x, z_strip)
+    stream, _ = point_velocity(body, root_x, strip_height(y, flap, root_z))
     _, normal = point_velocity(body, root_x, 0.0)
     return stream, -normal * ca.cos(flap)
 

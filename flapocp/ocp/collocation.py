@@ -45,6 +45,11 @@ class CollocationScheme:
     #: quadrature weights on the collocation points: int_0^1 g = sum_j quadrature[j] g_j
     quadrature: np.ndarray
 
+    @property
+    def nodes(self) -> np.ndarray:
+        """The interpolation nodes of one interval on [0, 1]: its start and the collocation points."""
+        return np.concatenate([[0.0], self.points])
+
 
 @lru_cache(maxsize=None)
 def collocation_scheme(degree: int, scheme: str) -> CollocationScheme:

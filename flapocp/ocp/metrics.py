@@ -124,8 +124,7 @@ def state_ranges(model: WingModel, transcription: Any) -> dict[str, ca.MX]:
         return {}
     nx, degree = layout.state_count, layout.degree
     blocks = ca.reshape(transcription.w, layout.block, layout.intervals)
-    nodes = np.concatenate([[0.0], transcription.scheme.points])
-    basis = ca.DM(lagrange_matrix(nodes, np.linspace(0.0, 1.0, RANGE_SAMPLES)))  # (samples, d + 1)
+    basis = ca.DM(lagrange_matrix(transcription.scheme.nodes, np.linspace(0.0, 1.0, RANGE_SAMPLES)))  # (samples, d + 1)
     out = {}
     for metric, state in model.components.body.ranges.items():
         index = model.layout.index(state)

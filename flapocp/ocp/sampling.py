@@ -28,7 +28,6 @@ import numpy as np
 
 from flapocp.model.components import ParameterRegistry
 from flapocp.model.dynamics import WingModel, build_model
-from flapocp.ocp.collocation import CollocationScheme
 from flapocp.spec import Problem
 from flapocp.stdio import stdout_to_stderr
 from flapocp.model.unsteady import lagrange_matrix
@@ -57,17 +56,12 @@ def interval_positions(tau: np.ndarray, intervals: int) -> tuple[np.ndarray, np.
     return np.where(wrapped, 0, k), np.where(wrapped, 0.0, s)
 
 
-def interval_nodes(scheme: CollocationScheme) -> np.ndarray:
-    """The interpolation nodes of one interval on [0, 1]: its start and the collocation points."""
-    return np.concatenate([[0.0], scheme.points])
-
-
 def interpolated_states(x_start: np.ndarray, x_colloc: np.ndarray, nodes: np.ndarray, tau: np.ndarray) -> np.ndarray:
     """The collocation polynomials' states at ``tau`` (in ``[0, 1]``), shape ``(len(tau), nx)``.
 
     ``x_start`` (N, nx) and ``x_colloc`` (N, d, nx) are the unscaled values at the nodes
     (``Transcription.states``); ``nodes`` the interval's start and collocation points
-    (:func:`interval_nodes`)."""
+    (``CollocationScheme.nodes``)."""
     n, nx = x_start.shape
     k, s = interval_positions(tau, n)
     values = np.concatenate([x_start[:, None, :], x_colloc], axis=1)  # (N, d + 1, nx)
@@ -128,7 +122,7 @@ class OrbitSampler:
         #: unscaled states at the interval starts (N, nx) and collocation points (N, d, nx)
         self.x_start = np.array(x_start, dtype=float)
         self.x_colloc = np.array(x_colloc, dtype=float)
-        #: one interval's interpolation nodes on [0, 1] (:func:`interval_nodes`)
+        #: one interval's interpolation nodes on [0, 1] (``CollocationScheme.nodes``)
         self.nodes = np.array(nodes, dtype=float)
         self._model = model
 

@@ -33,7 +33,7 @@ from flapocp.ocp.metrics import POWER_QUADRATURE
 from flapocp.ocp.metric_rows import angle_limits, constraint_label
 from flapocp.ocp.nlp import PeriodicNLP
 from flapocp.ocp.prescribed import trajectory_from_w
-from flapocp.ocp.sampling import OrbitSampler, interval_nodes, output_columns, resimulation_dae
+from flapocp.ocp.sampling import OrbitSampler, output_columns, resimulation_dae
 from flapocp.results import Solution, error_summary
 from flapocp.spec import METRIC_UNITS, Problem, efficiency_regime
 from flapocp.stdio import stdout_to_stderr
@@ -488,4 +488,4 @@ def orbit_sampler(nlp: PeriodicNLP, w: np.ndarray, p_full: np.ndarray) -> OrbitS
     """What ``Solution.sample`` evaluates: the orbit's collocation values and parameters
     (``ocp.sampling``)."""
     x_start, x_colloc = nlp.transcription.states(w)
-    return OrbitSampler(nlp.problem, p_full, x_start, x_colloc, interval_nodes(nlp.transcription.scheme), nlp.model)
+    return OrbitSampler(nlp.problem, p_full, x_start, x_colloc, nlp.transcription.scheme.nodes, nlp.model)

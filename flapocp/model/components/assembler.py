@@ -82,7 +82,7 @@ class WingModel:
     def quadrature_names(self) -> tuple[str, ...]:
         """Names of the ``quad`` output of ``ode``: :data:`QUADRATURE_NAMES`, then the body's own
         (a free body's horizontal speed, climb rate, attitude and drag powers)."""
-        return QUADRATURE_NAMES + tuple(self.components.body.quadrature_kinds)
+        return quadrature_names(self.components.body)
 
     @property
     def state_names(self) -> tuple[str, ...]:
@@ -145,6 +145,11 @@ class WingModel:
         return self.parameters.values(value if callable(value) else value.value)
 
 
+def quadrature_names(body: Body) -> tuple[str, ...]:
+    """Names of the ``quad`` output of ``ode``: :data:`QUADRATURE_NAMES`, then the body's own."""
+    return QUADRATURE_NAMES + tuple(body.quadrature_kinds)
+
+
 class _Symbols(NamedTuple):
     """The Functions' inputs and the blocks of ``x``."""
 
@@ -189,7 +194,7 @@ def assemble(components: Components, power_model: str) -> WingModel:
     xdot = ca.vertcat(elastic_rates, loads.state_rates, body.equations(sym.par, sym.body, wing_loads), kinematic_rates)
     ode, outputs = _functions(sym, xdot, root, wing_loads, loads, coeffs, components)
     if aero.own_power_only:
-        ode = _own_power_only(ode, sym.x, sym.p, sym.tau, power_model, QUADRATURE_NAMES + tuple(body.quadrature_kinds))
+        ode = _own_power_only(ode, sym.x, sym.p, sym.tau, power_model, quadrature_names(body))
     return WingModel(ode=ode, outputs=outputs, layout=layout, parameters=registry, components=components)
 
 
@@ -210,7 +215,7 @@ def _strip_motion(structure: WingStructure, shapes: ShapeFunctions, root: RootMo
 
     def at(points: np.ndarray) -> tuple[ca.SX, ca.SX, ca.SX]:
         there = structure.shapes_at(points)
-        return (ca.mtimes(there.plunge.T, rates), ca.mtimes(there.pitch.T, ca.vertcat(root.position, sym.q)),
+        return (ca.mtimes(there.plunge.T, rates), ca.mtimes(there.pitch.T, coords),
                 ca.mtimes(there.pitch.T, rates))
 
     return StripMotion(y=y, weights=weights, plunge_rate=ca.mtimes(shapes.plunge.T, rates),
@@ -303,7 +308,9 @@ def _functions(sym: _Symbols, xdot: ca.SX, root: RootMotion, wing_loads: RootLoa
     )
     power_abs = ca.sqrt(power**2 + eps**2)
     body_quads = components.body.quadratures(sym.par, sym.body)
-    quad = ca.vertcat(lift, thrust, drag, power, 0.5 * (power + power_abs), power_abs, *body_quads.values())
+    # in the order of the names (quadrature_names), not of the dict the body happened to build
+    quad = ca.vertcat(lift, thrust, drag, power, 0.5 * (power + power_abs), power_abs,
+                      *(body_quads[name] for name in components.body.quadrature_kinds))
     inputs, names = [sym.x, sym.p, sym.tau], ["x", "p", "tau"]
     ode = ca.Function("ode", inputs, [xdot, quad], names, ["xdot", "quad"])
     tip_deflection, tip_twist = structure.tip_motion(sym.q)

@@ -40,6 +40,7 @@ from flapocp.model.flight import (
     drag_power,
     path_rates,
     rigid_body_rates,
+    strip_height,
     strip_inflow,
     tail_drag_power,
     tail_loads,
@@ -121,7 +122,7 @@ class LongitudinalBody:
         strips = loads.strips
         root_x, root_z = par["flight.wing_root.x"], par["flight.wing_root.z"]
         cos_flap = ca.cos(strips.flap)
-        z_strip = root_z - ca.DM(strips.y) * ca.sin(strips.flap)
+        z_strip = strip_height(ca.DM(strips.y), strips.flap, root_z)
         weights = ca.DM(strips.weights)
         up = strips.normal * cos_flap
         force_x = ca.dot(weights, strips.forward)

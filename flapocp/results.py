@@ -222,7 +222,7 @@ TRAJECTORY_UNITS: dict[str, str] = {
     "tip_deflection": "m", "tip_twist": "rad", "root_stress": "Pa", "alpha_root": "rad", "alpha_mid": "rad",
     "alpha_tip": "rad", "stall_margin": "rad",
     # a free body's states (flight.model: longitudinal)
-    "u": "m/s", "w": "m/s", "q": "rad/s", "theta_b": "rad",
+    "u": "m/s", "w": "m/s", "q": "rad/s", "theta_b": "rad", "h": "m", "distance": "m",
 }
 
 

@@ -137,6 +137,10 @@ TRAJECTORY_DOCS: dict[str, str] = {
     "w": "free flight: the centre of mass's upward velocity in body axes",
     "q": "free flight: the body's nose-up pitch rate",
     "theta_b": "free flight: the body's nose-up pitch attitude θ_b",
+    "h": "free flight: altitude of the centre of mass above the first row's, ∫ (u sin θ_b + w cos θ_b) dt "
+         "(at τ = 1: climb_rate / f)",
+    "distance": "free flight: horizontal distance the centre of mass has flown since the first row, "
+                "∫ (u cos θ_b − w sin θ_b) dt (at τ = 1: flight_speed / f)",
     "flap_angle": "root flap angle φ (positive tip down)",
     "heave": "heave displacement h (kinematics.type: heave, in place of flap_angle)",
     "pitch_angle_root": "root feathering angle θ_root (positive nose up)",

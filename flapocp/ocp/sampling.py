@@ -8,7 +8,8 @@ derivative the collocation equations use. :func:`interpolated_states` evaluates 
 zero factor there, its own is a product of ones). The model outputs (loads, power, tip
 deflection, root stress, angles of attack) are functions of the state, the parameters and
 ``tau``; :func:`output_columns` turns states into the columns of ``trajectories.csv`` — the
-collocation grid's (``verify.trajectories``) and a sampled grid's alike.
+collocation grid's (``verify.trajectories``) and a sampled grid's alike. A free-flying body's
+path (altitude ``h`` and distance run, :func:`path_columns`) is integrated over those rows.
 
 :class:`OrbitSampler` is what a :class:`~flapocp.results.Solution` carries to answer
 ``Solution.sample(n)`` without CasADi in ``results``: plain numbers (the problem, the full
@@ -37,6 +38,11 @@ SIMULATION_TOLERANCE = 1e-11
 #: A ``tau * N`` this close below an integer is that interval's start (the stored grid rounds
 #: tau to 12 digits; the start ``X_k`` is what trajectories.csv holds there).
 NODE_SNAP = 1e-9
+#: A free body's path columns (m), written right after its states, and the cycle-average
+#: integrands (``WingModel.quadrature_names``) whose time integral each one is.
+PATH_COLUMNS: dict[str, str] = {"h": "climb_rate", "distance": "horizontal_speed"}
+#: Rows of the local interpolant :func:`cumulative_integral` integrates between two rows (a cubic).
+PATH_STENCIL = 4
 
 
 #: ``L_r(s)`` for every node ``r`` and point ``s``, shape ``(len(s), len(nodes))`` (exact at the
@@ -81,6 +87,7 @@ def output_columns(model: WingModel, outputs: ca.Function, stall_angle: float, p
     columns: dict[str, list[float]] = {"tau": tau.tolist()}
     for i, name in enumerate(model.layout.column_names[: model.wing_state_count]):  # the root motion: its own columns
         columns[name] = x_all[:, i].tolist()
+    columns.update(path_columns(model, p_full, tau, x_all))
     plunge, plunge_load = model.kinematics.plunge_columns
     names = dict(zip(model.outputs.name_out(), out))
     angles, loads = np.array(names["root_angles"]), np.array(names["root_loads"])
@@ -96,6 +103,44 @@ def output_columns(model: WingModel, outputs: ca.Function, stall_angle: float, p
     # how far the worst strip is from the stall angle (negative: some strip is past it)
     columns["stall_margin"] = (stall_angle - np.max(np.abs(alpha), axis=0)).tolist()
     return columns
+
+
+def path_columns(model: WingModel, p_full: np.ndarray, tau: np.ndarray, x_all: np.ndarray) -> dict[str, list[float]]:
+    """A free body's altitude ``h`` and distance run (m) at ``tau`` from the first row: the time
+    integrals of the climb rate ``u sin theta_b + w cos theta_b`` and the horizontal speed
+    ``u cos theta_b - w sin theta_b`` (the model's own integrands of ``climb_rate`` and
+    ``flight_speed``), ``t = tau / f``, by :func:`cumulative_integral` over the rows. None for a
+    fixed body (it has no such integrands)."""
+    names = model.quadrature_names
+    if not all(quad in names for quad in PATH_COLUMNS.values()):
+        return {}
+    count = tau.size
+    _, quad = model.ode.map(count)(x_all.T, ca.repmat(ca.DM(p_full), 1, count), tau.reshape(1, -1))
+    quad = np.array(quad)
+    period = 1.0 / float(p_full[model.parameters.index("kinematics.frequency")])
+    return {column: cumulative_integral(period * tau, quad[names.index(rate)]).tolist()
+            for column, rate in PATH_COLUMNS.items()}
+
+
+def cumulative_integral(t: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """``int_{t_0}^{t_i} f dt`` at every increasing ``t_i`` from samples ``values`` of ``f``: between
+    two rows, the integral of the polynomial through the :data:`PATH_STENCIL` nearest rows (one-sided
+    at the ends), so fourth order in the row spacing on the collocation grid's uneven rows."""
+    t, values = np.asarray(t, dtype=float), np.asarray(values, dtype=float)
+    size = min(PATH_STENCIL, t.size)
+    out = np.zeros(t.size)
+    for i in range(t.size - 1):
+        first = int(np.clip(i - (size - 1) // 2, 0, t.size - size))
+        step = t[i + 1] - t[i]
+        if step == 0.0:  # a repeated row (sample_at may be given one twice): no time passes
+            out[i + 1] = out[i]
+            continue
+        local = (t[first : first + size] - t[i]) / step  # the segment is [0, 1] in this variable
+        # weights of the interpolant's integral over [0, 1]: V^T w = (1, 1/2, 1/3, ...)
+        vandermonde = local[:, None] ** np.arange(size)[None, :]
+        weights = np.linalg.solve(vandermonde.T, 1.0 / np.arange(1, size + 1))
+        out[i + 1] = out[i] + step * float(weights @ values[first : first + size])
+    return out
 
 
 def resimulation_dae(ode: ca.Function, parameters: ParameterRegistry) -> dict[str, ca.SX]:

@@ -33,6 +33,10 @@ ABSOLUTE_FLOOR = {"climb_rate": 1e-4, "body_pitch_mean": 1e-6, "body_pitch_range
 ORBIT_TOL = 1e-5
 #: What the CVODES re-simulation must confirm: periodicity defect and quadrature defect.
 DEFECT_TOL = 1e-6
+#: h and distance at the cycle's end against climb_rate / f and flight_speed / f, relative to the
+#: distance flown: the rows' cubic against the collocation's own quadrature (measured <= 1.6e-7 of
+#: the altitude gained by the tailless bird, 4e-9 of its distance).
+PATH_RTOL = 1e-6
 METRICS = ("flight_speed", "climb_rate", "mean_power", "cost_of_transport", "body_pitch_mean", "body_pitch_range")
 REFERENCE = json.loads(fo.REFERENCE.read_text(encoding="utf-8"))["cases"]
 
@@ -72,6 +76,25 @@ def test_orbit_at_tau_zero_is_the_oracles(case: tuple[str, flapocp.Solution]) ->
     speed = np.hypot(x0["u"], x0["w"])
     for column, scale in (("u", speed), ("w", speed), ("q", 1.0), ("theta_b", 1.0)):
         assert columns[column][0] == pytest.approx(x0[column], abs=ORBIT_TOL * scale), column
+
+
+def test_path_columns_end_at_climb_rate_and_flight_speed_times_the_period(case: tuple[str, flapocp.Solution],
+                                                                         tmp_path) -> None:
+    """trajectories.csv's h and distance start at 0 and end at climb_rate T and flight_speed T."""
+    from flapocp.results import write_solution
+
+    name, solution = case
+    period = 1.0 / fo.CASES[name][0]["kinematics"]["frequency"]
+    columns, metrics = solution.trajectories, solution.metrics
+    scale = PATH_RTOL * metrics["flight_speed"] * period
+    assert columns["h"][0] == columns["distance"][0] == 0.0
+    assert columns["h"][-1] == pytest.approx(metrics["climb_rate"] * period, abs=scale)
+    assert columns["distance"][-1] == pytest.approx(metrics["flight_speed"] * period, abs=scale)
+    assert np.all(np.diff(columns["distance"]) > 0.0)  # flying forward all the time
+    write_solution(solution, tmp_path, frequency=1.0 / period)
+    header = (tmp_path / "trajectories.csv").read_text(encoding="utf-8").splitlines()[0].split(",")
+    at = header.index("theta_b [rad]")
+    assert header[at + 1 : at + 3] == ["h [m]", "distance [m]"]
 
 
 def test_multipliers_are_the_oracles(case: tuple[str, flapocp.Solution]) -> None:

@@ -4,13 +4,20 @@ Axes as docs/metrics.md §1: x forward (flight direction), y spanwise root to ti
 surface is built from the columns of ``trajectories.csv`` (``Solution.trajectories``) alone:
 root flap ``flap_angle`` (or ``heave``), root pitch ``pitch_angle_root`` and, for a flexible
 wing, the modal amplitudes ``bending_i``/``torsion_j`` (or only ``tip_deflection``/``tip_twist``).
+
+A free-flying bird (``flight.model: longitudinal``: a ``theta_b`` column) is drawn in axes
+that stay level with the centre of mass (CoM) at the origin: its body (:class:`BodyShape`, a
+line from nose to tail, and the tail plate) and the wing hinged at the shoulder
+``flight.wing_root`` both pitched by the body attitude ``theta_b(t)``, nose up positive. The
+path the CoM flies is left out (trajectories.csv's ``h`` and ``distance``).
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Mapping
 
 import matplotlib
 
@@ -22,11 +29,73 @@ from matplotlib.ticker import MaxNLocator  # noqa: E402
 
 from flapocp.model.structure import bending_shapes, torsion_shapes  # noqa: E402
 from flapocp.results import atomic_path  # noqa: E402
-from flapocp.spec import Wing  # noqa: E402
+from flapocp.spec import Problem, Wing  # noqa: E402
 
 Columns = dict[str, list[float]]
 #: Frames per cycle, and the figure: small enough that a write takes about a second.
 FRAMES, FIGSIZE, DPI = 30, (5.0, 4.0), 80
+#: The drawn body's reach ahead of the CoM, and behind it without a tail, in semi-spans (a
+#: drawing's proportion: the model's body is a point mass with a pitch inertia).
+NOSE_SPANS, TAILLESS_SPANS = 0.3, 0.4
+
+
+@dataclass(frozen=True)
+class BodyShape:
+    """A free-flying body as drawn, in body axes from the CoM (x forward, z up), m: the shoulder
+    hinge, the nose and the tail end (negative: behind), and the tail plate's span and chord (0: none)."""
+
+    shoulder_x: float
+    shoulder_z: float
+    nose: float
+    tail_end: float
+    tail_span: float = 0.0
+    tail_chord: float = 0.0
+    tail_z: float = 0.0
+
+    @classmethod
+    def default(cls, wing: Wing) -> BodyShape:
+        """A tailless body with the shoulder at the CoM (columns with ``theta_b`` but no shape given)."""
+        return cls(0.0, 0.0, NOSE_SPANS * wing.semi_span, -TAILLESS_SPANS * wing.semi_span)
+
+    def outline(self) -> np.ndarray:
+        """Points ``(3, n)`` in body axes: nose, CoM, tail end (the fuselage line), then the tail
+        plate's corners on the drawn wing's side (none without a tail)."""
+        points = [(self.nose, 0.0, 0.0), (0.0, 0.0, 0.0), (self.tail_end, 0.0, self.tail_z)]
+        if self.tail_span > 0:
+            front, back, half = self.tail_end + self.tail_chord, self.tail_end, self.tail_span / 2
+            points += [(front, 0.0, self.tail_z), (front, half, self.tail_z), (back, half, self.tail_z),
+                       (back, 0.0, self.tail_z)]
+        return np.array(points, dtype=float).T
+
+
+def body_shape(problem: Problem, variables: Mapping[str, float] | None = None) -> BodyShape | None:
+    """The drawn body of a free-flying ``problem`` (None for any other): the shoulder at
+    ``flight.wing_root``, the nose :data:`NOSE_SPANS` semi-spans ahead, the tail plate (span
+    ``sqrt(S AR)``, chord ``sqrt(S / AR)``) with its quarter chord at ``flight.tail.x``, else a tail end
+    :data:`TAILLESS_SPANS` behind. ``variables``: a solution's values of free numbers."""
+    flight = problem.flight
+    if flight is None or flight.model != "longitudinal":
+        return None
+    variables = variables or {}
+
+    def value(path: str) -> float:
+        return float(variables.get(path, problem.value(path)))
+
+    span = problem.wing.semi_span
+    shoulder = (value("flight.wing_root.x"), value("flight.wing_root.z"))
+    if flight.tail is None:
+        return BodyShape(*shoulder, NOSE_SPANS * span, -TAILLESS_SPANS * span)
+    area, aspect = value("flight.tail.area"), value("flight.tail.aspect_ratio")
+    chord = math.sqrt(area / aspect)
+    return BodyShape(*shoulder, NOSE_SPANS * span, value("flight.tail.x") - 0.75 * chord, math.sqrt(area * aspect),
+                     chord, value("flight.tail.z"))
+
+
+def pitched(points: np.ndarray, theta_b: float) -> np.ndarray:
+    """Body-axis points ``(3, ...)`` (x forward, y, z up) in level axes, the body pitched nose up by
+    ``theta_b`` (rad): ``x cos - z sin``, ``y``, ``x sin + z cos``."""
+    c, s = math.cos(theta_b), math.sin(theta_b)
+    return np.stack([points[0] * c - points[2] * s, points[1], points[0] * s + points[2] * c])
 
 
 def _modal(columns: Columns, prefix: str) -> list[str]:
@@ -114,7 +183,7 @@ def wing_surface(
 
 def cycle_surfaces(
     columns: Columns, wing: Wing, exaggerate: float = 1.0, elastic: bool | None = None, frames: int = FRAMES,
-    spanwise: int = 11, chordwise: int = 5,
+    spanwise: int = 11, chordwise: int = 5, body: BodyShape | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """The surface (:func:`wing_surface`) at ``frames`` evenly spaced τ in [0, 1).
 
@@ -125,6 +194,8 @@ def cycle_surfaces(
     exaggerate : factor on the elastic part (w and ϑ) only
     elastic : False (a rigid wing) drops the elastic part; None keeps it unless zero throughout
     frames, spanwise, chordwise : instants and stations
+    body : with a ``theta_b`` column (free flight), the surface is hinged at its shoulder and
+        pitched with the body (:func:`pitched`; :meth:`BodyShape.default` when None)
 
     Returns
     -------
@@ -144,12 +215,31 @@ def cycle_surfaces(
     twist = scale * np.array([np.interp(tau, source, twist[:, k]) for k in range(y.size)]).T
     surfaces = np.array([wing_surface(plunge[i], pitch[i], w[i], twist[i], y, wing, chordwise, heave)
                          for i in range(frames)])
+    attitude = body_attitude(columns, tau)
+    if attitude is not None:
+        body = BodyShape.default(wing) if body is None else body
+        shoulder = np.array([body.shoulder_x, 0.0, body.shoulder_z])[:, None, None]
+        surfaces = np.array([pitched(surfaces[i] + shoulder, attitude[i]) for i in range(frames)])
     return tau, surfaces
+
+
+def body_attitude(columns: Columns, tau: np.ndarray) -> np.ndarray | None:
+    """The body's pitch ``theta_b`` (rad) at ``tau``, interpolated linearly; None without a free body."""
+    if "theta_b" not in columns:
+        return None
+    return np.interp(tau, np.asarray(columns["tau"], dtype=float), np.asarray(columns["theta_b"], dtype=float))
+
+
+def body_outlines(columns: Columns, tau: np.ndarray, body: BodyShape) -> np.ndarray:
+    """``body``'s outline (:meth:`BodyShape.outline`) pitched by ``theta_b`` at each ``tau``:
+    ``(frames, 3, points)``, m, in level axes."""
+    attitude = body_attitude(columns, tau)
+    return np.array([pitched(body.outline(), theta) for theta in attitude])
 
 
 def write_cycle_gif(
     columns: Columns, wing: Wing, path: Path, title: str = "", exaggerate: float = 1.0,
-    elastic: bool | None = None, frames: int = FRAMES,
+    elastic: bool | None = None, frames: int = FRAMES, body: BodyShape | None = None,
 ) -> None:
     """Draw :func:`cycle_surfaces` in matplotlib's 3-D axes (true proportions, leading edge red)
     and write the looping GIF, one cycle in 2 s, with PillowWriter, atomically.
@@ -160,14 +250,20 @@ def write_cycle_gif(
         be finite and > 0 (ValueError), and the title says when it is not 1
     path : the GIF to write
     title : figure title, e.g. ``NAME`` over ``plots.cycle_headline`` (two lines)
+    body : a free-flying bird's body (:func:`body_shape`): with a ``theta_b`` column it is drawn
+        pitching, the wing at its shoulder
     """
     if not (math.isfinite(exaggerate) and exaggerate > 0):
         raise ValueError(f"exaggerate must be a finite number > 0, got {exaggerate}")
     elastic = has_elastic(columns) if elastic is None else elastic
-    tau, surfaces = cycle_surfaces(columns, wing, exaggerate, elastic, frames)
+    tau, surfaces = cycle_surfaces(columns, wing, exaggerate, elastic, frames, body=body)
+    attitude = body_attitude(columns, tau)
+    outlines = None
+    if attitude is not None:
+        outlines = body_outlines(columns, tau, BodyShape.default(wing) if body is None else body)
     if exaggerate != 1 and elastic:
         title = f"{title}{', ' if title else ''}elastic part x{exaggerate:g}"
-    figure, ax, clock = cycle_figure(surfaces, wing, title)
+    figure, ax, clock = cycle_figure(surfaces, wing, title, outlines)
     try:
         drawn: list = []
         writer = PillowWriter(fps=max(1, round(len(tau) / 2)))
@@ -175,17 +271,22 @@ def write_cycle_gif(
             for i, surface in enumerate(surfaces):  # the writer alone: each frame drawn once
                 for artist in drawn:
                     artist.remove()
-                drawn[:] = draw_frame(ax, clock, surface, tau[i])
+                drawn[:] = draw_frame(ax, clock, surface, tau[i], None if outlines is None else outlines[i],
+                                      None if attitude is None else attitude[i])
                 writer.grab_frame()
     finally:
         plt.close(figure)
 
 
-def cycle_figure(surfaces: np.ndarray, wing: Wing, title: str) -> tuple["plt.Figure", Any, Any]:
-    """The GIF's figure: 3-D axes in true proportions around every frame's surface, each axis
-    labelled with its unit (m), the title (may hold a second line: the headline numbers) and
-    the clock text. Returns ``(figure, axes, clock)``; every label lies inside the figure."""
+def cycle_figure(surfaces: np.ndarray, wing: Wing, title: str,
+                 outlines: np.ndarray | None = None) -> tuple["plt.Figure", Any, Any]:
+    """The GIF's figure: 3-D axes in true proportions around every frame's surface (and body
+    ``outlines``, :func:`body_outlines`), each axis labelled with its unit (m), the title (may hold
+    a second line: the headline numbers) and the clock text. Returns ``(figure, axes, clock)``;
+    every label lies inside the figure."""
     low, high = surfaces.min(axis=(0, 2, 3)), surfaces.max(axis=(0, 2, 3))
+    if outlines is not None:
+        low, high = np.minimum(low, outlines.min(axis=(0, 2))), np.maximum(high, outlines.max(axis=(0, 2)))
     # no side shorter than 40 % of the semi-span: the chord alone makes a box too thin to read
     middle, extent = (low + high) / 2, np.maximum(high - low, 0.4 * wing.semi_span)
     figure = plt.figure(figsize=FIGSIZE, dpi=DPI)
@@ -201,7 +302,7 @@ def cycle_figure(surfaces: np.ndarray, wing: Wing, title: str) -> tuple["plt.Fig
     ax.view_init(elev=25, azim=-35)  # from ahead, above and the root side
     figure.suptitle(title, fontsize=7, y=0.985, va="top", wrap=True)
     clock = figure.text(0.02, 0.83, "", fontsize=7)
-    _fit(figure, ax, tuple(extent), surfaces[0])
+    _fit(figure, ax, tuple(extent), surfaces[0], None if outlines is None else outlines[0])
     return figure, ax, clock
 
 
@@ -209,11 +310,11 @@ def cycle_figure(surfaces: np.ndarray, wing: Wing, title: str) -> tuple["plt.Fig
 ZOOMS = (1.0, 0.9, 0.8, 0.7, 0.6, 0.5)
 
 
-def _fit(figure: "plt.Figure", ax: Any, extent: tuple, surface: np.ndarray) -> None:
+def _fit(figure: "plt.Figure", ax: Any, extent: tuple, surface: np.ndarray, outline: np.ndarray | None) -> None:
     """The largest :data:`ZOOMS` whose drawn axes (tick and axis labels, with a frame's
-    surface) lie inside the figure: mplot3d places its labels itself, outside the box."""
+    surface and body outline) lie inside the figure: mplot3d places its labels itself, outside the box."""
     clock = figure.text(0, 0, "")
-    drawn = [clock, *draw_frame(ax, clock, surface, 0.0)]
+    drawn = [clock, *draw_frame(ax, clock, surface, 0.0, outline, None if outline is None else 0.0)]
     inside = figure.bbox.padded(0.5)
     try:
         for zoom in ZOOMS:
@@ -227,10 +328,19 @@ def _fit(figure: "plt.Figure", ax: Any, extent: tuple, surface: np.ndarray) -> N
             artist.remove()
 
 
-def draw_frame(ax: Any, clock: Any, surface: np.ndarray, tau: float) -> list:
-    """One frame: the surface ``(X, Y, Z)``, its leading edge in red, the clock; returns the
-    artists to remove before the next frame."""
+def draw_frame(ax: Any, clock: Any, surface: np.ndarray, tau: float, outline: np.ndarray | None = None,
+               theta_b: float | None = None) -> list:
+    """One frame: the surface ``(X, Y, Z)``, its leading edge in red, the body ``outline`` (its
+    fuselage line from nose to tail end in black, then the tail plate) and the clock (with the
+    body pitch ``theta_b``, rad, shown in degrees); returns the artists to remove before the next frame."""
     X, Y, Z = surface
-    clock.set_text(f"τ = {tau:.3f}   (red: leading edge)")
-    return [ax.plot_surface(X, Y, Z, color="C0", alpha=0.85, edgecolor="k", linewidth=0.3),
-            *ax.plot(X[0], Y[0], Z[0], color="C3", lw=1.5)]
+    pitch = "" if theta_b is None else f"   θ_b = {math.degrees(theta_b):+.1f}°"
+    clock.set_text(f"τ = {tau:.3f}{pitch}   (red: leading edge)")
+    drawn = [ax.plot_surface(X, Y, Z, color="C0", alpha=0.85, edgecolor="k", linewidth=0.3),
+             *ax.plot(X[0], Y[0], Z[0], color="C3", lw=1.5)]
+    if outline is not None:
+        drawn += ax.plot(*outline[:, :3], color="k", lw=2.5)  # nose, CoM, tail end
+        drawn += ax.plot(*outline[:, 1:2], "ko", ms=3)  # the CoM
+        if outline.shape[1] > 3:
+            drawn += ax.plot(*outline[:, 3:], color="C7", lw=1.2)  # the tail plate
+    return drawn

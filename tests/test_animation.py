@@ -156,3 +156,66 @@ def test_gif_labels_stay_inside_the_frame(flap: float) -> None:
         assert figure.get_suptitle() == HEADLINE
     finally:
         animation.plt.close(figure)
+
+
+# ------------------------------------------------------------------ free flight: the body pitching (issue 28)
+
+#: A free-flying bird's columns: the rigid wing flapping and the body pitching nose up to 0.2 rad.
+FREE = {"tau": TAU, "flap_angle": [0.0, 0.4, 0.0, -0.4, 0.0], "pitch_angle_root": [0.0] * 5,
+        "theta_b": [0.0, 0.2, 0.0, -0.1, 0.0]}
+BODY = animation.BodyShape(shoulder_x=-0.02, shoulder_z=0.03, nose=0.1, tail_end=-0.25, tail_span=0.2,
+                           tail_chord=0.1)
+
+
+def test_the_wing_is_hinged_at_the_shoulder_and_pitched_with_the_body() -> None:
+    tau, surfaces = animation.cycle_surfaces(FREE, WING, frames=4, body=BODY)  # tau 0, 0.25, 0.5, 0.75
+    level = animation.cycle_surfaces({k: FREE[k] for k in ("tau", "flap_angle", "pitch_angle_root")}, WING, frames=4)[1]
+    X, _, Z = surfaces[0]  # theta_b = 0: the wing moved to the shoulder only
+    assert X == pytest.approx(level[0][0] - 0.02) and Z == pytest.approx(level[0][2] + 0.03)
+    X, Ys, Z = surfaces[1]  # theta_b = 0.2: every point turned nose up about the CoM
+    x, z = level[1][0] - 0.02, level[1][2] + 0.03
+    assert X == pytest.approx(x * np.cos(0.2) - z * np.sin(0.2)) and Z == pytest.approx(x * np.sin(0.2) + z * np.cos(0.2))
+    assert Ys == pytest.approx(level[1][1])
+    root_le, root_te = surfaces[1][:, 0, 0], surfaces[1][:, -1, 0]  # nose up: the leading edge above the trailing edge
+    assert root_le[2] > root_te[2] and np.arctan2(root_le[2] - root_te[2], root_le[0] - root_te[0]) == pytest.approx(0.2)
+
+
+def test_the_body_outline_pitches_nose_up() -> None:
+    tau = np.array([0.0, 0.25, 0.75])
+    outlines = animation.body_outlines(FREE, tau, BODY)
+    nose, com, tail = outlines[1][:, 0], outlines[1][:, 1], outlines[1][:, 2]
+    assert com == pytest.approx([0.0, 0.0, 0.0])
+    assert nose == pytest.approx([0.1 * np.cos(0.2), 0.0, 0.1 * np.sin(0.2)]) and tail[2] < 0.0  # nose up, tail down
+    assert outlines[2][2, 0] < 0.0 < outlines[2][2, 2]  # theta_b = -0.1: nose down, tail up
+    assert outlines[0][2] == pytest.approx(0.0)  # level: all on z = 0
+
+
+def test_the_shape_of_a_free_flying_problem() -> None:
+    from flapocp.spec import load_problem
+
+    problem = load_problem("pigeon_free_flight")
+    body = animation.body_shape(problem)
+    assert (body.shoulder_x, body.shoulder_z) == (problem.value("flight.wing_root.x"), problem.value("flight.wing_root.z"))
+    area, aspect = problem.value("flight.tail.area"), problem.value("flight.tail.aspect_ratio")
+    assert body.tail_span * body.tail_chord == pytest.approx(area) and body.tail_span / body.tail_chord == pytest.approx(aspect)
+    assert body.tail_end + 0.75 * body.tail_chord == pytest.approx(problem.value("flight.tail.x"))  # quarter chord, from the trailing edge
+    assert animation.body_shape(problem, {"flight.wing_root.x": 0.05}).shoulder_x == 0.05  # a solution's free value
+    assert animation.body_shape(load_problem("bird_scale_rigid")) is None
+
+
+def test_the_free_flight_gif_draws_the_body(tmp_path: Path) -> None:
+    path = tmp_path / "cycle.gif"
+    animation.write_cycle_gif(FREE, WING, path, "free flight", frames=6, body=BODY)
+    with Image.open(path) as image:
+        assert image.n_frames == 6 and image.size == (400, 320)
+        image.seek(1)  # theta_b = 0.2 at tau = 1/6 (interpolated): a black body line is drawn
+        pixels = np.asarray(image.convert("RGB"), dtype=int)
+    assert np.sum(np.all(pixels < 40, axis=-1)) > 50
+    tau, surfaces = animation.cycle_surfaces(FREE, WING, body=BODY)
+    figure, ax, clock = animation.cycle_figure(surfaces, WING, HEADLINE, animation.body_outlines(FREE, tau, BODY))
+    try:
+        drawn = animation.draw_frame(ax, clock, surfaces[0], tau[0], animation.body_outlines(FREE, tau, BODY)[0], 0.1)
+        assert texts_outside(figure) == [] and "θ_b = +5.7°" in clock.get_text()
+        assert len(drawn) == 5  # surface, leading edge, body line, CoM, tail plate
+    finally:
+        animation.plt.close(figure)

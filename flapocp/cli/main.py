@@ -227,7 +227,7 @@ def _write_solution_files(problem: Any, solution: Any, out: Path, ctrl_c: "_Ctrl
                           samples: int | None = None) -> None:
     """solution.json, trajectories.csv, cycle.png and cycle.gif; with ``samples`` the last three
     on that many uniformly spaced tau (``Solution.sample``), else on the collocation grid."""
-    from flapocp.animation import write_cycle_gif
+    from flapocp.animation import body_shape, write_cycle_gif
     from flapocp.plots import cycle_headline, plot_cycle
     from flapocp.results import write_solution
 
@@ -251,7 +251,7 @@ def _write_solution_files(problem: Any, solution: Any, out: Path, ctrl_c: "_Ctrl
             elastic=problem.structure.model == "flexible",
         )
         write_cycle_gif(columns, problem.wing, stage / "cycle.gif", title, exaggerate,
-                        elastic=problem.structure.model == "flexible")
+                        elastic=problem.structure.model == "flexible", body=body_shape(problem, solution.variables))
 
 
 def _solve(problem: Any, args: argparse.Namespace) -> int:

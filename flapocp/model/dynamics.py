@@ -57,7 +57,9 @@ from flapocp.model.components import (
 from flapocp.model.components.assembler import POWER_SMOOTHING, Body
 from flapocp.model.components.kinematics import HarmonicKinematics
 from flapocp.model.components.structure import elastic_state_names
-from flapocp.spec import Problem, ProblemError
+from flapocp.model.section import section_properties
+from flapocp.model.wing_inertia import WingMassData
+from flapocp.spec import Bounded, Problem, ProblemError, Wing
 
 __all__ = ["POWER_SMOOTHING", "QUADRATURE_NAMES", "WingModel", "build_model", "components_of", "elastic_state_names"]
 
@@ -73,40 +75,54 @@ def components_of(problem: Problem) -> Components:
     """
     kinematics = kinematics_component(problem.kinematics)
     aero = aero_component(problem.aero, problem.wing)
+    structure = WingStructure.from_spec(problem.wing, problem.structure, kinematics.plunge_shape)
     return Components(
-        structure=WingStructure.from_spec(problem.wing, problem.structure, kinematics.plunge_shape),
+        structure=structure,
         kinematics=kinematics,
         aero=aero,
-        body=_body(problem, aero, kinematics),
+        body=_body(problem, aero, kinematics, structure),
     )
 
 
-def _body(problem: Problem, aero: AeroModel, kinematics: HarmonicKinematics) -> Body:
+def _body(problem: Problem, aero: AeroModel, kinematics: HarmonicKinematics, structure: WingStructure) -> Body:
     """The body component of ``problem`` (a free one checked by :func:`_check_free_flight`)."""
     flight = problem.flight
     if flight is None or flight.model != "longitudinal":
         return FixedBody.from_spec(problem.aero, flight)
     _check_free_flight(problem, aero, kinematics)
-    return LongitudinalBody.from_spec(problem.aero, flight)
+    section = section_properties(problem.wing, problem.structure)
+    wing_mass = WingMassData.of(structure.matrices.mass, section.mass_per_length, section.mass_axis_offset,
+                                section.polar_inertia_per_length, problem.wing.semi_span, 0, 0)
+    return LongitudinalBody.from_spec(problem.aero, flight, wing_mass)
 
 
 def _check_free_flight(problem: Problem, aero: AeroModel, kinematics: HarmonicKinematics) -> None:
     """Refuse what the free body does not take yet (one line each, at the key to change):
     an aero model that assumes one airspeed along the span (theodorsen, finite_span: their lag
-    filters and added mass are written for it), a wing with mass (its inertial reaction on the
-    body is not built) and heave kinematics (no flapping hinge to sit the strips at)."""
+    filters and added mass are written for it), a flexible wing (with mass: the body's
+    acceleration in its elastic equations is not built), wings heavier than the bird, and heave
+    kinematics (no flapping hinge to sit the strips at)."""
     file = problem.error_file
     if not aero.strip_inflow:
         raise ProblemError(file, "aero.model", f"{problem.aero.model} is not yet available with flight.model: "
                            "longitudinal (its formulation assumes one free-stream speed along the span)",
                            "quasi_steady")
-    if problem.wing.density > 0:
-        raise ProblemError(file, "wing.density", f"{problem.wing.density:g} kg/m^3: flight.model: longitudinal "
-                           "flies massless wings only for now (the wings' inertial reaction on the body is not "
-                           "built)", "0")
+    if problem.structure.model == "flexible" and problem.wing.density > 0:
+        raise ProblemError(file, "structure.model", "flexible is not yet available with flight.model: longitudinal "
+                           "(the body's acceleration in the wing's elastic equations is not built)", "rigid")
+    volume = 2 * problem.wing.chord * problem.wing.semi_span * _thickest(problem.wing)  # both wings, m^3
+    if problem.wing.density * volume >= problem.flight.mass:
+        raise ProblemError(file, "wing.density", f"{problem.wing.density:g} kg/m^3: the two wings would weigh "
+                           f"{problem.wing.density * volume:g} kg, not less than flight.mass {problem.flight.mass:g} kg "
+                           "(the body's own mass must be positive)", f"[0, {problem.flight.mass / volume:.6g})")
     if kinematics.plunge_shape != "flap":
         raise ProblemError(file, "kinematics.type", f"{problem.kinematics.type} is not available with "
                            "flight.model: longitudinal (the strips sit on a flapping wing)", "harmonic, free")
+
+
+def _thickest(wing: Wing) -> float:
+    """The wing's largest thickness (m): the number, or a variable's upper bound."""
+    return wing.thickness.max if isinstance(wing.thickness, Bounded) else float(wing.thickness)
 
 
 def build_model(problem: Problem) -> WingModel:

@@ -191,7 +191,8 @@ def assemble(components: Components, power_model: str) -> WingModel:
         elastic_rates, root_loads, loads = _added_mass_dynamics(structure, aero, sym, root, shapes, motion, loads,
                                                                 generalised, added, coeffs)
     wing_loads = _wing_loads(root_loads, loads, y, weights, root, components.kinematics.lift_projection(root))
-    xdot = ca.vertcat(elastic_rates, loads.state_rates, body.equations(sym.par, sym.body, wing_loads), kinematic_rates)
+    body_rates, wing_loads = _body_dynamics(body, structure, sym, root, wing_loads)
+    xdot = ca.vertcat(elastic_rates, loads.state_rates, body_rates, kinematic_rates)
     ode, outputs = _functions(sym, xdot, root, wing_loads, loads, coeffs, components)
     if aero.own_power_only:
         ode = _own_power_only(ode, sym.x, sym.p, sym.tau, power_model, quadrature_names(body))
@@ -205,6 +206,22 @@ def _symbols(layout: StateLayout, registry: ParameterRegistry, n_e: int) -> _Sym
     x = ca.SX.sym("x", layout.size)
     return _Symbols(x=x, p=p, par=par, tau=tau, q=x[:n_e], q_rate=x[n_e : 2 * n_e], aero=x[layout.span("aero")],
                     body=x[layout.span("body")], kinematics=x[layout.span("kinematics")])
+
+
+def _body_dynamics(body: Body, structure: WingStructure, sym: _Symbols, root: RootMotion,
+                   wing_loads: RootLoads) -> tuple[ca.SX, RootLoads]:
+    """The body's rates under the wing's loads and, for a free body carrying rigid wings of mass,
+    the root actuator loads with what the body's motion and gravity ask of them (the wing's
+    generalised frame forces, ``model.wing_inertia``; refused for flexible wings in
+    ``model.dynamics``)."""
+    motion = None
+    if isinstance(body, LongitudinalBody):
+        mu = structure.internal_forces(sym.par, sym.q, sym.q_rate)[0]
+        motion = body.wing_motion(sym.par, mu, root.position, root.velocity, root.acceleration)
+    if motion is None:
+        return body.equations(sym.par, sym.body, wing_loads), wing_loads
+    rates, frame = body.dynamics(sym.par, sym.body, wing_loads, motion)
+    return rates, replace(wing_loads, actuator=wing_loads.actuator + frame[:2])
 
 
 def _strip_motion(structure: WingStructure, shapes: ShapeFunctions, root: RootMotion, sym: _Symbols, y: np.ndarray,

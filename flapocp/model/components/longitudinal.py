@@ -12,8 +12,11 @@ and sums the strips' loads about the centre of mass.
   body adds ``-(w + q x_r) cos(phi)`` to its plunge rate (``phi`` the root flap angle).
 - Loads on the body, both wings alike (the pair is symmetric): ``X = 2 sum w_s f_x,s``,
   ``Z = 2 sum w_s f_n,s cos(phi)``, ``M = 2 sum w_s (x_r f_z,s - z_s f_x,s + M_s cos(phi))``.
-- The wings are massless here: the components' builder (``model.dynamics``) refuses a wing
-  with mass, whose inertial reaction on the body is not built.
+- A rigid wing with mass (``wing_mass``, :mod:`flapocp.model.wing_inertia`): the body's
+  equations are the whole bird's momentum (body and wings, docs/theory.md §11.2) and
+  :meth:`LongitudinalBody.dynamics` also gives the generalised forces the body's motion puts on
+  each wing's coordinates (the root actuators supply them). Massless wings keep the rigid-body
+  equations of :func:`~flapocp.model.flight.rigid_body_rates` (the same graph as before).
 
 Every number of the flight block that may be a decision variable is an entry of ``p``; the mass,
 gravity and body drag area are constants (plain numbers of the spec). ``aero.airspeed`` is only
@@ -46,6 +49,7 @@ from flapocp.model.flight import (
     tail_loads,
 )
 from flapocp.model.kinematics import RootMotion
+from flapocp.model.wing_inertia import WingMassData, WingMotion, coupled_body_rates, frame_forces, wing_motion
 from flapocp.spec import Aero, Flight
 
 #: Scale of ``w`` relative to the airspeed guess: the body's incidence is a few degrees.
@@ -73,6 +77,8 @@ class LongitudinalBody:
     airspeed: float
     flight: Flight
     parameters: tuple[str, ...]
+    #: one wing's mass integrals (None: massless wings)
+    wing_mass: WingMassData | None = None
     name: ClassVar[str] = "body"
     #: the body's cycle averages (integrands of :meth:`quadratures`) and the kind of each one's
     #: scale (``ocp.layout.quadrature_scale``): horizontal speed and climb rate (m/s), attitude
@@ -84,14 +90,18 @@ class LongitudinalBody:
     ranges: ClassVar[dict[str, str]] = {"body_pitch_range": BODY_STATE_NAMES[3]}
 
     @classmethod
-    def from_spec(cls, aero: Aero, flight: Flight) -> LongitudinalBody:
-        """The body of the ``flight`` section (``aero``: the airspeed, the guess of ``u``)."""
+    def from_spec(cls, aero: Aero, flight: Flight, wing_mass: WingMassData | None = None) -> LongitudinalBody:
+        """The body of the ``flight`` section (``aero``: the airspeed, the guess of ``u``) carrying
+        wings of ``wing_mass`` (None or zero mass: massless)."""
         names = list(_BODY_PARAMETERS)
         if flight.tail is not None:
             names += [f"flight.tail.{n}" for n in _TAIL_PARAMETERS]
             if flight.tail.lift_slope is not None:
                 names.append("flight.tail.lift_slope")
-        return cls(airspeed=section_value(aero, "airspeed"), flight=flight, parameters=tuple(names))
+        if wing_mass is not None and wing_mass.total == 0:
+            wing_mass = None
+        return cls(airspeed=section_value(aero, "airspeed"), flight=flight, parameters=tuple(names),
+                   wing_mass=wing_mass)
 
     def states(self) -> StateBlock:
         """``u, w, q, theta_b``, scaled by the airspeed guess, a tenth of it, a few rad/s and 0.1 rad; the
@@ -130,8 +140,22 @@ class LongitudinalBody:
         moment = ca.dot(weights, root_x * up - z_strip * strips.forward + strips.moment * cos_flap)
         return WINGS * force_x, WINGS * force_z, WINGS * moment
 
-    def equations(self, par: dict, x_block: ca.SX, loads: RootLoads) -> ca.SX:
+    def wing_motion(self, par: dict, mu: ca.SX, r: ca.SX, r_rate: ca.SX, r_accel: ca.SX) -> WingMotion | None:
+        """Both wings' mass moments along the wing's coordinates ``r`` (thickness factor ``mu``); None
+        for massless wings."""
+        if self.wing_mass is None:
+            return None
+        return wing_motion(self.wing_mass, mu, par["flight.wing_root.x"], par["flight.wing_root.z"], r, r_rate,
+                           r_accel, WINGS)
+
+    def equations(self, par: dict, x_block: ca.SX, loads: RootLoads, wing: WingMotion | None = None) -> ca.SX:
         """``(u', w', q', theta_b')`` under the wings' loads, the tail, the body drag and gravity."""
+        return self.dynamics(par, x_block, loads, wing)[0]
+
+    def dynamics(self, par: dict, x_block: ca.SX, loads: RootLoads,
+                 wing: WingMotion | None = None) -> tuple[ca.SX, ca.SX | None]:
+        """The body's rates and, with wings of mass (``wing``), the generalised forces of the body's
+        motion and gravity on one wing's coordinates (:func:`~flapocp.model.wing_inertia.frame_forces`)."""
         body = BodyState.of(x_block)
         rho = par["aero.air_density"]
         force_x, force_z, moment = self.wing_loads(par, loads)
@@ -141,8 +165,11 @@ class LongitudinalBody:
         if tail is not None:
             tail_x, tail_z, tail_m = tail_loads(body, tail, rho)
             force_x, force_z, moment = force_x + tail_x, force_z + tail_z, moment + tail_m
-        return rigid_body_rates(body, force_x, force_z, moment, self.flight.mass, self.flight.gravity,
-                                par["flight.pitch_inertia"])
+        mass, gravity, inertia = self.flight.mass, self.flight.gravity, par["flight.pitch_inertia"]
+        if wing is None:
+            return rigid_body_rates(body, force_x, force_z, moment, mass, gravity, inertia), None
+        rates, accel_z, q_dot = coupled_body_rates(body, force_x, force_z, moment, mass, gravity, inertia, wing)
+        return rates, frame_forces(wing, body, gravity, accel_z, q_dot)
 
     def quadratures(self, par: dict, x_block: ca.SX) -> dict[str, ca.SX]:
         """The integrands of :attr:`quadrature_kinds`: ``u cos theta_b - w sin theta_b``,

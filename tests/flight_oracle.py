@@ -19,7 +19,14 @@ imported) so that flapocp's ``flight.model: longitudinal`` can be held to it:
 - a flat horizontal tail (``C_L = a_t alpha_t``, ``C_D = cd0 + C_L^2 / (pi AR)``), body drag at
   the CoM, gravity;
 - power per wing: the root actuators' ``phi' sum w f_n y - theta' sum w M_s`` (flapocp's
-  ``Q_act . r_root_dot`` of a massless rigid wing).
+  ``Q_act . r_root_dot`` of a massless rigid wing);
+- a rigid wing with mass (``wing.density > 0``, a flat plate of ``wing.thickness``): body axes at
+  the body's own CoM, each mass element at ``r_x = x_r - x_c``, ``r_z = z_r - y sin(phi) -
+  x_c theta cos(phi)`` (``x_c`` aft of the pitch axis), its absolute acceleration ``a_O + q' J r
+  - q^2 r + 2 q J r' + r''`` (``J r = (-r_z, r_x)``, derivatives by hand below) summed over span
+  points and the section's chordwise moments into the whole bird's linear and angular momentum
+  (a 3x3 system, ``numpy.linalg.solve``); the actuators add the wing's own inertia (the section
+  model's ``M_RR r''``) and the frame's: ``int (a_Oz + q' r_x - q^2 r_z - g_z) dr_z/dr_k dm``.
 
 The periodic orbit is found by Newton on ``x(T) - x(0)`` (``scipy.optimize.root``, each flow a
 ``solve_ivp`` at ``RTOL``), the monodromy matrix by central differences of the flow and the
@@ -99,6 +106,10 @@ class Bird:
     root_x: float
     root_z: float
     tail: Tail | None = None
+    #: the wing plate's density (kg/m^3; 0: massless), thickness (m) and mass centre (fraction of chord)
+    wing_density: float = 0.0
+    thickness: float = 0.008
+    mass_axis: float = 0.5
     y: np.ndarray = field(init=False, repr=False, compare=False)
     weights: np.ndarray = field(init=False, repr=False, compare=False)
 
@@ -125,7 +136,16 @@ class Bird:
             pitch_mean=kin["pitch_mean"], pitch_amplitude=kin["pitch_amplitude"], phase=kin["phase"],
             mass=flight["mass"], gravity=flight["gravity"], pitch_inertia=flight["pitch_inertia"],
             body_drag_area=flight["body_drag_area"], root_x=flight["wing_root"]["x"],
-            root_z=flight["wing_root"]["z"], tail=tail)
+            root_z=flight["wing_root"]["z"], tail=tail, wing_density=wing.get("density", 0.0),
+            thickness=wing.get("thickness", 0.008), mass_axis=wing.get("mass_axis", 0.5))
+
+    @property
+    def section(self) -> tuple[float, float, float]:
+        """``(m, m x_ec, I_p)`` per length of the plate: mass, its moment aft of the pitch axis and
+        the polar inertia about it (``I_p = m (c^2 + t^2) / 12 + m x_ec^2``)."""
+        m = self.wing_density * self.chord * self.thickness
+        x_ec = (self.mass_axis - self.pitch_axis) * self.chord
+        return m, m * x_ec, m * (self.chord**2 + self.thickness**2) / 12 + m * x_ec**2
 
 
 # ------------------------------------------------------------------ loads
@@ -137,6 +157,14 @@ def root_motion(bird: Bird, t: float) -> tuple[float, float, float, float]:
     phi, phi_dot = bird.flap_amplitude * math.sin(wt), bird.flap_amplitude * omega * math.cos(wt)
     theta = bird.pitch_mean + bird.pitch_amplitude * math.sin(wt + bird.phase)
     return phi, phi_dot, theta, bird.pitch_amplitude * omega * math.cos(wt + bird.phase)
+
+
+def root_accelerations(bird: Bird, t: float) -> tuple[float, float]:
+    """``(phi'', theta'')`` of the harmonic root motion at time ``t``."""
+    omega = 2 * math.pi * bird.frequency
+    wt = omega * t
+    return (-bird.flap_amplitude * omega**2 * math.sin(wt),
+            -bird.pitch_amplitude * omega**2 * math.sin(wt + bird.phase))
 
 
 def section_loads(bird: Bird, stream: np.ndarray, plunge: np.ndarray, theta: float) -> tuple[np.ndarray, ...]:
@@ -197,19 +225,102 @@ def tail_loads(bird: Bird, x: np.ndarray) -> tuple[float, float, float]:
     return X, Z, tail.x * Z - tail.z * X
 
 
-def rhs(t: float, x: np.ndarray, bird: Bird) -> np.ndarray:
-    """``dx/dt`` of the body states ``(u, w, q, theta_b)``."""
-    u, w, q, theta_b = x
+def external_loads(bird: Bird, x: np.ndarray, t: float) -> tuple[float, float, float]:
+    """``(X, Z, M)`` of the wings' aerodynamics, tail and body drag on the bird, about the body's CoM."""
+    u, w = x[0], x[1]
     Xw, Zw, Mw, _ = wing_loads(bird, x, t)
     Xt, Zt, Mt = tail_loads(bird, x)
     Xb, Zb = surface_force(bird.air_density, bird.body_drag_area, 0.0, 1.0, u, w)
+    return Xw + Xt + Xb, Zw + Zt + Zb, Mw + Mt
+
+
+#: Span points of the wing's mass integrals (Gauss: exact for the quadratic-in-y integrands).
+MASS_POINTS = 6
+
+
+def _chord(bird: Bird, p0: np.ndarray, p1: np.ndarray, p2: np.ndarray) -> float:
+    """Both wings' ``int int (p0 + p1 x_c + p2 x_c^2) dm`` for span samples ``p_k(y)`` at :data:`MASS_POINTS`."""
+    nodes, weights = np.polynomial.legendre.leggauss(MASS_POINTS)
+    weights = 0.5 * bird.semi_span * weights
+    m, m_x, i_p = bird.section
+    return 2 * float(np.dot(weights, m * p0 + m_x * p1 + i_p * p2))
+
+
+def _mass_y(bird: Bird) -> np.ndarray:
+    nodes, _ = np.polynomial.legendre.leggauss(MASS_POINTS)
+    return 0.5 * bird.semi_span * (nodes + 1.0)
+
+
+def _vertical(bird: Bird, t: float) -> tuple[np.ndarray, ...]:
+    """``r_z = A + B x_c`` of the wing's mass elements and its rates: ``(A, B, A', B', A'', B'')``
+    at the span points (``B`` alike along the span, as arrays)."""
+    y = _mass_y(bird)
+    phi, dphi, theta, dtheta = root_motion(bird, t)
+    ddphi, ddtheta = root_accelerations(bird, t)
+    s, c = math.sin(phi), math.cos(phi)
+    one = np.ones_like(y)
+    A, B = bird.root_z - y * s, -theta * c * one
+    dA, dB = -y * c * dphi, (-dtheta * c + theta * s * dphi) * one
+    ddA = y * s * dphi**2 - y * c * ddphi
+    ddB = (-ddtheta * c + 2 * dtheta * s * dphi + theta * c * dphi**2 + theta * s * ddphi) * one
+    return A, B, dA, dB, ddA, ddB
+
+
+def rhs(t: float, x: np.ndarray, bird: Bird) -> np.ndarray:
+    """``dx/dt`` of the body states ``(u, w, q, theta_b)``."""
+    return _accelerations(bird, x, t)[0]
+
+
+def _accelerations(bird: Bird, x: np.ndarray, t: float) -> tuple[np.ndarray, float, float]:
+    """The body's rates, and the acceleration of its CoM along z and ``q'`` (wing mass: the
+    whole bird's momentum, module docstring)."""
+    u, w, q, theta_b = x
+    X, Z, M = external_loads(bird, x, t)
     m, g = bird.mass, bird.gravity
-    return np.array([
-        q * w + (Xw + Xt + Xb) / m - g * math.sin(theta_b),
-        -q * u + (Zw + Zt + Zb) / m - g * math.cos(theta_b),
-        (Mw + Mt) / bird.pitch_inertia,
-        q,
-    ])
+    gx, gz = -g * math.sin(theta_b), -g * math.cos(theta_b)
+    if bird.wing_density == 0:
+        ax, az, q_dot = X / m + gx, Z / m + gz, M / bird.pitch_inertia
+        return np.array([ax + q * w, az - q * u, q_dot, q]), az, q_dot
+    A, B, dA, dB, ddA, ddB = _vertical(bird, t)
+    zero = np.zeros_like(A)
+    rx0 = bird.root_x + zero  # r_x = rx0 - x_c
+    Sx, Sz = _chord(bird, rx0, -1.0 + zero, zero), _chord(bird, A, B, zero)
+    dSz, ddSz = _chord(bird, dA, dB, zero), _chord(bird, ddA, ddB, zero)
+    # int (r_x^2 + r_z^2) dm, its rate int 2 r_z r_z' dm, and H' = int r_x r_z'' dm (r_x fixed)
+    Iw = _chord(bird, rx0**2 + A**2, -2 * rx0 + 2 * A * B, 1.0 + B**2)
+    dIw = _chord(bird, 2 * A * dA, 2 * (A * dB + B * dA), 2 * B * dB)
+    dH = _chord(bird, rx0 * ddA, rx0 * ddB - ddA, -ddB)
+    matrix = np.array([[m, 0.0, -Sz], [0.0, m, Sx], [-Sz, Sx, bird.pitch_inertia + Iw]])
+    vector = np.array([X + m * gx + q**2 * Sx + 2 * q * dSz,
+                       Z + m * gz + q**2 * Sz - ddSz,
+                       M + Sx * gz - Sz * gx - q * dIw - dH])
+    ax, az, q_dot = np.linalg.solve(matrix, vector)
+    return np.array([ax + q * w, az - q * u, q_dot, q]), az, q_dot
+
+
+def power(bird: Bird, x: np.ndarray, t: float) -> float:
+    """One wing's actuator power ``M_phi phi' + M_theta theta'``: against the aerodynamic loads and,
+    with mass, the wing's own inertia and the body frame's (module docstring)."""
+    aero = wing_loads(bird, x, t)[3]
+    if bird.wing_density == 0:
+        return aero
+    _, az, q_dot = _accelerations(bird, x, t)
+    q, theta_b = x[2], x[3]
+    phi, dphi, theta, dtheta = root_motion(bird, t)
+    ddphi, ddtheta = root_accelerations(bird, t)
+    y = _mass_y(bird)
+    A, B = _vertical(bird, t)[:2]
+    s, c = math.sin(phi), math.cos(phi)
+    # a_z - g_z of the frame at an element: e0 + e1 x_c; dr_z/dphi = -y c + x_c theta s; dr_z/dtheta = -x_c c
+    e0 = az + bird.gravity * math.cos(theta_b) + q_dot * bird.root_x - q**2 * A
+    e1 = -q_dot - q**2 * B
+    zero = np.zeros_like(y)
+    frame_phi = _chord(bird, e0 * (-y * c), e0 * theta * s + e1 * (-y * c), e1 * theta * s) / 2
+    frame_theta = _chord(bird, zero, -e0 * c, -e1 * c) / 2
+    # the section model's own inertia of one wing: M_RR = int [[y^2 m, y m x_ec], [y m x_ec, I_p]] dy
+    own_phi = _chord(bird, y**2 * ddphi, y * ddtheta, zero) / 2
+    own_theta = _chord(bird, zero, y * ddphi, zero + ddtheta) / 2
+    return aero + (own_phi + frame_phi) * dphi + (own_theta + frame_theta) * dtheta
 
 
 # ------------------------------------------------------------------ orbit and multipliers
@@ -281,9 +392,8 @@ def _augmented(t: float, z: np.ndarray, bird: Bird) -> np.ndarray:
     """Body states plus the integrands of horizontal speed, climb rate, power and pitch."""
     x = z[:4]
     u, w, _, theta_b = x
-    power = wing_loads(bird, x, t)[3]
     c, s = math.cos(theta_b), math.sin(theta_b)
-    return np.concatenate([rhs(t, x, bird), [u * c - w * s, u * s + w * c, power, theta_b]])
+    return np.concatenate([rhs(t, x, bird), [u * c - w * s, u * s + w * c, power(bird, x, t), theta_b]])
 
 
 def cycle_metrics(bird: Bird, x0: np.ndarray) -> dict[str, float]:
@@ -374,13 +484,15 @@ _PIGEON = {
 _TAIL = {"area": 0.02, "aspect_ratio": 2.0, "x": -0.2, "z": 0.0, "incidence": -0.05, "cd0": 0.01}
 
 
-def _case(wing_root_x: float, tail: dict | None) -> dict:
-    """The pigeon with its hinge at ``(wing_root_x, 0.03)`` from the CoM and ``tail``."""
+def _case(wing_root_x: float, tail: dict | None, wing_density: float = 0.0) -> dict:
+    """The pigeon with its hinge at ``(wing_root_x, 0.03)`` from the CoM, ``tail`` and wings of
+    ``wing_density`` (kg/m^3 of the 8 mm plate: 60 gives 15 g a wing, the pigeon problems')."""
     flight = {"model": "longitudinal", "mass": 0.4, "gravity": 9.81, "pitch_inertia": 3e-3,
               "body_drag_area": 4.4e-4, "wing_root": {"x": wing_root_x, "z": 0.03}}
     if tail is not None:
         flight["tail"] = tail
-    return {**_PIGEON, "flight": flight}
+    wing = {**_PIGEON["wing"], "density": wing_density, "thickness": 0.008} if wing_density else _PIGEON["wing"]
+    return {**_PIGEON, "wing": wing, "flight": flight}
 
 
 #: name -> (problem-like mapping, Newton's guess of (u, w, q, theta_b)).
@@ -388,12 +500,17 @@ CASES: dict[str, tuple[dict, list[float]]] = {
     "tail_stable": (_case(-0.01, _TAIL), [16.5, 0.0, -0.8, 0.1]),
     "small_tail_unstable": (_case(0.0, {**_TAIL, "area": 0.004}), [16.5, 0.17, -0.57, 0.13]),
     "tailless_unstable": (_case(0.0, None), [27.0, 2.0, 0.4, -0.03]),
+    "tail_stable_wing_mass": (_case(-0.01, _TAIL, 60.0), [15.7, 0.69, -2.8, 0.059]),
+    "small_tail_unstable_wing_mass": (_case(0.0, {**_TAIL, "area": 0.004}, 60.0), [14.76, 0.098, -0.95, 0.126]),
 }
+#: The cases whose wings have mass (their oracle orbits take 25-30 s each: slow tests).
+WING_MASS_CASES = tuple(name for name, (problem, _) in CASES.items() if problem["wing"]["density"] > 0)
 
 
 def reference() -> dict:
     """Every case's problem mapping, orbit, metrics and multipliers (the JSON of ``--write``)."""
-    out = {"about": ("flapocp free-flight oracle (tests/flight_oracle.py): rigid massless quasi-steady bird; "
+    out = {"about": ("flapocp free-flight oracle (tests/flight_oracle.py): rigid quasi-steady bird, massless "
+                     "wings unless wing.density > 0 (then x0 is the body's own CoM's); "
                      "x0 at t = 0 (flap angle 0, downstroke starting); mean_power per wing, net; "
                      "multipliers as [re, im], by decreasing modulus"),
            "rtol": RTOL, "cases": {}}

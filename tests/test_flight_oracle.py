@@ -5,8 +5,11 @@ force and moment balance, solved separately); (b) the linearised glide: phugoid 
 against the textbook approximations, and exp(lambda T) against the monodromy's multipliers;
 (c) a huge pitch inertia freezes the pitch; (d) the flapping orbits of ``results/
 flight_oracle_reference.json``, one stable and two unstable (no tail: a real multiplier > 1, as
-multiflap finds); (e) energy: the wings' actuator power equals the power of the aerodynamic loads on
-the body plus the strips' drag power, at any state.
+multiflap finds), and with wings of mass one stable and one unstable (slow); (e) energy: the wings'
+actuator power equals the power of the aerodynamic loads on the body plus the strips' drag power,
+at any state; (f) wings of mass: over a cycle of the orbit the whole bird's momentum balances (the
+external forces' earth-frame mean is the weight: the wing-body forces are internal), and a
+vanishing wing mass gives the massless equations.
 """
 
 from __future__ import annotations
@@ -121,8 +124,9 @@ def test_huge_pitch_inertia_freezes_the_pitch() -> None:
 
 @pytest.fixture(scope="module")
 def orbits() -> dict[str, dict]:
-    """Every reference case recomputed."""
-    return {name: fo.orbit_report(fo.Bird.from_problem(p), np.array(g)) for name, (p, g) in fo.CASES.items()}
+    """Every massless reference case recomputed (those with wing mass: :func:`test_wing_mass_orbits`)."""
+    return {name: fo.orbit_report(fo.Bird.from_problem(p), np.array(g)) for name, (p, g) in fo.CASES.items()
+            if name not in fo.WING_MASS_CASES}
 
 
 def test_stable_and_unstable_orbits(orbits: dict[str, dict]) -> None:
@@ -135,14 +139,67 @@ def test_stable_and_unstable_orbits(orbits: dict[str, dict]) -> None:
 
 
 def test_reference_json_is_current(orbits: dict[str, dict]) -> None:
+    _assert_current(orbits)
+    assert set(json.loads(fo.REFERENCE.read_text(encoding="utf-8"))["cases"]) == set(fo.CASES)
+
+
+def _assert_current(orbits: dict[str, dict]) -> None:
+    """The stored reference holds ``orbits`` (recomputed) to :data:`REFERENCE_RTOL`."""
     stored = json.loads(fo.REFERENCE.read_text(encoding="utf-8"))["cases"]
-    assert set(stored) == set(orbits)
     for name, report in orbits.items():
         assert stored[name]["problem"] == json.loads(json.dumps(fo.CASES[name][0]))
         for key in ("x0", "metrics"):
             for k, v in report[key].items():
                 assert stored[name][key][k] == pytest.approx(v, rel=REFERENCE_RTOL, abs=1e-9), (name, k)
         np.testing.assert_allclose(stored[name]["multipliers"], report["multipliers"], atol=1e-8)
+
+
+@pytest.mark.slow
+def test_wing_mass_orbits() -> None:
+    """The orbits with 15 g wings (25-30 s each): stored as computed, one stable, one not."""
+    orbits = {name: fo.orbit_report(fo.Bird.from_problem(fo.CASES[name][0]), np.array(fo.CASES[name][1]))
+              for name in fo.WING_MASS_CASES}
+    _assert_current(orbits)
+    assert orbits["tail_stable_wing_mass"]["stable"] and not orbits["small_tail_unstable_wing_mass"]["stable"]
+
+
+# ------------------------------------------------------------------ (f) wings of mass
+
+#: Earth-frame mean external force against the weight over the stored orbit (relative to m g).
+MOMENTUM_RTOL = 1e-7
+
+
+@pytest.mark.parametrize("name", ["tail_stable_wing_mass", "small_tail_unstable_wing_mass"])
+def test_the_whole_birds_momentum_balances_over_a_cycle(name: str) -> None:
+    """From the stored orbit: the state returns after a period, and the cycle mean of the external
+    forces (aerodynamics, tail, body drag) in earth axes is the weight, (0, m g)."""
+    b = fo.Bird.from_problem(fo.CASES[name][0])
+    stored = json.loads(fo.REFERENCE.read_text(encoding="utf-8"))["cases"][name]
+    x0 = np.array([stored["x0"][k] for k in fo.STATE_NAMES])
+
+    def augmented(t: float, z: np.ndarray) -> np.ndarray:
+        X, Z, _ = fo.external_loads(b, z[:4], t)
+        c, s = math.cos(z[3]), math.sin(z[3])
+        return np.concatenate([fo.rhs(t, z[:4], b), [X * c - Z * s, X * s + Z * c]])  # body -> earth axes
+
+    sol = fo.solve_ivp(augmented, (0.0, b.period), np.concatenate([x0, [0.0, 0.0]]), method="DOP853",
+                       rtol=fo.RTOL, atol=fo.ATOL)
+    assert np.max(np.abs(sol.y[:4, -1] - x0) / fo.state_scale(x0)) < 1e-8
+    horizontal, vertical = sol.y[4:, -1] / b.period
+    weight = b.mass * b.gravity
+    assert abs(horizontal) < MOMENTUM_RTOL * weight and vertical == pytest.approx(weight, rel=MOMENTUM_RTOL)
+
+
+def test_a_vanishing_wing_mass_gives_the_massless_equations() -> None:
+    massless = bird("tail_stable")
+    x, t = np.array([15.0, 0.4, -0.8, 0.06]), 0.031
+    slopes = []
+    for density in (1e-4, 2e-4):  # kg/m^3: a few micrograms a wing
+        heavy = dataclasses.replace(massless, wing_density=density)
+        change = np.append(fo.rhs(t, x, heavy) - fo.rhs(t, x, massless), fo.power(heavy, x, t) - fo.power(massless, x, t))
+        slopes.append(change / density)
+    np.testing.assert_allclose(slopes[0], slopes[1], rtol=1e-3, atol=1e-9)  # linear in the mass: no jump at 0
+    assert np.max(np.abs(slopes[0])) > 1e-3  # and not nothing
 
 
 # ------------------------------------------------------------------ (e) energy
@@ -195,7 +252,8 @@ def test_cases_are_problems_flapocp_reads_alike(name: str, monkeypatch: pytest.M
     monkeypatch.setattr(problem_module, "LONGITUDINAL_AVAILABLE", True)
     p = parse_problem({"name": name, **fo.CASES[name][0]}, f"{name}.yaml")
     b = bird(name)
-    assert (p.flight.model, p.structure.model, p.aero.model, p.wing.density) == ("longitudinal", "rigid", "quasi_steady", 0.0)
+    assert (p.flight.model, p.structure.model, p.aero.model) == ("longitudinal", "rigid", "quasi_steady")
+    assert p.wing.density == b.wing_density and b.section[0] == pytest.approx(p.wing.density * 0.105 * p.value("wing.thickness"))
     assert b.pitch_inertia == p.value("flight.pitch_inertia") and b.root_x == p.value("flight.wing_root.x")
     assert b.root_z == p.value("flight.wing_root.z") and b.strips == p.aero.strips
     assert b.phase == p.value("kinematics.phase") and b.cm_ac == p.value("aero.cm_ac")

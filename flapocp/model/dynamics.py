@@ -114,7 +114,7 @@ def _check_free_flight(problem: Problem, aero: AeroModel, kinematics: HarmonicKi
     if problem.wing.density * volume >= problem.flight.mass:
         raise ProblemError(file, "wing.density", f"{problem.wing.density:g} kg/m^3: the two wings would weigh "
                            f"{problem.wing.density * volume:g} kg, not less than flight.mass {problem.flight.mass:g} kg "
-                           "(the body's own mass must be positive)", f"[0, {problem.flight.mass / volume:.6g})")
+                           "(flight.model: longitudinal: the body's own mass must be positive)", f"[0, {problem.flight.mass / volume:.6g})")
     if kinematics.plunge_shape != "flap":
         raise ProblemError(file, "kinematics.type", f"{problem.kinematics.type} is not available with "
                            "flight.model: longitudinal (the strips sit on a flapping wing)", "harmonic, free")

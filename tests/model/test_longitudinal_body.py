@@ -68,7 +68,7 @@ def _points(rng: np.random.Generator) -> list[tuple[np.ndarray, float]]:
 
 @pytest.mark.parametrize("name", list(fo.CASES))
 def test_ode_matches_the_oracle(name: str, available: None) -> None:
-    """Body rates and per-wing power of ``ode`` against ``fo.rhs`` and ``fo.wing_loads``."""
+    """Body rates and per-wing power of ``ode`` against ``fo.rhs`` and ``fo.power`` (with wing mass too)."""
     problem = _problem(name)
     model, bird = build_model(problem), fo.Bird.from_problem(fo.CASES[name][0])
     assert model.state_names == BODY_STATE_NAMES
@@ -79,7 +79,7 @@ def test_ode_matches_the_oracle(name: str, available: None) -> None:
         t = tau / bird.frequency
         xdot, quad = (np.asarray(v).ravel() for v in model.ode(x, p, tau))
         np.testing.assert_allclose(xdot, fo.rhs(t, x, bird), rtol=ORACLE_RTOL, atol=ORACLE_ATOL)
-        assert quad[power] == pytest.approx(fo.wing_loads(bird, x, t)[3], rel=ORACLE_RTOL)
+        assert quad[power] == pytest.approx(fo.power(bird, x, t), rel=ORACLE_RTOL)
 
 
 def test_flight_numbers_are_parameters(available: None) -> None:
@@ -123,7 +123,8 @@ def test_variables_and_a_given_tail_slope(available: None) -> None:
 @pytest.mark.parametrize("sections, key", [
     ({"aero": {"model": "theodorsen"}}, "aero.model"),
     ({"aero": {"model": "finite_span"}}, "aero.model"),
-    ({"wing": {"density": 100.0}}, "wing.density"),
+    ({"wing": {"density": 100.0}, "structure": {"model": "flexible"}}, "structure.model"),
+    ({"wing": {"density": 1e4}}, "wing.density"),  # the wings would outweigh the bird
     ({"kinematics": {"type": "heave", "heave_amplitude": 0.05}}, "kinematics.type"),
 ])
 def test_what_the_body_does_not_take_yet_is_refused(sections: dict, key: str, available: None) -> None:

@@ -4,7 +4,8 @@ Each case of the independent oracle (tests/flight_oracle.py ``CASES``, stored in
 results/flight_oracle_reference.json: scipy solve_ivp + Newton on x(T) - x(0), multipliers by
 central differences) is evaluated by flapocp as a problem: the periodic orbit of the whole bird
 by collocation (40 Radau-3 intervals, the default grid) from the level-flight guess
-``u = aero.airspeed``. Its flight speed, climb rate, mean power, cost of transport, body pitch mean
+``u = aero.airspeed``; two of them carry rigid wings of mass (15 g each, the wings' inertia on
+the body and the body's motion in the actuators, docs/theory.md §11.2). Its flight speed, climb rate, mean power, cost of transport, body pitch mean
 and range, its orbit at tau = 0 and every Floquet multiplier must be the oracle's (the issue asks
 1e-4). The named problem ``pigeon_free_flight`` is the tail_stable case: the CLI's
 ``evaluate --json`` gives its metrics with exit code 0. ``solve`` of a free-flying problem with a
@@ -120,6 +121,23 @@ def test_free_flight_metrics_are_defined_as_documented(case: tuple[str, flapocp.
     assert m["strouhal"] == pytest.approx(kin["frequency"] * kin["flap_amplitude"] * semi_span / m["flight_speed"],
                                           rel=1e-12)
     assert 0.0 < m["efficiency"] < 1.0 and m["body_drag_power"] > 0.0
+
+
+#: Wings of 1e-6 kg/m^3 (2.5e-10 kg) against massless ones: the metrics' relative change (the 15 g
+#: wings move them by up to 17 %; measured 1e-9 kg/m^3: agreement to 9 digits).
+VANISHING_MASS_RTOL = 1e-8
+
+
+def test_a_vanishing_wing_mass_recovers_the_massless_bird() -> None:
+    """The coupled (whole-bird momentum) equations at a wing mass -> 0 are the massless bird's."""
+    problem = fo.CASES["tail_stable"][0]
+    massless = _evaluate("tail_stable")
+    light = flapocp.evaluate(parse_problem({"name": "light", **problem, "wing": {**problem["wing"], "density": 1e-6}},
+                                           "light.yaml"))
+    assert light.success
+    for metric in METRICS:
+        assert light.metrics[metric] == pytest.approx(massless.metrics[metric], rel=VANISHING_MASS_RTOL), metric
+    assert light.stability["spectral_radius"] == pytest.approx(massless.stability["spectral_radius"], abs=1e-9)
 
 
 def test_the_named_problem_is_the_tail_stable_case() -> None:

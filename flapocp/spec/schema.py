@@ -338,10 +338,12 @@ class Flight(_Section):
         "body flies (u, w, q, theta_b) and the orbit is that of the whole bird (not yet available)."),
         hashed_default=False)
     pitch_inertia: Value | None = _value(None, "(0, 1e4]", 0.0, 1e4, unit="kg m^2", doc=(
-        "Pitch moment of inertia I_yy about the centre of mass (longitudinal; required there)."),
+        "Pitch moment of inertia I_yy of the body without its wings about its own centre of mass "
+        "(longitudinal; required there; massless wings: the bird's)."),
         hashed_default=False)
     wing_root: WingRoot = _record(WingRoot, optional=False, doc=(
-        "The flapping hinge relative to the centre of mass, {x, z} (longitudinal)."))
+        "The flapping hinge relative to the body's own centre of mass (without the wings), {x, z} "
+        "(longitudinal)."))
     tail: Tail | None = _record(Tail, optional=True, doc=(
         "Horizontal tail {area, aspect_ratio, x, z, incidence, cd0, lift_slope} (longitudinal; absent: none)."))
 

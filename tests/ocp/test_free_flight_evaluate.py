@@ -4,7 +4,8 @@ Each case of the independent oracle (tests/flight_oracle.py ``CASES``, stored in
 results/flight_oracle_reference.json: scipy solve_ivp + Newton on x(T) - x(0), multipliers by
 central differences) is evaluated by flapocp as a problem: the periodic orbit of the whole bird
 by collocation (40 Radau-3 intervals, the default grid) from the level-flight guess
-``u = aero.airspeed``. Its flight speed, climb rate, mean power, cost of transport, body pitch mean
+``u = aero.airspeed``; two of them carry rigid wings of mass (15 g each, the wings' inertia on
+the body and the body's motion in the actuators, docs/theory.md §11.2). Its flight speed, climb rate, mean power, cost of transport, body pitch mean
 and range, its orbit at tau = 0 and every Floquet multiplier must be the oracle's (the issue asks
 1e-4). The named problem ``pigeon_free_flight`` is the tail_stable case: the CLI's
 ``evaluate --json`` gives its metrics with exit code 0. ``solve`` of a free-flying problem with a
@@ -33,6 +34,10 @@ ABSOLUTE_FLOOR = {"climb_rate": 1e-4, "body_pitch_mean": 1e-6, "body_pitch_range
 ORBIT_TOL = 1e-5
 #: What the CVODES re-simulation must confirm: periodicity defect and quadrature defect.
 DEFECT_TOL = 1e-6
+#: h and distance at the cycle's end against climb_rate / f and flight_speed / f, relative to the
+#: distance flown: the rows' cubic against the collocation's own quadrature (measured <= 1.6e-7 of
+#: the altitude gained by the tailless bird, 4e-9 of its distance).
+PATH_RTOL = 1e-6
 METRICS = ("flight_speed", "climb_rate", "mean_power", "cost_of_transport", "body_pitch_mean", "body_pitch_range")
 REFERENCE = json.loads(fo.REFERENCE.read_text(encoding="utf-8"))["cases"]
 
@@ -74,6 +79,25 @@ def test_orbit_at_tau_zero_is_the_oracles(case: tuple[str, flapocp.Solution]) ->
         assert columns[column][0] == pytest.approx(x0[column], abs=ORBIT_TOL * scale), column
 
 
+def test_path_columns_end_at_climb_rate_and_flight_speed_times_the_period(case: tuple[str, flapocp.Solution],
+                                                                         tmp_path) -> None:
+    """trajectories.csv's h and distance start at 0 and end at climb_rate T and flight_speed T."""
+    from flapocp.results import write_solution
+
+    name, solution = case
+    period = 1.0 / fo.CASES[name][0]["kinematics"]["frequency"]
+    columns, metrics = solution.trajectories, solution.metrics
+    scale = PATH_RTOL * metrics["flight_speed"] * period
+    assert columns["h"][0] == columns["distance"][0] == 0.0
+    assert columns["h"][-1] == pytest.approx(metrics["climb_rate"] * period, abs=scale)
+    assert columns["distance"][-1] == pytest.approx(metrics["flight_speed"] * period, abs=scale)
+    assert np.all(np.diff(columns["distance"]) > 0.0)  # flying forward all the time
+    write_solution(solution, tmp_path, frequency=1.0 / period)
+    header = (tmp_path / "trajectories.csv").read_text(encoding="utf-8").splitlines()[0].split(",")
+    at = header.index("theta_b [rad]")
+    assert header[at + 1 : at + 3] == ["h [m]", "distance [m]"]
+
+
 def test_multipliers_are_the_oracles(case: tuple[str, flapocp.Solution]) -> None:
     """Every multiplier, from the collocation's monodromy and CVODES', within 1e-4 of the oracle's."""
     name, solution = case
@@ -97,6 +121,23 @@ def test_free_flight_metrics_are_defined_as_documented(case: tuple[str, flapocp.
     assert m["strouhal"] == pytest.approx(kin["frequency"] * kin["flap_amplitude"] * semi_span / m["flight_speed"],
                                           rel=1e-12)
     assert 0.0 < m["efficiency"] < 1.0 and m["body_drag_power"] > 0.0
+
+
+#: Wings of 1e-6 kg/m^3 (2.5e-10 kg) against massless ones: the metrics' relative change (the 15 g
+#: wings move them by up to 17 %; measured 1e-9 kg/m^3: agreement to 9 digits).
+VANISHING_MASS_RTOL = 1e-8
+
+
+def test_a_vanishing_wing_mass_recovers_the_massless_bird() -> None:
+    """The coupled (whole-bird momentum) equations at a wing mass -> 0 are the massless bird's."""
+    problem = fo.CASES["tail_stable"][0]
+    massless = _evaluate("tail_stable")
+    light = flapocp.evaluate(parse_problem({"name": "light", **problem, "wing": {**problem["wing"], "density": 1e-6}},
+                                           "light.yaml"))
+    assert light.success
+    for metric in METRICS:
+        assert light.metrics[metric] == pytest.approx(massless.metrics[metric], rel=VANISHING_MASS_RTOL), metric
+    assert light.stability["spectral_radius"] == pytest.approx(massless.stability["spectral_radius"], abs=1e-9)
 
 
 def test_the_named_problem_is_the_tail_stable_case() -> None:

@@ -1,4 +1,4 @@
-"""Figures from result data (no CasADi): one flapping cycle, sweeps, Pareto fronts.
+"""Figures from result data (no CasADi): one flapping cycle, sweeps, Pareto fronts, flight stability.
 
 Matplotlib runs with the non-interactive Agg backend; every figure is saved atomically.
 """
@@ -326,5 +326,86 @@ def plot_front(
     else:
         variable_axes = [plt.subplot2grid(shape, (i % 2, 2 + i // 2), fig=figure) for i in range(cells)]
     _draw_variables(variable_axes, m2, variables, success, bounds, metric_label(second))
+    figure.tight_layout()
+    save_figure(figure, path)
+
+
+def _flags(values: list) -> list[bool]:
+    """CSV booleans (``True``/``"True"``) as bools; empty cells false."""
+    return [value is True or value == "True" for value in values]
+
+
+#: The flight-stability figure's top spectral radius on its cruise panel (larger ones are written).
+FLIGHT_STABILITY_TOP = 1.1
+
+
+def _regime(forward: bool, steep: bool) -> str:
+    """The marker of an orbit's regime: cruise (circle), a dive or climb steeper than the study's
+    limit (triangle), not forward flight (square)."""
+    return "s" if not forward else ("v" if steep else "o")
+
+
+def plot_flight_stability(columns: dict[str, list], path: Path) -> None:
+    """The flying bird's Floquet spectral radius against hinge position for the cruise orbits, one
+    curve per tail area (filled: the dominant multiplier is real; hollow: a complex pair), and the
+    map of every grid point: stable, unstable by a complex pair, unstable with a real multiplier
+    > 1 or failed, each with its spectral radius (circle: cruise, triangle: steep, square: not
+    forward flight). ``columns``: ``flapocp.studies.flight_stability``'s CSV columns."""
+    x = _numbers(_column(columns, "wing_root_x"))
+    area = _numbers(_column(columns, "tail_area"))
+    radius = _numbers(_column(columns, "spectral_radius"))
+    ok, real = _flags(_column(columns, "success")), _flags(_column(columns, "dominant_real"))
+    above = _flags(_column(columns, "real_above_one"))
+    forward, steep = _flags(_column(columns, "forward_flight")), _flags(_column(columns, "steep"))
+    figure, (left, right) = plt.subplots(1, 2, figsize=(16, 6.5))
+    areas = sorted(set(area))
+    colours = plt.cm.viridis([i / max(len(areas) - 1, 1) for i in range(len(areas))])
+    top, clipped = FLIGHT_STABILITY_TOP, 0
+    for colour, s in zip(colours, areas):
+        cruise = sorted((a, b, r_) for a, b, r_, f, st, g, t in zip(x, radius, real, forward, steep, ok, area)
+                        if g and t == s and f and not st)
+        left.plot([m[0] for m in cruise], [min(m[1], top) for m in cruise], "-", color=colour,
+                  label="no tail" if s == 0.0 else f"tail {s:g} m^2")
+        for xs, rs, is_real in cruise:
+            left.plot([xs], [min(rs, top)], "o" if rs <= top else "^", color=colour, mfc=colour if is_real else "white",
+                      ms=6 if rs <= top else 9)
+            if rs > top:  # staggered: clipped points may sit side by side
+                left.annotate(f"{rs:.3g}", (xs, top), textcoords="offset points", xytext=(0, -14 - 11 * (clipped % 2)),
+                              ha="center", fontsize=7)
+                clipped += 1
+    left.axhline(1.0, color="k", ls="--", lw=0.8)
+    left.set_ylim(top=top * 1.01)
+    left.set_xlabel(with_unit("flight.wing_root.x (hinge ahead of the CoM)", "m"))
+    left.set_ylabel(with_unit("Floquet spectral radius", ""))
+    left.set_title("cruise orbits only (forward flight, path within 20 deg of level); filled: dominant multiplier\n"
+                   f"real, hollow: complex pair; triangle: beyond {top:g}, value written", fontsize=9)
+    left.grid(True, alpha=0.3)
+    left.legend(fontsize=8)
+    kinds = (("stable", "tab:green"), ("unstable, complex pair", "tab:orange"),
+             ("unstable, real multiplier > 1", "tab:red"))
+    for index, (label, colour) in enumerate(kinds):
+        picked = [(a, b, _regime(f, st)) for a, b, r_, g, up, f, st in zip(x, area, radius, ok, above, forward, steep)
+                  if g and [r_ < 1.0, r_ >= 1.0 and not up, r_ >= 1.0 and up][index]]
+        for marker in ("o", "v", "s"):
+            cells = [(a, b) for a, b, m in picked if m == marker]
+            if cells:
+                right.scatter(*zip(*cells), marker=marker, s=110, color=colour, zorder=2,
+                              label=label if marker == "o" else None)
+    lost = [(a, b) for a, b, g in zip(x, area, ok) if not g]
+    if lost:
+        right.scatter(*zip(*lost), marker="x", s=110, color="k", label="orbit did not converge", zorder=2)
+    for marker, label in (("v", "triangle: steeper than 20 deg"), ("s", "square: not forward flight")):
+        right.scatter([], [], marker=marker, s=60, color="grey", label=label)
+    for a, b, r_, g in zip(x, area, radius, ok):
+        if g:  # labels of the half-centimetre columns below their points: the columns are close
+            below = abs(a * 100 - round(a * 100)) > 1e-6
+            right.annotate(f"{r_:.4g}", (a, b), textcoords="offset points", xytext=(0, -13 if below else 8),
+                           ha="center", fontsize=5.5)
+    right.set_xlabel(with_unit("flight.wing_root.x (hinge ahead of the CoM)", "m"))
+    right.set_ylabel(with_unit("flight.tail.area (0: no tail)", "m^2"))
+    right.set_title("the grid: spectral radius at each point", fontsize=9)
+    right.grid(True, alpha=0.3)
+    right.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    figure.suptitle("pigeon_free_flight at fixed kinematics: flight stability against hinge position and tail area")
     figure.tight_layout()
     save_figure(figure, path)

@@ -58,7 +58,12 @@ def structure_signature(problem: Problem) -> str:
     data = problem.to_dict()
     for key in ("name", "description", "solver"):
         data.pop(key, None)
+    # a free body flies at its own speed: aero.airspeed is then its state's guess and scale, numbers
+    # of the build, not an entry of p (the fixed body's)
+    free_flight = problem.flight is not None and problem.flight.model == "longitudinal"
     for path in (*FREE_ALLOWED, *_NUMERIC_OUTSIDE_GRAPH):
+        if free_flight and path == "aero.airspeed":
+            continue
         section, name = path.split(".", 1)
         if "." in name:
             _mark_record_leaf(data.get(section, {}), name)

@@ -190,6 +190,15 @@ def _check_trim(flight: Flight | None, trim: bool, constraints: Sequence[tuple[s
                            f"constraints.{metric}, not both")
 
 
+def _check_free_flight_speed(flight: Flight | None, aero: Aero) -> None:
+    """Under free flight ``aero.airspeed`` is only where the orbit's forward speed starts: the bird
+    finds its own speed, so a free ``aero.airspeed`` would be a variable nothing depends on."""
+    if flight is not None and flight.model == "longitudinal" and isinstance(aero.airspeed, Bounded):
+        raise _Invalid("aero.airspeed", "is the guess of the forward speed u under flight.model: longitudinal "
+                       "(the bird finds its own speed), not a decision variable",
+                       "a number (m/s); set the speed with constraints.flight_speed")
+
+
 def _check_objective_needs(flight: Flight | None, objective: Objective | None) -> None:
     """An objective on a flight metric needs a flight block."""
     if objective is not None and objective.metric in FLIGHT_METRICS and flight is None:
@@ -272,6 +281,7 @@ class Problem:
                 raise _Invalid("flight", f"must be a Flight or None, got {_show(self.flight)}",
                                "a flapocp.spec.Flight, or None")
             _check_flight_model(self.flight)
+            _check_free_flight_speed(self.flight, self.aero)
             _check_models(self.wing, self.structure, self.kinematics)
             object.__setattr__(self, "constraints", _check_constraints(self.constraints))
             _check_trim_value(self.trim)

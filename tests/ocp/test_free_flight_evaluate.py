@@ -188,3 +188,15 @@ def test_solve_refuses_a_pitch_range_constraint(capsys: pytest.CaptureFixture) -
     assert err.splitlines()[-1] + "\n" == ("error: problems/pigeon_free_flight.yaml: constraints.body_pitch_range: is reported by evaluate "
                    "and solve but not yet available as a constraint of a solve (a max - min over the cycle) (allowed: "
                    "flight_speed, climb_rate, body_pitch_mean and the cycle-average metrics)\n")
+
+
+def test_a_new_airspeed_guess_rebuilds_a_free_flight() -> None:
+    """Under free flight aero.airspeed is the guess (and scale) of u, a number of the build: a new
+    value through ``values`` builds again, so it gives the orbit a fresh load of the same file gives
+    (a fixed body takes it as an entry of p and keeps its build)."""
+    from flapocp.ocp.optimal_control import structure_signature
+    free = load_problem("pigeon_free_flight")
+    faster = flapocp.load("pigeon_free_flight", {"aero.airspeed": 16.0})
+    assert structure_signature(free) != structure_signature(faster)
+    fixed = load_problem("pigeon_cruise_min_power")
+    assert structure_signature(fixed) == structure_signature(flapocp.load("pigeon_cruise_min_power", {"aero.airspeed": 12.0}))

@@ -237,3 +237,12 @@ def test_reference_example_is_valid(available: None) -> None:
     assert p.flight.model == "longitudinal" and set(p.free_variables()) == {"flight.wing_root.x", "flight.tail.area"}
     assert [m for m, _ in p.constraints] == ["climb_rate", "flight_speed", "spectral_radius"]
     assert math.isclose(p.value("flight.tail.x"), -0.2)
+
+
+def test_a_free_airspeed_is_refused_under_free_flight() -> None:
+    """The bird finds its own speed: a free aero.airspeed would be a variable nothing depends on."""
+    with pytest.raises(ProblemError) as caught:
+        override_problem(load_problem("pigeon_free_flight"), {"aero.airspeed": {"min": 8.0, "max": 12.0, "guess": 10.0}})
+    message = str(caught.value)
+    assert message.startswith("problems/pigeon_free_flight.yaml: aero.airspeed: is the guess of the forward speed u")
+    assert "constraints.flight_speed" in message

@@ -250,13 +250,15 @@ class UnsteadyLoads:
     filter_speed: ca.SX | None = None
 
 
-def lag_filter(filter_input: ca.SX, lag: ca.SX, speed: ca.SX, semi_chord: float, approx: RationalApproximation):
+def lag_filter(filter_input: ca.SX, lag: ca.SX, speed: ca.SX, semi_chord: float, approx: RationalApproximation,
+               gains: np.ndarray | None = None):
     """Effective value and lag-state rates for one strip (``lag``: its n states).
 
     ``x_i_dot = beta_i (u_t / b) (z - x_i)``, ``z_e = (1 - sum A) z + sum A_i x_i`` with ``z`` the
-    filter input and ``u_t`` the speed whose reduced time the filter runs in.
+    filter input and ``u_t`` the speed whose reduced time the filter runs in; ``gains``: this
+    strip's own ``A_i`` on ``approx``'s poles (``aero.shed_wake: finite_span``), else ``approx``'s.
     """
-    gains = np.array(approx.gains)
+    gains = np.array(approx.gains) if gains is None else np.asarray(gains, dtype=float)
     poles = np.array(approx.poles)
     lagged = (1.0 - float(gains.sum())) * filter_input + ca.dot(ca.DM(gains), lag)
     rate = ca.DM(poles) * (speed / semi_chord) * (filter_input - lag)
@@ -307,7 +309,7 @@ def lagrange_matrix(nodes: np.ndarray, points: np.ndarray) -> np.ndarray:
 
 def _lagged_angles(
     alpha_qs: ca.SX, lag: ca.SX, coeffs: AeroCoefficients, approx: RationalApproximation, induced: ca.SX | None,
-    nodes: LagNodes | None = None, speed: ca.SX | None = None,
+    nodes: LagNodes | None = None, speed: ca.SX | None = None, strip_gains: np.ndarray | None = None,
 ) -> tuple[ca.SX, ca.SX]:
     """Effective (lagged) filter outputs and lag-state rates of all strips.
 
@@ -316,7 +318,8 @@ def _lagged_angles(
     strip filters its own input (:func:`lag_filter`). Finite span (``induced``: the strips' induced
     angles, read from the lifting line's mode states): the filter input is ``alpha_qs - alpha_i``
     (the modes relax to the lifting line's steady amplitudes of ``c_l(alpha_e)``,
-    :meth:`~flapocp.model.lifting_line.LiftingLine.induced_angle_rate`).
+    :meth:`~flapocp.model.lifting_line.LiftingLine.induced_angle_rate`). ``strip_gains`` (strips,
+    n): every strip's own gains on ``approx``'s poles (:mod:`flapocp.model.shed_wake`).
     """
     n_strips = alpha_qs.numel()
     n_lag = approx.states
@@ -328,11 +331,17 @@ def _lagged_angles(
         n_nodes = nodes.interpolation.shape[1]
         lag_nodes = ca.reshape(lag, n_lag, n_nodes)  # column m: node m's states
         rate = ca.DM(poles) * (ca.repmat(nodes.speed.T, n_lag, 1) / b) * (ca.repmat(nodes.filter_input.T, n_lag, 1) - lag_nodes)
+        if strip_gains is not None:
+            # strip s: sum_i A_i(y_s) sum_m L_sm x_im (the nodes' states interpolated, then weighted)
+            states = ca.mtimes(ca.DM(nodes.interpolation), lag_nodes.T)
+            lagged = ca.sum2(ca.DM(strip_gains) * states)
+            return ca.DM(1.0 - strip_gains.sum(axis=1)) * filter_input + lagged, ca.vec(rate)
         lagged = ca.mtimes(ca.mtimes(ca.DM(gains).T, lag_nodes), ca.DM(nodes.interpolation.T)).T
         return (1.0 - float(gains.sum())) * filter_input + lagged, ca.vec(rate)
     alpha_e_list, rate_list = [], []
     for s in range(n_strips):
-        alpha_e_s, rate_s = lag_filter(filter_input[s], lag[s * n_lag : (s + 1) * n_lag], speed[s], b, approx)
+        gains_s = None if strip_gains is None else strip_gains[s]
+        alpha_e_s, rate_s = lag_filter(filter_input[s], lag[s * n_lag : (s + 1) * n_lag], speed[s], b, approx, gains_s)
         alpha_e_list.append(alpha_e_s)
         rate_list.append(rate_s)
     return ca.vertcat(*alpha_e_list), ca.vertcat(*rate_list)
@@ -388,6 +397,8 @@ def unsteady_loads(
     lifting: LiftingLine | None = None,
     induced: ca.SX | None = None,
     nodes: LagNodes | None = None,
+    strip_gains: np.ndarray | None = None,
+    local_wind: bool = False,
 ) -> UnsteadyLoads:
     """Strip loads of the nonlinear Theodorsen model (module docstring) *without* the
     acceleration (added-mass) part, which :func:`with_added_mass` adds.
@@ -397,7 +408,9 @@ def unsteady_loads(
     lifting line's induced-angle mode amplitudes, :mod:`flapocp.model.lifting_line`): the
     finite-span correction (``aero.model: finite_span``); the induced angle is subtracted from the
     filter input, so the effective upwash ``W_e`` and with it the suction drop: the lost suction is
-    the induced drag.
+    the induced drag. ``strip_gains``: per-strip lag gains (``aero.shed_wake: finite_span``);
+    ``local_wind`` (``aero.induced_wind: local``): the induced angle turns the local wind, so the
+    filter input loses ``u_t alpha_i / U`` instead of ``alpha_i`` (docs/theory.md §5.5).
     """
     b = 0.5 * coeffs.chord
     rho, u = coeffs.air_density, coeffs.airspeed
@@ -406,8 +419,10 @@ def unsteady_loads(
     sign = speed_sign(kappa, u)
     # finite span: ``induced`` holds the lifting line's mode amplitudes; the strips read alpha_i
     induced_angle = None if lifting is None else lifting.induced_angle(induced)
+    if local_wind and induced_angle is not None:
+        induced_angle = induced_angle * chordwise / u
     # the filter runs in the reduced time of sigma kappa >= 0
-    lagged, lag_rate = _lagged_angles(wash / u, lag, coeffs, approx, induced_angle, nodes, sign * kappa)
+    lagged, lag_rate = _lagged_angles(wash / u, lag, coeffs, approx, induced_angle, nodes, sign * kappa, strip_gains)
     alpha_e, normal_c, suction = _circulatory_loads(wash, chordwise, u * lagged, sign, pitch, pitch_rate, coeffs)
     cl = sinusoidal_lift_coefficient(alpha_e, coeffs)
     # the modes relax towards the lifting line's steady amplitudes N P c_l of the same lift coefficients

@@ -233,6 +233,10 @@ class Aero(_Section):
         "flagship's theodorsen optimum by < 1e-6 and its finite_span optimum's efficiency by -2.7e-4, and "
         "halved the finite_span solve (docs/finite-span.md)."),
         hashed_default=False)
+    shed_wake: str = _enum("infinite_span", "infinite_span", "finite_span", hashed_default=False, doc=(
+        "finite_span's shed wake: Theodorsen's 2-D sheet, or C(k, y) per strip with the sheet's span factor (theory §5.5)."))
+    induced_wind: str = _enum("free_stream", "free_stream", "local", hashed_default=False, doc=(
+        "finite_span's induced angle: subtracted as U alpha_i, or as u_t alpha_i (it turns the local wind; theory §5.5)."))
 
     def _check(self) -> None:
         """``lag_nodes`` 0 under finite_span is :data:`FINITE_SPAN_LAG_NODES` (written out, so

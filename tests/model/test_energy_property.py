@@ -77,20 +77,20 @@ class PeriodicOrbit:
         return averages["power"] - speed * averages["thrust"], abs(averages["power"]) + speed * abs(averages["thrust"])
 
 
-def _orbit(aero_model: str, free: bool) -> PeriodicOrbit:
-    overrides = {**INVISCID_STRIP_OVERRIDES, "aero.model": aero_model, "aero.strips": 4}
+def _orbit(aero_model: str, free: bool, options: tuple[tuple[str, str], ...] = ()) -> PeriodicOrbit:
+    overrides = {**INVISCID_STRIP_OVERRIDES, "aero.model": aero_model, "aero.strips": 4, **dict(options)}
     if free:
         overrides["kinematics.harmonics"] = HARMONICS
     return PeriodicOrbit(flapocp.load("bird_scale_free_max_efficiency" if free else "bird_scale_max_efficiency", overrides))
 
 
-_ORBITS: dict[tuple[str, bool], PeriodicOrbit] = {}
+_ORBITS: dict[tuple, PeriodicOrbit] = {}
 
 
-def orbit(aero_model: str, free: bool = False) -> PeriodicOrbit:
-    key = (aero_model, free)
+def orbit(aero_model: str, free: bool = False, options: tuple[tuple[str, str], ...] = ()) -> PeriodicOrbit:
+    key = (aero_model, free, options)
     if key not in _ORBITS:
-        _ORBITS[key] = _orbit(aero_model, free)
+        _ORBITS[key] = _orbit(aero_model, free, options)
     return _ORBITS[key]
 
 
@@ -125,8 +125,9 @@ fourier_motions = st.fixed_dictionaries({
 })
 
 
-def _assert_wake_energy_non_negative(aero_model: str, free: bool, motion: dict[str, float]) -> None:
-    energy, scale = orbit(aero_model, free).wake_energy(motion)
+def _assert_wake_energy_non_negative(aero_model: str, free: bool, motion: dict[str, float],
+                                     options: tuple[tuple[str, str], ...] = ()) -> None:
+    energy, scale = orbit(aero_model, free, options).wake_energy(motion)
     assert energy >= -SLACK * scale - 1e-12, (energy, scale, motion)
 
 
@@ -147,6 +148,55 @@ def test_theodorsen_fourier_motions_leave_energy_in_the_wake(motion: dict[str, f
 @given(harmonic_motions())
 def test_finite_span_harmonic_motions_leave_energy_in_the_wake(motion: dict[str, float]) -> None:
     _assert_wake_energy_non_negative("finite_span", False, motion)
+
+
+#: finite_span's options (docs/theory.md §5.5). The finite shed wake's per-strip gains are >= 0 and
+#: sum to 1/2, so eq. 5.14 holds strip by strip: the property tests below hold it to the RK4 slack
+#: (200 harmonic and 200 Fourier motions). The induced angle in the local wind has no such
+#: argument, and it fails: LOCAL_WIND_COUNTEREXAMPLE.
+SHED_WAKE = (("aero.shed_wake", "finite_span"),)
+LOCAL_WIND = (("aero.induced_wind", "local"),)
+BOTH_OPTIONS = SHED_WAKE + LOCAL_WIND
+#: Large, fast pitching (theta_A 1.0 rad at 6 Hz, the motion that once made the strips create energy)
+LARGE_FAST_PITCHING = {"kinematics.frequency": 6.0, "kinematics.flap_amplitude": 0.6, "kinematics.pitch_amplitude": 1.0,
+                       "kinematics.phase": 4.19, "kinematics.pitch_mean": 0.1}
+#: Found by a seeded search (150 harmonic motions, 3 negative under the local wind, 0 without):
+#: <P> - V <T> = -0.33 (local wind) and -0.37 (both options) of |<P>| + V |<T>|; +0.26 with the
+#: finite shed wake alone. theta reaches 1.45 rad: u_t = U cos(theta) - xi_dot sin(theta) < 0 on
+#: the outer strips, where u_t alpha_i turns the lifting line's feedback round.
+LOCAL_WIND_COUNTEREXAMPLE = {"kinematics.frequency": 7.444, "kinematics.flap_amplitude": 0.512,
+                             "kinematics.pitch_amplitude": 1.078, "kinematics.phase": 2.534, "kinematics.pitch_mean": -0.369}
+
+
+@pytest.mark.parametrize("options", [(), SHED_WAKE, LOCAL_WIND, BOTH_OPTIONS])
+@pytest.mark.parametrize("flap_amplitude", [0.0, 0.6])
+def test_finite_span_options_under_large_fast_pitching(options: tuple, flap_amplitude: float) -> None:
+    motion = {**LARGE_FAST_PITCHING, "kinematics.flap_amplitude": flap_amplitude}
+    _assert_wake_energy_non_negative("finite_span", False, motion, options)
+
+
+@pytest.mark.parametrize("options", [LOCAL_WIND, BOTH_OPTIONS])
+def test_the_local_wind_creates_energy(options: tuple) -> None:
+    """A measured negative result (why aero.induced_wind: local is not recommended): the wake
+    energy of LOCAL_WIND_COUNTEREXAMPLE is negative, by more than a fifth of its scale."""
+    energy, scale = orbit("finite_span", False, options).wake_energy(LOCAL_WIND_COUNTEREXAMPLE)
+    assert energy < -0.2 * scale
+    energy, scale = orbit("finite_span", False, SHED_WAKE).wake_energy(LOCAL_WIND_COUNTEREXAMPLE)
+    assert energy > 0.2 * scale
+
+
+@pytest.mark.slow
+@settings(derandomize=True, max_examples=200, deadline=None)
+@given(harmonic_motions())
+def test_finite_shed_wake_harmonic_motions_leave_energy_in_the_wake(motion: dict[str, float]) -> None:
+    _assert_wake_energy_non_negative("finite_span", False, motion, SHED_WAKE)
+
+
+@pytest.mark.slow
+@settings(derandomize=True, max_examples=200, deadline=None)
+@given(fourier_motions)
+def test_finite_shed_wake_fourier_motions_leave_energy_in_the_wake(motion: dict[str, float]) -> None:
+    _assert_wake_energy_non_negative("finite_span", True, motion, SHED_WAKE)
 
 
 def test_the_orbit_is_the_evaluate_orbit() -> None:

@@ -72,10 +72,11 @@ def test_operator_is_positive_and_scales_as_one_over_aspect_ratio() -> None:
     np.testing.assert_allclose(wider.influence, line.influence / 10, rtol=1e-12)
 
 
-def _steady_lift_slope(aspect_ratio: float, strips: int) -> float:
+def _steady_lift_slope(aspect_ratio: float, strips: int, options: dict | None = None) -> float:
     chord = 0.12
     overrides = {
         **INVISCID,
+        **(options or {}),
         "aero.model": "finite_span",
         "aero.strips": strips,
         "wing.semi_span": aspect_ratio * chord / 2,
@@ -97,6 +98,17 @@ def test_steady_lift_matches_lifting_line_theory(aspect_ratio: float) -> None:
     assert slope < 2 * np.pi * aspect_ratio / (aspect_ratio + 2)  # below the elliptic wing's
 
 
+#: finite_span's options (docs/theory.md §5.5): neither touches the steady lifting line (C_3D(0) = 1;
+#: the local wind differs from U by cos(theta) - 1 = -2e-4 at STEADY_ANGLE).
+OPTIONS = [{"aero.shed_wake": "finite_span"}, {"aero.induced_wind": "local"},
+           {"aero.shed_wake": "finite_span", "aero.induced_wind": "local"}]
+
+
+@pytest.mark.parametrize("options", OPTIONS)
+def test_options_keep_the_steady_lifting_line(options: dict) -> None:
+    assert _steady_lift_slope(8.0, strips=10, options=options) == pytest.approx(glauert_lift_slope(8.0), rel=LIFTING_LINE_TOLERANCE)
+
+
 def test_steady_lift_does_not_move_with_the_strips() -> None:
     assert _steady_lift_slope(8.0, strips=40) == pytest.approx(_steady_lift_slope(8.0, strips=10), rel=STRIP_CONVERGENCE_TOLERANCE)
 
@@ -115,7 +127,7 @@ def test_steady_induced_drag_is_the_lift_tilt() -> None:
     assert elliptic <= induced <= 1.1 * elliptic
 
 
-def _heave_metrics(model: str, aspect_ratio: float) -> np.ndarray:
+def _heave_metrics(model: str, aspect_ratio: float, options: dict | None = None) -> np.ndarray:
     """Thrust, power, efficiency of Garrick's small heave at k = 0.5 on a wing of ``aspect_ratio``
     (semi-span 10 m; chord, airspeed and amplitude scaled so that k and h/b stay fixed)."""
     semi_span, reduced_frequency, frequency = 10.0, 0.5, 7.957747154594767
@@ -128,6 +140,7 @@ def _heave_metrics(model: str, aspect_ratio: float) -> np.ndarray:
         "wing.thickness": chord / 100,
         "aero.airspeed": 2 * np.pi * frequency * chord / (2 * reduced_frequency),
         "kinematics.heave_amplitude": 0.004 * chord / 2,
+        **(options or {}),
     }
     metrics = flapocp.evaluate(flapocp.load("garrick_heave", overrides=overrides)).metrics
     return np.array([metrics["mean_thrust"], metrics["mean_power"], metrics["efficiency"]])
@@ -140,6 +153,13 @@ def test_large_aspect_ratio_gives_the_two_dimensional_strips() -> None:
     # the correction falls by more than a decade per decade of AR, and is real at AR 10
     assert np.all(change[1e2] < change[10] / 10)
     assert np.all(change[10] > 1e-2)
+
+
+@pytest.mark.parametrize("options", OPTIONS)
+def test_options_at_large_aspect_ratio_give_the_two_dimensional_strips(options: dict) -> None:
+    """AR -> inf: the shed sheet's span factor -> 1 (the 2-D gains) and the induced angle -> 0."""
+    change = np.abs(_heave_metrics("finite_span", 1e4, options) / _heave_metrics("theodorsen", 1e4) - 1)
+    assert np.all(change < TWO_D_LIMIT_TOLERANCE), change
 
 
 def test_finite_span_has_the_theodorsen_states_and_the_induced_angle_modes() -> None:

@@ -157,7 +157,8 @@ def test_large_aspect_ratio_gives_the_two_dimensional_strips() -> None:
 
 @pytest.mark.parametrize("options", OPTIONS)
 def test_options_at_large_aspect_ratio_give_the_two_dimensional_strips(options: dict) -> None:
-    """AR -> inf: the shed sheet's span factor -> 1 (the 2-D gains) and the induced angle -> 0."""
+    """AR -> inf: the shed sheet's span factor -> 1 (the 2-D gains) and the induced angle -> 0
+    (measured at AR 1e4: 1.3e-6 with the finite shed wake, 2.4e-7 without)."""
     change = np.abs(_heave_metrics("finite_span", 1e4, options) / _heave_metrics("theodorsen", 1e4) - 1)
     assert np.all(change < TWO_D_LIMIT_TOLERANCE), change
 

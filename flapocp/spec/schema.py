@@ -229,9 +229,7 @@ class Aero(_Section):
     lag_nodes: int = _int(0, 0, 200, unit="", doc=(
         "Spanwise Gauss nodes that carry the lag states, interpolated to the strips (theodorsen, "
         "finite_span); >= strips: one set per strip; 0 (the default): one set per strip under theodorsen, "
-        "5 nodes (FINITE_SPAN_LAG_NODES) under finite_span. Fewer states, a cheaper NLP: 5 nodes moved the "
-        "flagship's theodorsen optimum by < 1e-6 and its finite_span optimum's efficiency by -2.7e-4, and "
-        "halved the finite_span solve (docs/finite-span.md)."),
+        "5 nodes (FINITE_SPAN_LAG_NODES) under finite_span, a cheaper NLP (docs/finite-span.md)."),
         hashed_default=False)
     shed_wake: str = _enum("infinite_span", "infinite_span", "finite_span", hashed_default=False, doc=(
         "finite_span's shed wake: Theodorsen's 2-D sheet, or C(k, y) per strip with the sheet's span factor (theory §5.5)."))
@@ -326,8 +324,7 @@ class Flight(_Section):
 
     Optional; needed by constraints.trim and the flight metrics. ``model: longitudinal`` (DESIGN.md
     §2 "Free flight") adds the body's pitch inertia, the hinge position and a tail, every number of
-    them a possible decision variable; a problem refuses it until the body model exists
-    (:func:`flapocp.spec.problem._check_flight_model`).
+    them a possible decision variable.
     """
 
     key: ClassVar[str] = "flight"
@@ -339,7 +336,7 @@ class Flight(_Section):
         "Drag area C_D S of the body: body drag 1/2 rho V^2 body_drag_area, shared by the two wings."))
     model: str = _enum("trim", "trim", "longitudinal", doc=(
         "trim: the wings balance cycle means at aero.airspeed (constraints.trim); longitudinal: the "
-        "body flies (u, w, q, theta_b) and the orbit is that of the whole bird (not yet available)."),
+        "body flies (u, w, q, theta_b) and the orbit is that of the whole bird."),
         hashed_default=False)
     pitch_inertia: Value | None = _value(None, "(0, 1e4]", 0.0, 1e4, unit="kg m^2", doc=(
         "Pitch moment of inertia I_yy of the body without its wings about its own centre of mass "

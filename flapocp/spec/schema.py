@@ -216,13 +216,12 @@ class Aero(_Section):
         "states) or finite_span (theodorsen corrected by a lifting line: induced downwash and drag, "
         "tip loss)."))
     air_density: Value = _value(1.225, "[0, 100]", 0.0, 100.0, unit="kg/m^3", doc="Air density rho.")
-    airspeed: Value = _value(6.0, "(0, 1000]", 0.0, 1000.0, unit="m/s", doc="Flight speed V.")
+    airspeed: Value = _value(6.0, "(0, 1000]", 0.0, 1000.0, unit="m/s", doc="Flight speed V (free flight: the guess of u).")
     stall_angle: Value = _value(0.7, "(0, pi/2]", 0.0, pi / 2, unit="rad", doc="Stall angle of attack alpha_s.")
     lift_slope: Value = _value(2 * pi, "(0, 20]", 0.0, 20.0, unit="1/rad", doc="Lift-curve slope.")
     cd0: Value = _value(0.02, "[0, 10]", 0.0, 10.0, unit="", doc="Zero-lift drag coefficient.")
     cd_max: Value = _value(1.0, "[0, 10]", 0.0, 10.0, unit="", doc="Drag coefficient of the fully stalled plate.")
-    cm_ac: Value = _value(0.0, "[-1, 1]", -1.0, 1.0, unit="", doc=(
-        "Pitching-moment coefficient about the aerodynamic centre."))
+    cm_ac: Value = _value(0.0, "[-1, 1]", -1.0, 1.0, unit="", doc="Pitching moment coefficient about the a.c.")
     strips: int = _int(10, 1, 200, unit="", doc="Number of spanwise strips (Gauss points).")
     lag_states: int = _int(2, choices=(2, 4, 6, 8), unit="", doc=(
         "Aerodynamic lag states per strip (theodorsen, finite_span; accepted for any model)."))

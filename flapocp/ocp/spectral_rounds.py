@@ -6,7 +6,9 @@ The NLP is first solved *without* the spectral-radius rows: if that optimum's sp
 (``stability_constraint.spectral_radius_rows``) are added with ``Q`` and the dominant modes of that
 optimum, started there (primal only, at the small barrier of ``SPECTRAL_ROUND_OPTIONS``), and
 re-solved with ``Q`` refreshed up to ``SPECTRAL_ROUNDS`` times while the collocation's radius
-exceeds r. ``ocp.verify`` then asks CVODES to confirm the bound.
+exceeds r, or while the rows' bound is active but the radius ends more than ``REFRESH_RTOL`` below
+r (the stale ``Q``'s estimate, not the physics, then set the answer; a refresh that fails is
+discarded). ``ocp.verify`` then asks CVODES to confirm the bound.
 """
 
 from __future__ import annotations
@@ -37,6 +39,15 @@ SPECTRAL_ROUNDS = 4
 #: / 17 (kept); mumps_scaling 8 alone 46 / 66 / 38; mu_init 1e-3 with mumps_pivtol 1e-8 76 /
 #: 831 / 627; mu_init 1e-4 with push 1e-6 200 iterations.
 SPECTRAL_ROUND_OPTIONS = {"mu_init": 3e-4, "bound_push": 1e-4, "bound_frac": 1e-4, "mumps_scaling": 8}
+#: An active bound row whose optimum's radius is more than this fraction below r is re-solved with
+#: ``Q`` from that optimum. The first round's ``Q`` comes from the optimum without the rows, and the
+#: rows' radius is a first-order estimate about it: measured on the pigeon whose tail area is free
+#: (problems/pigeon_free_flight_stable_min_cost.yaml, r = 0.999) the rounds ended at 0.99434,
+#: 0.99854, 0.99898 (cost of transport 0.0808 after the first, 0.0765 after the third); on
+#: bird_scale_soft_stable_max_efficiency (r = 0.98) at 0.97855 and 0.98003, 12 iterations each.
+REFRESH_RTOL = 1e-4
+#: |multiplier| of the bound row above which it counts as active (IPOPT's scaled row)
+ACTIVE_MULTIPLIER = 1e-8
 
 
 def round_options(problem: Problem) -> dict:
@@ -70,10 +81,7 @@ def spectral_rounds(
         period = 1.0 / p_opt[model.parameters.index("kinematics.frequency")]
         phi = monodromy_from_collocation(model.ode, nlp.transcription, w_opt, p_opt, period)
         radius = float(np.max(np.abs(np.linalg.eigvals(phi)), initial=0.0))
-        if radius <= limit * (1 + STABILITY_CHECK_RTOL):
-            # (a stale Q leaves the true radius up to ~1 % below an active bound: measured 0.9738
-            # for r = 0.98 on bird_scale_soft_stable_max_efficiency. A further round with Q from
-            # that optimum stalled in IPOPT (500 iterations), so none is attempted.)
+        if radius <= limit * (1 + STABILITY_CHECK_RTOL) and not _below_active_bound(nlp, outcome, radius, limit):
             break
         phi_hat = phi / scale[:, None] * scale[None, :]
         previous = nlp
@@ -84,6 +92,18 @@ def spectral_rounds(
         ).rebound(problem)
         variational = nlp.stability_rows.initial_unknowns(model.ode, nlp.transcription, w_opt, p_opt, period)
         start = np.concatenate([previous.layout.without_variational(outcome.v), variational])
-        outcome = run_ipopt(nlp, start, parameters, overrides=round_options(problem))
+        found = run_ipopt(nlp, start, parameters, overrides=round_options(problem))
         rounds += 1
+        if not found.success and previous.stability_rows is not None and radius <= limit * (1 + STABILITY_CHECK_RTOL):
+            # a refresh that fails: the last round's optimum meets the bound, keep it
+            return previous, outcome, rounds
+        outcome = found
     return nlp, outcome, rounds
+
+
+def _below_active_bound(nlp: PeriodicNLP, outcome: IpoptOutcome, radius: float, limit: float) -> bool:
+    """Whether ``nlp`` has the rows, their bound is active at ``outcome`` and the collocation's
+    radius sits more than :data:`REFRESH_RTOL` below ``limit`` (the bound row is the last row)."""
+    if nlp.stability_rows is None or not outcome.lam_g.size:
+        return False
+    return abs(float(outcome.lam_g[-1])) > ACTIVE_MULTIPLIER and radius < limit * (1 - REFRESH_RTOL)

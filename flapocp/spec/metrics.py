@@ -53,12 +53,19 @@ SIGN_RTOL = 1e-6
 def efficiency_regime(metrics: dict[str, float]) -> str | None:
     """What a run whose ``efficiency = V (T - D) / <P>`` is not a propulsive efficiency is instead:
     ``"a windmilling wing"`` (mean power <= 0: the air drives the wing), ``"a drag-producing
-    wing"`` (net thrust < 0 at positive power); None when it is one (or a metric is missing)."""
+    wing"`` (net thrust < 0 at positive power); None when it is one (or a metric is missing).
+
+    A free-flying bird (its metrics carry ``flight_speed``) has DESIGN.md §2's efficiency, the
+    body's and tail's drag power over the wings' power: its wings balance the body's and tail's
+    drag, so a negative body-axis net thrust of the wings is what level flight needs, not a
+    drag-producing wing; only a windmilling wing is flagged there."""
     power, net, thrust, drag = (metrics.get(key) for key in ("mean_power", "net_thrust", "mean_thrust", "mean_drag"))
     if "efficiency" not in metrics or power is None or net is None:
         return None
     if power <= 0.0:
         return "a windmilling wing"
+    if "flight_speed" in metrics:
+        return None
     forces = abs(thrust or 0.0) + abs(drag or 0.0)
     return "a drag-producing wing" if net < -SIGN_RTOL * forces else None
 

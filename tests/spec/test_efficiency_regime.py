@@ -48,3 +48,12 @@ def test_a_windmilling_wing_is_not_printed_as_efficient(capsys: pytest.CaptureFi
     document = json.loads(capsys.readouterr().out)
     assert document["metrics"]["mean_power"] < 0 and document["metrics"]["efficiency"] > 1
     assert any("a windmilling wing" in warning for warning in document["warnings"])
+
+
+def test_a_flying_bird_is_not_a_drag_producing_wing() -> None:
+    # free flight (flight_speed among the metrics): the wings' body-axis net thrust is negative in
+    # level flight (they balance the body's and tail's drag), and its efficiency is the drag power's
+    # share of the wings' power, so only a windmilling wing is flagged
+    bird = {**_metrics(1.5, -0.53), "flight_speed": 10.0}
+    assert efficiency_regime(bird) is None
+    assert efficiency_regime({**_metrics(-0.2, -0.53), "flight_speed": 10.0}) == "a windmilling wing"

@@ -36,11 +36,13 @@ PATHS = (("collocation", False), ("explicit", True))
 
 
 def rigid_problems() -> list[str]:
-    """Named problems with an objective whose wing has no states."""
+    """Named problems with an objective whose wing has no states (a free-flying bird's body has
+    states: no explicit averages, its section is ``free_flight``)."""
     names = []
     for name, _ in problem_names():
         problem = load_problem(name)
-        if problem.objective is not None and problem.structure.model == "rigid" and problem.aero.model == "quasi_steady":
+        if problem.objective is not None and problem.structure.model == "rigid" and problem.aero.model == "quasi_steady" \
+                and (problem.flight is None or problem.flight.model != "longitudinal"):
             names.append(name)
     return names
 

@@ -21,6 +21,9 @@ docs/performance.md):
 - ``finite_span``: the flagship under ``aero.model: finite_span`` against the quasi-steady one,
   10 perturbed finite-span instances (statuses, iteration spread) and a 20-point finite-span front
   against one finite-span solve (``bench_finite_span``, issue #26's targets).
+- ``free_flight``: the level-cruise pigeon under free flight and the stable one (stability bound
+  binding) against the trimmed pigeon, alternated, and where their time goes
+  (``bench_free_flight``, issue #28's targets).
 - ``nsga``: pymoo's NSGA-II over a vectorised black box against flapocp's rigid front
   (``bench_nsga``; skipped without pymoo).
 - ``nsga_flexible``: pymoo's NSGA-II over a Newton periodic-orbit black box against flapocp's
@@ -44,6 +47,7 @@ import numpy as np
 
 from bench_baseline import BASELINE_PROBLEMS, slsqp_baseline
 from bench_finite_span import finite_span_rows
+from bench_free_flight import free_flight_rows
 from bench_common import COLUMNS, FLAGSHIP, flagship_row, median_solve, say
 from bench_nsga import nsga_rows
 from bench_nsga_flexible import nsga_flexible_rows
@@ -54,8 +58,8 @@ from flapocp.plots import plt, save_figure
 from flapocp.results import atomic_write_text, csv_text
 from flapocp.spec import load_problem, problem_names
 
-SECTIONS = ("problems", "split", "intervals", "modes", "baseline", "rigid", "studies", "finite_span", "nsga",
-            "nsga_flexible")
+SECTIONS = ("problems", "split", "intervals", "modes", "baseline", "rigid", "studies", "finite_span", "free_flight",
+            "nsga", "nsga_flexible")
 
 
 def split(repeats: int) -> list[dict]:
@@ -164,6 +168,8 @@ def main(argv: list[str] | None = None) -> int:
         rows.extend(study_rows(base["median_s"], args.repeats, args.quick, rigid, report=say, flexible=flexible))
     if "finite_span" in sections:
         add(finite_span_rows(args.repeats, args.quick))
+    if "free_flight" in sections:
+        add(free_flight_rows(args.repeats, args.quick))
     if "nsga" in sections:
         add(nsga_rows(*rigid, quick=args.quick))
     if "nsga_flexible" in sections:

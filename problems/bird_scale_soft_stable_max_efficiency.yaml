@@ -3,9 +3,11 @@
 # stiffest wing, spectral radius 0.019) and the phase to [0, pi]. Measured (N = 40, Radau 3):
 # without the bound (--set constraints.spectral_radius=null) the optimum is E = 10.0 MPa,
 # f = 8.0 Hz, eta 0.5934 with spectral radius 1.261 (torsion 1 pair: unstable, CVODES agrees);
-# with it E = 10.54 MPa, f = 8.0 Hz, eta 0.5812 and spectral radius 0.97855 (CVODES 0.97855); the
+# with it E = 10.57 MPa, f = 8.0 Hz, eta 0.5813 and spectral radius 0.98000 (CVODES 0.98000); the
 # constrained re-solve (9,600 variational unknowns) takes 26 IPOPT iterations with the round's own
-# options (ocp/spectral_rounds.py; 43 at IPOPT's defaults, docs/performance.md session 7).
+# options (ocp/spectral_rounds.py; 43 at IPOPT's defaults, docs/performance.md session 7), ending
+# at 0.97855, and two rounds with Q refreshed from the last optimum (12 iterations each) move it
+# onto the bound.
 # refinement_check is off: the N = 80 re-solve of the constrained NLP does not converge yet
 # (IPOPT's Hessian regularisation grows to 1e8 after ~12 iterations, 2 s per iteration). With the
 # phase free in [0, 2 pi) the optimum without the bound is another one (f = 2 Hz, E = 12 MPa, eta

@@ -52,10 +52,11 @@ def test_soft_stable_round(monkeypatch):
     problem = load_problem(SOFT_STABLE)
     solution = OCP(problem).solve_problem(problem)
     assert solution.success
-    assert len(seen) == 1, "one round: Q from the optimum without the rows"
-    overrides, iterations = seen[0]
-    assert overrides == SPECTRAL_ROUND_OPTIONS
-    assert iterations <= ROUND_ITERATIONS
+    # the first round (Q from the optimum without the rows) ends below the bound; the refreshed
+    # rounds (Q from the last optimum) move it onto the bound (measured: 3 rounds, 26 + 12 + 12)
+    assert 1 < len(seen) <= spectral_rounds.SPECTRAL_ROUNDS
+    assert all(overrides == SPECTRAL_ROUND_OPTIONS for overrides, _ in seen)
+    assert all(iterations <= ROUND_ITERATIONS for _, iterations in seen)
     reference = json.loads(REFERENCE.read_text())
     tolerances = Tolerances()
     assert solution.objective["value"] == pytest.approx(reference["objective"]["value"], rel=tolerances.metric_rtol)
@@ -65,5 +66,6 @@ def test_soft_stable_round(monkeypatch):
     assert abs(radius - reference["stability"]["spectral_radius"]) <= tolerances.spectral_radius_atol
     # the bound holds by the independent CVODES monodromy, not only by the collocation's
     limit = dict(problem.constraints)["spectral_radius"].max
-    assert solution.stability["spectral_radius_check"] <= limit
+    assert solution.stability["spectral_radius_check"] <= limit * (1 + spectral_rounds.STABILITY_CHECK_RTOL)
+    assert solution.stability["spectral_radius"] >= limit * (1 - spectral_rounds.REFRESH_RTOL)  # on the bound
     assert np.isfinite(solution.stability["spectral_radius_check"])

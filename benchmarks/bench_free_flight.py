@@ -5,15 +5,17 @@ shared machine), medians; every solve is ``flapocp solve NAME`` in process (``st
 one worker, 2N check off:
 
 - the trimmed pigeon (``pigeon_cruise_min_power``: cycle means balanced at 10 m/s,
-  ``constraints.trim``), the baseline;
+  ``constraints.trim``), the baseline: a rigid quasi-steady wing without states, so it solves on
+  the explicit averages (``ocp.explicit``); the same on the collocation NLP too, for context;
 - the level-cruise pigeon under free flight (``pigeon_free_flight_min_cost``: the orbit of the
   whole bird, ``climb_rate = 0``, ``flight_speed = 10``): target <= 3x the trimmed one;
 - the same with the stability bound binding (``pigeon_free_flight_stable_min_cost``): target
   <= 10x.
 
-Then where each free-flight solve's time goes (the last run's solver block): IPOPT's iterations,
-its function evaluations, the construction and the verification, and for the stable one the
-spectral-radius rounds (each round builds an NLP with the variational rows and runs IPOPT again).
+Then where each solve's time goes (its last run): every IPOPT run's iterations (the ``iterations``
+column: the first NLP's, then each spectral-radius round's, which builds an NLP with the
+variational rows and runs IPOPT again), IPOPT's own time and its function evaluations, the
+verification, and the rest (model and NLP construction, the orbit at the guess).
 ``--quick``: one repeat, no targets.
 """
 
@@ -21,9 +23,11 @@ from __future__ import annotations
 
 import statistics
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 
 from bench_common import NO_REFINE, ratio_row
-from flapocp.ocp import strategy
+from flapocp.ocp import optimal_control, spectral_rounds, strategy
 from flapocp.ocp.optimal_control import OCPCache
 from flapocp.spec import load_problem
 
@@ -32,46 +36,84 @@ LEVEL = "pigeon_free_flight_min_cost"
 STABLE = "pigeon_free_flight_stable_min_cost"
 #: Issue #28's targets: free flight / trimmed, stable free flight / trimmed.
 TARGETS = {LEVEL: 3.0, STABLE: 10.0}
-#: The solver block's figures reported per free-flight case.
-SPLIT = ("ipopt_time_s", "function_evaluation_s", "construction_s", "verification_s")
+#: The modules whose ``run_ipopt`` a solve calls: the first NLP's (``optimal_control``) and the
+#: spectral-radius rounds' (``spectral_rounds``); :func:`_recorded` counts every IPOPT run.
+IPOPT_CALLERS = (optimal_control, spectral_rounds)
 
 
-def _timed_solve(name: str) -> tuple[float, object, int]:
+@contextmanager
+def _recorded() -> Iterator[list]:
+    """Every IPOPT run inside the block (its outcome), by wrapping the callers' ``run_ipopt``."""
+    runs: list = []
+    originals = [caller.run_ipopt for caller in IPOPT_CALLERS]
+
+    def recording(original):
+        def run(*args, **kwargs):
+            outcome = original(*args, **kwargs)
+            runs.append(outcome)
+            return outcome
+        return run
+
+    try:
+        for caller, original in zip(IPOPT_CALLERS, originals):
+            caller.run_ipopt = recording(original)
+        yield runs
+    finally:
+        for caller, original in zip(IPOPT_CALLERS, originals):
+            caller.run_ipopt = original
+
+
+def _timed_solve(name: str, explicit: bool = True) -> tuple[float, object, list]:
     """Wall time of one solve of ``name`` as ``flapocp solve NAME`` runs it in process (2N check
-    off), the solution and the spectral-radius rounds' NLPs built."""
-    cache = OCPCache()
-    start = time.perf_counter()
-    solution = strategy.solve(load_problem(name, NO_REFINE), workers=1, ocps=cache, refine=False)
-    seconds = time.perf_counter() - start
-    return seconds, solution, cache.for_problem(load_problem(name, NO_REFINE)).spectral_builds
+    off; ``explicit=False``: on the collocation NLP even for a wing without states), the solution
+    and every IPOPT run's outcome."""
+    with _recorded() as runs:
+        start = time.perf_counter()
+        solution = strategy.solve(load_problem(name, NO_REFINE), workers=1, ocps=OCPCache(explicit), refine=False)
+        seconds = time.perf_counter() - start
+    return seconds, solution, runs
 
 
 def free_flight_rows(repeats: int, quick: bool) -> list[dict]:
     """The rows of the module docstring."""
-    names = (TRIMMED, LEVEL, STABLE)
-    times: dict[str, list[float]] = {name: [] for name in names}
+    cases = {"trimmed": (TRIMMED, True), "trimmed, collocation NLP": (TRIMMED, False), "level": (LEVEL, True),
+             "stable": (STABLE, True)}
+    times: dict[str, list[float]] = {case: [] for case in cases}
     last: dict[str, tuple] = {}
+    _timed_solve(TRIMMED)  # untimed: the process's first solve loads IPOPT and MUMPS
     for _ in range(1 if quick else max(repeats, 1)):
-        for name in names:
-            seconds, solution, rounds = _timed_solve(name)
-            times[name].append(seconds)
-            last[name] = (solution, rounds)
-    base = statistics.median(times[TRIMMED])
-    trimmed = last[TRIMMED][0]
-    rows = [{"section": "free_flight", "case": f"trimmed pigeon ({TRIMMED})", "median_s": base,
-             "iterations": trimmed.solver["iterations"], "status": trimmed.status,
-             "objective": trimmed.objective["value"]}]
-    for name in (LEVEL, STABLE):
-        solution, rounds = last[name]
-        label = "free flight" if name == LEVEL else "free flight, stability bound binding"
-        rows.append(ratio_row("free_flight", f"{label} ({name}) / trimmed", statistics.median(times[name]), base,
-                              None if quick else ("<=", TARGETS[name]), iterations=solution.solver["iterations"],
-                              objective=solution.objective["value"], status=solution.status))
-        for key in SPLIT:
-            rows.append({"section": "free_flight", "case": f"{name}: {key[:-2]} (last run)",
-                         "median_s": float(solution.solver.get(key, float("nan")))})
-        if name == STABLE:
-            rows.append({"section": "free_flight", "case": f"{name}: spectral-radius rounds (last run)",
-                         "median_s": float(rounds), "unit": "(count)",
-                         "iterations": solution.solver["iterations"], "status": "iterations: the last round's"})
+        for case, (name, explicit) in cases.items():
+            seconds, solution, runs = _timed_solve(name, explicit)
+            times[case].append(seconds)
+            last[case] = (seconds, solution, runs)
+    base = statistics.median(times["trimmed"])
+    labels = {"trimmed": f"trimmed pigeon ({TRIMMED}, explicit averages: no states)",
+              "trimmed, collocation NLP": f"trimmed pigeon on the collocation NLP ({TRIMMED}) / trimmed",
+              "level": f"free flight ({LEVEL}) / trimmed",
+              "stable": f"free flight, stability bound binding ({STABLE}) / trimmed"}
+    rows = []
+    for case, (name, _) in cases.items():
+        seconds, solution, runs = last[case]
+        median = statistics.median(times[case])
+        figures = {"iterations": " + ".join(str(run.iterations) for run in runs), "status": solution.status,
+                   "objective": solution.objective["value"]}
+        if case == "trimmed":
+            rows.append({"section": "free_flight", "case": labels[case], "median_s": median, **figures})
+        else:
+            target = None if quick or name not in TARGETS else ("<=", TARGETS[name])
+            rows.append(ratio_row("free_flight", labels[case], median, base, target, **figures))
+        rows.extend(_split_rows(case, seconds, solution, runs))
     return rows
+
+
+def _split_rows(name: str, seconds: float, solution, runs: list) -> list[dict]:
+    """Where the last run's time went: IPOPT (its function evaluations apart) over every run,
+    the verification, and the rest (model and NLP construction, the orbit at the guess)."""
+    ipopt = sum(run.wall_time_s for run in runs)
+    functions = sum(run.function_time_s for run in runs)
+    verification = float(solution.solver.get("verification_s", 0.0))
+    figures = {f"IPOPT linear algebra and internals, {len(runs)} run(s)": ipopt - functions,
+               "IPOPT function evaluations": functions, "verification": verification,
+               "construction and the rest": seconds - ipopt - verification}
+    return [{"section": "free_flight", "case": f"{name}, last run: {key}", "median_s": value}
+            for key, value in figures.items()]

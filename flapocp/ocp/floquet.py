@@ -48,8 +48,10 @@ nothing to perturb, the orbit is trivially stable, and the block reports
 
 from __future__ import annotations
 
+import hashlib
 import re
-from typing import Protocol, Sequence
+import uuid
+from typing import Any, Protocol, Sequence
 
 import casadi as ca
 import numpy as np
@@ -62,8 +64,14 @@ from flapocp.stdio import stdout_to_stderr
 CVODES_TOLERANCE = 1e-10
 
 _CACHE_SIZE = 16
-_interval_cache: dict[tuple, tuple[ca.Function, ca.Function]] = {}
-_cvodes_cache: dict[tuple, tuple[ca.Function, ca.Function]] = {}
+# Keyed by the ode's content (``ode_key``), not its identity: every OCP builds its own model, so
+# the 2N re-solve, a study's solves and a benchmark's repeats each had a new ``ode`` object and
+# rebuilt the variational integrator (0.6-2 s under finite_span, issue #26) for the same graph.
+_interval_cache: dict[tuple, ca.Function] = {}
+_cvodes_cache: dict[tuple, ca.Function] = {}
+# id(ode) -> (ode, digest): the digest of one ode object is computed once (8 ms under
+# finite_span); the ode is held so that its id is not reused while it is cached
+_digests: dict[int, tuple[ca.Function, str]] = {}
 
 
 class CollocationGrid(Protocol):
@@ -74,11 +82,25 @@ class CollocationGrid(Protocol):
     state_scale: np.ndarray
 
 
-def _remember(cache: dict, key: tuple, value: tuple) -> tuple:
+def _remember(cache: dict, key: Any, value: Any) -> Any:
+    """``value`` stored under ``key`` in a cache of at most ``_CACHE_SIZE`` entries (oldest out)."""
     if len(cache) >= _CACHE_SIZE:
         cache.pop(next(iter(cache)))
     cache[key] = value
     return value
+
+
+def ode_key(ode: ca.Function) -> str:
+    """A digest of ``ode``'s serialized form: equal for the same graph built twice (the same
+    model in another OCP), so the Functions derived from it are built once per process."""
+    known = _digests.get(id(ode))
+    if known is not None and known[0] is ode:
+        return known[1]
+    try:
+        digest = hashlib.sha256(ode.serialize().encode()).hexdigest()
+    except RuntimeError:  # a Function CasADi cannot serialize (a Python callback): its own key,
+        digest = f"unserialized {uuid.uuid4().hex}"  # never shared with another object
+    return _remember(_digests, id(ode), (ode, digest))[1]
 
 
 def interval_jacobian(ode: ca.Function, scheme: CollocationScheme, intervals: int) -> ca.Function:
@@ -102,9 +124,9 @@ def interval_jacobian(ode: ca.Function, scheme: CollocationScheme, intervals: in
         One interval's ``(Xc (nx, d), p, T, tau_k) -> dG/dXc (nx d, nx d)`` (physical units)
         mapped over the intervals: arguments and blocks of the intervals side by side.
     """
-    key = ("interval", id(ode), intervals, scheme.points.tobytes(), scheme.derivative.tobytes())
+    key = ("interval", ode_key(ode), intervals, scheme.points.tobytes(), scheme.derivative.tobytes())
     if key in _interval_cache:
-        return _interval_cache[key][1]
+        return _interval_cache[key]
     nx, d = ode.size1_in(0), scheme.points.size
     # unit scales: the residual in physical units, so Phi is physical whatever the NLP's scaling
     residual = interval_residual(ode, scheme, intervals, np.ones(nx), np.ones(ode.size1_out(1)))
@@ -115,8 +137,7 @@ def interval_jacobian(ode: ca.Function, scheme: CollocationScheme, intervals: in
         "collocation_jacobian", [xc, p, period, tau0], [jacobian(ca.vec(xc), p, period, tau0)],
         ["xc", "p", "T", "tau0"], ["dG_dXc"],
     )
-    function = one.map(intervals)
-    return _remember(_interval_cache, key, (ode, function))[1]
+    return _remember(_interval_cache, key, one.map(intervals))
 
 
 def monodromy_from_collocation(
@@ -189,9 +210,9 @@ def _cvodes_variational(ode: ca.Function, method: str, span: float = 1.0) -> ca.
     ``x = S x_hat``, ``Phi = S Phi_hat S^-1``: ``dx_hat/dtau = T S^-1 xdot``,
     ``dPhi_hat/dtau = T S^-1 J S Phi_hat``.
     """
-    key = ("cvodes", id(ode), method, span)
+    key = ("cvodes", ode_key(ode), method, span, CVODES_TOLERANCE)
     if key in _cvodes_cache:
-        return _cvodes_cache[key][1]
+        return _cvodes_cache[key]
     nx, npar = ode.size1_in(0), ode.size1_in(1)
     x, t = ca.SX.sym("x_hat", nx), ca.SX.sym("t")
     phi = ca.SX.sym("phi_hat", nx, nx)
@@ -208,7 +229,7 @@ def _cvodes_variational(ode: ca.Function, method: str, span: float = 1.0) -> ca.
         opts.update(linear_multistep_method="adams", nonlinear_solver_iteration="functional")
     with stdout_to_stderr():
         integrator = ca.integrator("variational", "cvodes", dae, 0.0, span, opts)
-    return _remember(_cvodes_cache, key, (ode, integrator))[1]
+    return _remember(_cvodes_cache, key, integrator)
 
 
 def monodromy_from_cvodes(

@@ -37,6 +37,7 @@ from flapocp.model import fourier
 from flapocp.model.components import aero_model_class
 from flapocp.model.kinematics import is_collocated
 from flapocp.model.piecewise import resampled, sampled_trajectory
+from flapocp.ocp.ipopt import SUCCESS_STATUSES
 from flapocp.ocp.optimal_control import OCPCache
 from flapocp.ocp.prescribed import pitch_mean_guess, with_trajectory
 from flapocp.results import Solution, error_summary
@@ -295,7 +296,7 @@ def _solve(
         report(f"solving from {count} starts")
         solution = _best_of_starts(problem, count, workers, dask_address, ocps, deadline, on_start)
     else:
-        capped = deadline.capped(problem)
+        capped = deadline.capped(near_start(problem, presolve))
         solution = ocps.for_problem(capped).solve_problem(capped, warm_start)
         if not solution.success and problem.free_variables() and not deadline.passed:
             report(f"the solve ended {solution.status} ({solution.solver['return_status']}): trying fallbacks")
@@ -388,6 +389,22 @@ def quasi_steady_start(problem: Problem, ocps: OCPCache, deadline: Deadline = De
     block = {"status": solution.status, "iterations": int(solution.solver.get("iterations") or 0),
              "wall_time_s": time.perf_counter() - start}
     return block, started_from(problem, solution) if solution.success else problem
+
+
+#: IPOPT's first barrier in the solve started at the simpler model's optimum, unless the problem
+#: sets ``solver.ipopt.mu_init`` (the default 0.1 pushed that near-optimal start back inside): the
+#: finite-span flagship and its 10 perturbed benchmark instances took 11-18 finite-span iterations,
+#: median 12, instead of 15-26, median 19 (same optima to 2e-7; 1e-3: 14-22).
+START_MU_INIT = 1e-4
+
+
+def near_start(problem: Problem, presolve: dict | None) -> Problem:
+    """``problem`` with IPOPT's barrier starting at :data:`START_MU_INIT` when ``presolve`` (the
+    :func:`quasi_steady_start` block) found the optimum it starts from; else ``problem``. Only its
+    first attempt: the fallbacks and the 2N check start elsewhere and keep IPOPT's default."""
+    if presolve is None or presolve["status"] not in SUCCESS_STATUSES or "mu_init" in problem.solver.ipopt:
+        return problem
+    return override_problem(problem, {"solver.ipopt.mu_init": START_MU_INIT})
 
 
 def fallback_paths(problem: Problem) -> list[tuple[str, dict]]:

@@ -7,6 +7,8 @@ from __future__ import annotations
 import pytest
 
 import flapocp
+from flapocp.model.dynamics import build_model
+from flapocp.ocp.floquet import _cvodes_variational, ode_key
 from flapocp.ocp.optimal_control import OCP
 from flapocp.ocp.verify import CVODES_FLOQUET
 from flapocp.spec.schema import FINITE_SPAN_LAG_NODES
@@ -49,3 +51,15 @@ def test_a_finite_span_solve_starts_from_the_quasi_steady_optimum() -> None:
     assert solution.metrics_verified and isinstance(solution.stability["spectral_radius_check"], float)
     theodorsen = flapocp.solve(flapocp.load("bird_scale_max_efficiency_unsteady", {"discretization.refinement_check": False}))
     assert "quasi_steady_start" not in theodorsen.solver
+
+
+def test_the_variational_integrator_is_built_once_per_model_graph() -> None:
+    """Two builds of the same model (two OCPs: the 2N re-solve, a study's solves) share the CVODES
+    integrator of the variational equations; another graph gets its own."""
+    problem = flapocp.load("bird_scale_flexible")
+    first, again = build_model(problem).ode, build_model(problem).ode
+    assert first is not again and ode_key(first) == ode_key(again)
+    assert _cvodes_variational(first, "adams") is _cvodes_variational(again, "adams")
+    other = build_model(flapocp.load("bird_scale_flexible", {"structure.bending_modes": 2})).ode
+    assert ode_key(other) != ode_key(first)
+    assert _cvodes_variational(other, "adams") is not _cvodes_variational(first, "adams")

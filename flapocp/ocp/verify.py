@@ -390,13 +390,18 @@ def model_range_warnings(problem: Problem, metrics: dict[str, float], columns: d
     """Where an orbit leaves the range of the model: a tip deflection beyond
     :data:`LINEAR_BEAM_RANGE` of the semi-span (the beam is linear, the strips see a flat
     wing), or some strip past the stall angle over more than :data:`STALL_SHARE` of the cycle;
-    and where its efficiency is not a propulsive one (a windmilling or drag-producing wing)."""
+    where a free-flying bird flies backwards; and where its efficiency is not a propulsive one (a
+    windmilling or drag-producing wing)."""
     lines = []
     deflection, semi_span = metrics.get("peak_tip_deflection"), problem.wing.semi_span
     if deflection is not None and abs(deflection) > LINEAR_BEAM_RANGE * semi_span:
         lines.append(f"the tip deflects {abs(deflection):.3g} m = {abs(deflection) / semi_span:.0%} of the semi-span: "
                      f"beyond the linear beam model's range ({LINEAR_BEAM_RANGE:.0%}); bound it with "
                      "constraints.peak_tip_deflection")
+    speed = metrics.get("flight_speed")
+    if speed is not None and speed <= 0.0:  # a coexisting orbit (theory §11.1): the strips assume forward flight
+        lines.append(f"the bird flies backwards (flight_speed {speed:.4g} m/s): the strips are written for air meeting "
+                     "the leading edge; another orbit may exist from another guess (docs/theory.md §11.1)")
     regime = efficiency_regime(metrics)
     if regime is not None:
         lines.append(f"mean power {metrics['mean_power']:.4g} W, net thrust {metrics['net_thrust']:.4g} N: {regime}, "

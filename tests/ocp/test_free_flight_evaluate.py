@@ -200,3 +200,14 @@ def test_a_new_airspeed_guess_rebuilds_a_free_flight() -> None:
     assert structure_signature(free) != structure_signature(faster)
     fixed = load_problem("pigeon_cruise_min_power")
     assert structure_signature(fixed) == structure_signature(flapocp.load("pigeon_cruise_min_power", {"aero.airspeed": 12.0}))
+
+
+def test_a_bird_flying_backwards_is_warned_about() -> None:
+    # a coexisting orbit (the tailless bird with its hinge behind the CoM, docs/flight_stability.md)
+    # can fly backwards: its numbers come from strips written for forward flight
+    from flapocp.ocp.verify import model_range_warnings
+
+    problem = flapocp.load("pigeon_free_flight")
+    assert not any("backwards" in line for line in model_range_warnings(problem, {"flight_speed": 9.8}, {}))
+    (line,) = [line for line in model_range_warnings(problem, {"flight_speed": -1.5}, {}) if "backwards" in line]
+    assert "-1.5 m/s" in line

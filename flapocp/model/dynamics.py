@@ -91,25 +91,23 @@ def _body(problem: Problem, aero: AeroModel, kinematics: HarmonicKinematics, str
         return FixedBody.from_spec(problem.aero, flight)
     _check_free_flight(problem, aero, kinematics)
     section = section_properties(problem.wing, problem.structure)
-    wing_mass = WingMassData.of(structure.matrices.mass, section.mass_per_length, section.mass_axis_offset,
-                                section.polar_inertia_per_length, problem.wing.semi_span, 0, 0)
+    mats = structure.matrices
+    wing_mass = WingMassData.of(mats.mass, section.mass_per_length, section.mass_axis_offset,
+                                section.polar_inertia_per_length, problem.wing.semi_span, mats.bending_modes,
+                                mats.torsion_modes)
     return LongitudinalBody.from_spec(problem.aero, flight, wing_mass)
 
 
 def _check_free_flight(problem: Problem, aero: AeroModel, kinematics: HarmonicKinematics) -> None:
     """Refuse what the free body does not take yet (one line each, at the key to change):
     an aero model that assumes one airspeed along the span (theodorsen, finite_span: their lag
-    filters and added mass are written for it), a flexible wing (with mass: the body's
-    acceleration in its elastic equations is not built), wings heavier than the bird, and heave
+    filters and added mass are written for it), wings heavier than the bird, and heave
     kinematics (no flapping hinge to sit the strips at)."""
     file = problem.error_file
     if not aero.strip_inflow:
         raise ProblemError(file, "aero.model", f"{problem.aero.model} is not yet available with flight.model: "
                            "longitudinal (its formulation assumes one free-stream speed along the span)",
                            "quasi_steady")
-    if problem.structure.model == "flexible" and problem.wing.density > 0:
-        raise ProblemError(file, "structure.model", "flexible is not yet available with flight.model: longitudinal "
-                           "(the body's acceleration in the wing's elastic equations is not built)", "rigid")
     volume = 2 * problem.wing.chord * problem.wing.semi_span * _thickest(problem.wing)  # both wings, m^3
     if problem.wing.density * volume >= problem.flight.mass:
         raise ProblemError(file, "wing.density", f"{problem.wing.density:g} kg/m^3: the two wings would weigh "

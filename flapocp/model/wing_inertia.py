@@ -165,3 +165,47 @@ def frame_forces(wing: WingMotion, body: BodyState, gravity: Any, accel_z: Any, 
     - q^2/2 dI_zz/dr`` with ``g_z = -g cos theta_b`` and ``a_Oz = w' + q u``."""
     g_z = -gravity * ca.cos(body.theta)
     return (accel_z - g_z) * wing.s_z_grad + q_dot * wing.p_xz_grad - 0.5 * body.q**2 * wing.i_zz_grad
+
+
+def _body_residuals(body: BodyState, loads: tuple[Any, Any, Any], mass: Any, gravity: Any, pitch_inertia: Any,
+                    wing: WingMotion, accel: ca.SX) -> ca.SX:
+    """The whole bird's three momentum equations of :func:`coupled_body_rates` as residuals in
+    ``accel = (a_x, a_z, q')`` (zero on the motion)."""
+    k, mom = wing.wings, wing.moments
+    s_x, s_z = k * mom.s_x, k * mom.s_z
+    g_x, g_z = -gravity * ca.sin(body.theta), -gravity * ca.cos(body.theta)
+    q, (force_x, force_z, moment) = body.q, loads
+    a_x, a_z, q_dot = accel[0], accel[1], accel[2]
+    rhs_x = force_x + mass * g_x + q**2 * s_x + 2 * q * k * wing.s_z_rate
+    rhs_z = force_z + mass * g_z + q**2 * s_z - k * wing.s_z_accel
+    rhs_m = moment + s_x * g_z - s_z * g_x - q * k * wing.i_zz_rate - k * wing.p_xz_accel
+    inertia = pitch_inertia + k * (mom.i_xx + mom.i_zz)
+    return ca.vertcat(mass * a_x - s_z * q_dot - rhs_x, mass * a_z + s_x * q_dot - rhs_z,
+                      -s_z * a_x + s_x * a_z + inertia * q_dot - rhs_m)
+
+
+def coupled_elastic_rates(body: BodyState, loads: tuple[Any, Any, Any], mass: Any, gravity: Any,
+                          pitch_inertia: Any, wing: WingMotion, elastic_unknown: ca.SX, elastic_free: Any,
+                          elastic_inverse: np.ndarray, mu: Any) -> tuple[ca.SX, ca.SX, ca.SX]:
+    """The body's ``(u', w', q', theta_b')``, the wing's elastic accelerations ``q_e''`` and one
+    wing's frame forces on all of ``r``, solved together (docs/theory.md §11.2, a flexible wing).
+
+    ``wing`` is the wings' motion at ``r'' = (r_R'', elastic_unknown)`` with ``elastic_unknown`` a
+    pure symbol; ``elastic_free`` the elastic accelerations with the body's frame at rest (the
+    fixed-body model's ``M_ee^-1 (Q_e - C q_e' - K q_e - mu M_eR r_R'') / mu``) and
+    ``elastic_inverse`` ``M_ee^-1`` (at the reference thickness; times ``1/mu``). The elastic rows
+    gain the frame forces, ``mu M_ee (q_e'' - elastic_free) = -Q_frame,e(a_z, q')``, linear in
+    ``(a_z, q')``; their ``q_e''`` in the body's momentum equations (through ``S_z''`` and ``P''``)
+    leaves three rows linear in ``(a_x, a_z, q')``: ``A z = -b``, ``A`` their Jacobian, ``b`` their
+    value at ``z = 0`` (the whole bird's mass matrix with the elastic coordinates eliminated)."""
+    accel = ca.SX.sym("body_accel", 3)  # a_x, a_z, q'
+    frame = frame_forces(wing, body, gravity, accel[1], accel[2])
+    elastic = elastic_free - ca.mtimes(ca.DM(elastic_inverse), frame[2:]) / mu
+    residuals = ca.substitute(_body_residuals(body, loads, mass, gravity, pitch_inertia, wing, accel),
+                              elastic_unknown, elastic)
+    solved = ca.solve(ca.jacobian(residuals, accel), -ca.substitute(residuals, accel, ca.DM.zeros(3)))
+    elastic, frame = (ca.substitute(ex, accel, solved) for ex in (elastic, frame))
+    frame = ca.substitute(frame, elastic_unknown, elastic)  # the gradients do not depend on r'' (a no-op guard)
+    a_x, a_z, q_dot = solved[0], solved[1], solved[2]
+    q = body.q
+    return ca.vertcat(a_x + q * body.w, a_z - q * body.u, q_dot, q), elastic, frame

@@ -68,8 +68,6 @@ def test_longitudinal_keys_are_checked_before_the_gate(monkeypatch: pytest.Monke
 
 
 @pytest.mark.parametrize("sets, message", [
-    (["--set", "structure.model=flexible"], "structure.model: flexible is not yet available with flight.model: "
-     "longitudinal (the body's acceleration in the wing's elastic equations is not built) (allowed: rigid)"),
     (["--set", "wing.density=0", "--set", "aero.model=theodorsen"],
      "aero.model: theodorsen is not yet available with flight.model: longitudinal (its formulation assumes one "
      "free-stream speed along the span) (allowed: quasi_steady)"),
@@ -79,7 +77,7 @@ def test_longitudinal_keys_are_checked_before_the_gate(monkeypatch: pytest.Monke
 ])
 def test_cli_refuses_what_free_flight_does_not_take_with_one_line(tmp_path, capsys: pytest.CaptureFixture,
                                                                    sets: list[str], message: str) -> None:
-    """What the free body does not take (a flexible wing, unsteady strips, the trim rows): exit 2, one line."""
+    """What the free body does not take (unsteady strips, the trim rows): exit 2, one line."""
     from cli_runner import run_main
     path = tmp_path / "p.yaml"
     path.write_text(yaml.safe_dump(longitudinal(tail=TAIL)), encoding="utf-8")

@@ -29,7 +29,7 @@ from flapocp.model.components.base import ParameterRegistry, StripMotion
 from flapocp.model.components.body import FixedBody, RootLoads, StripForces
 from flapocp.model.components.kinematics import HarmonicKinematics
 from flapocp.model.components.layout import StateLayout
-from flapocp.model.components.longitudinal import LongitudinalBody
+from flapocp.model.components.longitudinal import ElasticRows, LongitudinalBody
 from flapocp.model.components.structure import WingStructure
 from flapocp.model.kinematics import RootMotion
 from flapocp.model.structure import ShapeFunctions, StructuralMatrices
@@ -191,7 +191,7 @@ def assemble(components: Components, power_model: str) -> WingModel:
         elastic_rates, root_loads, loads = _added_mass_dynamics(structure, aero, sym, root, shapes, motion, loads,
                                                                 generalised, added, coeffs)
     wing_loads = _wing_loads(root_loads, loads, y, weights, root, components.kinematics.lift_projection(root))
-    body_rates, wing_loads = _body_dynamics(body, structure, sym, root, wing_loads)
+    body_rates, wing_loads, elastic_rates = _body_dynamics(body, structure, sym, root, wing_loads, elastic_rates)
     xdot = ca.vertcat(elastic_rates, loads.state_rates, body_rates, kinematic_rates)
     ode, outputs = _functions(sym, xdot, root, wing_loads, loads, coeffs, components)
     if aero.own_power_only:
@@ -208,20 +208,42 @@ def _symbols(layout: StateLayout, registry: ParameterRegistry, n_e: int) -> _Sym
                     body=x[layout.span("body")], kinematics=x[layout.span("kinematics")])
 
 
-def _body_dynamics(body: Body, structure: WingStructure, sym: _Symbols, root: RootMotion,
-                   wing_loads: RootLoads) -> tuple[ca.SX, RootLoads]:
-    """The body's rates under the wing's loads and, for a free body carrying rigid wings of mass,
-    the root actuator loads with what the body's motion and gravity ask of them (the wing's
-    generalised frame forces, ``model.wing_inertia``; refused for flexible wings in
-    ``model.dynamics``)."""
+def _body_dynamics(body: Body, structure: WingStructure, sym: _Symbols, root: RootMotion, wing_loads: RootLoads,
+                   elastic_rates: ca.SX) -> tuple[ca.SX, RootLoads, ca.SX]:
+    """The body's rates under the wing's loads and, for a free body carrying wings of mass, the
+    root actuator loads with what the body's motion and gravity ask of them (the wing's
+    generalised frame forces, ``model.wing_inertia``); a flexible wing's elastic accelerations
+    then couple with the body's (:func:`_flexible_body_dynamics`). Returns the body's rates, the
+    wing's loads and the elastic rates."""
     motion = None
     if isinstance(body, LongitudinalBody):
+        if structure.elastic_count and body.wing_mass is not None:
+            return _flexible_body_dynamics(body, structure, sym, root, wing_loads, elastic_rates)
         mu = structure.internal_forces(sym.par, sym.q, sym.q_rate)[0]
         motion = body.wing_motion(sym.par, mu, root.position, root.velocity, root.acceleration)
     if motion is None:
-        return body.equations(sym.par, sym.body, wing_loads), wing_loads
+        return body.equations(sym.par, sym.body, wing_loads), wing_loads, elastic_rates
     rates, frame = body.dynamics(sym.par, sym.body, wing_loads, motion)
-    return rates, replace(wing_loads, actuator=wing_loads.actuator + frame[:2])
+    return rates, replace(wing_loads, actuator=wing_loads.actuator + frame[:2]), elastic_rates
+
+
+def _flexible_body_dynamics(body: LongitudinalBody, structure: WingStructure, sym: _Symbols, root: RootMotion,
+                            wing_loads: RootLoads, elastic_rates: ca.SX) -> tuple[ca.SX, RootLoads, ca.SX]:
+    """A flexible wing of mass on a free body: the elastic accelerations (``elastic_rates``' second
+    half, the fixed-body ones) gain the frame forces and couple with the body's accelerations in
+    one linear solve (``LongitudinalBody.flexible_dynamics``); the root actuators take the frame
+    forces and the coupled accelerations' inertia, ``Q_act + mu M_Re (q_e'' - q_e''_free) + Q_frame,R``."""
+    n_e = structure.elastic_count
+    mass = structure.matrices.mass
+    mu = structure.internal_forces(sym.par, sym.q, sym.q_rate)[0]
+    unknown = ca.SX.sym("elastic_accel", n_e)
+    motion = body.wing_motion(sym.par, mu, ca.vertcat(root.position, sym.q), ca.vertcat(root.velocity, sym.q_rate),
+                              ca.vertcat(root.acceleration, unknown))
+    free = elastic_rates[n_e:]
+    rows = ElasticRows(unknown=unknown, free=free, inverse=np.linalg.inv(mass[2:, 2:]), mu=mu)
+    rates, accel, frame = body.flexible_dynamics(sym.par, sym.body, wing_loads, motion, rows)
+    actuator = wing_loads.actuator + mu * ca.mtimes(mass[:2, 2:], accel - free) + frame[:2]
+    return rates, replace(wing_loads, actuator=actuator), ca.vertcat(sym.q_rate, accel)
 
 
 def _strip_motion(structure: WingStructure, shapes: ShapeFunctions, root: RootMotion, sym: _Symbols, y: np.ndarray,

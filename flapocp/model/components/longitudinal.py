@@ -49,7 +49,14 @@ from flapocp.model.flight import (
     tail_loads,
 )
 from flapocp.model.kinematics import RootMotion
-from flapocp.model.wing_inertia import WingMassData, WingMotion, coupled_body_rates, frame_forces, wing_motion
+from flapocp.model.wing_inertia import (
+    WingMassData,
+    WingMotion,
+    coupled_body_rates,
+    coupled_elastic_rates,
+    frame_forces,
+    wing_motion,
+)
 from flapocp.spec import Aero, Flight
 
 #: Scale of ``w`` relative to the airspeed guess: the body's incidence is a few degrees.
@@ -62,6 +69,18 @@ PITCH_SCALE = 0.1
 BODY_MODE = "flight"
 #: Both wings load the body alike.
 WINGS = 2
+
+@dataclass(frozen=True)
+class ElasticRows:
+    """A flexible wing's elastic rows for the coupled solve: its accelerations as a pure symbol
+    (``unknown``, what the wing's motion was taken at), those with the body's frame at rest
+    (``free``), ``M_ee^-1`` at the reference thickness (``inverse``) and the mass factor ``mu``."""
+
+    unknown: ca.SX
+    free: ca.SX
+    inverse: np.ndarray
+    mu: ca.SX
+
 
 #: The flight block's leaves that are entries of ``p`` (the tail's only with a tail; its lift slope
 #: only when given).
@@ -157,6 +176,24 @@ class LongitudinalBody:
         """The body's rates and, with wings of mass (``wing``), the generalised forces of the body's
         motion and gravity on one wing's coordinates (:func:`~flapocp.model.wing_inertia.frame_forces`)."""
         body = BodyState.of(x_block)
+        force_x, force_z, moment = self.external_loads(par, body, loads)
+        mass, gravity, inertia = self.flight.mass, self.flight.gravity, par["flight.pitch_inertia"]
+        if wing is None:
+            return rigid_body_rates(body, force_x, force_z, moment, mass, gravity, inertia), None
+        rates, accel_z, q_dot = coupled_body_rates(body, force_x, force_z, moment, mass, gravity, inertia, wing)
+        return rates, frame_forces(wing, body, gravity, accel_z, q_dot)
+
+    def flexible_dynamics(self, par: dict, x_block: ca.SX, loads: RootLoads, wing: WingMotion,
+                          elastic: ElasticRows) -> tuple[ca.SX, ca.SX, ca.SX]:
+        """A flexible wing of mass: the body's rates, the elastic accelerations and one wing's frame
+        forces, solved together (:func:`~flapocp.model.wing_inertia.coupled_elastic_rates`)."""
+        body = BodyState.of(x_block)
+        return coupled_elastic_rates(body, self.external_loads(par, body, loads), self.flight.mass,
+                                     self.flight.gravity, par["flight.pitch_inertia"], wing, elastic.unknown,
+                                     elastic.free, elastic.inverse, elastic.mu)
+
+    def external_loads(self, par: dict, body: BodyState, loads: RootLoads) -> tuple[ca.SX, ca.SX, ca.SX]:
+        """``(X, Z, M)`` on the bird about O: both wings' strips, the body drag and the tail."""
         rho = par["aero.air_density"]
         force_x, force_z, moment = self.wing_loads(par, loads)
         drag_x, drag_z = body_drag(body, rho, self.flight.body_drag_area)
@@ -165,11 +202,7 @@ class LongitudinalBody:
         if tail is not None:
             tail_x, tail_z, tail_m = tail_loads(body, tail, rho)
             force_x, force_z, moment = force_x + tail_x, force_z + tail_z, moment + tail_m
-        mass, gravity, inertia = self.flight.mass, self.flight.gravity, par["flight.pitch_inertia"]
-        if wing is None:
-            return rigid_body_rates(body, force_x, force_z, moment, mass, gravity, inertia), None
-        rates, accel_z, q_dot = coupled_body_rates(body, force_x, force_z, moment, mass, gravity, inertia, wing)
-        return rates, frame_forces(wing, body, gravity, accel_z, q_dot)
+        return force_x, force_z, moment
 
     def quadratures(self, par: dict, x_block: ca.SX) -> dict[str, ca.SX]:
         """The integrands of :attr:`quadrature_kinds`: ``u cos theta_b - w sin theta_b``,

@@ -15,8 +15,8 @@ Checked here:
    q_e'')`` and root actuator loads must be the Lagrangian's; in air (no tail, no body drag) the
    generalised force the Lagrangian needs on the body's translation must be the wings' lift and
    thrust (flapocp's own outputs): the whole bird's linear momentum balances.
-2. **Limits.** A stiff wing (E x 10, x 100, x 1000) tends to the rigid wing of the same mass, the
-   error falling as 1/E; a light wing tends to the massless bird, the error falling with the mass.
+2. **Limits.** A stiff wing (E = 1e9, 1e10) tends to the rigid wing of the same mass, the error
+   falling as 1/E; a light wing (6, 0.6, 0.06 kg/m^3) changes the body linearly in its mass.
 3. **End to end.** ``flapocp evaluate ... --json`` from the CLI: exit 0, periodic, CVODES'
    multipliers the collocation's.
 """
@@ -43,7 +43,10 @@ FLEXIBLE = ["structure.model=flexible", "structure.bending_modes=4", "structure.
 #: integrate them to rounding, as the structure's own matrices).
 SPAN_POINTS = 96
 #: flapocp's accelerations against Lagrange's, relative to the largest of the Lagrangian's in each
-#: group (body translation, pitch, elastic) or its scale. Measured (6 random states): <= 4e-13.
+#: group (body translation, pitch, elastic), and the root loads to the largest. Measured (6 random
+#: states): 7.8e-15, 2.6e-14, 4.5e-15, root loads 7.9e-15; in air the translation force 2.6e-14.
+#: The elastic rows without the frame forces (the fixed-body equations) miss by 5.9e-2, 9.4e-2 to
+#: 0.58 and 1.1e-3 to 2.4e-2 (measured on the first three states): the check sees the coupling.
 LAGRANGE_RTOL = 1e-6
 #: Random states: u, w, q, theta_b about level flight; elastic amplitudes and rates.
 STATES = 6
@@ -172,3 +175,85 @@ def test_in_air_the_whole_birds_momentum_balances(seed: int) -> None:
     strips = 2 * np.array([got["thrust"] - got["drag"], got["lift"]])
     np.testing.assert_allclose(body_axes, strips, rtol=0, atol=LAGRANGE_RTOL * np.max(np.abs(strips)))
     assert np.max(np.abs(strips)) > 0.1  # the strips do load the bird (N)
+
+
+# ------------------------------------------------------------------ 2. limits
+
+#: The body's metrics compared in the limits.
+BODY_METRICS = ("flight_speed", "climb_rate", "mean_power", "body_pitch_mean")
+#: A stiff wing against the rigid wing of the same mass (15 g), relative error of each metric and
+#: absolute error of the body's (``flight``) multipliers, measured on 40 Radau-3 intervals:
+#:   E = 1e9:  speed 2.6e-4, climb 8.6e-2, power 3.7e-2, pitch mean 6.1e-2, multipliers 3.8e-4
+#:   E = 1e10: speed 1.6e-5, climb 8.6e-3, power 3.7e-3, pitch mean 6.1e-3, multipliers 3.6e-5
+#:   E = 1e11: speed 1.4e-6, climb 8.6e-4, power 3.7e-4, pitch mean 6.1e-4, multipliers 3.5e-6 (21 s: not run)
+#: The elastic deflection is quasi-static, ~1/E (peak tip deflection 7.6, 0.75, 0.075 mm): the
+#: error falls tenfold per decade of E.
+STIFF_MODULI = (1e9, 1e10)
+#: The least fall of every error from one E to the next (measured 10.0-16.6) and the largest
+#: relative error at the stiffer E (measured 8.6e-3, the climb rate).
+STIFF_FALL = 5.0
+STIFF_RTOL = 2e-2
+#: A light wing (E = 1e9) of density 6, 0.6, 0.06 kg/m^3 (1.5 g, 0.15 g, 15 mg a wing): the body's
+#: metrics change with the mass, linearly. Measured flight speed 16.394047, 16.472612, 16.480565
+#: (changes 7.9e-2, 8.0e-3). The relative changes fall per decade of density by 9.9 (speed), 10.2
+#: (climb), 9.9 (power), 5.5 (pitch mean, the least sensitive: 3.3e-4 then 6.0e-5) and 9.9 (the
+#: body's multipliers): linear in the mass. The limit,
+#: a massless flexible wing, is not the massless rigid bird (16.499428): its quasi-static
+#: deflection (8.2 mm at E = 1e9) stays as the mass vanishes.
+LIGHT_DENSITIES = (6.0, 0.6, 0.06)
+LIGHT_FALL = 4.0
+
+
+def _flight_multipliers(solution: flapocp.Solution) -> np.ndarray:
+    pairs = zip(solution.stability["multipliers"], solution.stability["multiplier_modes"])
+    return np.sort_complex(np.array([complex(*m) for m, mode in pairs if mode == "flight"]))
+
+
+def _body_errors(solution: flapocp.Solution, reference: flapocp.Solution) -> np.ndarray:
+    """Relative errors of :data:`BODY_METRICS`, then the multipliers' largest absolute error."""
+    assert solution.success and reference.success
+    metrics = [abs(solution.metrics[k] / reference.metrics[k] - 1) for k in BODY_METRICS]
+    return np.array(metrics + [np.max(np.abs(_flight_multipliers(solution) - _flight_multipliers(reference)))])
+
+
+def test_a_stiff_wing_tends_to_the_rigid_wing_of_the_same_mass() -> None:
+    rigid = flapocp.evaluate(load_problem("pigeon_free_flight", ["wing.density=60", "wing.thickness=0.008"]))
+    errors = [_body_errors(flapocp.evaluate(_problem(f"structure.youngs_modulus={e:g}")), rigid) for e in STIFF_MODULI]
+    assert np.all(errors[0] > STIFF_FALL * errors[1]), errors
+    assert np.all(errors[1][:-1] < STIFF_RTOL), errors
+    assert errors[1][-1] < STIFF_RTOL * np.max(np.abs(_flight_multipliers(rigid)))
+
+
+def test_a_light_wing_changes_the_body_linearly_in_its_mass() -> None:
+    solutions = [flapocp.evaluate(_problem("structure.youngs_modulus=1e9", f"wing.density={d:g}"))
+                 for d in LIGHT_DENSITIES]
+    first, second = _body_errors(solutions[0], solutions[1]), _body_errors(solutions[1], solutions[2])
+    assert np.all(first > LIGHT_FALL * second), (first, second)
+    assert np.all(first > 0)
+
+
+# ------------------------------------------------------------------ 3. end to end
+
+#: CVODES' re-simulation of the orbit (periodicity, measured 5.6e-7 at E = 1e8 with 8.4 cm tip
+#: deflection) and its spectral radius against the collocation's (measured 1.8e-9).
+DEFECT_TOL = 1e-6
+SPECTRAL_CHECK_TOL = 1e-6
+
+
+def test_cli_evaluate_json(capsys: pytest.CaptureFixture) -> None:
+    """``flapocp evaluate pigeon_free_flight --set structure.model=flexible ... --json``: exit 0,
+    the orbit converged and verified, the elastic modes among the multipliers."""
+    from cli_runner import run_main
+
+    sets = [arg for s in FLEXIBLE for arg in ("--set", s)]
+    code, out, _ = run_main(["evaluate", "pigeon_free_flight", *sets, "--json"], capsys)
+    assert code == 0
+    document = json.loads(out)
+    assert document["status"] == "converged"
+    assert document["verification"]["periodicity_defect"] < DEFECT_TOL
+    assert document["verification"]["quadrature_defect"] < DEFECT_TOL
+    stability = document["stability"]
+    assert stability["spectral_radius_check"] == pytest.approx(stability["spectral_radius"], abs=SPECTRAL_CHECK_TOL)
+    assert len(stability["multipliers"]) == 4 + 2 * 6
+    assert {"flight", "bending 1", "torsion 1"} <= set(stability["multiplier_modes"])
+    assert document["metrics"]["flight_speed"] > 0 and document["metrics"]["peak_tip_deflection"] > 0

@@ -14,7 +14,9 @@ own mass matrix ``M`` (:class:`WingMassData`):
 - :func:`coupled_body_rates`: the whole bird's linear and angular momentum about O (body and
   wings), solved for ``(u', w', q', theta_b')``;
 - :func:`frame_forces`: the generalised inertial and gravity forces the body's motion puts on a
-  wing's coordinates, ``Q_k = (a_Oz - g_z) dS_z/dr_k + q' dP/dr_k - q^2/2 dI_zz/dr_k``.
+  wing's coordinates, ``Q_k = (a_Oz - g_z) dS_z/dr_k + q' dP/dr_k - q^2/2 dI_zz/dr_k``;
+- :func:`coupled_elastic_rates`: for a flexible wing, whose elastic accelerations are unknowns too,
+  the body's momentum and the wing's elastic rows (with their frame forces) solved together.
 """
 
 from __future__ import annotations

@@ -17,6 +17,9 @@ and sums the strips' loads about the centre of mass.
   :meth:`LongitudinalBody.dynamics` also gives the generalised forces the body's motion puts on
   each wing's coordinates (the root actuators supply them). Massless wings keep the rigid-body
   equations of :func:`~flapocp.model.flight.rigid_body_rates` (the same graph as before).
+- A flexible wing with mass (:meth:`LongitudinalBody.flexible_dynamics`): its elastic rows gain
+  the frame forces and its elastic accelerations enter the body's momentum, so both are solved
+  together (:func:`~flapocp.model.wing_inertia.coupled_elastic_rates`, one 3 x 3 linear solve).
 
 Every number of the flight block that may be a decision variable is an entry of ``p``; the mass,
 gravity and body drag area are constants (plain numbers of the spec). ``aero.airspeed`` is only

@@ -257,3 +257,15 @@ def test_cli_evaluate_json(capsys: pytest.CaptureFixture) -> None:
     assert len(stability["multipliers"]) == 4 + 2 * 6
     assert {"flight", "bending 1", "torsion 1"} <= set(stability["multiplier_modes"])
     assert document["metrics"]["flight_speed"] > 0 and document["metrics"]["peak_tip_deflection"] > 0
+
+
+def test_solve_with_a_free_variable_works() -> None:
+    """solve of the flexible bird with its frequency free (the coupled solve in the NLP's
+    derivatives): optimal at the lower bound (less flapping, less power: 7.106 W at 5.5 Hz against
+    8.996 W at 6 Hz, measured), verified like any other."""
+    problem = _problem("objective={minimize: mean_power}", "kinematics.frequency={min: 5.5, max: 6.5, guess: 6.0}")
+    solution = flapocp.solve(problem)
+    assert solution.success, solution.status
+    assert solution.variables["kinematics.frequency"] == pytest.approx(5.5, rel=1e-5)
+    assert solution.verification["evaluate_mismatch"] < 1e-6
+    assert solution.verification["periodicity_defect"] < DEFECT_TOL

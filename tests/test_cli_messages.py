@@ -57,9 +57,10 @@ CASES: list[tuple[str, list[str], dict[str, str | bytes], tuple[str, ...]]] = [
      ("p.yaml", "wing.chord", "boolean")),
     ("not finite", ["evaluate", "{tmp}/p.yaml"], {"p.yaml": MINIMAL + "wing: {chord: .nan}\n"},
      ("p.yaml", "wing.chord", "finite")),
-    ("free flight with a flexible wing of mass", ["evaluate", "{tmp}/p.yaml"],
-     {"p.yaml": "name: t\nstructure: {model: flexible}\nflight: {model: longitudinal, mass: 0.4, pitch_inertia: 0.003}\n"},
-     ("p.yaml", "structure.model", "not yet available", "(allowed: rigid)")),
+    ("free flight with wings that outweigh the bird", ["evaluate", "{tmp}/p.yaml"],
+     {"p.yaml": "name: t\nstructure: {model: flexible}\nwing: {density: 1000}\n"
+      "flight: {model: longitudinal, mass: 0.4, pitch_inertia: 0.003}\n"},
+     ("p.yaml", "wing.density", "would weigh", "flight.mass")),
     ("tail of a trimmed bird", ["evaluate", "{tmp}/p.yaml"],
      {"p.yaml": MINIMAL + "flight: {mass: 0.4, tail: {area: 0.02, aspect_ratio: 2, x: -0.2}}\n"},
      ("p.yaml", "flight.tail", "only by free flight", "flight.model: longitudinal")),

@@ -18,7 +18,8 @@ Checked here:
 2. **Limits.** A stiff wing (E = 1e9, 1e10) tends to the rigid wing of the same mass, the error
    falling as 1/E; a light wing (6, 0.6, 0.06 kg/m^3) changes the body linearly in its mass.
 3. **End to end.** ``flapocp evaluate ... --json`` from the CLI: exit 0, periodic, CVODES'
-   multipliers the collocation's.
+   multipliers the collocation's; ``solve`` with a free frequency; the named problem
+   ``pigeon_flexible_free_flight`` within its reference (``flapocp check``).
 """
 
 from __future__ import annotations
@@ -269,3 +270,32 @@ def test_solve_with_a_free_variable_works() -> None:
     assert solution.variables["kinematics.frequency"] == pytest.approx(5.5, rel=1e-5)
     assert solution.verification["evaluate_mismatch"] < 1e-6
     assert solution.verification["periodicity_defect"] < DEFECT_TOL
+
+
+# ------------------------------------------------------------------ the named problem
+
+def test_the_named_problem_is_pigeon_free_flight_with_the_flexible_wing() -> None:
+    """problems/pigeon_flexible_free_flight.yaml: the bird of pigeon_free_flight, the structure block
+    and wing mass of pigeon_flexible_cruise_min_power (E fixed at 3e8 Pa)."""
+    named = load_problem("pigeon_flexible_free_flight")
+    bird, wing = load_problem("pigeon_free_flight"), load_problem("pigeon_flexible_cruise_min_power")
+    for path in ("flight.pitch_inertia", "flight.wing_root.x", "flight.wing_root.z", "flight.tail.area",
+                 "flight.tail.incidence", "kinematics.frequency", "kinematics.flap_amplitude", "kinematics.phase",
+                 "aero.cm_ac", "aero.airspeed", "wing.pitch_axis", "wing.semi_span", "wing.chord"):
+        assert named.value(path) == bird.value(path), path
+    for path in ("wing.density", "wing.thickness", "wing.mass_axis", "structure.poisson_ratio",
+                 "structure.damping_ratio"):
+        assert named.value(path) == wing.value(path), path
+    assert named.structure.bending_modes == wing.structure.bending_modes == 4
+    assert named.structure.torsion_modes == wing.structure.torsion_modes == 2
+    assert named.value("structure.youngs_modulus") == 3e8
+
+
+def test_the_named_problem_stays_within_its_reference() -> None:
+    """``flapocp check pigeon_flexible_free_flight`` against results/pigeon_flexible_free_flight
+    (flight speed 15.6509 m/s, climb 1.3172 m/s, 7.7137 W per wing, spectral radius 0.98896, peak
+    tip deflection 2.63 cm)."""
+    from flapocp.studies.check import check, default_references
+
+    (row,) = check(["pigeon_flexible_free_flight"], default_references())
+    assert row.passed and not row.spec_changed, row

@@ -178,6 +178,45 @@ def test_in_air_the_whole_birds_momentum_balances(seed: int) -> None:
     assert np.max(np.abs(strips)) > 0.1  # the strips do load the bird (N)
 
 
+#: Over one period of flapocp's orbit (re-integrated by CVODES from its state at tau = 0) the
+#: earth-frame mean of the external forces (both wings' strips, the tail, the body drag) against
+#: the weight (0, m g), relative to m g. Measured: 8.5e-9 and 1.6e-8 (pigeon_flexible_free_flight,
+#: E = 3e8), 1.8e-8 and 1.6e-8 at E = 1e8 (the rigid wing of 15 g: 5.6e-9, 1.1e-8). The body's
+#: momentum without the elastic accelerations (S_z'', P'' of the root motion only) misses by
+#: 2.1e-4 and 1.1e-4.
+MOMENTUM_RTOL = 1e-6
+
+
+def test_the_whole_birds_momentum_balances_over_the_orbit() -> None:
+    """The whole bird's linear momentum returns after a period, so the cycle mean of the external
+    forces in earth axes is the weight: the wing-body forces (frame and elastic) are internal."""
+    from flapocp.model.flight import BodyState, TailNumbers, body_drag, tail_loads
+
+    problem = load_problem("pigeon_flexible_free_flight")
+    solution = flapocp.evaluate(problem)
+    model = build_model(problem)
+    p = model.parameter_values(problem)
+    x0 = np.array([solution.trajectories[column][0] for column in model.layout.column_names])
+    x, t = ca.SX.sym("x", model.state_count), ca.SX.sym("t")
+    frequency, rho = problem.value("kinematics.frequency"), problem.value("aero.air_density")
+    out = model.outputs(x=x, p=p, tau=t * frequency)
+    body = BodyState.of(x[model.layout.span("body")])
+    tail = TailNumbers(**{k: problem.value(f"flight.tail.{k}") for k in ("area", "aspect_ratio", "x", "z",
+                                                                        "incidence", "cd0")})
+    tail_x, tail_z, _ = tail_loads(body, tail, rho)
+    drag_x, drag_z = body_drag(body, rho, problem.flight.body_drag_area)
+    force_x = 2 * (out["thrust"] - out["drag"]) + tail_x + drag_x
+    force_z = 2 * out["lift"] + tail_z + drag_z
+    cos, sin = ca.cos(body.theta), ca.sin(body.theta)
+    dae = {"x": x, "t": t, "ode": model.ode(x, p, t * frequency)[0],
+           "quad": ca.vertcat(force_x * cos - force_z * sin, force_x * sin + force_z * cos)}
+    cycle = ca.integrator("momentum", "cvodes", dae, 0.0, 1.0 / frequency, {"abstol": 1e-12, "reltol": 1e-11})(x0=x0)
+    assert np.max(np.abs(np.array(cycle["xf"]).ravel() - x0) / model.state_scale) < 1e-4  # the orbit (measured 7.1e-6)
+    mean = np.array(cycle["qf"]).ravel() * frequency
+    weight = problem.flight.mass * problem.flight.gravity
+    np.testing.assert_allclose(mean, [0.0, weight], rtol=0, atol=MOMENTUM_RTOL * weight)
+
+
 # ------------------------------------------------------------------ 2. limits
 
 #: The body's metrics compared in the limits.

@@ -123,12 +123,12 @@ def test_variables_and_a_given_tail_slope(available: None) -> None:
 @pytest.mark.parametrize("sections, key", [
     ({"aero": {"model": "theodorsen"}}, "aero.model"),
     ({"aero": {"model": "finite_span"}}, "aero.model"),
-    ({"wing": {"density": 100.0}, "structure": {"model": "flexible"}}, "structure.model"),
     ({"wing": {"density": 1e4}}, "wing.density"),  # the wings would outweigh the bird
     ({"kinematics": {"type": "heave", "heave_amplitude": 0.05}}, "kinematics.type"),
 ])
 def test_what_the_body_does_not_take_yet_is_refused(sections: dict, key: str, available: None) -> None:
-    """One ProblemError at the key to change."""
+    """One ProblemError at the key to change (a flexible wing of mass is flown:
+    tests/ocp/test_free_flight_flexible.py)."""
     problem = _problem("tail_stable", **sections)
     with pytest.raises(ProblemError) as error:
         build_model(problem)

@@ -1,8 +1,8 @@
 # Rock pigeon (Columba livia) in free longitudinal flight (flight.model: longitudinal) at fixed
 # kinematics: evaluate finds the periodic orbit of the whole bird, body (u, w, q, theta_b) and
 # wings together, so the bird settles at its own speed, climb rate and attitude, and reports the
-# Floquet multipliers of that flight. Rigid, massless wings (free flight flies massless wings
-# only), quasi-steady strips. It is the tail_stable case of the independent oracle
+# Floquet multipliers of that flight. Rigid, massless wings (the oracle's bird; wings of mass,
+# rigid or flexible, fly too: problems/pigeon_flexible_free_flight.yaml), quasi-steady strips. It is the tail_stable case of the independent oracle
 # (tests/flight_oracle.py, results/flight_oracle_reference.json): tests/ocp/test_free_flight_evaluate.py
 # holds flapocp to it.
 # Sources (J. Exp. Biol. unless stated), as in problems/pigeon_cruise_min_power.yaml:

@@ -1,8 +1,8 @@
 # Rock pigeon (Columba livia) in free longitudinal flight (flight.model: longitudinal), level
 # cruise at 10 m/s: the most economical flight. The orbit is that of the whole bird (body u, w, q,
 # theta_b and wings), so climb_rate = 0 and flight_speed = 10 m/s are exact periodic trim, not a
-# balance of cycle means. Rigid, massless wings (free flight flies massless wings only),
-# quasi-steady strips; the bird of problems/pigeon_free_flight.yaml (the independent oracle's
+# balance of cycle means. Rigid, massless wings (the oracle's bird; wings of mass fly too:
+# problems/pigeon_flexible_free_flight.yaml), quasi-steady strips; the bird of problems/pigeon_free_flight.yaml (the independent oracle's
 # tail_stable case) with its kinematics, tail incidence and tail area free.
 # What sets the optimum (measured, docs/theory.md §11.3):
 # - the tail area sits on its lower bound 0.002 m^2: in level flight the tail only trims and

@@ -207,7 +207,6 @@ def coupled_elastic_rates(body: BodyState, loads: tuple[Any, Any, Any], mass: An
                               elastic_unknown, elastic)
     solved = ca.solve(ca.jacobian(residuals, accel), -ca.substitute(residuals, accel, ca.DM.zeros(3)))
     elastic, frame = (ca.substitute(ex, accel, solved) for ex in (elastic, frame))
-    frame = ca.substitute(frame, elastic_unknown, elastic)  # the gradients do not depend on r'' (a no-op guard)
     a_x, a_z, q_dot = solved[0], solved[1], solved[2]
     q = body.q
     return ca.vertcat(a_x + q * body.w, a_z - q * body.u, q_dot, q), elastic, frame

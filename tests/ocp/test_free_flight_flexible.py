@@ -264,6 +264,7 @@ def test_a_stiff_wing_tends_to_the_rigid_wing_of_the_same_mass() -> None:
     assert errors[1][-1] < STIFF_RTOL * np.max(np.abs(_flight_multipliers(rigid)))
 
 
+@pytest.mark.slow  # 16 s: the 15 mg wing's elastic modes are fast (CVODES' verification takes its time)
 def test_a_light_wing_changes_the_body_linearly_in_its_mass() -> None:
     solutions = [flapocp.evaluate(_problem("structure.youngs_modulus=1e9", f"wing.density={d:g}"))
                  for d in LIGHT_DENSITIES]

@@ -312,6 +312,19 @@ def test_solve_with_a_free_variable_works() -> None:
     assert solution.verification["periodicity_defect"] < DEFECT_TOL
 
 
+@pytest.mark.slow  # 8 s
+def test_solve_with_a_free_thickness_works() -> None:
+    """The thickness free (stiffness ~ t^3 against mass ~ t: the mass factor ``mu`` a symbol of the
+    coupled solve): minimum power at the 10 mm bound (measured 7.030 W, tip 1.3 cm; 7.714 W at 8 mm)."""
+    problem = load_problem("pigeon_flexible_free_flight", ["objective={minimize: mean_power}",
+                                                           "wing.thickness={min: 0.006, max: 0.010, guess: 0.008}"])
+    solution = flapocp.solve(problem)
+    assert solution.success, solution.status
+    assert solution.variables["wing.thickness"] == pytest.approx(0.010, rel=1e-5)
+    assert solution.verification["evaluate_mismatch"] < 1e-6
+    assert solution.verification["periodicity_defect"] < DEFECT_TOL
+
+
 # ------------------------------------------------------------------ the named problem
 
 def test_the_named_problem_is_pigeon_free_flight_with_the_flexible_wing() -> None:

@@ -230,8 +230,8 @@ class Aero(_Section):
         "finite_span); >= strips: one set per strip; 0 (the default): one set per strip under theodorsen, "
         "5 nodes (FINITE_SPAN_LAG_NODES) under finite_span, a cheaper NLP (docs/finite-span.md)."),
         hashed_default=False)
-    shed_wake: str = _enum("infinite_span", "infinite_span", "finite_span", hashed_default=False, doc=(
-        "finite_span's shed wake: Theodorsen's 2-D sheet, or C(k, y) per strip with the sheet's span factor (theory §5.5)."))
+    shed_wake: str = _enum("finite_span", "infinite_span", "finite_span", hashed_default=False, doc=(
+        "finite_span's shed wake: C(k, y) per strip with the sheet's span factor (default), or Theodorsen's 2-D sheet (theory §5.5)."))
     induced_wind: str = _enum("free_stream", "free_stream", "local", hashed_default=False, doc=(
         "finite_span's induced angle: subtracted as U alpha_i, or as u_t alpha_i (it turns the local wind; theory §5.5)."))
 

@@ -24,9 +24,13 @@ CASES: tuple[tuple[str, str, dict], ...] = (
      {"aero.model": "theodorsen", "aero.strips": 8, "aero.lag_nodes": 4, "power_model": "positive"}),
     ("flexible_finite_span", "bird_scale_flexible_max_efficiency", {"aero.model": "finite_span", "aero.strips": 6,
                                                                    # one lag set per strip, as recorded
-                                                                   "aero.lag_nodes": 6}),
+                                                                   "aero.lag_nodes": 6,
+                                                                   # recorded before the finite shed wake
+                                                                   # became the default: the refactor test
+                                                                   "aero.shed_wake": "infinite_span"}),
     ("rigid_finite_span_lagnodes", "bird_scale_max_efficiency",
-     {"aero.model": "finite_span", "aero.strips": 8, "aero.lag_nodes": 3, "power_model": "absolute"}),
+     {"aero.model": "finite_span", "aero.strips": 8, "aero.lag_nodes": 3, "power_model": "absolute",
+      "aero.shed_wake": "infinite_span"}),
     ("flexible_qs_fourier", "bird_scale_flexible_free_max_efficiency", {}),
     ("rigid_qs_collocated", "bird_scale_free_collocated_max_efficiency", {}),
     ("flexible_theodorsen_collocated", "bird_scale_free_collocated_max_efficiency",

@@ -20,13 +20,16 @@ import pytest
 import flapocp
 
 REFERENCES = Path(__file__).resolve().parents[2] / "results" / "uvlm_reference.json"
-#: Largest |finite_span / UVLM - 1| per metric over the moderate cases (measured, rounded up).
-#: Measured with the modal, strip-converged lifting line under the energy-consistent strips
-#: (issue #26): lift 0.044 (AR12_pitch), power 0.083 (AR6_k0.6_pitch), thrust 0.164 (k0.1_flap),
-#: efficiency 0.146 (AR6_flap). Before the energy-consistent strips: 0.079, 0.050, 0.154, 0.172;
-#: the discrete-vortex version at 10 strips, 0.14 and 0.17 on thrust and efficiency, was not
-#: converged in the strips, and its strip error leaned towards the UVLM's thrust (docs/finite-span.md).
-TOLERANCE = {"mean_lift": 0.05, "mean_power": 0.09, "mean_thrust": 0.17, "efficiency": 0.15}
+#: Largest |finite_span / UVLM - 1| per metric over the moderate cases (measured, rounded up),
+#: with the default finite shed wake (aero.shed_wake: finite_span, docs/uvlm.md §7): lift 0.044
+#: (AR12_pitch), power 0.051 (AR12_pitch), thrust 0.088 and efficiency 0.098 (k0.1_flap) —
+#: DESIGN.md's target but power 6 %. Measured by python -m flapocp.studies.uvlm_strips.
+TOLERANCE = {"mean_lift": 0.05, "mean_power": 0.06, "mean_thrust": 0.10, "efficiency": 0.10}
+#: The same with Theodorsen's 2-D shed sheet (aero.shed_wake: infinite_span, the default before):
+#: lift 0.044 (AR12_pitch), power 0.083 (AR6_k0.6_pitch), thrust 0.164 (k0.1_flap), efficiency
+#: 0.146 (AR6_flap) — measured with the modal, strip-converged lifting line under the
+#: energy-consistent strips (issue #26).
+INFINITE_SPAN_TOLERANCE = {"mean_lift": 0.05, "mean_power": 0.09, "mean_thrust": 0.17, "efficiency": 0.15}
 #: A case the fast test runs (the rest run in the slow one).
 FAST_CASES = ("k0.2_flap", "k0.3_pitch", "AR12_pitch")
 
@@ -71,17 +74,12 @@ def test_finite_span_within_its_measured_gap(name: str) -> None:
         assert abs(gap) <= TOLERANCE[metric], (metric, gap)
 
 
-#: finite_span with aero.shed_wake: finite_span (docs/uvlm.md §7.2): DESIGN.md's target, but power
-#: 6 % (measured worst of the fast cases: lift 4.4 %, power 5.1 % (AR12_pitch), thrust 3.4 %,
-#: efficiency 9.0 %; on all 11 cases at AR >= 6 thrust within 10 % on 11, power within 5 % on 8).
-SHED_WAKE_TOLERANCE = {"mean_lift": 0.05, "mean_power": 0.06, "mean_thrust": 0.10, "efficiency": 0.10}
-
-
 @pytest.mark.parametrize("name", FAST_CASES)
-def test_finite_shed_wake_within_the_target(name: str) -> None:
+def test_infinite_shed_wake_within_its_measured_gap(name: str) -> None:
+    """The 2-D shed sheet stays selectable, and no worse than it was measured."""
     case = next(c for c in _cases() if c["name"] == name)
-    for metric, gap in _gaps(case, "finite_span", (("aero.shed_wake", "finite_span"),)).items():
-        assert abs(gap) <= SHED_WAKE_TOLERANCE[metric], (metric, gap)
+    for metric, gap in _gaps(case, "finite_span", (("aero.shed_wake", "infinite_span"),)).items():
+        assert abs(gap) <= INFINITE_SPAN_TOLERANCE[metric], (metric, gap)
 
 
 def _theodorsen_gaps() -> dict[str, dict[str, float]]:
@@ -92,10 +90,11 @@ def _theodorsen_gaps() -> dict[str, dict[str, float]]:
 
 
 #: Where theodorsen's power is closer to the UVLM than finite_span's (measured on the regenerated
-#: table, python -m flapocp.studies.uvlm_strips): finite_span under-predicts the power there, by
-#: 17.5 % on the large-amplitude bird case (phi_A 0.6, theta 0.3 + 0.1 rad) and 8.1 % on AR12_pitch,
-#: against theodorsen's +10.7 % and +6.3 % (docs/uvlm.md §10). The bound is that gap, rounded up.
-POWER_EXCEPTIONS = {"bird_scale_rigid": 0.18, "AR12_pitch": 0.09}
+#: table, python -m flapocp.studies.uvlm_strips): finite_span under-predicts the power of the
+#: large-amplitude bird case (phi_A 0.6, theta 0.3 + 0.1 rad) by 13.4 %, against theodorsen's
+#: +10.7 % (docs/uvlm.md §7). The bound is that gap, rounded up. (With the 2-D shed sheet it was
+#: 17.5 %, and AR12_pitch's 8.1 % against +6.3 % was a second exception; now -5.1 %.)
+POWER_EXCEPTIONS = {"bird_scale_rigid": 0.14}
 
 
 @pytest.mark.slow

@@ -146,12 +146,22 @@ def _heave_metrics(model: str, aspect_ratio: float, options: dict | None = None)
     return np.array([metrics["mean_thrust"], metrics["mean_power"], metrics["efficiency"]])
 
 
+#: How much the finite shed wake's correction must fall from AR 10 to AR 100 at least: it is
+#: O(ln(AR)/AR) (a strip at distance d from the tip loses the sheet beyond ~d, weighted ~1/d, so
+#: the span average is ~ln(AR)/AR), (ln 100/100)/(ln 10/10) = 1/5; measured 8.9x (power 0.0152 ->
+#: 0.0017). The trailing wake alone (the 2-D sheet) falls by more than a decade.
+SHED_WAKE_DECADE_FALL = 5.0
+
+
 @pytest.mark.slow
-def test_large_aspect_ratio_gives_the_two_dimensional_strips() -> None:
-    change = {ar: np.abs(_heave_metrics("finite_span", ar) / _heave_metrics("theodorsen", ar) - 1) for ar in (10, 1e2, 1e4)}
+@pytest.mark.parametrize("shed_wake, decade_fall", [("finite_span", SHED_WAKE_DECADE_FALL), ("infinite_span", 10.0)])
+def test_large_aspect_ratio_gives_the_two_dimensional_strips(shed_wake: str, decade_fall: float) -> None:
+    options = {"aero.shed_wake": shed_wake}
+    change = {ar: np.abs(_heave_metrics("finite_span", ar, options) / _heave_metrics("theodorsen", ar) - 1)
+              for ar in (10, 1e2, 1e4)}
     assert np.all(change[1e4] < TWO_D_LIMIT_TOLERANCE)
-    # the correction falls by more than a decade per decade of AR, and is real at AR 10
-    assert np.all(change[1e2] < change[10] / 10)
+    # the correction falls with AR at its order (above), and is real at AR 10
+    assert np.all(change[1e2] < change[10] / decade_fall), change
     assert np.all(change[10] > 1e-2)
 
 

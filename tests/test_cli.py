@@ -109,7 +109,7 @@ def test_readme_quick_start_commands_are_the_ones_ci_runs() -> None:
     readme = (REPO / "README.md").read_text()
     commands = re.findall(r"^python3 -m venv .*$", readme, flags=re.MULTILINE)
     assert len(commands) == 2
-    assert commands[0].endswith("flapocp solve bird_scale_flexible_max_efficiency")
+    assert commands[0].endswith("flapocp solve bird_scale_flexible_max_efficiency_3d")
     assert commands[1].endswith("pip install '.[test]' && pytest")
     assert "\npytest\n" in (REPO / ".ci" / "run").read_text()
 

@@ -100,14 +100,14 @@ def _body(problem: Problem, aero: AeroModel, kinematics: HarmonicKinematics, str
 
 def _check_free_flight(problem: Problem, aero: AeroModel, kinematics: HarmonicKinematics) -> None:
     """Refuse what the free body does not take yet (one line each, at the key to change):
-    an aero model that assumes one airspeed along the span (theodorsen, finite_span: their lag
-    filters and added mass are written for it), wings heavier than the bird, and heave
+    an aero model that assumes one airspeed along the span (``AeroModel.strip_inflow`` false; the
+    built-in ones all take each strip's own stream), wings heavier than the bird, and heave
     kinematics (no flapping hinge to sit the strips at)."""
     file = problem.error_file
     if not aero.strip_inflow:
         raise ProblemError(file, "aero.model", f"{problem.aero.model} is not yet available with flight.model: "
                            "longitudinal (its formulation assumes one free-stream speed along the span)",
-                           "quasi_steady")
+                           "quasi_steady, theodorsen, finite_span")
     volume = 2 * problem.wing.chord * problem.wing.semi_span * _thickest(problem.wing)  # both wings, m^3
     if problem.wing.density * volume >= problem.flight.mass:
         raise ProblemError(file, "wing.density", f"{problem.wing.density:g} kg/m^3: the two wings would weigh "

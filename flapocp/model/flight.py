@@ -90,6 +90,18 @@ def strip_inflow(body: BodyState, y: Any, flap: Any, root_x: Any, root_z: Any) -
     return stream, -normal * ca.cos(flap)
 
 
+def strip_inflow_rates(body: BodyState, accel: Any, y: Any, flap: Any, flap_rate: Any, root_x: Any,
+                       root_z: Any) -> tuple[Any, Any]:
+    """Time derivatives of :func:`strip_inflow`'s ``(U_s, xi_dot_body)`` with the body's
+    accelerations ``accel = (u', w', q')``: ``U_s' = u' - q' z_s + q y cos(phi) phi'`` per strip and
+    ``xi_ddot_body = -(w' + q' root_x) cos(phi) + (w + q root_x) sin(phi) phi'`` (one value)."""
+    u_dot, w_dot, q_dot = accel[0], accel[1], accel[2]
+    stream_rate = u_dot - q_dot * strip_height(y, flap, root_z) + body.q * y * ca.cos(flap) * flap_rate
+    plunge_accel = (-(w_dot + q_dot * root_x) * ca.cos(flap)
+                    + (body.w + body.q * root_x) * ca.sin(flap) * flap_rate)
+    return stream_rate, plunge_accel
+
+
 def surface_force(air_density: Any, area: Any, lift_coefficient: Any, drag_coefficient: Any, velocity_x: Any,
                   velocity_z: Any) -> tuple[Any, Any]:
     """Body-axis ``(X, Z)`` of a surface moving at ``(velocity_x, velocity_z)`` through still air:

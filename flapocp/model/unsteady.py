@@ -399,6 +399,7 @@ def unsteady_loads(
     nodes: LagNodes | None = None,
     strip_gains: np.ndarray | None = None,
     local_wind: bool = False,
+    wake_speed: ca.SX | None = None,
 ) -> UnsteadyLoads:
     """Strip loads of the nonlinear Theodorsen model (module docstring) *without* the
     acceleration (added-mass) part, which :func:`with_added_mass` adds.
@@ -411,6 +412,9 @@ def unsteady_loads(
     the induced drag. ``strip_gains``: per-strip lag gains (``aero.shed_wake: finite_span``);
     ``local_wind`` (``aero.induced_wind: local``): the induced angle turns the local wind, so the
     filter input loses ``u_t alpha_i / U`` instead of ``alpha_i`` (docs/theory.md §5.5).
+    ``coeffs.airspeed`` may be a column over the strips (a free body: each strip's own stream,
+    elementwise everywhere); ``wake_speed`` is then the lifting line's one convection speed
+    (default ``coeffs.airspeed``).
     """
     b = 0.5 * coeffs.chord
     rho, u = coeffs.air_density, coeffs.airspeed
@@ -426,7 +430,8 @@ def unsteady_loads(
     alpha_e, normal_c, suction = _circulatory_loads(wash, chordwise, u * lagged, sign, pitch, pitch_rate, coeffs)
     cl = sinusoidal_lift_coefficient(alpha_e, coeffs)
     # the modes relax towards the lifting line's steady amplitudes N P c_l of the same lift coefficients
-    induced_rate = ca.SX(0, 1) if lifting is None else lifting.induced_angle_rate(induced, cl, u)
+    induced_rate = ca.SX(0, 1) if lifting is None else lifting.induced_angle_rate(
+        induced, cl, u if wake_speed is None else wake_speed)
     # profile drag along the wing-plane local wind (U, w34), as the quasi-steady model
     w34 = plunge_rate + b * (0.5 - a) * pitch_rate
     speed_sq = u**2 + w34**2

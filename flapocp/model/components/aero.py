@@ -54,6 +54,9 @@ class Inflow:
 
     speed: ca.SX
     plunge_rate: ca.SX | None = None
+    #: the free stream at other spanwise stations (numpy ``y`` -> column; a free body, whose stream
+    #: varies along the span; ``None``: ``speed`` everywhere), for models with their own nodes
+    speed_at: Callable[[np.ndarray], ca.SX] | None = None
 
 
 @dataclass(frozen=True)
@@ -92,9 +95,9 @@ class AeroModel:
     #: max(P, 0) and |P| would couple every state in the Lagrangian Hessian, dense MUMPS fronts)
     own_power_only: ClassVar[bool] = False
     #: whether :meth:`loads` takes a free stream that differs strip by strip and a body plunge
-    #: added to the strips' (a free-flying body, ``flight.model: longitudinal``); a model whose
-    #: formulation assumes one airspeed along the span (its lag filters, its added mass at the
-    #: body's acceleration) says no and is refused under free flight
+    #: added to the strips' (a free-flying body, ``flight.model: longitudinal``: ``coeffs.airspeed``
+    #: is then a column over the strips and ``motion.speed_at`` the stream at other stations); a
+    #: model whose formulation assumes one airspeed along the span says no and is refused there
     strip_inflow: ClassVar[bool] = False
 
     def __init__(self, aero: Aero, wing: Wing) -> None:

@@ -183,8 +183,14 @@ def assemble(components: Components, power_model: str) -> WingModel:
     motion = _relative_motion(_strip_motion(structure, shapes, root, sym, y, weights), inflow)
     coeffs = aero.coefficients(sym.par, inflow)
     loads = aero.loads(motion, sym.aero, coeffs)
-    generalised = _generalised_forces(shapes, loads.normal, loads.moment, weights)
     added = aero.added_mass(shapes, weights)
+    body_accel = None
+    if added is not None and isinstance(body, LongitudinalBody):
+        # the body's accelerations (u', w', q') enter the strips' added mass: a symbol until solved
+        body_accel = ca.SX.sym("body_accel", 3)
+        extra = body.added_mass_acceleration(sym.par, sym.body, body_accel, y, root, motion.pitch)
+        loads = aero.with_acceleration(loads, extra, ca.SX.zeros(extra.shape), motion.pitch, coeffs)
+    generalised = _generalised_forces(shapes, loads.normal, loads.moment, weights)
     if added is None:
         elastic_rates, root_loads = _rigid_air_dynamics(structure, sym, root, generalised)
     else:
@@ -193,6 +199,8 @@ def assemble(components: Components, power_model: str) -> WingModel:
     wing_loads = _wing_loads(root_loads, loads, y, weights, root, components.kinematics.lift_projection(root))
     body_rates, wing_loads, elastic_rates = _body_dynamics(body, structure, sym, root, wing_loads, elastic_rates)
     xdot = ca.vertcat(elastic_rates, loads.state_rates, body_rates, kinematic_rates)
+    if body_accel is not None:
+        xdot, wing_loads = _solve_added_mass_coupling(body_accel, body_rates, xdot, wing_loads)
     ode, outputs = _functions(sym, xdot, root, wing_loads, loads, coeffs, components)
     if aero.own_power_only:
         ode = _own_power_only(ode, sym.x, sym.p, sym.tau, power_model, quadrature_names(body))
@@ -246,6 +254,22 @@ def _flexible_body_dynamics(body: LongitudinalBody, structure: WingStructure, sy
     return rates, replace(wing_loads, actuator=actuator), ca.vertcat(sym.q_rate, accel)
 
 
+def _solve_added_mass_coupling(accel: ca.SX, body_rates: ca.SX, xdot: ca.SX,
+                               wing_loads: RootLoads) -> tuple[ca.SX, RootLoads]:
+    """The body's accelerations ``z = (u', w', q')`` where the strips' added mass reads them: the
+    body's rates are linear in the symbol ``accel`` (the added mass' loads are linear in the
+    accelerations, and everything downstream in the loads), ``R(z) = R(0) + J z``, so the coupled
+    accelerations are ``z = (I - J)^-1 R(0)`` (the air's apparent mass joins the body's: one 3 x 3
+    solve, explicit in the states), substituted into the rates and the wing's loads."""
+    rates = body_rates[:3]
+    jac = ca.jacobian(rates, accel)
+    free = ca.substitute(rates, accel, ca.SX.zeros(3))
+    solved = ca.solve(ca.SX.eye(3) - jac, free)
+    xdot, actuator, lift, thrust, drag = ca.substitute(
+        [xdot, wing_loads.actuator, wing_loads.lift, wing_loads.thrust, wing_loads.drag], [accel], [solved])
+    return xdot, replace(wing_loads, actuator=actuator, lift=lift, thrust=thrust, drag=drag)
+
+
 def _strip_motion(structure: WingStructure, shapes: ShapeFunctions, root: RootMotion, sym: _Symbols, y: np.ndarray,
                   weights: np.ndarray) -> StripMotion:
     """The strips' motion from the root motion and the elastic coordinates (and at any other stations)."""
@@ -264,12 +288,18 @@ def _strip_motion(structure: WingStructure, shapes: ShapeFunctions, root: RootMo
 
 def _relative_motion(motion: StripMotion, inflow: Inflow) -> StripMotion:
     """The strips' motion relative to the air: their plunge rate plus the body's along the wing
-    normal (a free body's ``inflow.plunge_rate``; the fixed body adds nothing, the same graph).
-    Only the strips' own plunge rate changes: a model that reads ``motion.at`` other stations
-    does not take a free body's inflow (``AeroModel.strip_inflow``)."""
+    normal (a free body's ``inflow.plunge_rate``, alike at every station; the fixed body adds
+    nothing, the same graph), at the strips and at any other stations (``motion.at``), and the free
+    stream at other stations (``inflow.speed_at``)."""
     if inflow.plunge_rate is None:
         return motion
-    return replace(motion, plunge_rate=motion.plunge_rate + inflow.plunge_rate)
+    body_plunge = inflow.plunge_rate
+
+    def at(points: np.ndarray) -> tuple[ca.SX, ca.SX, ca.SX]:
+        plunge_rate, pitch, pitch_rate = motion.at(points)
+        return plunge_rate + body_plunge, pitch, pitch_rate
+
+    return replace(motion, plunge_rate=motion.plunge_rate + body_plunge, at=at, speed_at=inflow.speed_at)
 
 
 def _generalised_forces(shapes: ShapeFunctions, normal: ca.SX, moment: ca.SX, w_strip: np.ndarray) -> ca.SX:

@@ -144,6 +144,9 @@ class StripMotion:
     #: ``pitch_rate`` is formed on demand: the quasi-steady strips never read it
     pitch_rate_of: Callable[[], ca.SX]
     at: Callable[[np.ndarray], tuple[ca.SX, ca.SX, ca.SX]]
+    #: the free stream at other spanwise points (a free body's, :class:`~flapocp.model.components.aero.Inflow`;
+    #: ``None``: one speed along the span, ``coeffs.airspeed``)
+    speed_at: Callable[[np.ndarray], ca.SX] | None = None
 
     @property
     def pitch_rate(self) -> ca.SX:

@@ -19,7 +19,7 @@ import numpy as np
 from flapocp.model.aero import AeroCoefficients
 from flapocp.model.components.aero import AeroLoads, register_aero_model
 from flapocp.model.components.base import StateBlock, StripMotion
-from flapocp.model.components.theodorsen import TheodorsenAero
+from flapocp.model.components.theodorsen import TheodorsenAero, node_stream, wake_speed
 from flapocp.model.lifting_line import LiftingLine, lifting_line
 from flapocp.model.shed_wake import shed_wake_gains
 from flapocp.model.unsteady import (
@@ -76,7 +76,8 @@ class FiniteSpanAero(TheodorsenAero):
         lag, induced = states[:n_lag], states[n_lag:]
         nodes = None if self.node_points is None else self._lag_nodes(motion, coeffs, induced)
         partial = unsteady_loads(motion.plunge_rate, motion.pitch, motion.pitch_rate, lag, coeffs, self.approx, self.a,
-                                 self.lifting, induced, nodes, self.strip_gains, self.local_wind)
+                                 self.lifting, induced, nodes, self.strip_gains, self.local_wind,
+                                 wake_speed(motion, coeffs))
         return AeroLoads(normal=partial.normal, thrust=partial.thrust, drag_backward=partial.drag_backward,
                          moment=partial.moment, alpha=partial.alpha_effective,
                          state_rates=ca.vertcat(partial.lag_rate, partial.induced_rate), detail=partial)
@@ -86,12 +87,13 @@ class FiniteSpanAero(TheodorsenAero):
         and speed at the lag nodes, interpolated to the strips (``aero.lag_nodes``)."""
         y_nodes = self.node_points
         plunge_rate, pitch, pitch_rate = motion.at(y_nodes)
-        node_wash, node_chordwise = three_quarter_chord_inflow(plunge_rate, pitch, pitch_rate, coeffs.airspeed,
+        stream = node_stream(motion, coeffs, y_nodes)
+        node_wash, node_chordwise = three_quarter_chord_inflow(plunge_rate, pitch, pitch_rate, stream,
                                                                self.wing.chord, self.a)
         node_induced = ca.mtimes(ca.DM(self.lifting.induced_angle_at(y_nodes)), induced)
         if self.local_wind:
-            node_induced = node_induced * node_chordwise / coeffs.airspeed
-        speed = filter_speed(pitch, pitch_rate, coeffs.airspeed, coeffs.quarter_chord_offset)
-        speed = speed_sign(speed, coeffs.airspeed) * speed
-        return LagNodes(filter_input=node_wash / coeffs.airspeed - node_induced,
+            node_induced = node_induced * node_chordwise / stream
+        speed = filter_speed(pitch, pitch_rate, stream, coeffs.quarter_chord_offset)
+        speed = speed_sign(speed, stream) * speed
+        return LagNodes(filter_input=node_wash / stream - node_induced,
                         interpolation=lagrange_matrix(y_nodes, motion.y), speed=speed)

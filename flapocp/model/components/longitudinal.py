@@ -48,6 +48,7 @@ from flapocp.model.flight import (
     rigid_body_rates,
     strip_height,
     strip_inflow,
+    strip_inflow_rates,
     tail_drag_power,
     tail_loads,
 )
@@ -134,9 +135,21 @@ class LongitudinalBody:
 
     def inflow(self, par: dict, x_block: ca.SX, y: np.ndarray, root: RootMotion) -> Inflow:
         """Each strip's own free stream ``u - q z_s`` and the body's plunge ``-(w + q x_r) cos(phi)``."""
-        stream, plunge = strip_inflow(BodyState.of(x_block), ca.DM(y), root.position[0], par["flight.wing_root.x"],
-                                      par["flight.wing_root.z"])
-        return Inflow(speed=stream, plunge_rate=plunge)
+        body, flap, root_x, root_z = BodyState.of(x_block), root.position[0], par["flight.wing_root.x"], par["flight.wing_root.z"]
+        stream, plunge = strip_inflow(body, ca.DM(y), flap, root_x, root_z)
+        return Inflow(speed=stream, plunge_rate=plunge,
+                      speed_at=lambda points: strip_inflow(body, ca.DM(points), flap, root_x, root_z)[0])
+
+    def added_mass_acceleration(self, par: dict, x_block: ca.SX, accel: ca.SX, y: np.ndarray, root: RootMotion,
+                                pitch: ca.SX) -> ca.SX:
+        """What the body's motion adds to the strips' plunge acceleration in their added mass, per
+        strip: the body's own ``d/dt`` of its plunge, ``-(w' + q' x_r) cos(phi) + (w + q x_r) sin(phi)
+        phi'``, and ``U_s' sin(theta_s)``, which completes the free-stream term ``U cos(theta)
+        theta'`` to ``d/dt(U_s sin(theta_s))`` (docs/theory.md §11.1); ``accel = (u', w', q')``."""
+        stream_rate, plunge_accel = strip_inflow_rates(BodyState.of(x_block), accel, ca.DM(y), root.position[0],
+                                                       root.velocity[0], par["flight.wing_root.x"],
+                                                       par["flight.wing_root.z"])
+        return plunge_accel + stream_rate * ca.sin(pitch)
 
     def reference_speed(self, par: dict) -> float:
         """The airspeed guess: a constant scale of the power's smoothing (the speed is a state here)."""

@@ -34,12 +34,30 @@ from flapocp.model.unsteady import (
 from flapocp.spec import Aero, Wing
 
 
+def node_stream(motion: StripMotion, coeffs: AeroCoefficients, y_nodes: np.ndarray) -> ca.SX:
+    """The free stream at the lag nodes: a free body's own there (``motion.speed_at``), else the one speed."""
+    return coeffs.airspeed if motion.speed_at is None else motion.speed_at(y_nodes)
+
+
+def wake_speed(motion: StripMotion, coeffs: AeroCoefficients) -> ca.SX:
+    """The speed the lifting line's trailing wake convects at: the one free stream of a fixed body,
+    or the span mean ``sum_s w_s U_s / sum_s w_s`` of a free body's strip streams (``U_s`` linear in
+    ``y``: the Gauss mean is the stream at mid semi-span)."""
+    speed = coeffs.airspeed
+    if speed.numel() == 1:
+        return speed
+    return ca.dot(ca.DM(motion.weights), speed) / float(np.sum(motion.weights))
+
+
 @register_aero_model
 class TheodorsenAero(AeroModel):
     """Nonlinear Theodorsen strips (module docstring); :class:`FiniteSpanAero` adds the lifting line."""
 
     name = "theodorsen"
     label = "the 2-D strips"
+    # under free flight every strip's filter, wash, added mass and loads take its own stream
+    # (docs/theory.md §11.1); the lifting line's wake convects at the span-mean stream
+    strip_inflow = True
     continuation_from = ("quasi_steady",)
     own_power_only = True
 
@@ -79,7 +97,8 @@ class TheodorsenAero(AeroModel):
         lifting = self.lifting
         nodes = None if self.node_points is None else self._lag_nodes(motion, coeffs, induced)
         partial = unsteady_loads(motion.plunge_rate, motion.pitch, motion.pitch_rate, lag, coeffs, self.approx, self.a,
-                                 lifting, induced if lifting is not None else None, nodes)
+                                 lifting, induced if lifting is not None else None, nodes,
+                                 wake_speed=wake_speed(motion, coeffs))
         return AeroLoads(normal=partial.normal, thrust=partial.thrust, drag_backward=partial.drag_backward,
                          moment=partial.moment, alpha=partial.alpha_effective,
                          state_rates=ca.vertcat(partial.lag_rate, partial.induced_rate), detail=partial)
@@ -88,12 +107,13 @@ class TheodorsenAero(AeroModel):
         """The lag filter's input and speed at the lag nodes, interpolated to the strips (``aero.lag_nodes``)."""
         y_nodes = self.node_points
         plunge_rate, pitch, pitch_rate = motion.at(y_nodes)
-        node_wash, _ = three_quarter_chord_inflow(plunge_rate, pitch, pitch_rate, coeffs.airspeed, self.wing.chord, self.a)
-        node_input = node_wash / coeffs.airspeed
+        stream = node_stream(motion, coeffs, y_nodes)
+        node_wash, _ = three_quarter_chord_inflow(plunge_rate, pitch, pitch_rate, stream, self.wing.chord, self.a)
+        node_input = node_wash / stream
         if self.lifting is not None:
             node_input = node_input - ca.mtimes(ca.DM(self.lifting.induced_angle_at(y_nodes)), induced)
-        speed = filter_speed(pitch, pitch_rate, coeffs.airspeed, coeffs.quarter_chord_offset)
-        speed = speed_sign(speed, coeffs.airspeed) * speed
+        speed = filter_speed(pitch, pitch_rate, stream, coeffs.quarter_chord_offset)
+        speed = speed_sign(speed, stream) * speed
         return LagNodes(filter_input=node_input, interpolation=lagrange_matrix(y_nodes, motion.y), speed=speed)
 
     def added_mass(self, shapes: ShapeFunctions, weights: np.ndarray) -> np.ndarray | None:

@@ -68,16 +68,14 @@ def test_longitudinal_keys_are_checked_before_the_gate(monkeypatch: pytest.Monke
 
 
 @pytest.mark.parametrize("sets, message", [
-    (["--set", "wing.density=0", "--set", "aero.model=theodorsen"],
-     "aero.model: theodorsen is not yet available with flight.model: longitudinal (its formulation assumes one "
-     "free-stream speed along the span) (allowed: quasi_steady)"),
     (["--set", "wing.density=0", "--set", "constraints.trim=true"],
      "constraints.trim: balances cycle means (flight.model: trim); free flight is trimmed by its own orbit "
      "(allowed: constraints {climb_rate: {equal: 0}, flight_speed: {equal: V}})"),
 ])
 def test_cli_refuses_what_free_flight_does_not_take_with_one_line(tmp_path, capsys: pytest.CaptureFixture,
                                                                    sets: list[str], message: str) -> None:
-    """What the free body does not take (unsteady strips, the trim rows): exit 2, one line."""
+    """What the free body does not take (the trim rows): exit 2, one line (the unsteady strips fly:
+    tests/ocp/test_free_flight_unsteady.py)."""
     from cli_runner import run_main
     path = tmp_path / "p.yaml"
     path.write_text(yaml.safe_dump(longitudinal(tail=TAIL)), encoding="utf-8")

@@ -57,6 +57,9 @@ class Inflow:
     #: the free stream at other spanwise stations (numpy ``y`` -> column; a free body, whose stream
     #: varies along the span; ``None``: ``speed`` everywhere), for models with their own nodes
     speed_at: Callable[[np.ndarray], ca.SX] | None = None
+    #: the body's rotation about the wing's span axis, nose up (rad/s, ``q cos(phi)``, alike along
+    #: the span; ``None``: none), which the assembler adds to every strip's pitch rate
+    pitch_rate: ca.SX | None = None
 
 
 @dataclass(frozen=True)

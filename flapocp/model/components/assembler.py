@@ -188,8 +188,8 @@ def assemble(components: Components, power_model: str) -> WingModel:
     if added is not None and isinstance(body, LongitudinalBody):
         # the body's accelerations (u', w', q') enter the strips' added mass: a symbol until solved
         body_accel = ca.SX.sym("body_accel", 3)
-        extra = body.added_mass_acceleration(sym.par, sym.body, body_accel, y, root, motion.pitch)
-        loads = aero.with_acceleration(loads, extra, ca.SX.zeros(extra.shape), motion.pitch, coeffs)
+        plunge_extra, pitch_extra = body.added_mass_acceleration(sym.par, sym.body, body_accel, y, root, motion.pitch)
+        loads = aero.with_acceleration(loads, plunge_extra, pitch_extra, motion.pitch, coeffs)
     generalised = _generalised_forces(shapes, loads.normal, loads.moment, weights)
     if added is None:
         elastic_rates, root_loads = _rigid_air_dynamics(structure, sym, root, generalised)
@@ -288,18 +288,22 @@ def _strip_motion(structure: WingStructure, shapes: ShapeFunctions, root: RootMo
 
 def _relative_motion(motion: StripMotion, inflow: Inflow) -> StripMotion:
     """The strips' motion relative to the air: their plunge rate plus the body's along the wing
-    normal (a free body's ``inflow.plunge_rate``, alike at every station; the fixed body adds
+    normal and their pitch rate plus the body's about the wing's span axis (a free body's
+    ``inflow.plunge_rate``, ``inflow.pitch_rate``, alike at every station; the fixed body adds
     nothing, the same graph), at the strips and at any other stations (``motion.at``), and the free
-    stream at other stations (``inflow.speed_at``)."""
+    stream at other stations (``inflow.speed_at``). The pitch rate is formed on demand as before:
+    the quasi-steady strips never read it."""
     if inflow.plunge_rate is None:
         return motion
-    body_plunge = inflow.plunge_rate
+    body_plunge, body_pitch = inflow.plunge_rate, inflow.pitch_rate
 
     def at(points: np.ndarray) -> tuple[ca.SX, ca.SX, ca.SX]:
         plunge_rate, pitch, pitch_rate = motion.at(points)
-        return plunge_rate + body_plunge, pitch, pitch_rate
+        return plunge_rate + body_plunge, pitch, pitch_rate if body_pitch is None else pitch_rate + body_pitch
 
-    return replace(motion, plunge_rate=motion.plunge_rate + body_plunge, at=at, speed_at=inflow.speed_at)
+    pitch_rate_of = motion.pitch_rate_of if body_pitch is None else (lambda: motion.pitch_rate_of() + body_pitch)
+    return replace(motion, plunge_rate=motion.plunge_rate + body_plunge, pitch_rate_of=pitch_rate_of, at=at,
+                   speed_at=inflow.speed_at)
 
 
 def _generalised_forces(shapes: ShapeFunctions, normal: ca.SX, moment: ca.SX, w_strip: np.ndarray) -> ca.SX:

@@ -134,22 +134,26 @@ class LongitudinalBody:
                           guess=np.array([self.airspeed, 0.0, 0.0, 0.0]), columns=BODY_STATE_COLUMNS)
 
     def inflow(self, par: dict, x_block: ca.SX, y: np.ndarray, root: RootMotion) -> Inflow:
-        """Each strip's own free stream ``u - q z_s`` and the body's plunge ``-(w + q x_r) cos(phi)``."""
+        """Each strip's own free stream ``u - q z_s``, the body's plunge ``-(w + q x_r) cos(phi)`` and its
+        rotation about the wing's span axis ``q cos(phi)`` (read by strips with pitch-rate terms)."""
         body, flap, root_x, root_z = BodyState.of(x_block), root.position[0], par["flight.wing_root.x"], par["flight.wing_root.z"]
         stream, plunge = strip_inflow(body, ca.DM(y), flap, root_x, root_z)
         return Inflow(speed=stream, plunge_rate=plunge,
-                      speed_at=lambda points: strip_inflow(body, ca.DM(points), flap, root_x, root_z)[0])
+                      speed_at=lambda points: strip_inflow(body, ca.DM(points), flap, root_x, root_z)[0],
+                      pitch_rate=body.q * ca.cos(flap))
 
     def added_mass_acceleration(self, par: dict, x_block: ca.SX, accel: ca.SX, y: np.ndarray, root: RootMotion,
-                                pitch: ca.SX) -> ca.SX:
-        """What the body's motion adds to the strips' plunge acceleration in their added mass, per
-        strip: the body's own ``d/dt`` of its plunge, ``-(w' + q' x_r) cos(phi) + (w + q x_r) sin(phi)
-        phi'``, and ``U_s' sin(theta_s)``, which completes the free-stream term ``U cos(theta)
-        theta'`` to ``d/dt(U_s sin(theta_s))`` (docs/theory.md §11.1); ``accel = (u', w', q')``."""
-        stream_rate, plunge_accel = strip_inflow_rates(BodyState.of(x_block), accel, ca.DM(y), root.position[0],
-                                                       root.velocity[0], par["flight.wing_root.x"],
-                                                       par["flight.wing_root.z"])
-        return plunge_accel + stream_rate * ca.sin(pitch)
+                                pitch: ca.SX) -> tuple[ca.SX, ca.SX]:
+        """What the body's motion adds to the strips' plunge and pitch accelerations in their added
+        mass, per strip (``accel = (u', w', q')``, docs/theory.md §11.1): to the plunge the body's own
+        ``d/dt`` of its plunge, ``-(w' + q' x_r) cos(phi) + (w + q x_r) sin(phi) phi'``, and ``U_s'
+        sin(theta_s)``, which completes the free-stream term ``U cos(theta) theta'`` to ``d/dt(U_s
+        sin(theta_s))``; to the pitch ``d/dt(q cos(phi)) = q' cos(phi) - q sin(phi) phi'``."""
+        body, flap, flap_rate = BodyState.of(x_block), root.position[0], root.velocity[0]
+        stream_rate, plunge_accel = strip_inflow_rates(body, accel, ca.DM(y), flap, flap_rate,
+                                                       par["flight.wing_root.x"], par["flight.wing_root.z"])
+        pitch_accel = accel[2] * ca.cos(flap) - body.q * ca.sin(flap) * flap_rate
+        return plunge_accel + stream_rate * ca.sin(pitch), ca.repmat(pitch_accel, len(y), 1)
 
     def reference_speed(self, par: dict) -> float:
         """The airspeed guess: a constant scale of the power's smoothing (the speed is a state here)."""

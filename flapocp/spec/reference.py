@@ -286,10 +286,10 @@ def _longitudinal_lines() -> list[str]:
     rules = [
         "**What it flies today**: every structure, rigid or flexible, massless (`wing.density: 0`, rigid "
         "only) or of mass (the whole bird's momentum; a flexible wing's elastic accelerations solved "
-        "with the body's, docs/theory.md §11.2), with quasi-steady strips (`aero.model: quasi_steady`) "
-        "and `harmonic` or `free` kinematics. Wings that would outweigh the bird, `aero.model: "
-        "theodorsen` or `finite_span` (written for one free stream along the span) and "
-        "`kinematics.type: heave` stop with one line at their key "
+        "with the body's, docs/theory.md §11.2), with every aero model (`quasi_steady`, and "
+        "`theodorsen` and `finite_span`, each strip in its own stream, their added mass solved with "
+        "the body's accelerations, docs/theory.md §11.1) and `harmonic` or `free` kinematics. Wings "
+        "that would outweigh the bird and `kinematics.type: heave` stop with one line at their key "
         "(exit code 2), and so does `constraints.body_pitch_range` in a solve (reported only). "
         "`flapocp evaluate` finds the orbit of the whole bird (problems/pigeon_free_flight.yaml).",
         "The body flies in the longitudinal plane (DESIGN.md §2 \"Free flight\"): states `u, w, q, "

@@ -42,7 +42,7 @@ FLEXIBLE = ["structure.model=flexible", "structure.bending_modes=4", "structure.
 SPEED = 15.0
 STATES = 5
 #: Free against fixed body at the frozen level flight, relative to each output's largest entry
-#: (measured <= 3e-16 on the rates, loads and power).
+#: (measured: 0.0, bit for bit, on the rates, loads and power).
 PLUMBING_RTOL = 1e-12
 
 
@@ -113,7 +113,7 @@ def test_the_aerodynamic_states_see_the_fixed_bodys_air(model: str, structure: s
 
 
 #: The coupled accelerations fed back as numbers into the uncoupled equations return themselves
-#: (measured <= 2e-15 relative).
+#: (measured <= 1.1e-16 relative, rigid and flexible, both models).
 FIXED_POINT_RTOL = 1e-12
 
 
@@ -147,8 +147,8 @@ WEIGHT = 0.4 * 9.81
 #: Masses of the heavy birds (kg); the pitch inertia grows with them (3e-3 kg m^2 at 0.4 kg).
 HEAVY_MASSES = (4.0, 40.0, 400.0)
 #: The wing's means against the frozen body's at the orbit's mean stream, at 400 kg (relative), and
-#: the least fall per decade of mass. Measured: thrust 1.06e-2, 1.04e-3, 1.04e-4; power 6.4e-3,
-#: 6.5e-4, 6.5e-5; lift 7.8e-4, 8.1e-5, 8.1e-6 (10.0-10.2x per decade: 1/mass).
+#: the least fall per decade of mass. Measured: thrust 1.08e-2, 1.07e-3, 1.07e-4; power 5.7e-3,
+#: 6.0e-4, 6.0e-5; lift 7.4e-4, 7.8e-5, 7.9e-6 (9.4-10.1x per decade: 1/mass).
 HEAVY_RTOL = 3e-4
 HEAVY_FALL = 8.0
 #: CVODES tolerances and periods of the frozen body's wing orbit (its lag states settle in ~1 period).

@@ -250,6 +250,22 @@ def test_cli_evaluate_json(model: str, capsys: pytest.CaptureFixture) -> None:
     assert document["metrics"]["flight_speed"] > 0
 
 
+#: A solve of the theodorsen bird: minimum power with the frequency free in [5.5, 6.5] Hz. Measured:
+#: optimal in 6 iterations at the 5.5 Hz bound, 5.643 W a wing (6.889 at 6 Hz), 15.41 m/s, climbing
+#: 0.213 m/s; finite_span the same way 3.959 W at 5.5 Hz (4 iterations).
+SOLVE_FREQUENCY_MIN = 5.5
+
+
+def test_solve_with_a_free_frequency() -> None:
+    """The NLP differentiates the coupled added-mass solve like any other graph: optimal, verified."""
+    problem = load_problem("pigeon_free_flight", ["aero.model=theodorsen", "objective={minimize: mean_power}",
+                                                  f"kinematics.frequency={{min: {SOLVE_FREQUENCY_MIN}, max: 6.5, "
+                                                  "guess: 6.0}"])
+    solution = flapocp.solve(problem)
+    assert solution.success and solution.metrics_verified
+    assert solution.variables["kinematics.frequency"] == pytest.approx(SOLVE_FREQUENCY_MIN, abs=1e-4)
+
+
 # ------------------------------------------------------------------ 4. energy
 
 #: Inviscid strips: no stall, no profile drag, no moment at the aerodynamic centre.

@@ -9,7 +9,9 @@ added mass (solved with the body's equations, one 3 x 3 system). Checked here:
    state rates are the fixed body's at airspeed V to round-off (rigid and flexible wings, both
    models); so are the strip loads, root loads and power of a massless rigid wing once the body's
    accelerations are taken out of its added mass (they are the only difference). With them, the
-   coupled accelerations are the fixed point of the body's equations (the 3 x 3 solve is exact).
+   coupled accelerations are the fixed point of the body's equations (the 3 x 3 solve is exact),
+   and with the wings held level they are those of the closed-form apparent mass of the strips
+   joining the body's.
 2. **Limits.** A heavy bird of the same weight (mass x, gravity / x, pitch inertia x) flies a
    steady orbit: its wing's mean thrust, power and lift tend as 1/mass to those of the same wing
    with the body frozen at the orbit's mean stream. Low frequency: theodorsen free flight tends to
@@ -138,6 +140,40 @@ def test_the_coupled_accelerations_are_the_fixed_point(model: str, structure: st
                         lambda self, par, xb, accel, y, root, pitch: original(self, par, xb, given, y, root, pitch))
     again = np.array(build_model(problem).ode(x, p, 0.3)[0]).ravel()
     assert _relative(again, xdot) < FIXED_POINT_RTOL
+
+
+#: The body's heave and pitch accelerations with the wings held level against the closed form of the
+#: strips' apparent mass joining the body's (relative; measured 1.3e-16 theodorsen, 1.8e-16
+#: finite_span; the coupling moves them by 3.5 % and 4.4 % there).
+APPARENT_MASS_RTOL = 1e-12
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_the_air_adds_the_strips_apparent_mass_to_the_body(model: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Wings held level (no flap, no pitch) on a hinge above the centre of mass: the strips' added
+    mass makes the body's ``(w', q')`` those of the mass matrix ``[[m + m_A, m_A b a], [m_A b a,
+    I + m_A b^2 (1/8 + a^2)]]`` (``m_A = 2 pi rho b^2 semi-span``, Theodorsen's ``a``) under the
+    loads without it: the sign and size of the coupling, independently of the assembler's solve."""
+    problem = _problem(model, "kinematics.flap_amplitude=0", "kinematics.pitch_amplitude=0",
+                       "kinematics.pitch_mean=0", "flight.wing_root.x=0")
+    coupled = build_model(problem)
+    p = coupled.parameter_values(problem)
+    body = coupled.layout.span("body")
+    rng = np.random.default_rng(7)
+    x = coupled.state_scale * rng.uniform(-1, 1, coupled.state_count)
+    x[body.start] = SPEED
+    with_air = np.array(coupled.ode(x, p, 0.2)[0]).ravel()[body.start:body.start + 3]
+    monkeypatch.setattr(longitudinal.LongitudinalBody, "added_mass_acceleration",
+                        lambda self, par, xb, accel, y, root, pitch: (ca.SX.zeros(len(y)), ca.SX.zeros(len(y))))
+    without = np.array(build_model(problem).ode(x, p, 0.2)[0]).ravel()[body.start:body.start + 3]
+    wing, flight = problem.wing, problem.flight
+    b, a = wing.chord / 2, 2 * wing.pitch_axis - 1
+    m_air = 2 * np.pi * problem.value("aero.air_density") * b**2 * wing.semi_span
+    inertia = problem.value("flight.pitch_inertia")
+    matrix = np.array([[flight.mass + m_air, m_air * b * a], [m_air * b * a, inertia + m_air * b**2 * (0.125 + a**2)]])
+    expected = np.linalg.solve(matrix, [flight.mass * without[1], inertia * without[2]])
+    assert with_air[0] == pytest.approx(without[0], rel=APPARENT_MASS_RTOL)
+    assert _relative(with_air[1:], expected) < APPARENT_MASS_RTOL
 
 
 # ------------------------------------------------------------------ 2. limits

@@ -163,8 +163,10 @@ def test_the_air_adds_the_strips_apparent_mass_to_the_body(model: str, monkeypat
     x = coupled.state_scale * rng.uniform(-1, 1, coupled.state_count)
     x[body.start] = SPEED
     with_air = np.array(coupled.ode(x, p, 0.2)[0]).ravel()[body.start:body.start + 3]
+    original = longitudinal.LongitudinalBody.added_mass_acceleration  # its velocity terms stay
     monkeypatch.setattr(longitudinal.LongitudinalBody, "added_mass_acceleration",
-                        lambda self, par, xb, accel, y, root, pitch: (ca.SX.zeros(len(y)), ca.SX.zeros(len(y))))
+                        lambda self, par, xb, accel, y, root, pitch: original(self, par, xb, ca.DM.zeros(3), y, root,
+                                                                              pitch))
     without = np.array(build_model(problem).ode(x, p, 0.2)[0]).ravel()[body.start:body.start + 3]
     wing, flight = problem.wing, problem.flight
     b, a = wing.chord / 2, 2 * wing.pitch_axis - 1

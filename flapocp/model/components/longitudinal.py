@@ -145,15 +145,20 @@ class LongitudinalBody:
     def added_mass_acceleration(self, par: dict, x_block: ca.SX, accel: ca.SX, y: np.ndarray, root: RootMotion,
                                 pitch: ca.SX) -> tuple[ca.SX, ca.SX]:
         """What the body's motion adds to the strips' plunge and pitch accelerations in their added
-        mass, per strip (``accel = (u', w', q')``, docs/theory.md §11.1): to the plunge the body's own
-        ``d/dt`` of its plunge, ``-(w' + q' x_r) cos(phi) + (w + q x_r) sin(phi) phi'``, and ``U_s'
+        mass, per strip (``accel = (u', w', q')``, docs/theory.md §11.1). To the plunge: the body's own
+        ``d/dt`` of its plunge, ``-(w' + q' x_r) cos(phi) + (w + q x_r) sin(phi) phi'``; ``U_s'
         sin(theta_s)``, which completes the free-stream term ``U cos(theta) theta'`` to ``d/dt(U_s
-        sin(theta_s))``; to the pitch ``d/dt(q cos(phi)) = q' cos(phi) - q sin(phi) phi'``."""
+        sin(theta_s))``; and ``-U_s cos(theta_s) q cos(phi)``, which leaves that term the rate of the
+        angle to the stream (the body's rotation turns the stream in body axes through ``w'``
+        already): Theodorsen's ``h'' + U alpha'`` in the inertial frame. To the pitch ``d/dt(q
+        cos(phi)) = q' cos(phi) - q sin(phi) phi'``."""
         body, flap, flap_rate = BodyState.of(x_block), root.position[0], root.velocity[0]
-        stream_rate, plunge_accel = strip_inflow_rates(body, accel, ca.DM(y), flap, flap_rate,
-                                                       par["flight.wing_root.x"], par["flight.wing_root.z"])
+        root_x, root_z = par["flight.wing_root.x"], par["flight.wing_root.z"]
+        stream, _ = strip_inflow(body, ca.DM(y), flap, root_x, root_z)
+        stream_rate, plunge_accel = strip_inflow_rates(body, accel, ca.DM(y), flap, flap_rate, root_x, root_z)
+        turning = stream * ca.cos(pitch) * body.q * ca.cos(flap)
         pitch_accel = accel[2] * ca.cos(flap) - body.q * ca.sin(flap) * flap_rate
-        return plunge_accel + stream_rate * ca.sin(pitch), ca.repmat(pitch_accel, len(y), 1)
+        return plunge_accel + stream_rate * ca.sin(pitch) - turning, ca.repmat(pitch_accel, len(y), 1)
 
     def reference_speed(self, par: dict) -> float:
         """The airspeed guess: a constant scale of the power's smoothing (the speed is a state here)."""

@@ -19,7 +19,8 @@ added mass (solved with the body's equations, one 3 x 3 system). Checked here:
 3. **End to end.** ``flapocp evaluate pigeon_free_flight --set aero.model=... --json``: exit 0,
    periodic, CVODES' spectral radius the collocation's.
 4. **Energy.** Inviscid strips: the power the wings leave in the air, ``2 <P> - m g <h'>`` less the
-   body's and the tail's drag power, is positive on the orbit.
+   body's and the tail's drag power, is theodorsen's lag deficit (eq. 5.12) summed over the strips
+   along the orbit, whose sign-definite part is positive; under finite_span it is positive.
 """
 
 from __future__ import annotations
@@ -31,8 +32,9 @@ import numpy as np
 import pytest
 
 import flapocp
-from flapocp.model.components import longitudinal
+from flapocp.model.components import assembler, longitudinal
 from flapocp.model.dynamics import build_model
+from flapocp.model.flight import BODY_STATE_COLUMNS, BODY_STATE_NAMES
 from flapocp.spec import load_problem
 
 MODELS = ("theodorsen", "finite_span")
@@ -115,7 +117,7 @@ def test_the_aerodynamic_states_see_the_fixed_bodys_air(model: str, structure: s
 
 
 #: The coupled accelerations fed back as numbers into the uncoupled equations return themselves
-#: (measured <= 1.1e-16 relative, rigid and flexible, both models).
+#: (measured <= 1e-18 relative, rigid and flexible, both models).
 FIXED_POINT_RTOL = 1e-12
 
 
@@ -143,8 +145,8 @@ def test_the_coupled_accelerations_are_the_fixed_point(model: str, structure: st
 
 
 #: The body's heave and pitch accelerations with the wings held level against the closed form of the
-#: strips' apparent mass joining the body's (relative; measured 1.3e-16 theodorsen, 1.8e-16
-#: finite_span; the coupling moves them by 3.5 % and 4.4 % there).
+#: strips' apparent mass joining the body's (relative; measured 1.3e-16 theodorsen, 3.6e-16
+#: finite_span; the coupling moves them by 3.7 % and 4.4 % there).
 APPARENT_MASS_RTOL = 1e-12
 
 
@@ -185,8 +187,8 @@ WEIGHT = 0.4 * 9.81
 #: Masses of the heavy birds (kg); the pitch inertia grows with them (3e-3 kg m^2 at 0.4 kg).
 HEAVY_MASSES = (4.0, 40.0, 400.0)
 #: The wing's means against the frozen body's at the orbit's mean stream, at 400 kg (relative), and
-#: the least fall per decade of mass. Measured: thrust 1.08e-2, 1.07e-3, 1.07e-4; power 5.7e-3,
-#: 6.0e-4, 6.0e-5; lift 7.4e-4, 7.8e-5, 7.9e-6 (9.4-10.1x per decade: 1/mass).
+#: the least fall per decade of mass. Measured: thrust 1.06e-2, 1.05e-3, 1.05e-4; power 6.1e-3,
+#: 6.2e-4, 6.2e-5; lift 7.4e-4, 7.8e-5, 7.9e-6 (9.5-10.1x per decade: 1/mass).
 HEAVY_RTOL = 3e-4
 HEAVY_FALL = 8.0
 #: CVODES tolerances and periods of the frozen body's wing orbit (its lag states settle in ~1 period).
@@ -244,10 +246,10 @@ def test_a_heavy_bird_flies_its_wing_through_a_steady_stream(monkeypatch: pytest
 FREQUENCIES = (6.0, 0.5)
 #: theodorsen against quasi_steady free flight at the lower frequency (relative), and the least
 #: fall of the difference between the two. Measured at 6 / 2 / 1 / 0.5 Hz: flight speed 6.0e-2 /
-#: 1.0e-2 / 5.5e-3 / 3.4e-3, climb rate 0.58 / 0.12 / 2.2e-2 / 9.6e-3, power 0.17 / 8.0e-2 / 2.4e-2 /
-#: 2.6e-3. Slower wingbeats approach the phugoid (period ~4.5 s at 14 m/s): at 0.25 Hz the body
-#: pitches through 1.27 rad and its own pitch rate, whose 3/4-chord wash and added mass the
-#: quasi-steady strips lack (§4: no pitch-rate term), parts them again (7.5e-3, 1.6e-2, 1.4e-2).
+#: 1.0e-2 / 5.1e-3 / 2.7e-3, climb rate 0.62 / 0.11 / 1.5e-2 / 2.6e-3, power 0.15 / 8.4e-2 / 2.7e-2 /
+#: 4.8e-4. Slower wingbeats approach the phugoid (period ~4.5 s at 14 m/s): at 0.25 Hz the body
+#: pitches through 1.28 rad and its own pitch rate, whose 3/4-chord wash and added mass the
+#: quasi-steady strips lack (§4: no pitch-rate term), parts them again (5.6e-3, 5.0e-3, 1.0e-2).
 LOW_FREQUENCY_RTOL = 1.5e-2
 LOW_FREQUENCY_FALL = 10.0
 
@@ -289,8 +291,8 @@ def test_cli_evaluate_json(model: str, capsys: pytest.CaptureFixture) -> None:
 
 
 #: A solve of the theodorsen bird: minimum power with the frequency free in [5.5, 6.5] Hz. Measured:
-#: optimal in 6 iterations at the 5.5 Hz bound, 5.643 W a wing (6.889 at 6 Hz), 15.41 m/s, climbing
-#: 0.213 m/s; finite_span the same way 3.959 W at 5.5 Hz (4 iterations).
+#: optimal in 6 iterations at the 5.5 Hz bound, 5.729 W a wing (7.001 at 6 Hz), 15.42 m/s, climbing
+#: 0.155 m/s; finite_span the same way 3.989 W at 5.5 Hz (4 iterations).
 SOLVE_FREQUENCY_MIN = 5.5
 
 
@@ -308,21 +310,75 @@ def test_solve_with_a_free_frequency() -> None:
 
 #: Inviscid strips: no stall, no profile drag, no moment at the aerodynamic centre.
 INVISCID = ["aero.stall_angle=1.5707963267948966", "aero.cd0=0", "aero.cd_max=0", "aero.cm_ac=0"]
-#: The air's share of the wings' power on the pigeon's orbit, at least (measured: theodorsen 0.222,
-#: finite_span 0.736 with the induced loss; quasi_steady 2.6e-3).
-WAKE_SHARE_MIN = 0.1
+#: Samples of the orbit for the strips' energy audit (the collocation polynomials, sampled).
+AUDIT_SAMPLES = 2001
+#: The air's share from the body's balance against the strips' lag deficit (5.12), relative.
+#: Measured 1.0e-7 (before the added mass took the rate of the angle to the stream: 12.9 %).
+AUDIT_RTOL = 1e-6
 
 
-@pytest.mark.parametrize("model", MODELS)
-def test_inviscid_wings_leave_energy_in_the_air(model: str) -> None:
+def _lag_audit(problem: flapocp.Problem, solution: flapocp.Solution) -> tuple[float, float]:
+    """Along the orbit: ``2 sum_s w_s rho <sigma kappa Gamma_e (W - W_e)>`` (eq. 5.12, inviscid:
+    ``Gamma_e = a0 b U_s z_e``, ``W - W_e = U_s (z - z_e)``) and its part ``2 sum_s w_s rho a0 b
+    <sigma kappa U_s^2 [sum A e^2 - (sum A e)^2]>`` (eq. 5.14, ``>= 0``), from the model's own strip
+    quantities (filter input ``z``, filter speed, stream) and the orbit's lag states."""
+    captured = {}
+    original = assembler._functions
+
+    def spy(sym, xdot, root, wing_loads, loads, coeffs, components):
+        captured.update(sym=sym, loads=loads, coeffs=coeffs, aero=components.aero)
+        return original(sym, xdot, root, wing_loads, loads, coeffs, components)
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(assembler, "_functions", spy)
+        model = build_model(problem)
+    sym, detail, aero = captured["sym"], captured["loads"].detail, captured["aero"]
+    gains, stream = np.array(aero.approx.gains), captured["coeffs"].airspeed
+    lag = ca.reshape(sym.aero[:aero.lag_count()], aero.approx.states, -1).T  # strips x lag states
+    z = detail.filter_input
+    lagged = (1 - gains.sum()) * z + ca.mtimes(lag, ca.DM(gains))
+    deficits = ca.repmat(z, 1, gains.size) - lag  # e_i
+    spread = ca.mtimes(deficits**2, ca.DM(gains)) - ca.mtimes(deficits, ca.DM(gains))**2
+    factor = 2 * problem.value("aero.air_density") * problem.value("aero.lift_slope") * problem.wing.chord / 2
+    weights = ca.DM(aero.strip_points()[1])
+    weighted = factor * detail.filter_speed * stream**2
+    audit = ca.Function("audit", [sym.x, sym.p, sym.tau], [ca.dot(weights, weighted * lagged * (z - lagged)),
+                                                            ca.dot(weights, weighted * spread)])
+    orbit = solution.sample(AUDIT_SAMPLES)
+    columns = dict(zip(BODY_STATE_NAMES, BODY_STATE_COLUMNS))
+    states = np.array([orbit[columns.get(n, n.replace(" ", "_"))] for n in model.state_names])
+    p = model.parameter_values(problem)
+    values = np.array([[float(v) for v in audit(states[:, k], p, orbit["tau"][k])] for k in range(AUDIT_SAMPLES - 1)])
+    return tuple(values.mean(axis=0))
+
+
+def test_inviscid_wings_leave_the_lag_deficit_in_the_air() -> None:
     """Over the periodic orbit the body's energy is periodic, so the wings' power ``2 <P>`` is the
     climb ``m g <h'>``, the body's and the tail's drag power (the metric efficiency's numerator) and
-    what the wings leave in the air; inviscid strips leave a positive share."""
-    problem = load_problem("pigeon_free_flight", [f"aero.model={model}", *INVISCID])
+    what the wings leave in the air; for inviscid theodorsen strips that is eq. (5.12) strip by strip,
+    whose sign-definite part (5.14) is positive (the free body's ``U_s U_s'`` remainder is the rest)."""
+    problem = load_problem("pigeon_free_flight", ["aero.model=theodorsen", *INVISCID])
     solution = flapocp.evaluate(problem)
     assert solution.success
     metrics = solution.metrics
     wings = 2 * metrics["mean_power"]
-    climb = problem.flight.mass * problem.flight.gravity * metrics["climb_rate"]
-    wake = wings - climb - metrics["efficiency"] * wings
-    assert wake / wings > WAKE_SHARE_MIN
+    air = wings - problem.flight.mass * problem.flight.gravity * metrics["climb_rate"] - metrics["efficiency"] * wings
+    deficit, definite = _lag_audit(problem, solution)
+    assert deficit == pytest.approx(air, rel=AUDIT_RTOL)
+    assert definite > 0
+
+
+#: The air's share of the wings' power under finite_span, at least (the induced loss joins it).
+WAKE_SHARE_MIN = 0.1
+
+
+def test_inviscid_finite_span_wings_leave_energy_in_the_air() -> None:
+    """Under finite_span the induced part is not sign-definite (§5.4); on the pigeon's orbit the air's
+    share is positive (measured 0.76 of the wings' power)."""
+    problem = load_problem("pigeon_free_flight", ["aero.model=finite_span", *INVISCID])
+    solution = flapocp.evaluate(problem)
+    assert solution.success
+    metrics = solution.metrics
+    wings = 2 * metrics["mean_power"]
+    air = wings - problem.flight.mass * problem.flight.gravity * metrics["climb_rate"] - metrics["efficiency"] * wings
+    assert air / wings > WAKE_SHARE_MIN

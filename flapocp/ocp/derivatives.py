@@ -99,27 +99,47 @@ def family_derivatives(
     With ``compile_code`` both Functions are compiled libraries (``ocp.compiled.compiled``;
     the VM Functions if that is not possible).
     """
-    z = ca.SX.sym("z", blocks.function.size1_in(0))
-    p_sx = ca.SX.sym("p", blocks.function.size1_in(1))
-    c = ca.SX.sym("c", blocks.function.size1_in(2))
-    lam = ca.SX.sym("lam", blocks.rows_per_interval)
-    residual = blocks.function(z, p_sx, c)
-    jac_local = ca.jacobian(residual, z)
-    hess_local = ca.hessian(ca.dot(lam, residual), z)[0]
-    jac_fn = ca.Function("interval_jacobian", [z, p_sx, c], [jac_local])
-    hess_fn = ca.Function("interval_hessian", [z, p_sx, c, lam], [hess_local])
-    if compile_code:
-        jac_fn, hess_fn = compiled(jac_fn), compiled(hess_fn)
+    jac_fn, hess_fn = interval_derivatives(blocks.function, compile_code)
     rows_per = blocks.rows_per_interval
     count = blocks.intervals * rows_per
     index = np.array([[-1 if i is None else i for i in cols] for cols in blocks.index], dtype=int)
     jac_placement = placement(
-        jac_local.sparsity(), blocks, (count, n_v), lambda k, i: k * rows_per + i, lambda k, j: index[k][j]
+        jac_fn.sparsity_out(0), blocks, (count, n_v), lambda k, i: k * rows_per + i, lambda k, j: index[k][j]
     )
     hess_placement = placement(
-        hess_local.sparsity(), blocks, (n_v, n_v), lambda k, i: index[k][i], lambda k, j: index[k][j]
+        hess_fn.sparsity_out(0), blocks, (n_v, n_v), lambda k, i: index[k][i], lambda k, j: index[k][j]
     )
     return jac_fn, hess_fn, jac_placement, hess_placement
+
+
+#: Interval Jacobian and Hessian Functions (VM) already built in this process, by the serialized
+#: interval Function (at most :data:`CACHED_DERIVATIVES`): each spectral-radius round
+#: (``ocp.spectral_rounds``) rebuilds its NLP for a new ``Q``, which only changes the families'
+#: constants, not their Functions. Measured on pigeon_free_flight_stable_min_cost: 0.45 of each
+#: round's 0.53 s build went into these symbolic derivatives (0.23 s the SX Hessians, 0.17 s
+#: their Functions); a hit costs the serialization, 5-10 ms. (``compile_code`` keeps its own
+#: per-process cache of loaded libraries, ``ocp.compiled``.)
+_derivative_cache: dict[str, tuple[ca.Function, ca.Function]] = {}
+CACHED_DERIVATIVES = 16
+
+
+def interval_derivatives(function: ca.Function, compile_code: bool = False) -> tuple[ca.Function, ca.Function]:
+    """``(z, p, c) -> d r / d z`` and ``(z, p, c, lam) -> Hessian of lam . r`` of an interval
+    Function ``(z, p, c) -> r`` (SX; compiled with ``compile_code``), built once per process."""
+    key = function.serialize()
+    if key not in _derivative_cache:
+        z = ca.SX.sym("z", function.size1_in(0))
+        p_sx = ca.SX.sym("p", function.size1_in(1))
+        c = ca.SX.sym("c", function.size1_in(2))
+        lam = ca.SX.sym("lam", function.size1_out(0))
+        residual = function(z, p_sx, c)
+        jac_fn = ca.Function("interval_jacobian", [z, p_sx, c], [ca.jacobian(residual, z)])
+        hess_fn = ca.Function("interval_hessian", [z, p_sx, c, lam], [ca.hessian(ca.dot(lam, residual), z)[0]])
+        if len(_derivative_cache) >= CACHED_DERIVATIVES:
+            _derivative_cache.pop(next(iter(_derivative_cache)))
+        _derivative_cache[key] = (jac_fn, hess_fn)
+    jac_fn, hess_fn = _derivative_cache[key]
+    return (compiled(jac_fn), compiled(hess_fn)) if compile_code else (jac_fn, hess_fn)
 
 
 @dataclass(frozen=True)

@@ -4,11 +4,14 @@ The NLP is first solved *without* the spectral-radius rows: if that optimum's sp
 <= r the constraint is inactive and the point is a local optimum of the constrained problem too
 (the flagship: radius 0.019, no extra cost). Otherwise the rows
 (``stability_constraint.spectral_radius_rows``) are added with ``Q`` and the dominant modes of that
-optimum, started there (primal only, at the small barrier of ``SPECTRAL_ROUND_OPTIONS``), and
-re-solved with ``Q`` refreshed up to ``SPECTRAL_ROUNDS`` times while the collocation's radius
-exceeds r, or while the rows' bound is active but the radius ends more than ``REFRESH_RTOL`` below
-r (the stale ``Q``'s estimate, not the physics, then set the answer; a refresh that fails is
-discarded). ``ocp.verify`` then asks CVODES to confirm the bound.
+optimum, started there (with that optimum's multipliers, the new rows' zero, at the small barrier
+of ``FIRST_ROUND_OPTIONS``), and re-solved with ``Q`` refreshed up to ``SPECTRAL_ROUNDS`` times
+while the collocation's radius exceeds r, or while the rows' bound is active but the radius ends
+more than ``REFRESH_RTOL`` below r (the stale ``Q``'s estimate, not the physics, then set the
+answer; a refresh that fails is discarded). A refreshed round starts from the last optimum,
+primal only (``SPECTRAL_ROUND_OPTIONS``), or primal-dual (``WARM_ROUND_OPTIONS``, the variational
+rows' multipliers carried to the new ``Q``) when that optimum's radius is within ``WARM_GAP`` of r.
+``ocp.verify`` then asks CVODES to confirm the bound.
 """
 
 from __future__ import annotations
@@ -39,6 +42,24 @@ SPECTRAL_ROUNDS = 4
 #: / 17 (kept); mumps_scaling 8 alone 46 / 66 / 38; mu_init 1e-3 with mumps_pivtol 1e-8 76 /
 #: 831 / 627; mu_init 1e-4 with push 1e-6 200 iterations.
 SPECTRAL_ROUND_OPTIONS = {"mu_init": 3e-4, "bound_push": 1e-4, "bound_frac": 1e-4, "mumps_scaling": 8}
+#: The first round's (the rows added to the optimum without them): started primal-dual, the
+#: optimum's multipliers and zero for the new rows (``run_ipopt``'s warm-start pushes of 1e-9),
+#: at this barrier. Measured (iterations of that round; the same optima to 6e-11): on
+#: pigeon_free_flight_stable_min_cost primal at SPECTRAL_ROUND_OPTIONS 57, primal at mu_init 1e-4
+#: 80, primal-dual at mu_init 1e-3 43, 3e-4 38, 1e-4 25 (kept), 3e-5 33, 1e-6 48; on
+#: bird_scale_soft_stable_max_efficiency primal 26, primal-dual at 3e-4 32, at 1e-4 21.
+FIRST_ROUND_OPTIONS = {"mu_init": 1e-4, "mumps_scaling": 8}
+#: A refreshed round whose start (the last optimum) has a radius within this fraction of r
+#: (either side) starts primal-dual at ``run_ipopt``'s warm-start barrier (1e-8) with the variational rows'
+#: multipliers carried to the new ``Q`` (:func:`carried_multipliers`); farther, the optimum moves
+#: too much for its multipliers, and the round starts primal at SPECTRAL_ROUND_OPTIONS. Measured
+#: (iterations; primal / primal-dual): pigeon_free_flight_stable_min_cost from radius 0.99434
+#: (gap 5.7e-3) 18 / 25 (26 at mu_init 1e-5, 34 at 1e-6), from 0.99854 (gap 4.6e-4) 11 / 5;
+#: bird_scale_soft_stable_max_efficiency (r = 0.98) from 0.97855 (gap 1.5e-3) 12 / 4, from
+#: 0.98003 12 / 3. The multipliers as they are, not carried (Q's columns change by an O(1) R:
+#: the eigenvectors' phases), took 146 iterations instead of 25.
+WARM_GAP = 2e-3
+WARM_ROUND_OPTIONS = {"mumps_scaling": 8}
 #: An active bound row whose optimum's radius is more than this fraction below r is re-solved with
 #: ``Q`` from that optimum. The first round's ``Q`` comes from the optimum without the rows, and the
 #: rows' radius is a first-order estimate about it: measured on the pigeon whose tail area is free
@@ -50,10 +71,11 @@ REFRESH_RTOL = 1e-4
 ACTIVE_MULTIPLIER = 1e-8
 
 
-def round_options(problem: Problem) -> dict:
-    """:data:`SPECTRAL_ROUND_OPTIONS` less the options the problem file sets itself."""
+def round_options(problem: Problem, options: dict | None = None) -> dict:
+    """``options`` (default :data:`SPECTRAL_ROUND_OPTIONS`) less those the problem file sets itself."""
     own = dict(problem.solver.ipopt)
-    return {key: value for key, value in SPECTRAL_ROUND_OPTIONS.items() if key not in own}
+    chosen = SPECTRAL_ROUND_OPTIONS if options is None else options
+    return {key: value for key, value in chosen.items() if key not in own}
 
 
 def spectral_rounds(
@@ -92,7 +114,7 @@ def spectral_rounds(
         ).rebound(problem)
         variational = nlp.stability_rows.initial_unknowns(model.ode, nlp.transcription, w_opt, p_opt, period)
         start = np.concatenate([previous.layout.without_variational(outcome.v), variational])
-        found = run_ipopt(nlp, start, parameters, overrides=round_options(problem))
+        found = _round(previous, nlp, outcome, start, parameters, 1 - radius / limit)
         rounds += 1
         if not found.success and previous.stability_rows is not None and radius <= limit * (1 + STABILITY_CHECK_RTOL):
             # a refresh that fails: the last round's optimum meets the bound, keep it
@@ -107,3 +129,41 @@ def _below_active_bound(nlp: PeriodicNLP, outcome: IpoptOutcome, radius: float, 
     if nlp.stability_rows is None or not outcome.lam_g.size:
         return False
     return abs(float(outcome.lam_g[-1])) > ACTIVE_MULTIPLIER and radius < limit * (1 - REFRESH_RTOL)
+
+
+def _round(
+    previous: PeriodicNLP, nlp: PeriodicNLP, outcome: IpoptOutcome, start: np.ndarray, parameters: np.ndarray,
+    gap: float,
+) -> IpoptOutcome:
+    """IPOPT on the round's ``nlp`` from ``start``: primal-dual from ``previous``'s ``outcome``
+    (the first round; a refreshed one within :data:`WARM_GAP`) or primal only."""
+    problem, rows = nlp.problem, nlp.stability_rows
+    new_rows, new_unknowns = nlp.constraints.numel() - outcome.lam_g.size, nlp.v.numel() - outcome.lam_x.size
+    lam_x = np.concatenate([outcome.lam_x, np.zeros(max(new_unknowns, 0))])
+    if previous.stability_rows is None and (new_rows, new_unknowns) == (rows.rows.numel(), rows.unknowns.numel()):
+        lam_g = np.concatenate([outcome.lam_g, np.zeros(nlp.constraints.numel() - outcome.lam_g.size)])
+        return run_ipopt(nlp, start, parameters, lam_g, lam_x, overrides=round_options(problem, FIRST_ROUND_OPTIONS))
+    if previous.stability_rows is not None and abs(gap) <= WARM_GAP and (new_rows, new_unknowns) == (0, 0) \
+            and rows.modes == previous.stability_rows.modes:
+        lam_g = carried_multipliers(previous, nlp, outcome.lam_g)
+        return run_ipopt(nlp, start, parameters, lam_g, lam_x, overrides=round_options(problem, WARM_ROUND_OPTIONS))
+    return run_ipopt(nlp, start, parameters, overrides=round_options(problem))
+
+
+def carried_multipliers(previous: PeriodicNLP, nlp: PeriodicNLP, lam_g: np.ndarray) -> np.ndarray:
+    """``previous``'s multipliers with its variational rows' carried to ``nlp``'s basis.
+
+    The variational rows are linear in the propagated columns: with ``Q_m' = Q_m R`` (``R = P_m
+    Q_m'``, exact for m = nx) the new unknowns are the old ones times ``R`` and the Lagrangian's
+    ``tr(Lambda^T r(Y))`` is unchanged with ``Lambda' = Lambda R^-T``, block by block (each an
+    nx x m column-major matrix). The other rows (and the bound row, last) keep theirs.
+    """
+    old, new = previous.stability_rows, nlp.stability_rows
+    nx, m = old.similarity.shape[0], old.modes
+    r = np.linalg.inv(old.similarity)[:m] @ new.similarity[:, :m]
+    count = old.equations.numel()
+    first = lam_g.size - 1 - count
+    blocks = lam_g[first : first + count].reshape(-1, m, nx)  # [block, column, state]
+    carried = lam_g.copy()
+    carried[first : first + count] = np.einsum("bci,cd->bdi", blocks, np.linalg.inv(r).T).reshape(-1)
+    return carried

@@ -9,12 +9,13 @@ import pytest
 
 import flapocp.ocp.spectral_rounds as spectral_rounds
 from flapocp import OCP
-from flapocp.ocp.spectral_rounds import SPECTRAL_ROUND_OPTIONS, round_options
+from flapocp.ocp.spectral_rounds import FIRST_ROUND_OPTIONS, SPECTRAL_ROUND_OPTIONS, WARM_ROUND_OPTIONS, round_options
 from flapocp.results import Tolerances
 from flapocp.spec import load_problem, override_problem
 
-#: The soft stable wing's round with the rows (mu_init 3e-4, bound push 1e-4, MUMPS scaling 8)
-#: took 26 iterations, 43-44 at IPOPT's defaults: more than this means the round's start was lost.
+#: The soft stable wing's first round with the rows took 26 iterations primal (mu_init 3e-4, bound
+#: push 1e-4, MUMPS scaling 8), 43-44 at IPOPT's defaults, 21 primal-dual (FIRST_ROUND_OPTIONS);
+#: the refreshed ones 12 each primal, 4 and 3 primal-dual: more than this means a start was lost.
 ROUND_ITERATIONS = 32
 #: The named problem whose round this checks, and its reference (never regenerated here).
 SOFT_STABLE = "bird_scale_soft_stable_max_efficiency"
@@ -53,9 +54,11 @@ def test_soft_stable_round(monkeypatch):
     solution = OCP(problem).solve_problem(problem)
     assert solution.success
     # the first round (Q from the optimum without the rows) ends below the bound; the refreshed
-    # rounds (Q from the last optimum) move it onto the bound (measured: 3 rounds, 26 + 12 + 12)
+    # rounds (Q from the last optimum) move it onto the bound (measured: 3 rounds, 21 + 4 + 3; the
+    # refreshed ones start near the bound, so primal-dual with the carried multipliers)
     assert 1 < len(seen) <= spectral_rounds.SPECTRAL_ROUNDS
-    assert all(overrides == SPECTRAL_ROUND_OPTIONS for overrides, _ in seen)
+    assert seen[0][0] == FIRST_ROUND_OPTIONS
+    assert all(overrides in (SPECTRAL_ROUND_OPTIONS, WARM_ROUND_OPTIONS) for overrides, _ in seen[1:])
     assert all(iterations <= ROUND_ITERATIONS for _, iterations in seen)
     reference = json.loads(REFERENCE.read_text())
     tolerances = Tolerances()

@@ -50,11 +50,11 @@ SPECTRAL_ROUND_OPTIONS = {"mu_init": 3e-4, "bound_push": 1e-4, "bound_frac": 1e-
 #: bird_scale_soft_stable_max_efficiency primal 26, primal-dual at 3e-4 32, at 1e-4 21.
 FIRST_ROUND_OPTIONS = {"mu_init": 1e-4, "mumps_scaling": 8}
 #: A refreshed round whose start (the last optimum) has a radius within this fraction of r
-#: (either side) starts primal-dual at ``run_ipopt``'s warm-start barrier (1e-8) with the variational rows'
-#: multipliers carried to the new ``Q`` (:func:`carried_multipliers`); farther, the optimum moves
-#: too much for its multipliers, and the round starts primal at SPECTRAL_ROUND_OPTIONS. Measured
+#: (either side) starts primal-dual at ``run_ipopt``'s warm-start barrier (1e-8), the variational
+#: rows' multipliers carried to the new ``Q`` (:func:`carried_multipliers`); farther, the optimum
+#: moves too much for its multipliers, and the round starts primal at SPECTRAL_ROUND_OPTIONS. Measured
 #: (iterations; primal / primal-dual): pigeon_free_flight_stable_min_cost from radius 0.99434
-#: (gap 5.7e-3) 18 / 25 (26 at mu_init 1e-5, 34 at 1e-6), from 0.99854 (gap 4.6e-4) 11 / 5;
+#: (gap 5.7e-3) 18 / 25 (21-34 at mu_init 3e-4 to 1e-6), from 0.99854 (gap 4.6e-4) 11 / 5;
 #: bird_scale_soft_stable_max_efficiency (r = 0.98) from 0.97855 (gap 1.5e-3) 12 / 4, from
 #: 0.98003 12 / 3. The multipliers as they are, not carried (Q's columns change by an O(1) R:
 #: the eigenvectors' phases), took 146 iterations instead of 25.
@@ -65,7 +65,8 @@ WARM_ROUND_OPTIONS = {"mumps_scaling": 8}
 #: rows' radius is a first-order estimate about it: measured on the pigeon whose tail area is free
 #: (problems/pigeon_free_flight_stable_min_cost.yaml, r = 0.999) the rounds ended at 0.99434,
 #: 0.99854, 0.99898 (cost of transport 0.0808 after the first, 0.0765 after the third); on
-#: bird_scale_soft_stable_max_efficiency (r = 0.98) at 0.97855 and 0.98003, 12 iterations each.
+#: bird_scale_soft_stable_max_efficiency (r = 0.98) at 0.97855 and 0.98003 (12 iterations each
+#: primal, 4 and 3 primal-dual: ``WARM_GAP``).
 REFRESH_RTOL = 1e-4
 #: |multiplier| of the bound row above which it counts as active (IPOPT's scaled row)
 ACTIVE_MULTIPLIER = 1e-8

@@ -4,8 +4,8 @@ The NLP is first solved *without* the spectral-radius rows: if that optimum's sp
 <= r the constraint is inactive and the point is a local optimum of the constrained problem too
 (the flagship: radius 0.019, no extra cost). Otherwise the rows
 (``stability_constraint.spectral_radius_rows``) are added with ``Q`` and the dominant modes of that
-optimum, started there (with that optimum's multipliers, the new rows' zero, at the small barrier
-of ``FIRST_ROUND_OPTIONS``), and re-solved with ``Q`` refreshed up to ``SPECTRAL_ROUNDS`` times
+optimum, started there (with that optimum's multipliers, the new rows' zero, at the barrier of
+``FIRST_ROUND_OPTIONS``), and re-solved with ``Q`` refreshed up to ``SPECTRAL_ROUNDS`` times
 while the collocation's radius exceeds r, or while the rows' bound is active but the radius ends
 more than ``REFRESH_RTOL`` below r (the stale ``Q``'s estimate, not the physics, then set the
 answer; a refresh that fails is discarded). A refreshed round starts from the last optimum,
@@ -44,11 +44,14 @@ SPECTRAL_ROUNDS = 4
 SPECTRAL_ROUND_OPTIONS = {"mu_init": 3e-4, "bound_push": 1e-4, "bound_frac": 1e-4, "mumps_scaling": 8}
 #: The first round's (the rows added to the optimum without them): started primal-dual, the
 #: optimum's multipliers and zero for the new rows (``run_ipopt``'s warm-start pushes of 1e-9),
-#: at this barrier. Measured (iterations of that round; the same optima to 6e-11): on
-#: pigeon_free_flight_stable_min_cost primal at SPECTRAL_ROUND_OPTIONS 57, primal at mu_init 1e-4
-#: 80, primal-dual at mu_init 1e-3 43, 3e-4 38, 1e-4 25 (kept), 3e-5 33, 1e-6 48; on
-#: bird_scale_soft_stable_max_efficiency primal 26, primal-dual at 3e-4 32, at 1e-4 21.
-FIRST_ROUND_OPTIONS = {"mu_init": 1e-4, "mumps_scaling": 8}
+#: at this barrier. Measured, iterations of that round on pigeon_free_flight_stable_min_cost at
+#: r = 0.999 / 0.998 / 1.0 and bird_scale_soft_stable_max_efficiency: primal at
+#: SPECTRAL_ROUND_OPTIONS 57 / 56 / 38 / 26; primal-dual at mu_init 1e-3 43 / 39 / 35 / 30 (kept),
+#: 3e-4 38 / 40 / 44 / 32, 1e-4 25 / 32 / 20 / 21 - but at r = 0.998 to another local optimum
+#: of the round (scaled objective 0.29246 instead of 0.28551; the answer 8e-5 worse after the
+#: rounds); every other cell the primal round's optimum (the answers to 2e-13). On the pigeon at
+#: r = 0.999 also: primal at mu_init 1e-4 80, primal-dual at 3e-5 33, at 1e-6 48.
+FIRST_ROUND_OPTIONS = {"mu_init": 1e-3, "mumps_scaling": 8}
 #: A refreshed round whose start (the last optimum) has a radius within this fraction of r
 #: (either side) starts primal-dual at ``run_ipopt``'s warm-start barrier (1e-8), the variational
 #: rows' multipliers carried to the new ``Q`` (:func:`carried_multipliers`); farther, the optimum

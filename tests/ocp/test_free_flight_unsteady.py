@@ -352,17 +352,24 @@ def _lag_audit(problem: flapocp.Problem, solution: flapocp.Solution) -> tuple[fl
     return tuple(values.mean(axis=0))
 
 
-def test_inviscid_wings_leave_the_lag_deficit_in_the_air() -> None:
-    """Over the periodic orbit the body's energy is periodic, so the wings' power ``2 <P>`` is the
-    climb ``m g <h'>``, the body's and the tail's drag power (the metric efficiency's numerator) and
-    what the wings leave in the air; for inviscid theodorsen strips that is eq. (5.12) strip by strip,
-    whose sign-definite part (5.14) is positive (the free body's ``U_s U_s'`` remainder is the rest)."""
-    problem = load_problem("pigeon_free_flight", ["aero.model=theodorsen", *INVISCID])
+def _air_share(aero_model: str) -> tuple:
+    """The inviscid pigeon's orbit under ``aero_model``: (problem, solution, the wings' power 2<P>,
+    what they leave in the air: 2<P> minus the climb's m g <h'> and the body's and tail's drag power)."""
+    problem = load_problem("pigeon_free_flight", [f"aero.model={aero_model}", *INVISCID])
     solution = flapocp.evaluate(problem)
     assert solution.success
     metrics = solution.metrics
     wings = 2 * metrics["mean_power"]
     air = wings - problem.flight.mass * problem.flight.gravity * metrics["climb_rate"] - metrics["efficiency"] * wings
+    return problem, solution, wings, air
+
+
+def test_inviscid_wings_leave_the_lag_deficit_in_the_air() -> None:
+    """Over the periodic orbit the body's energy is periodic, so the wings' power ``2 <P>`` is the
+    climb ``m g <h'>``, the body's and the tail's drag power (the metric efficiency's numerator) and
+    what the wings leave in the air; for inviscid theodorsen strips that is eq. (5.12) strip by strip,
+    whose sign-definite part (5.14) is positive (the free body's ``U_s U_s'`` remainder is the rest)."""
+    problem, solution, wings, air = _air_share("theodorsen")
     deficit, definite = _lag_audit(problem, solution)
     assert deficit == pytest.approx(air, rel=AUDIT_RTOL)
     assert definite > 0
@@ -375,10 +382,5 @@ WAKE_SHARE_MIN = 0.1
 def test_inviscid_finite_span_wings_leave_energy_in_the_air() -> None:
     """Under finite_span the induced part is not sign-definite (§5.4); on the pigeon's orbit the air's
     share is positive (measured 0.76 of the wings' power)."""
-    problem = load_problem("pigeon_free_flight", ["aero.model=finite_span", *INVISCID])
-    solution = flapocp.evaluate(problem)
-    assert solution.success
-    metrics = solution.metrics
-    wings = 2 * metrics["mean_power"]
-    air = wings - problem.flight.mass * problem.flight.gravity * metrics["climb_rate"] - metrics["efficiency"] * wings
+    _, _, wings, air = _air_share("finite_span")
     assert air / wings > WAKE_SHARE_MIN

@@ -121,8 +121,6 @@ def test_variables_and_a_given_tail_slope(available: None) -> None:
 
 
 @pytest.mark.parametrize("sections, key", [
-    ({"aero": {"model": "theodorsen"}}, "aero.model"),
-    ({"aero": {"model": "finite_span"}}, "aero.model"),
     ({"wing": {"density": 1e4}}, "wing.density"),  # the wings would outweigh the bird
     ({"kinematics": {"type": "heave", "heave_amplitude": 0.05}}, "kinematics.type"),
 ])

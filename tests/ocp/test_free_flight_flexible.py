@@ -19,7 +19,7 @@ Checked here:
    falling as 1/E; a light wing (6, 0.6, 0.06 kg/m^3) changes the body linearly in its mass.
 3. **End to end.** ``flapocp evaluate ... --json`` from the CLI: exit 0, periodic, CVODES'
    multipliers the collocation's; ``solve`` with a free frequency; the named problem
-   ``pigeon_flexible_free_flight`` within its reference (``flapocp check``).
+   ``pigeon_flexible_free_flight`` built as its header says (its reference: tests/studies/test_check.py).
 """
 
 from __future__ import annotations
@@ -342,13 +342,3 @@ def test_the_named_problem_is_pigeon_free_flight_with_the_flexible_wing() -> Non
     assert named.structure.bending_modes == wing.structure.bending_modes == 4
     assert named.structure.torsion_modes == wing.structure.torsion_modes == 2
     assert named.value("structure.youngs_modulus") == 3e8
-
-
-def test_the_named_problem_stays_within_its_reference() -> None:
-    """``flapocp check pigeon_flexible_free_flight`` against results/pigeon_flexible_free_flight
-    (flight speed 15.6509 m/s, climb 1.3172 m/s, 7.7137 W per wing, spectral radius 0.98896, peak
-    tip deflection 2.63 cm)."""
-    from flapocp.studies.check import check, default_references
-
-    (row,) = check(["pigeon_flexible_free_flight"], default_references())
-    assert row.passed and not row.spec_changed, row

@@ -116,9 +116,16 @@ def test_evaluate_equals_the_cli(capsys: pytest.CaptureFixture) -> None:
         assert document["metrics"][name] == pytest.approx(value, rel=API_CLI_TOLERANCE)
 
 
+#: Left out of the API/CLI equivalence, for the suite's time (the CLI's solve is the same code on
+#: every problem; each has its own test): the soft-spar stability demonstration (tests/test_stability.py),
+#: the stable free-flying pigeon (tests/ocp/test_free_flight_solve.py; 78 s here) and the 3-D
+#: flagship (tests/test_cli.py solves it through README's command; 75 s here).
+API_CLI_SKIPPED = ("bird_scale_soft_stable_max_efficiency", "pigeon_free_flight_stable_min_cost",
+                   "bird_scale_flexible_max_efficiency_3d")
+
+
 @pytest.mark.slow
-# the soft-spar stability demonstration (37 s here) is left out: tests/test_stability.py solves it
-@pytest.mark.parametrize("name", [name for name, _ in problem_names() if name != "bird_scale_soft_stable_max_efficiency"])
+@pytest.mark.parametrize("name", [name for name, _ in problem_names() if name not in API_CLI_SKIPPED])
 def test_the_api_and_the_cli_give_the_same_solution(name: str, capsys: pytest.CaptureFixture, named_optimum) -> None:
     # the 2N check is the same code on both sides (tests/ocp/test_strategy.py covers it): off here
     problem = flapocp.load(name, {"discretization.refinement_check": False})

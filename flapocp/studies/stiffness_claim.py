@@ -24,7 +24,7 @@ import argparse
 import csv
 from pathlib import Path
 
-from flapocp.api import OCP
+from flapocp.api import OCP, solve
 from flapocp.executors import default_workers, run_chunks
 from flapocp.model.section import section_properties
 from flapocp.results import atomic_write_text, csv_text
@@ -54,7 +54,14 @@ def solve_one(config: tuple[str, str, bool, str, float, float]) -> dict:
         "constraints.peak_tip_deflection": {"max": TIP_BOUND} if bound else None,
         "discretization.refinement_check": False,
     })
-    solution = OCP(problem).solve()
+    solution, retry = OCP(problem).solve(), ""
+    if not solution.success:
+        # a cold start that fails is retried as `flapocp solve` solves: under finite_span from the
+        # quasi-steady optimum, with the fallbacks (absolute power, tip bound, GJ x10 under the
+        # finite shed wake: max_iter cold, optimal so at the as-is E* to 4e-5)
+        first = solution.status
+        solution = solve(problem, workers=1)
+        retry = f"{first} from the guess; {solution.status} as flapocp solve solves"
     youngs = solution.variables.get("structure.youngs_modulus", float("nan"))
     section = section_properties(problem.wing, problem.structure)
     return {
@@ -67,6 +74,7 @@ def solve_one(config: tuple[str, str, bool, str, float, float]) -> dict:
         "peak_tip_deflection [m]": solution.metrics.get("peak_tip_deflection"),
         "peak_tip_twist [rad]": solution.metrics.get("peak_tip_twist"),
         "E_at_bound": "structure.youngs_modulus" in solution.at_bound,
+        "retry": retry,
     }
 
 

@@ -25,6 +25,7 @@ import casadi as ca
 import numpy as np
 
 from flapocp.ocp.compiled import compiled
+from flapocp.ocp.function_cache import content_key, remember
 
 
 @dataclass(frozen=True)
@@ -112,21 +113,19 @@ def family_derivatives(
     return jac_fn, hess_fn, jac_placement, hess_placement
 
 
-#: Interval Jacobian and Hessian Functions (VM) already built in this process, by the serialized
-#: interval Function (at most :data:`CACHED_DERIVATIVES`): each spectral-radius round
-#: (``ocp.spectral_rounds``) rebuilds its NLP for a new ``Q``, which only changes the families'
-#: constants, not their Functions. Measured on pigeon_free_flight_stable_min_cost: 0.45 of each
-#: round's 0.53 s build went into these symbolic derivatives (0.23 s the SX Hessians, 0.17 s
-#: their Functions); a hit costs the serialization, 5-10 ms. (``compile_code`` keeps its own
-#: per-process cache of loaded libraries, ``ocp.compiled``.)
+#: Interval Jacobian and Hessian Functions (VM) already built in this process, by the interval
+#: Function's content (``function_cache``): each spectral-radius round (``ocp.spectral_rounds``)
+#: rebuilds its NLP for a new ``Q``, which only changes the families' constants, not their
+#: Functions. Measured on pigeon_free_flight_stable_min_cost: 0.45 of each round's 0.53 s build
+#: went into these symbolic derivatives (0.23 s the SX Hessians, 0.17 s their Functions).
+#: (``compile_code`` keeps its own per-process cache of loaded libraries, ``ocp.compiled``.)
 _derivative_cache: dict[str, tuple[ca.Function, ca.Function]] = {}
-CACHED_DERIVATIVES = 16
 
 
 def interval_derivatives(function: ca.Function, compile_code: bool = False) -> tuple[ca.Function, ca.Function]:
     """``(z, p, c) -> d r / d z`` and ``(z, p, c, lam) -> Hessian of lam . r`` of an interval
     Function ``(z, p, c) -> r`` (SX; compiled with ``compile_code``), built once per process."""
-    key = function.serialize()
+    key = content_key(function)
     if key not in _derivative_cache:
         z = ca.SX.sym("z", function.size1_in(0))
         p_sx = ca.SX.sym("p", function.size1_in(1))
@@ -135,9 +134,7 @@ def interval_derivatives(function: ca.Function, compile_code: bool = False) -> t
         residual = function(z, p_sx, c)
         jac_fn = ca.Function("interval_jacobian", [z, p_sx, c], [ca.jacobian(residual, z)])
         hess_fn = ca.Function("interval_hessian", [z, p_sx, c, lam], [ca.hessian(ca.dot(lam, residual), z)[0]])
-        if len(_derivative_cache) >= CACHED_DERIVATIVES:
-            _derivative_cache.pop(next(iter(_derivative_cache)))
-        _derivative_cache[key] = (jac_fn, hess_fn)
+        remember(_derivative_cache, key, (jac_fn, hess_fn))
     jac_fn, hess_fn = _derivative_cache[key]
     return (compiled(jac_fn), compiled(hess_fn)) if compile_code else (jac_fn, hess_fn)
 

@@ -48,30 +48,25 @@ nothing to perturb, the orbit is trivially stable, and the block reports
 
 from __future__ import annotations
 
-import hashlib
 import re
-import uuid
-from typing import Any, Protocol, Sequence
+from typing import Protocol, Sequence
 
 import casadi as ca
 import numpy as np
 
 from flapocp.ocp.collocation import CollocationScheme, collocation_jacobian, interval_residual
+from flapocp.ocp.function_cache import content_key, remember
 from flapocp.ocp.layout import Layout
 from flapocp.stdio import stdout_to_stderr
 
 #: CVODES tolerance of the variational-equation integration (relative and absolute).
 CVODES_TOLERANCE = 1e-10
 
-_CACHE_SIZE = 16
-# Keyed by the ode's content (``ode_key``), not its identity: every OCP builds its own model, so
-# the 2N re-solve, a study's solves and a benchmark's repeats each had a new ``ode`` object and
-# rebuilt the variational integrator (0.6-2 s under finite_span, issue #26) for the same graph.
+# Keyed by the ode's content (``function_cache.content_key``), not its identity: every OCP builds
+# its own model, so the 2N re-solve, a study's solves and a benchmark's repeats each had a new
+# ``ode`` object and rebuilt the variational integrator (0.6-2 s under finite_span, issue #26).
 _interval_cache: dict[tuple, ca.Function] = {}
 _cvodes_cache: dict[tuple, ca.Function] = {}
-# id(ode) -> (ode, digest): the digest of one ode object is computed once (8 ms under
-# finite_span); the ode is held so that its id is not reused while it is cached
-_digests: dict[int, tuple[ca.Function, str]] = {}
 
 
 class CollocationGrid(Protocol):
@@ -80,27 +75,6 @@ class CollocationGrid(Protocol):
     layout: Layout
     scheme: CollocationScheme
     state_scale: np.ndarray
-
-
-def _remember(cache: dict, key: Any, value: Any) -> Any:
-    """``value`` stored under ``key`` in a cache of at most ``_CACHE_SIZE`` entries (oldest out)."""
-    if len(cache) >= _CACHE_SIZE:
-        cache.pop(next(iter(cache)))
-    cache[key] = value
-    return value
-
-
-def ode_key(ode: ca.Function) -> str:
-    """A digest of ``ode``'s serialized form: equal for the same graph built twice (the same
-    model in another OCP), so the Functions derived from it are built once per process."""
-    known = _digests.get(id(ode))
-    if known is not None and known[0] is ode:
-        return known[1]
-    try:
-        digest = hashlib.sha256(ode.serialize().encode()).hexdigest()
-    except RuntimeError:  # a Function CasADi cannot serialize (a Python callback): its own key,
-        digest = f"unserialized {uuid.uuid4().hex}"  # never shared with another object
-    return _remember(_digests, id(ode), (ode, digest))[1]
 
 
 def interval_jacobian(ode: ca.Function, scheme: CollocationScheme, intervals: int) -> ca.Function:
@@ -124,7 +98,7 @@ def interval_jacobian(ode: ca.Function, scheme: CollocationScheme, intervals: in
         One interval's ``(Xc (nx, d), p, T, tau_k) -> dG/dXc (nx d, nx d)`` (physical units)
         mapped over the intervals: arguments and blocks of the intervals side by side.
     """
-    key = ("interval", ode_key(ode), intervals, scheme.points.tobytes(), scheme.derivative.tobytes())
+    key = ("interval", content_key(ode), intervals, scheme.points.tobytes(), scheme.derivative.tobytes())
     if key in _interval_cache:
         return _interval_cache[key]
     nx, d = ode.size1_in(0), scheme.points.size
@@ -137,7 +111,7 @@ def interval_jacobian(ode: ca.Function, scheme: CollocationScheme, intervals: in
         "collocation_jacobian", [xc, p, period, tau0], [jacobian(ca.vec(xc), p, period, tau0)],
         ["xc", "p", "T", "tau0"], ["dG_dXc"],
     )
-    return _remember(_interval_cache, key, one.map(intervals))
+    return remember(_interval_cache, key, one.map(intervals))
 
 
 def monodromy_from_collocation(
@@ -210,7 +184,7 @@ def _cvodes_variational(ode: ca.Function, method: str, span: float = 1.0) -> ca.
     ``x = S x_hat``, ``Phi = S Phi_hat S^-1``: ``dx_hat/dtau = T S^-1 xdot``,
     ``dPhi_hat/dtau = T S^-1 J S Phi_hat``.
     """
-    key = ("cvodes", ode_key(ode), method, span, CVODES_TOLERANCE)
+    key = ("cvodes", content_key(ode), method, span, CVODES_TOLERANCE)
     if key in _cvodes_cache:
         return _cvodes_cache[key]
     nx, npar = ode.size1_in(0), ode.size1_in(1)
@@ -229,7 +203,7 @@ def _cvodes_variational(ode: ca.Function, method: str, span: float = 1.0) -> ca.
         opts.update(linear_multistep_method="adams", nonlinear_solver_iteration="functional")
     with stdout_to_stderr():
         integrator = ca.integrator("variational", "cvodes", dae, 0.0, span, opts)
-    return _remember(_cvodes_cache, key, integrator)
+    return remember(_cvodes_cache, key, integrator)
 
 
 def monodromy_from_cvodes(

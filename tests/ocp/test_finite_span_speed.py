@@ -8,7 +8,8 @@ import pytest
 
 import flapocp
 from flapocp.model.dynamics import build_model
-from flapocp.ocp.floquet import _cvodes_variational, ode_key
+from flapocp.ocp.floquet import _cvodes_variational
+from flapocp.ocp.function_cache import content_key
 from flapocp.ocp.optimal_control import OCP
 from flapocp.ocp.verify import CVODES_FLOQUET
 from flapocp.spec.schema import FINITE_SPAN_LAG_NODES
@@ -58,8 +59,8 @@ def test_the_variational_integrator_is_built_once_per_model_graph() -> None:
     integrator of the variational equations; another graph gets its own."""
     problem = flapocp.load("bird_scale_flexible")
     first, again = build_model(problem).ode, build_model(problem).ode
-    assert first is not again and ode_key(first) == ode_key(again)
+    assert first is not again and content_key(first) == content_key(again)
     assert _cvodes_variational(first, "adams") is _cvodes_variational(again, "adams")
     other = build_model(flapocp.load("bird_scale_flexible", {"structure.bending_modes": 2})).ode
-    assert ode_key(other) != ode_key(first)
+    assert content_key(other) != content_key(first)
     assert _cvodes_variational(other, "adams") is not _cvodes_variational(first, "adams")

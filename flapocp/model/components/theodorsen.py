@@ -90,6 +90,16 @@ class TheodorsenAero(AeroModel):
         """Number of lag states."""
         return self.approx.states * self.lag_nodes
 
+    @property
+    def strip_gains(self) -> np.ndarray | None:
+        """Per-strip lag gains (strips, lag states); ``None``: Theodorsen's (``FiniteSpanAero``'s option)."""
+        return None
+
+    @property
+    def local_wind(self) -> bool:
+        """Whether the induced angle turns the local chordwise wind (``FiniteSpanAero``'s option)."""
+        return False
+
     def loads(self, motion: StripMotion, states: ca.SX, coeffs: AeroCoefficients) -> AeroLoads:
         """Strip loads without the added mass' acceleration part; rates of the lag (and induced) states."""
         n_lag = self.lag_count()
@@ -97,21 +107,26 @@ class TheodorsenAero(AeroModel):
         lifting = self.lifting
         nodes = None if self.node_points is None else self._lag_nodes(motion, coeffs, induced)
         partial = unsteady_loads(motion.plunge_rate, motion.pitch, motion.pitch_rate, lag, coeffs, self.approx, self.a,
-                                 lifting, induced if lifting is not None else None, nodes,
-                                 wake_speed=wake_speed(motion, coeffs))
+                                 lifting, induced if lifting is not None else None, nodes, self.strip_gains,
+                                 self.local_wind, wake_speed(motion, coeffs))
         return AeroLoads(normal=partial.normal, thrust=partial.thrust, drag_backward=partial.drag_backward,
                          moment=partial.moment, alpha=partial.alpha_effective,
                          state_rates=ca.vertcat(partial.lag_rate, partial.induced_rate), detail=partial)
 
     def _lag_nodes(self, motion: StripMotion, coeffs: AeroCoefficients, induced: ca.SX) -> LagNodes:
-        """The lag filter's input and speed at the lag nodes, interpolated to the strips (``aero.lag_nodes``)."""
+        """The lag filter's input (less the induced angle under finite span, in the local wind with
+        :attr:`local_wind`) and speed at the lag nodes, interpolated to the strips (``aero.lag_nodes``)."""
         y_nodes = self.node_points
         plunge_rate, pitch, pitch_rate = motion.at(y_nodes)
         stream = node_stream(motion, coeffs, y_nodes)
-        node_wash, _ = three_quarter_chord_inflow(plunge_rate, pitch, pitch_rate, stream, self.wing.chord, self.a)
+        node_wash, node_chordwise = three_quarter_chord_inflow(plunge_rate, pitch, pitch_rate, stream,
+                                                               self.wing.chord, self.a)
         node_input = node_wash / stream
         if self.lifting is not None:
-            node_input = node_input - ca.mtimes(ca.DM(self.lifting.induced_angle_at(y_nodes)), induced)
+            node_induced = ca.mtimes(ca.DM(self.lifting.induced_angle_at(y_nodes)), induced)
+            if self.local_wind:
+                node_induced = node_induced * node_chordwise / stream
+            node_input = node_input - node_induced
         speed = filter_speed(pitch, pitch_rate, stream, coeffs.quarter_chord_offset)
         speed = speed_sign(speed, stream) * speed
         return LagNodes(filter_input=node_input, interpolation=lagrange_matrix(y_nodes, motion.y), speed=speed)

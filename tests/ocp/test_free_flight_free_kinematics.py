@@ -1,0 +1,137 @@
+"""Free kinematics (``kinematics.type: free``) under free flight (``flight.model: longitudinal``,
+issue #28 deliverable 1: every kinematics type flies the free bird).
+
+Exact equivalences on ``pigeon_free_flight`` (the named problem's harmonic motion, flap
+``phi_A sin(2 pi tau)``, pitch ``theta_0 + theta_A sin(2 pi tau + psi)``):
+
+- the Fourier series of one harmonic with ``flap.sin.1 = phi_A``, ``pitch.sin.1 = theta_A cos psi``,
+  ``pitch.cos.1 = theta_A sin psi`` is the same motion, so evaluate gives the same orbit and
+  metrics (to round-off) under quasi-steady and Theodorsen strips;
+- the collocated trajectory sampled from that motion (piecewise-constant accelerations) converges
+  to it at second order in the intervals;
+- ``pigeon_free_flight_min_cost`` with free Fourier kinematics, a superset of the harmonic
+  motions, reaches a level cruise at least as economical, verified by CVODES.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import flapocp
+from flapocp.model.piecewise import sampled_trajectory
+from flapocp.ocp import strategy
+from flapocp.spec import load_problem
+
+EVALUATED = "pigeon_free_flight"
+LEVEL = "pigeon_free_flight_min_cost"
+#: pigeon_free_flight's harmonic motion (problems/pigeon_free_flight.yaml).
+FREQUENCY, FLAP_AMPLITUDE, PITCH_MEAN, PITCH_AMPLITUDE, PHASE = 6.0, 0.4, 0.05, 0.1, math.pi / 2
+#: The same motion written two ways gives the same orbit and metrics to this (relative; measured
+#: 4e-13 quasi-steady, 6e-14 Theodorsen: the two graphs differ only in how sin(wt + psi) is formed).
+SAME_MOTION_RTOL = 1e-8
+#: Metrics whose value can cross zero are compared against this floor instead (their unit).
+ZERO_FLOOR = 1e-9
+#: Collocated: the relative metric gap at N = 20 is below this (measured 1.7e-2 at most, mean power).
+COARSE_GAP = 3e-2
+#: Second order: each halving of h divides the gap by ~4 (measured 3.99-4.01); at least this.
+HALVING_RATIO = 3.5
+#: Metrics of the convergence study (the free bird's own trim and power).
+CONVERGED_METRICS = ("flight_speed", "climb_rate", "mean_power", "mean_lift", "body_pitch_mean", "cost_of_transport")
+#: The harmonic min-cost optimum (results/pigeon_free_flight_min_cost/solution.json, CoT 0.075657):
+#: the free one may not be worse by more than this (relative: IPOPT's tol on the scaled objective).
+NOT_WORSE_RTOL = 1e-6
+#: Level cruise: IPOPT's constraint tolerance leaves climb rate and speed this close (as in
+#: tests/ocp/test_free_flight_solve.py).
+CLIMB_ATOL = 1e-6  # m/s
+SPEED_RTOL = 1e-6
+#: CVODES closes the free optimum's orbit to this (tests/ocp/test_free_kinematics.py's bound).
+PERIODICITY_TOLERANCE = 2e-5
+
+
+def _fourier_of_the_harmonic_motion() -> dict:
+    """One harmonic equal to the harmonic motion: sin(wt + psi) = cos psi sin wt + sin psi cos wt."""
+    return {"kinematics.type": "free", "kinematics.harmonics": 1,
+            "kinematics.flap.sin": [FLAP_AMPLITUDE], "kinematics.flap.cos": [0.0],
+            "kinematics.pitch.mean": PITCH_MEAN,
+            "kinematics.pitch.sin": [PITCH_AMPLITUDE * math.cos(PHASE)],
+            "kinematics.pitch.cos": [PITCH_AMPLITUDE * math.sin(PHASE)]}
+
+
+def _relative_gap(a: float, b: float) -> float:
+    return abs(a - b) / max(abs(b), ZERO_FLOOR)
+
+
+@pytest.mark.parametrize("aero", ["quasi_steady", "theodorsen"])
+def test_one_harmonic_flies_the_orbit_of_the_harmonic_motion(aero: str) -> None:
+    harmonic = flapocp.evaluate(flapocp.load(EVALUATED, {"aero.model": aero}))
+    fourier = flapocp.evaluate(flapocp.load(EVALUATED, {"aero.model": aero, **_fourier_of_the_harmonic_motion()}))
+    assert harmonic.status == fourier.status == "converged"
+    # every metric of the harmonic evaluate, none missing; free kinematics adds its own three
+    assert set(harmonic.metrics) <= set(fourier.metrics)
+    assert set(fourier.metrics) - set(harmonic.metrics) == {"peak_flap_angle", "pitch_range", "harmonic_content"}
+    for name, value in harmonic.metrics.items():
+        assert _relative_gap(fourier.metrics[name], value) <= SAME_MOTION_RTOL, name
+    assert fourier.metrics["peak_flap_angle"] == pytest.approx(FLAP_AMPLITUDE, rel=1e-6)
+    assert fourier.metrics["harmonic_content"] == pytest.approx(0.0, abs=1e-12)
+    # the orbit itself: every state and output column at every point of the grid
+    for column, values in harmonic.trajectories.items():
+        reference = np.asarray(values)
+        scale = max(float(np.max(np.abs(reference))), ZERO_FLOOR)
+        assert np.max(np.abs(np.asarray(fourier.trajectories[column]) - reference)) <= SAME_MOTION_RTOL * scale, column
+    # the whole bird's Floquet multipliers
+    assert fourier.stability["spectral_radius"] == pytest.approx(harmonic.stability["spectral_radius"], rel=SAME_MOTION_RTOL)
+    np.testing.assert_allclose(np.asarray(fourier.stability["multipliers"]), np.asarray(harmonic.stability["multipliers"]),
+                               rtol=0, atol=SAME_MOTION_RTOL)
+
+
+def _collocated_of_the_harmonic_motion(intervals: int) -> dict:
+    """The harmonic motion sampled into a collocated trajectory of ``intervals`` nodes (its lists,
+    as a problem file writes them)."""
+    nodes = sampled_trajectory(intervals, FREQUENCY, lambda tau: FLAP_AMPLITUDE * np.sin(2 * np.pi * tau),
+                               lambda tau: PITCH_MEAN + PITCH_AMPLITUDE * np.sin(2 * np.pi * tau + PHASE))
+    lists = {name: [float(v) for v in getattr(nodes, name)] for name in
+             ("flap_angle", "flap_rate", "flap_acceleration", "pitch_angle", "pitch_rate", "pitch_acceleration")}
+    return {"kinematics.type": "free", "kinematics.representation": "collocated", "kinematics.trajectory": lists}
+
+
+def test_a_sampled_collocated_motion_converges_to_the_harmonic_one_at_second_order() -> None:
+    """N = 20, 40, 80 (measured relative gaps, e.g. mean power 1.7e-2, 4.3e-3, 1.1e-3; flight speed
+    5.9e-3, 1.5e-3, 3.7e-4; spectral radius 3.2e-4, 7.9e-5, 2.0e-5): the piecewise-quadratic motion
+    is second order in h, and so is every metric of the flying bird."""
+    gaps = []
+    for intervals in (20, 40, 80):
+        grid = {"discretization.intervals": intervals}
+        harmonic = flapocp.evaluate(flapocp.load(EVALUATED, grid))
+        collocated = flapocp.evaluate(flapocp.load(EVALUATED, {**grid, **_collocated_of_the_harmonic_motion(intervals)}))
+        assert collocated.status == "converged"
+        assert set(harmonic.metrics) <= set(collocated.metrics)
+        gaps.append([_relative_gap(collocated.metrics[m], harmonic.metrics[m]) for m in CONVERGED_METRICS]
+                    + [_relative_gap(collocated.stability["spectral_radius"], harmonic.stability["spectral_radius"])])
+    coarse, middle, fine = (np.array(g) for g in gaps)
+    assert np.all(coarse < COARSE_GAP)
+    assert np.all(middle * HALVING_RATIO < coarse) and np.all(fine * HALVING_RATIO < middle)
+
+
+@pytest.mark.slow
+def test_free_fourier_kinematics_cruise_at_least_as_cheaply_as_harmonic() -> None:
+    """The min-cost level cruise with five free harmonics and the harmonic problem's pitch-mean box
+    (``--set kinematics.type=free`` drops ``pitch_mean``, which would fix ``pitch.mean`` at 0:
+    not a superset of the harmonic motions)."""
+    harmonic = load_problem(LEVEL)
+    box = harmonic.kinematics.pitch_mean
+    problem = load_problem(LEVEL, {"kinematics.type": "free", "kinematics.representation": "fourier",
+                                   "kinematics.pitch.mean": {"min": box.min, "max": box.max, "guess": box.guess}})
+    solution = strategy.solve(problem, workers=1, refine=False)
+    assert solution.success and solution.status == "optimal"
+    reference = solution.harmonic_reference  # the one-harmonic optimum it started from
+    assert reference is not None and reference.success
+    assert solution.objective["value"] <= reference.objective["value"] * (1 + NOT_WORSE_RTOL)
+    assert abs(solution.metrics["climb_rate"]) <= CLIMB_ATOL
+    assert solution.metrics["flight_speed"] == pytest.approx(10.0, rel=SPEED_RTOL)
+    # the CVODES re-simulation: the orbit closes and the averages are the NLP's
+    assert solution.metrics_verified
+    assert solution.verification["periodicity_defect"] <= PERIODICITY_TOLERANCE
+    assert solution.verification["evaluate_mismatch"] <= SAME_MOTION_RTOL

@@ -1,16 +1,17 @@
 """Free kinematics (``kinematics.type: free``) under free flight (``flight.model: longitudinal``,
 issue #28 deliverable 1: every kinematics type flies the free bird).
 
-Exact equivalences on ``pigeon_free_flight`` (the named problem's harmonic motion, flap
+Exact equivalences on ``pigeon_free_flight`` and ``pigeon_flexible_free_flight`` (the named
+problems' harmonic motion, flap
 ``phi_A sin(2 pi tau)``, pitch ``theta_0 + theta_A sin(2 pi tau + psi)``):
 
 - the Fourier series of one harmonic with ``flap.sin.1 = phi_A``, ``pitch.sin.1 = theta_A cos psi``,
   ``pitch.cos.1 = theta_A sin psi`` is the same motion, so evaluate gives the same orbit and
-  metrics (to round-off) under quasi-steady and Theodorsen strips;
+  metrics (to round-off) under every aero model, rigid massless and flexible wings of mass;
 - the collocated trajectory sampled from that motion (piecewise-constant accelerations) converges
   to it at second order in the intervals;
-- ``pigeon_free_flight_min_cost`` with free Fourier kinematics, a superset of the harmonic
-  motions, reaches a level cruise at least as economical, verified by CVODES.
+- ``pigeon_free_flight_min_cost`` with free Fourier kinematics reaches a level cruise at least
+  as economical as the harmonic one, verified by CVODES (slow).
 """
 
 from __future__ import annotations
@@ -23,14 +24,17 @@ import pytest
 import flapocp
 from flapocp.model.piecewise import sampled_trajectory
 from flapocp.ocp import strategy
-from flapocp.spec import load_problem
+from flapocp.spec import Problem, load_problem
 
 EVALUATED = "pigeon_free_flight"
+#: The same bird with flexible wings of mass (the whole bird's momentum).
+FLEXIBLE = "pigeon_flexible_free_flight"
 LEVEL = "pigeon_free_flight_min_cost"
 #: pigeon_free_flight's harmonic motion (problems/pigeon_free_flight.yaml).
 FREQUENCY, FLAP_AMPLITUDE, PITCH_MEAN, PITCH_AMPLITUDE, PHASE = 6.0, 0.4, 0.05, 0.1, math.pi / 2
 #: The same motion written two ways gives the same orbit and metrics to this (relative; measured
-#: 4e-13 quasi-steady, 6e-14 Theodorsen: the two graphs differ only in how sin(wt + psi) is formed).
+#: 4e-13 quasi-steady, 6e-14 Theodorsen, 2e-13 finite-span, 8e-14 flexible wings of mass: the two
+#: graphs differ only in how sin(wt + psi) is formed).
 SAME_MOTION_RTOL = 1e-8
 #: Metrics whose value can cross zero are compared against this floor instead (their unit).
 ZERO_FLOOR = 1e-9
@@ -40,8 +44,8 @@ COARSE_GAP = 3e-2
 HALVING_RATIO = 3.5
 #: Metrics of the convergence study (the free bird's own trim and power).
 CONVERGED_METRICS = ("flight_speed", "climb_rate", "mean_power", "mean_lift", "body_pitch_mean", "cost_of_transport")
-#: The harmonic min-cost optimum (results/pigeon_free_flight_min_cost/solution.json, CoT 0.075657):
-#: the free one may not be worse by more than this (relative: IPOPT's tol on the scaled objective).
+#: The free min-cost optimum may not be worse than the harmonic one (CoT 0.075657) by more than
+#: this (relative: IPOPT's tol on the scaled objective).
 NOT_WORSE_RTOL = 1e-6
 #: Level cruise: IPOPT's constraint tolerance leaves climb rate and speed this close (as in
 #: tests/ocp/test_free_flight_solve.py).
@@ -51,30 +55,33 @@ SPEED_RTOL = 1e-6
 PERIODICITY_TOLERANCE = 2e-5
 
 
-def _fourier_of_the_harmonic_motion() -> dict:
-    """One harmonic equal to the harmonic motion: sin(wt + psi) = cos psi sin wt + sin psi cos wt."""
+def _fourier_of_the_harmonic_motion(problem: Problem) -> dict:
+    """One harmonic equal to ``problem``'s harmonic motion: sin(wt + psi) = cos psi sin wt + sin psi cos wt."""
+    value = problem.value
+    amplitude, phase = value("kinematics.pitch_amplitude"), value("kinematics.phase")
     return {"kinematics.type": "free", "kinematics.harmonics": 1,
-            "kinematics.flap.sin": [FLAP_AMPLITUDE], "kinematics.flap.cos": [0.0],
-            "kinematics.pitch.mean": PITCH_MEAN,
-            "kinematics.pitch.sin": [PITCH_AMPLITUDE * math.cos(PHASE)],
-            "kinematics.pitch.cos": [PITCH_AMPLITUDE * math.sin(PHASE)]}
+            "kinematics.flap.sin": [value("kinematics.flap_amplitude")], "kinematics.flap.cos": [0.0],
+            "kinematics.pitch.mean": value("kinematics.pitch_mean"),
+            "kinematics.pitch.sin": [amplitude * math.cos(phase)], "kinematics.pitch.cos": [amplitude * math.sin(phase)]}
 
 
 def _relative_gap(a: float, b: float) -> float:
     return abs(a - b) / max(abs(b), ZERO_FLOOR)
 
 
-@pytest.mark.parametrize("aero", ["quasi_steady", "theodorsen"])
-def test_one_harmonic_flies_the_orbit_of_the_harmonic_motion(aero: str) -> None:
-    harmonic = flapocp.evaluate(flapocp.load(EVALUATED, {"aero.model": aero}))
-    fourier = flapocp.evaluate(flapocp.load(EVALUATED, {"aero.model": aero, **_fourier_of_the_harmonic_motion()}))
+@pytest.mark.parametrize("name, aero", [(EVALUATED, "quasi_steady"), (EVALUATED, "theodorsen"), (EVALUATED, "finite_span"),
+                                        (FLEXIBLE, "quasi_steady")])
+def test_one_harmonic_flies_the_orbit_of_the_harmonic_motion(name: str, aero: str) -> None:
+    problem = flapocp.load(name, {"aero.model": aero})
+    harmonic = flapocp.evaluate(problem)
+    fourier = flapocp.evaluate(flapocp.load(name, {"aero.model": aero, **_fourier_of_the_harmonic_motion(problem)}))
     assert harmonic.status == fourier.status == "converged"
     # every metric of the harmonic evaluate, none missing; free kinematics adds its own three
     assert set(harmonic.metrics) <= set(fourier.metrics)
     assert set(fourier.metrics) - set(harmonic.metrics) == {"peak_flap_angle", "pitch_range", "harmonic_content"}
     for name, value in harmonic.metrics.items():
         assert _relative_gap(fourier.metrics[name], value) <= SAME_MOTION_RTOL, name
-    assert fourier.metrics["peak_flap_angle"] == pytest.approx(FLAP_AMPLITUDE, rel=1e-6)
+    assert fourier.metrics["peak_flap_angle"] == pytest.approx(problem.value("kinematics.flap_amplitude"), rel=1e-6)
     assert fourier.metrics["harmonic_content"] == pytest.approx(0.0, abs=1e-12)
     # the orbit itself: every state and output column at every point of the grid
     for column, values in harmonic.trajectories.items():
@@ -117,21 +124,20 @@ def test_a_sampled_collocated_motion_converges_to_the_harmonic_one_at_second_ord
 
 @pytest.mark.slow
 def test_free_fourier_kinematics_cruise_at_least_as_cheaply_as_harmonic() -> None:
-    """The min-cost level cruise with five free harmonics and the harmonic problem's pitch-mean box
-    (``--set kinematics.type=free`` drops ``pitch_mean``, which would fix ``pitch.mean`` at 0:
-    not a superset of the harmonic motions)."""
-    harmonic = load_problem(LEVEL)
-    box = harmonic.kinematics.pitch_mean
-    problem = load_problem(LEVEL, {"kinematics.type": "free", "kinematics.representation": "fourier",
-                                   "kinematics.pitch.mean": {"min": box.min, "max": box.max, "guess": box.guess}})
-    solution = strategy.solve(problem, workers=1, refine=False)
-    assert solution.success and solution.status == "optimal"
-    reference = solution.harmonic_reference  # the one-harmonic optimum it started from
-    assert reference is not None and reference.success
-    assert solution.objective["value"] <= reference.objective["value"] * (1 + NOT_WORSE_RTOL)
-    assert abs(solution.metrics["climb_rate"]) <= CLIMB_ATOL
-    assert solution.metrics["flight_speed"] == pytest.approx(10.0, rel=SPEED_RTOL)
-    # the CVODES re-simulation: the orbit closes and the averages are the NLP's
-    assert solution.metrics_verified
-    assert solution.verification["periodicity_defect"] <= PERIODICITY_TOLERANCE
-    assert solution.verification["evaluate_mismatch"] <= SAME_MOTION_RTOL
+    """``flapocp solve pigeon_free_flight_min_cost --set kinematics.type=free --set
+    kinematics.representation=fourier`` (five harmonics, started from the one-harmonic optimum)
+    against the harmonic optimum (measured: CoT 0.07244 against 0.07566, 388 + 32 iterations).
+    The switch drops the harmonic ``pitch_mean`` box, so ``pitch.mean`` is 0 here: the free motions
+    are not a superset of the harmonic ones, yet the higher harmonics more than pay for it."""
+    harmonic = strategy.solve(load_problem(LEVEL), workers=1, refine=False)
+    free = strategy.solve(load_problem(LEVEL, {"kinematics.type": "free", "kinematics.representation": "fourier",
+                                               "kinematics.guess_from_harmonic": True}), workers=1, refine=False)
+    assert harmonic.success and free.success and free.status == "optimal"
+    assert free.objective["value"] <= harmonic.objective["value"] * (1 + NOT_WORSE_RTOL)
+    assert free.verification["gain_over_harmonic"] >= 0  # and on its own one-harmonic start
+    assert abs(free.metrics["climb_rate"]) <= CLIMB_ATOL
+    assert free.metrics["flight_speed"] == pytest.approx(10.0, rel=SPEED_RTOL)
+    # the CVODES re-simulation: the orbit closes and the metrics are the evaluate path's
+    assert free.metrics_verified
+    assert free.verification["periodicity_defect"] <= PERIODICITY_TOLERANCE
+    assert free.verification["evaluate_mismatch"] <= SAME_MOTION_RTOL

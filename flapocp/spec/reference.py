@@ -292,6 +292,17 @@ def _longitudinal_lines() -> list[str]:
         "that would outweigh the bird and `kinematics.type: heave` stop with one line at their key "
         "(exit code 2), and so does `constraints.body_pitch_range` in a solve (reported only). "
         "`flapocp evaluate` finds the orbit of the whole bird (problems/pigeon_free_flight.yaml).",
+        "Free kinematics (tests/ocp/test_free_flight_free_kinematics.py): one Fourier harmonic equal to "
+        "a harmonic motion flies its orbit (metrics to 1e-12), a collocated trajectory sampled from it "
+        "converges at second order in N. `--set kinematics.type=free` drops `pitch_mean`, so "
+        "`pitch.mean` is then a fixed 0: give it the harmonic box (`--set 'kinematics.pitch.mean={min: "
+        "-0.2, max: 0.8}'`) for a superset of the harmonic motions. Bound the rates and accelerations "
+        "(`kinematics.limits`): `frequency` bounds the first harmonic only, and without limits the "
+        "optimum moves the stroke into the higher harmonics, toward motions the grid does not resolve "
+        "(pigeon_free_flight_min_cost: 388 iterations and a failed 2N check; with a free pitch mean, or "
+        "collocated, max_iter); with `limits: {flap_rate: 12, pitch_rate: 3, flap_acceleration: 1500, "
+        "pitch_acceleration: 400}` (above the harmonic optimum's peaks) it solves in 78 iterations with the "
+        "pitch-mean box (CoT 0.0667 against the harmonic 0.0757; collocated 0.0655 in 105).",
         "The body flies in the longitudinal plane (DESIGN.md §2 \"Free flight\"): states `u, w, q, "
         "theta_b` (CoM velocity in body axes, x forward and z up, nose-up pitch rate and attitude), "
         "every wing strip seeing the body's motion at its own point, a horizontal tail, body drag "

@@ -141,3 +141,39 @@ def test_free_fourier_kinematics_cruise_at_least_as_cheaply_as_harmonic() -> Non
     assert free.metrics_verified
     assert free.verification["periodicity_defect"] <= PERIODICITY_TOLERANCE
     assert free.verification["evaluate_mismatch"] <= SAME_MOTION_RTOL
+
+
+#: Rate and acceleration limits that keep the free cruise posed (docs/problem-file.md, free flight):
+#: above the harmonic optimum's own peaks (flap 9.2 rad/s and 580 rad/s^2, pitch 1.1 rad/s and
+#: 70 rad/s^2 at f = 10 Hz), so that optimum stays feasible.
+POSED_LIMITS = {"kinematics.limits.flap_rate": 12.0, "kinematics.limits.pitch_rate": 3.0,
+                "kinematics.limits.flap_acceleration": 1500.0, "kinematics.limits.pitch_acceleration": 400.0}
+
+
+def _peak_rates(variables: dict) -> dict[str, float]:
+    """The harmonic motion's peak rates and accelerations (rad/s, rad/s^2)."""
+    omega = 2 * np.pi * variables["kinematics.frequency"]
+    flap, pitch = variables["kinematics.flap_amplitude"], variables["kinematics.pitch_amplitude"]
+    return {"flap_rate": omega * flap, "pitch_rate": omega * pitch,
+            "flap_acceleration": omega**2 * flap, "pitch_acceleration": omega**2 * pitch}
+
+
+@pytest.mark.parametrize("representation", ["fourier", "collocated"])
+def test_a_posed_free_cruise_beats_the_harmonic_one(representation: str) -> None:
+    """With the harmonic pitch-mean box and rate limits the harmonic optimum is one of the free
+    motions, and the free optimum is cheaper (measured: CoT 0.06675 fourier in 78 iterations, 0.06554
+    collocated in 105, against 0.07566; without the limits 500 iterations, max_iter). The collocated
+    optimum is less grid-converged (quadrature defect 1e-2, its 2N re-solve failed; fourier: 1.8e-3)."""
+    harmonic = strategy.solve(load_problem(LEVEL), workers=1, refine=False)
+    for key, peak in _peak_rates(harmonic.variables).items():
+        assert peak < POSED_LIMITS[f"kinematics.limits.{key}"], key
+    box = load_problem(LEVEL).kinematics.pitch_mean
+    free = strategy.solve(load_problem(LEVEL, {
+        "kinematics.type": "free", "kinematics.representation": representation, **POSED_LIMITS,
+        **({"kinematics.pitch.mean": {"min": box.min, "max": box.max, "guess": box.guess}} if representation == "fourier" else {}),
+    }), workers=1, refine=False)
+    assert harmonic.success and free.success and free.status == "optimal"
+    assert free.objective["value"] < harmonic.objective["value"]
+    assert abs(free.metrics["climb_rate"]) <= CLIMB_ATOL
+    assert free.metrics["flight_speed"] == pytest.approx(10.0, rel=SPEED_RTOL)
+    assert free.metrics_verified and free.verification["periodicity_defect"] <= PERIODICITY_TOLERANCE

@@ -320,10 +320,10 @@ def _solve(
         fine_problem, fine = _refined(deadline.capped(problem), solution, 2 * intervals, ocps)
         objective_change, variable_change = refinement_changes(solution, fine, problem)
         change = max(objective_change, variable_change)
-        solution.verification["refinement_change"] = change
-        solution.verification["refinement_objective_change"] = objective_change
-        solution.verification["refinement_variable_change"] = variable_change
-        solution.verification["refinement_intervals"] = 2 * intervals
+        solution.verification.update(refinement_change=change, refinement_objective_change=objective_change,
+                                     refinement_variable_change=variable_change, refinement_intervals=2 * intervals)
+        if not fine.success:  # the changes are NaN: say why, or a failed check reads as a missing one
+            solution.verification["refinement_status"] = f"the 2N solve ended {fine.status} ({fine.solver.get('return_status')})"
         converged = change <= disc.refinement_tolerance
         if not disc.auto_refine or converged or 4 * intervals > MAX_AUTO_INTERVALS or not fine.success:
             return solution

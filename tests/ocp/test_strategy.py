@@ -90,6 +90,17 @@ def test_refinement_flags_an_under_resolved_grid() -> None:
     assert fine.verification["refinement_objective_change"] < 1e-5
 
 
+def test_a_failed_refinement_says_why(monkeypatch: pytest.MonkeyPatch) -> None:
+    assert "refinement_status" not in solve_problem("bird_scale_max_efficiency").verification
+    # the 2N solve stopped after one iteration: the changes are NaN and the status names the failure
+    refined = strategy._refined
+    monkeypatch.setattr(strategy, "_refined", lambda problem, solution, intervals, ocps: refined(
+        strategy.override_problem(problem, {"solver.ipopt.max_iter": 1}), solution, intervals, ocps))
+    solution = solve_problem("bird_scale_max_efficiency")
+    assert solution.success and math.isnan(solution.verification["refinement_change"])
+    assert solution.verification["refinement_status"] == "the 2N solve ended max_iter (Maximum_Iterations_Exceeded)"
+
+
 def test_auto_refine_doubles_until_converged() -> None:
     solution = solve_problem(
         "bird_scale_flexible_max_efficiency",

@@ -177,3 +177,20 @@ def test_a_posed_free_cruise_beats_the_harmonic_one(representation: str) -> None
     assert abs(free.metrics["climb_rate"]) <= CLIMB_ATOL
     assert free.metrics["flight_speed"] == pytest.approx(10.0, rel=SPEED_RTOL)
     assert free.metrics_verified and free.verification["periodicity_defect"] <= PERIODICITY_TOLERANCE
+
+
+@pytest.mark.slow
+def test_the_stability_bound_holds_with_free_kinematics() -> None:
+    """pigeon_free_flight_stable_min_cost (spectral radius <= 0.999) with posed free Fourier
+    kinematics (measured: CoT 0.06755, radius 0.99894, CVODES margin 5.5e-5; 44 s)."""
+    stable = load_problem("pigeon_free_flight_stable_min_cost")
+    box = stable.kinematics.pitch_mean
+    limit = dict(stable.constraints)["spectral_radius"].max
+    free = strategy.solve(load_problem("pigeon_free_flight_stable_min_cost", {
+        "kinematics.type": "free", **POSED_LIMITS,
+        "kinematics.pitch.mean": {"min": box.min, "max": box.max, "guess": box.guess}}), workers=1, refine=False)
+    assert free.success and free.status == "optimal"
+    assert free.stability["spectral_radius"] <= limit * (1 + 1e-6)
+    assert free.verification["spectral_radius_check_margin"] >= 0
+    assert free.verification["gain_over_harmonic"] >= 0
+    assert abs(free.metrics["climb_rate"]) <= CLIMB_ATOL

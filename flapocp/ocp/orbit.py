@@ -16,6 +16,7 @@ from flapocp.model.dynamics import QUADRATURE_NAMES, build_model
 from flapocp.ocp.ipopt import IpoptOutcome, run_ipopt
 from flapocp.ocp.layout import quadrature_scale
 from flapocp.ocp.nlp import PeriodicNLP, build_nlp
+from flapocp.ocp.prescribed import fill_motion_states
 from flapocp.spec import Problem
 
 #: The orbit system is square: its step is fixed by the constraint Jacobian alone, so a
@@ -47,14 +48,16 @@ class Orbit:
 def start_w(orbit_nlp: PeriodicNLP) -> np.ndarray:
     """The orbit solve's default start: every state at its component's guess (``StateLayout.guess``:
     zero for the wing, level flight at the airspeed guess for a free body) at every node, the
-    averages zero."""
-    transcription = orbit_nlp.transcription
+    motion states of collocated kinematics flying their trajectory, the averages zero."""
+    transcription, model = orbit_nlp.transcription, orbit_nlp.model
     layout = transcription.layout
-    guess = orbit_nlp.model.layout.guess
-    if not layout.size or not np.any(guess):  # the wing's rest: zero (a zero state scale stays harmless)
-        return np.zeros(orbit_nlp.layout.size)
+    guess = model.layout.guess
+    if not layout.size or not (np.any(guess) or model.prescribed_states):
+        return np.zeros(orbit_nlp.layout.size)  # the wing's rest: zero (a zero state scale stays harmless)
     x_start = np.tile(guess, (layout.intervals, 1))
     x_colloc = np.tile(guess, (layout.intervals, layout.degree, 1))
+    fill_motion_states(model, orbit_nlp.problem, np.arange(layout.intervals) / layout.intervals, x_start)
+    fill_motion_states(model, orbit_nlp.problem, transcription.collocation_times(), x_colloc)
     w = transcription.initial_w(x_start, x_colloc, np.zeros((layout.intervals, layout.quad_count)))
     return np.concatenate([w, np.zeros(orbit_nlp.layout.size - w.size)])
 

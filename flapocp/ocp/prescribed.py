@@ -27,7 +27,7 @@ import numpy as np
 
 from flapocp.model.dynamics import WingModel
 from flapocp.model.kinematics import COLLOCATED_STATE_NAMES
-from flapocp.model.piecewise import sampled_trajectory
+from flapocp.model.piecewise import sample, sampled_trajectory
 from flapocp.ocp.collocation import Transcription
 from flapocp.spec import TRAJECTORY_KEYS, NodeTrajectory, Problem
 
@@ -104,6 +104,22 @@ def fixed_motion_bounds(model: WingModel, transcription: Transcription, lbv: np.
     scale = transcription.state_scale
     model.kinematics.fixed_motion_bounds(_entry(model, transcription), lambda name: scale[model.layout.index(name)],
                                          lbv, ubv, trajectory, frequency)
+
+
+def fill_motion_states(model: WingModel, problem: Problem, tau: np.ndarray, states: np.ndarray) -> None:
+    """Write the motion of :func:`trajectory_of` (flown at the problem's frequency, per unit ``tau``)
+    into the motion states of ``states`` (unscaled, last axis the model's states, the other axes
+    those of ``tau``), in place; a no-op without motion states. A start whose prescribed motion is
+    zero but at its fixed entries is far from any orbit: from it the free-flight square system
+    found a bird diving backwards (u -4.5 m/s) instead of the level cruise the same motion flies."""
+    if not model.prescribed_states:
+        return
+    frequency = problem.value("kinematics.frequency")
+    motion = sample(trajectory_of(problem), frequency, np.asarray(tau, dtype=float).ravel())
+    for name, (angle, rate, control) in _STATES.items():
+        for state, value in ((angle, motion[f"{name}_angle"]), (rate, motion[f"{name}_rate"] / frequency),
+                             (control, motion[f"{name}_acceleration"] / frequency**2)):
+            states[..., model.layout.index(state)] = value.reshape(np.shape(tau))
 
 
 def trajectory_from_w(model: WingModel, transcription: Transcription, w: np.ndarray, frequency: float) -> NodeTrajectory:

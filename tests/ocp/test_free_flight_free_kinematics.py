@@ -51,6 +51,9 @@ NOT_WORSE_RTOL = 1e-6
 #: tests/ocp/test_free_flight_solve.py).
 CLIMB_ATOL = 1e-6  # m/s
 SPEED_RTOL = 1e-6
+#: A solution's kinematics block replayed through evaluate gives its metrics to this (the orbit
+#: solved anew from the trajectory, IPOPT's tolerance; tests/ocp/test_free_kinematics.py's).
+REPLAY_RTOL = 1e-6
 #: CVODES closes the free optimum's orbit to this (tests/ocp/test_free_kinematics.py's bound).
 PERIODICITY_TOLERANCE = 2e-5
 
@@ -161,9 +164,9 @@ def _peak_rates(variables: dict) -> dict[str, float]:
 @pytest.mark.parametrize("representation", ["fourier", "collocated"])
 def test_a_posed_free_cruise_beats_the_harmonic_one(representation: str) -> None:
     """With the harmonic pitch-mean box and rate limits the harmonic optimum is one of the free
-    motions, and the free optimum is cheaper (measured: CoT 0.06675 fourier in 78 iterations, 0.06554
-    collocated in 105, against 0.07566; without the limits 500 iterations, max_iter). The collocated
-    optimum is less grid-converged (quadrature defect 1e-2, its 2N re-solve failed; fourier: 1.8e-3)."""
+    motions, and the free optimum is cheaper (measured: CoT 0.06675 fourier in 78 iterations, 0.06582
+    collocated in 116, against 0.07566; without the limits 500 iterations, max_iter). Both are
+    grid-converged to ~3e-3 in the objective (2N check; quadrature defects 1.8e-3 and 3.1e-3)."""
     harmonic = strategy.solve(load_problem(LEVEL), workers=1, refine=False)
     for key, peak in _peak_rates(harmonic.variables).items():
         assert peak < POSED_LIMITS[f"kinematics.limits.{key}"], key
@@ -177,6 +180,14 @@ def test_a_posed_free_cruise_beats_the_harmonic_one(representation: str) -> None
     assert abs(free.metrics["climb_rate"]) <= CLIMB_ATOL
     assert free.metrics["flight_speed"] == pytest.approx(10.0, rel=SPEED_RTOL)
     assert free.metrics_verified and free.verification["periodicity_defect"] <= PERIODICITY_TOLERANCE
+    if representation == "collocated":
+        # its kinematics block replays through evaluate: the orbit solve starts flying the
+        # trajectory (from the prescribed motion at zero it found a bird diving backwards)
+        replay = flapocp.evaluate(load_problem(LEVEL, {
+            "kinematics.type": "free", "kinematics.representation": "collocated", **POSED_LIMITS, **free.variables,
+            "kinematics.trajectory": free.kinematics["trajectory"], "objective": None, "constraints": None}))
+        assert replay.metrics["flight_speed"] == pytest.approx(10.0, rel=SPEED_RTOL)
+        assert replay.metrics["cost_of_transport"] == pytest.approx(free.metrics["cost_of_transport"], rel=REPLAY_RTOL)
 
 
 @pytest.mark.slow

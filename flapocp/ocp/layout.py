@@ -4,10 +4,11 @@ The bottom of ``ocp/``: plain numbers, no CasADi graph. Two layouts:
 
 - :class:`Layout`, the scaled collocation unknowns ``w`` of one periodic transcription, interval
   by interval ``[X_k, Xc_k1..Xc_kd, Z_{k+1}]``;
-- :class:`VectorLayout`, the whole NLP vector ``v = [w; u_0; ...; u_{N-1}; variational]``:
+- :class:`VectorLayout`, the whole NLP vector ``v = [w; u_0; ...; u_{N-1}; band; variational]``:
   ``w``, then interval k's copy ``u_k`` of the scaled free parameters (``p_i = scale_i u_i``), then
-  the unknowns of a spectral-radius constraint. Callers read parts by name (``orbit_part``,
-  ``decision_part``, ``variational_part``), never by slicing offsets themselves.
+  the mid of a range constraint's band (``ocp.pitch_band``), then the unknowns of a
+  spectral-radius constraint. Callers read parts by name (``orbit_part``, ``decision_part``,
+  ``band_part``, ``variational_part``), never by slicing offsets themselves.
 """
 
 from __future__ import annotations
@@ -104,7 +105,7 @@ def quadrature_scale(problem: Problem, model: WingModel | None = None) -> np.nda
 
 @dataclass(frozen=True)
 class VectorLayout:
-    """Offsets of ``v = [w; u_0; ...; u_{N-1}; variational]``."""
+    """Offsets of ``v = [w; u_0; ...; u_{N-1}; band; variational]``."""
 
     #: the collocation unknowns ``w``
     orbit: Layout
@@ -114,6 +115,10 @@ class VectorLayout:
     copies: int
     #: unknowns of a spectral-radius constraint (0 without one)
     variational_count: int = 0
+    #: the band mids of range constraints (``ocp.pitch_band``; 0 without one): before the
+    #: variational unknowns, so that a spectral-radius round, which rebuilds the NLP and keeps
+    #: ``without_variational(v)``, carries them over
+    band_count: int = 0
 
     @property
     def decision_offset(self) -> int:
@@ -121,9 +126,14 @@ class VectorLayout:
         return self.orbit.size
 
     @property
+    def band_offset(self) -> int:
+        """Index of the first band mid in v."""
+        return self.decision_offset + self.decision_count * self.copies
+
+    @property
     def variational_offset(self) -> int:
         """Index of the first variational unknown in v."""
-        return self.decision_offset + self.decision_count * self.copies
+        return self.band_offset + self.band_count
 
     @property
     def size(self) -> int:
@@ -138,13 +148,21 @@ class VectorLayout:
         """``u_0``, the first interval's scaled free parameters (all copies are equal)."""
         return np.asarray(v, dtype=float).ravel()[self.decision_offset : self.decision_offset + self.decision_count]
 
+    def band_part(self, v: np.ndarray) -> np.ndarray:
+        """The scaled band mids of ``v`` (empty without a range constraint)."""
+        return np.asarray(v, dtype=float).ravel()[self.band_offset : self.variational_offset]
+
     def without_variational(self, v: np.ndarray) -> np.ndarray:
-        """``[w; u_0..u_{N-1}]``: ``v`` without the spectral-radius unknowns."""
+        """``[w; u_0..u_{N-1}; band]``: ``v`` without the spectral-radius unknowns."""
         return np.asarray(v, dtype=float).ravel()[: self.variational_offset]
 
-    def assemble(self, w: np.ndarray, u: np.ndarray, variational: np.ndarray | None = None) -> np.ndarray:
-        """``v`` from ``w``, one copy ``u`` (tiled over the copies) and the variational unknowns."""
+    def assemble(self, w: np.ndarray, u: np.ndarray, variational: np.ndarray | None = None,
+                 band: np.ndarray | None = None) -> np.ndarray:
+        """``v`` from ``w``, one copy ``u`` (tiled over the copies), the band mids (zeros if None)
+        and the variational unknowns."""
         parts = [np.asarray(w, dtype=float).ravel(), np.tile(np.asarray(u, dtype=float).ravel(), self.copies)]
+        if self.band_count:
+            parts.append(np.zeros(self.band_count) if band is None else np.asarray(band, dtype=float).ravel())
         if self.variational_count:
             parts.append(np.zeros(self.variational_count) if variational is None else np.asarray(variational, dtype=float).ravel())
         return np.concatenate(parts)

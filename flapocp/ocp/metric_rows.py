@@ -7,6 +7,7 @@ module assembles those rows once for both:
 - the grid-maximum metrics (``peak_root_stress``, ``peak_tip_deflection``, ``peak_tip_twist``)
   and, under a ``{max: x}`` constraint, their ``N d`` pointwise rows ``-x/r <= q/r <= x/r``;
   the free-kinematics angle limits at every collocation point (``ocp.interval_rows``);
+- a range metric's ``{max: x}`` as the rows of its band (``ocp.pitch_band``, collocation NLP only);
 - the cycle-average metric constraints ``lb/r <= M/r <= ub/r`` and the trim rows;
 - the objective ``sign * M / r``.
 
@@ -31,10 +32,14 @@ from flapocp.ocp.derivatives import IntervalRows
 from flapocp.ocp.interval_rows import angle_limit_rows, mapped_rows, point_rows
 from flapocp.ocp.layout import DecisionParameter
 from flapocp.ocp.metrics import trim_rows
+from flapocp.ocp.pitch_band import PitchBand, band_rows, band_times
 from flapocp.spec import METRIC_UNITS, Bound, Problem
+from flapocp.spec.metrics import RANGE_METRICS
 
 #: Metrics that are maxima over the collocation grid: a {max} constraint on one is pointwise rows.
 POINTWISE_METRICS = ("peak_root_stress", "peak_tip_deflection", "peak_tip_twist")
+#: Range metrics (max - min over the cycle): a {max} constraint on one is the rows of a band.
+BAND_METRICS = RANGE_METRICS
 #: On the collocation NLP an efficiency objective keeps the mean power above this fraction of
 #: its reference (the guess's power, floored by the physical scale); see :func:`add_power_floor_row`.
 POWER_FLOOR_FRACTION = 0.1
@@ -143,13 +148,26 @@ def add_pointwise_rows(
         rows.add(mapped_rows(limit_blocks, v, p_nlp), lower, upper, labels, family=limit_blocks)
 
 
+def add_band_rows(rows: ConstraintRows, problem: Problem, band: PitchBand | None, transcription: Transcription,
+                  v: ca.MX, p_nlp: ca.MX, scale: dict[str, float]) -> None:
+    """The rows of a range metric's ``{max: x}``, ``|2 (theta_i - m)| <= x`` at every grid point
+    (``ocp.pitch_band``; nothing without ``band``), bounded and priced as pointwise rows."""
+    if band is None:
+        return
+    limit, reference = dict(problem.constraints)[band.metric].max, metric_reference(scale, band.metric)
+    blocks = band_rows(band, transcription, reference)
+    values = mapped_rows(blocks, v, p_nlp)
+    rows.add(values, np.full(values.numel(), -limit / reference), np.full(values.numel(), limit / reference),
+             pointwise_labels(band.metric, limit, transcription), family=blocks, metric=(band.metric, reference))
+
+
 def add_metric_rows(rows: ConstraintRows, metrics: dict[str, Any], problem: Problem, model: WingModel, p_expr: Any,
                     scale: dict[str, float]) -> None:
     """The cycle-average metric constraints (not the pointwise ones, not the spectral radius,
     whose rows the collocation NLP appends last) and the trim rows of ``problem``."""
     for metric, bound in problem.constraints:
-        if metric in POINTWISE_METRICS or metric == "spectral_radius":
-            continue
+        if metric in POINTWISE_METRICS or metric in BAND_METRICS or metric == "spectral_radius":
+            continue  # their rows are pointwise (add_pointwise_rows, add_band_rows) or last in g
         reference = metric_reference(scale, metric)
         lower, upper = bound_interval(bound)
         rows.add(metrics[metric] / reference, [lower / reference], [upper / reference], [constraint_label(metric, bound)],
@@ -228,10 +246,14 @@ def angle_limits(problem: Problem) -> dict[str, tuple[float, float]]:
 
 
 def pointwise_labels(metric: str, limit: float, transcription: Transcription) -> list[str]:
-    """Labels of the N d pointwise rows of ``metric <= limit``."""
+    """Labels of the N d pointwise rows of ``metric <= limit`` (of a band metric: its rows' points)."""
+    unit = METRIC_UNITS.get(metric, "")
+    if metric in BAND_METRICS:
+        return [f"{metric} <= {limit:g} {unit}: 2 |theta_b - band mid| <= {limit:g} {unit} at tau = {tau:.4f}"
+                for tau in band_times(transcription)]
     n = transcription.layout.intervals
     return [
-        f"{metric} <= {limit:g} {METRIC_UNITS.get(metric, '')} at tau = {(k + point) / n:.4f}".replace("  ", " ")
+        f"{metric} <= {limit:g} {unit} at tau = {(k + point) / n:.4f}".replace("  ", " ")
         for k in range(n) for point in transcription.scheme.points
     ]
 

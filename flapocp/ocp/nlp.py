@@ -16,7 +16,8 @@ Every NLP hands ``nlpsol`` its ``jac_g`` / ``hess_lag`` assembled from one inter
 derivatives (``ocp.derivatives``). A ``spectral_radius: {max: r}`` constraint appends
 ``stability_constraint.spectral_radius_rows``' unknowns and rows last (``v = [w; u; variational]``)
 as row families placed the same way (``stability_constraint.spectral_radius_families``).
-Without that constraint (or with ``stability=False``) nothing is added.
+Without that constraint (or with ``stability=False``) nothing is added. A ``body_pitch_range:
+{max: x}`` puts its band's mid before them (``v = [w; u; band; variational]``, ``ocp.pitch_band``).
 
 A built NLP is re-used for another problem of the same structure (:meth:`PeriodicNLP.rebound`):
 every entry of ``p``, every bound of a free parameter (or fixing it), and every bound of a metric
@@ -43,6 +44,7 @@ from flapocp.ocp.layout import DecisionParameter, VectorLayout, decision_paramet
 from flapocp.ocp.metric_rows import (
     BoundedRows,
     ConstraintRows,
+    add_band_rows,
     add_metric_rows,
     add_power_floor_row,
     add_pointwise_rows,
@@ -52,6 +54,7 @@ from flapocp.ocp.metric_rows import (
     pointwise_labels,
 )
 from flapocp.ocp.metrics import orbit_metrics, state_ranges
+from flapocp.ocp.pitch_band import PitchBand, pitch_band
 from flapocp.ocp.prescribed import (
     anchor_bounds,
     first_harmonic_amplitude,
@@ -116,6 +119,8 @@ class PeriodicNLP:
     #: the square periodic-orbit system (``free=False``): a collocated motion is fixed to the
     #: problem's trajectory, re-fixed by :meth:`rebound`
     square: bool = False
+    #: the band of a range constraint (``ocp.pitch_band``; None without one)
+    band: PitchBand | None = None
 
     def cached(self, key: tuple, build: Callable[[], ca.Function]) -> ca.Function:
         """The Function of :attr:`function_cache` under ``key``, built by ``build`` the first time."""
@@ -198,7 +203,8 @@ class PeriodicNLP:
     def initial_v(self, w_value: np.ndarray, variational: np.ndarray | None = None) -> np.ndarray:
         """Unknowns from collocation values, the free parameters at their guesses and (with a
         spectral-radius constraint) the variational unknowns (``stability_constraint.variational_start``)."""
-        return self.layout.assemble(w_value, [d.guess / d.scale for d in self.decisions], variational)
+        band = None if self.band is None else self.band.start(self.transcription, w_value)  # centred on the orbit
+        return self.layout.assemble(w_value, [d.guess / d.scale for d in self.decisions], variational, band)
 
     def rebound(self, problem: Problem) -> PeriodicNLP:
         """This NLP for ``problem``, a problem of the same structure (module docstring).
@@ -287,10 +293,13 @@ def build_nlp(
     )
     metrics.update(state_ranges(model, transcription))
     v = ca.vertcat(transcription.w, ca.vec(u))
+    band = pitch_band(problem, model, v.numel()) if free else None
+    v = v if band is None else ca.vertcat(v, band.unknowns)
     scale = metric_scale or {}
     rows, objective, (sign, objective_reference) = _orbit_rows(
         problem, model, transcription, decisions, metrics, v, p_nlp, scale, free
     )
+    add_band_rows(rows, problem, band, transcription, v, p_nlp, scale)
     chain_start = rows.count
     _add_chain_rows(rows, u, decisions)
     spectral = _spectral_rows(problem, model, transcription, p_intervals, period, similarity, modes, leading) \
@@ -300,7 +309,7 @@ def build_nlp(
         add_power_floor_row(rows, metrics, problem, scale)
     v, derivatives = _derivatives(rows, transcription, decisions, spectral, v, p_nlp, objective,
                                   free and problem.solver.compile)
-    lbv, ubv = _variable_bounds(problem, model, transcription, decisions, copies, spectral, free)
+    lbv, ubv = _variable_bounds(problem, model, transcription, decisions, copies, spectral, free, band)
     lbg, ubg = rows.bounds()
     # collocated free kinematics: controls, phase anchor, or the fixed motion of the orbit system
     prescribed_row_bounds(model, transcription, lbg, ubg, square=not free)
@@ -310,7 +319,8 @@ def build_nlp(
         model=model,
         transcription=transcription,
         decisions=decisions,
-        layout=VectorLayout(transcription.layout, len(decisions), copies, 0 if spectral is None else spectral.unknowns.numel()),
+        layout=VectorLayout(transcription.layout, len(decisions), copies, 0 if spectral is None else spectral.unknowns.numel(),
+                            band_count=0 if band is None else 1),
         v=v,
         p_nlp=p_nlp,
         objective=objective,
@@ -330,6 +340,7 @@ def build_nlp(
         objective_reference=objective_reference,
         chain_start=chain_start,
         square=not free,
+        band=band,
     )
 
 
@@ -443,13 +454,15 @@ def _variable_bounds(
     copies: int,
     spectral: SpectralRadiusRows | None,
     free: bool,
+    band: PitchBand | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """``lbv`` / ``ubv``: free orbit unknowns, the decisions' scaled boxes per copy, free
-    variational unknowns; collocated kinematics anchored (free) or fixed (orbit system)."""
+    """``lbv`` / ``ubv``: free orbit unknowns, the decisions' scaled boxes per copy, a free band mid,
+    free variational unknowns; collocated kinematics anchored (free) or fixed (orbit system)."""
     n_w = transcription.layout.size
     lower, upper = [np.full(n_w, -np.inf)], [np.full(n_w, np.inf)]
     lower.append(np.tile([d.lower / d.scale for d in decisions], copies))
     upper.append(np.tile([d.upper / d.scale for d in decisions], copies))
+    lower, upper = (lower, upper) if band is None else (lower + [band.lower], upper + [band.upper])
     if spectral is not None:
         lower.append(spectral.lower_unknowns)
         upper.append(spectral.upper_unknowns)

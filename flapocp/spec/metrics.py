@@ -11,7 +11,7 @@ enforced by the problem.
 from __future__ import annotations
 
 __all__ = [
-    "METRICS", "METRIC_UNITS", "REPORTED_METRIC_UNITS", "METRIC_DOCS", "OBJECTIVE_METRICS", "UPPER_BOUND_METRICS",
+    "METRICS", "METRIC_UNITS", "REPORTED_METRIC_UNITS", "METRIC_DOCS", "OBJECTIVE_METRICS", "UPPER_BOUND_METRICS", "RANGE_METRICS",
     "FLEXIBLE_METRICS", "FLIGHT_METRICS", "LONGITUDINAL_METRICS", "LONGITUDINAL_KEYS", "TRIM_METRICS",
     "SIGN_RTOL", "price_unit", "efficiency_regime",
 ]
@@ -111,6 +111,10 @@ OBJECTIVE_METRICS: tuple[str, ...] = (*METRICS[:8], "strouhal_peak_to_peak", "co
 #: Metrics that accept only an upper bound ``{max: r}`` with ``r > 0``.
 UPPER_BOUND_METRICS: tuple[str, ...] = ("peak_root_stress", "peak_tip_deflection", "peak_tip_twist",
                                         "spectral_radius")
+#: Metrics that are a max - min over the cycle: evaluate reports any bound on them, a solve takes
+#: ``{max: x}`` only (the rows of a band at every grid point, ``flapocp/ocp/pitch_band.py``); a
+#: bound from below would be a choice of which points are the extremes, not a smooth constraint.
+RANGE_METRICS: tuple[str, ...] = ("body_pitch_range",)
 #: Metrics of the elastic wing: they need ``structure.model: flexible`` (and a flapping wing).
 FLEXIBLE_METRICS: tuple[str, ...] = ("peak_tip_deflection", "peak_tip_twist")
 #: Metrics that need a ``flight`` block (its mass, gravity or body drag area).

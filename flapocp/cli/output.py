@@ -128,7 +128,9 @@ _VERIFICATION_KEYS = ("periodicity_defect", "quadrature_defect", "evaluate_misma
                       "refinement_variable_change")
 #: ... except in these units (the refinement's interval count has none; "-" is dimensionless).
 _VERIFICATION_UNITS = {"spectral_radius_check_margin": METRIC_UNITS["spectral_radius"],
-                       "spectral_radius_bound": METRIC_UNITS["spectral_radius"], "refinement_intervals": None}
+                       "spectral_radius_bound": METRIC_UNITS["spectral_radius"], "refinement_intervals": None,
+                       # a body_pitch_range bound's band (ocp.pitch_band)
+                       "pitch_range_at_points": "rad", "pitch_excess_between_points": "rad"}
 
 
 def _number(value: Any, spec: str) -> str:

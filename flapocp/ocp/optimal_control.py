@@ -29,7 +29,7 @@ from flapocp.model.dynamics import build_model
 from flapocp.ocp.explicit import build_explicit_nlp, explicit_applies
 from flapocp.ocp.ipopt import IpoptOutcome, run_ipopt, without_active_floor
 from flapocp.ocp.layout import VectorLayout
-from flapocp.ocp.metric_rows import needs_power_floor
+from flapocp.ocp.metric_rows import BAND_METRICS, needs_power_floor
 from flapocp.ocp.nlp import PeriodicNLP, build_nlp
 from flapocp.ocp.orbit import metric_scale, orbit_state_scale, solve_orbit
 from flapocp.ocp.prescribed import trajectory_from_w, with_trajectory
@@ -72,24 +72,26 @@ def structure_signature(problem: Problem) -> str:
     # the spectral-radius bound and the trim rows are built into the graph, and so are the
     # power floor (ocp.metric_rows) and compiled derivatives (solver.compile)
     data["constraints"] = {m: b for m, b in data.get("constraints", {}).items() if m in ("spectral_radius", "trim")}
+    # a range constraint adds its band's unknown and rows (ocp.pitch_band); its bound is a number
+    data["constraints"].update({m: "<band>" for m, _ in problem.constraints if m in BAND_METRICS})
     data["power_floor"] = needs_power_floor(problem)
     data["compiled"] = problem.solver.compile
     return json.dumps(data, sort_keys=True, default=str)
 
 
-#: Metrics reported by evaluate and solve that a solve may not yet constrain: a free body's pitch
-#: range is a max - min over the cycle (``ocp.metrics.state_ranges``), which needs rows of its own
-#: (a bound at every point of the grid) before it may bound an optimisation.
-_REPORTED_ONLY = ("body_pitch_range",)
-
-
 def _check_solvable_constraints(problem: Problem) -> None:
-    """Refuse a solve that constrains a metric of :data:`_REPORTED_ONLY` (one line, at its key)."""
-    for metric, _ in problem.constraints:
-        if metric in _REPORTED_ONLY:
-            raise ProblemError(problem.error_file, f"constraints.{metric}", "is reported by evaluate and solve but "
-                               "not yet available as a constraint of a solve (a max - min over the cycle)",
-                               "flight_speed, climb_rate, body_pitch_mean and the cycle-average metrics")
+    """Refuse a solve that bounds a range metric (:data:`BAND_METRICS`) from below (one line, at its
+    key): ``{max: x}`` is the smooth rows of a band (``ocp.pitch_band``), but a max - min held up by
+    ``{min}`` or ``{equal}`` is a choice of which points are the extremes, no smooth constraint."""
+    for metric, bound in problem.constraints:
+        if metric in BAND_METRICS and (bound.min is not None or bound.equal is not None):
+            side = "equal" if bound.equal is not None else "min"
+            raise ProblemError(problem.error_file, f"constraints.{metric}", f"a solve bounds this max - min over "
+                               f"the cycle from above only, not by {{{side}: ...}} (not a smooth constraint)",
+                               "{max: x}")
+        if metric in BAND_METRICS and not bound.max > 0:
+            raise ProblemError(problem.error_file, f"constraints.{metric}.max", f"must be > 0, got {bound.max:g}",
+                               "(0, inf)")
 
 
 def _mark_record_leaf(section: dict, name: str) -> None:
@@ -148,12 +150,14 @@ def _warm_scales(warm: Mapping[str, Any] | None, states: int) -> tuple[dict[str,
 
 
 def _entry_scales(layout: VectorLayout, described: Mapping[str, Any]) -> np.ndarray:
-    """Per entry of ``v`` without its variational part: the physical value of one unit."""
+    """Per entry of ``v`` without its variational part: the physical value of one unit (a band mid's
+    is the fixed ``layout.ANGLE_SCALE`` of every NLP: 1 here, only the ratios count)."""
     orbit = layout.orbit
     block = np.concatenate([np.tile(np.asarray(described["state_scale"], dtype=float), orbit.degree + 1),
                             np.asarray(described["quad_scale"], dtype=float)])
     return np.concatenate([np.tile(block, orbit.intervals),
-                           np.tile(np.asarray(described["decision_scale"], dtype=float), layout.copies)])
+                           np.tile(np.asarray(described["decision_scale"], dtype=float), layout.copies),
+                           np.ones(layout.band_count)])
 
 
 class OCP:

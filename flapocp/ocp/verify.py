@@ -32,6 +32,7 @@ from flapocp.ocp.layout import quadrature_scale
 from flapocp.ocp.metrics import POWER_QUADRATURE
 from flapocp.ocp.metric_rows import angle_limits, constraint_label
 from flapocp.ocp.nlp import PeriodicNLP
+from flapocp.ocp.pitch_band import band_verification
 from flapocp.ocp.prescribed import trajectory_from_w
 from flapocp.ocp.sampling import OrbitSampler, output_columns, resimulation_dae
 from flapocp.results import Solution, error_summary
@@ -146,6 +147,7 @@ def verified_solution(
     w = nlp.layout.orbit_part(outcome.v)
     x_start, x_colloc = nlp.transcription.states(w)
     verification = _resimulation_defects(nlp, outcome, p_value, p_full, x_start, x_colloc)
+    at_points = band_verification(nlp.band, problem, nlp.transcription, w, metrics, verification)  # its rows' value
     period = 1.0 / p_full[nlp.model.parameters.index("kinematics.frequency")]
     stability = _stability(nlp, w, x_start, p_full, period)
     if stability.get("spectral_radius_check", 0.0) is None:
@@ -186,7 +188,7 @@ def verified_solution(
         trajectories=columns,
         sampler=orbit_sampler(nlp, w, p_full),
         violations=violations,
-        constraint_prices=_constraint_prices(nlp, outcome, metrics),
+        constraint_prices=_constraint_prices(nlp, outcome, at_points),
         warm_start=_warm_start(outcome),
         kinematics=kinematics,
         at_bound=bound_report(nlp, outcome),

@@ -177,19 +177,6 @@ def test_solve_with_a_free_variable_works() -> None:
     assert solution.verification["periodicity_defect"] < DEFECT_TOL
 
 
-def test_solve_refuses_a_pitch_range_constraint(capsys: pytest.CaptureFixture) -> None:
-    """body_pitch_range is reported, not yet a solve's constraint: one line, exit code 2."""
-    from cli_runner import run_main
-
-    code, out, err = run_main(["solve", "pigeon_free_flight", "--set", "objective={minimize: mean_power}",
-                               "--set", "kinematics.frequency={min: 5.5, max: 6.5, guess: 6.0}",
-                               "--set", "constraints={body_pitch_range: {max: 0.3}}"], capsys)
-    assert code == 2 and out == ""
-    assert err.splitlines()[-1] + "\n" == ("error: problems/pigeon_free_flight.yaml: constraints.body_pitch_range: is reported by evaluate "
-                   "and solve but not yet available as a constraint of a solve (a max - min over the cycle) (allowed: "
-                   "flight_speed, climb_rate, body_pitch_mean and the cycle-average metrics)\n")
-
-
 def test_a_new_airspeed_guess_rebuilds_a_free_flight() -> None:
     """Under free flight aero.airspeed is the guess (and scale) of u, a number of the build: a new
     value through ``values`` builds again, so it gives the orbit a fresh load of the same file gives

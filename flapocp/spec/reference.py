@@ -19,6 +19,7 @@ from flapocp.results import atomic_write_text
 from flapocp.spec.checks import VARIABLE_KEYS
 from flapocp.spec.examples import COLLOCATED_EXAMPLE, EXAMPLE, FLIGHT_EXAMPLE, FREE_EXAMPLE, LONGITUDINAL_EXAMPLE
 from flapocp.spec.free_kinematics import _FOURIER_PATTERNS, FOURIER_PATHS, AngleLimits, FourierSeries
+from flapocp.spec.metrics import RANGE_METRICS
 from flapocp.spec.problem import _TOP_KEYS, TRIM_KEY, Problem
 from flapocp.spec.schema import (
     _SECTIONS, BOUND_KEYS, FLEXIBLE_METRICS, FLIGHT_METRICS, FREE_ALLOWED, LONGITUDINAL_KEYS, LONGITUDINAL_METRICS,
@@ -290,7 +291,11 @@ def _longitudinal_lines() -> list[str]:
         "`theodorsen` and `finite_span`, each strip in its own stream, their added mass solved with "
         "the body's accelerations, docs/theory.md §11.1) and `harmonic` or `free` kinematics. Wings "
         "that would outweigh the bird and `kinematics.type: heave` stop with one line at their key "
-        "(exit code 2), and so does `constraints.body_pitch_range` in a solve (reported only). "
+        "(exit code 2). A solve bounds `constraints.body_pitch_range` by `{max: x}` only (the range "
+        "of theta_b at every grid point at most x, the rows of a band about an unknown mid; "
+        "`verification.pitch_excess_between_points` says by how much the finer-sampled range passes "
+        "x between the points); `{min}` and `{equal}` on it stop a solve with one line (evaluate "
+        "reports them). "
         "`flapocp evaluate` finds the orbit of the whole bird (problems/pigeon_free_flight.yaml).",
         "The body flies in the longitudinal plane (DESIGN.md §2 \"Free flight\"): states `u, w, q, "
         "theta_b` (CoM velocity in body axes, x forward and z up, nose-up pitch rate and attitude), "
@@ -400,7 +405,8 @@ def problem_file_reference() -> str:
         "",
         *_table(["metric", "unit", "bounds", "meaning", "needs"],
                 [[_code(m), _unit(METRIC_UNITS[m]),
-                  "`{max}` only" if m in UPPER_BOUND_METRICS else "`{min, max}` or `{equal}`",
+                  "`{max}` only" if m in UPPER_BOUND_METRICS else "`{max}` in a solve" if m in RANGE_METRICS
+                  else "`{min, max}` or `{equal}`",
                   METRIC_DOCS[m], _needs(m)] for m in METRICS]),
         "", *_table(["key", "type", "default", "description"],
                     [[_code(TRIM_KEY), "boolean", "`false`", "Trimmed level flight (per wing "

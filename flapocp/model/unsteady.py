@@ -399,22 +399,21 @@ def unsteady_loads(
     nodes: LagNodes | None = None,
     strip_gains: np.ndarray | None = None,
     local_wind: bool = False,
-    wake_speed: ca.SX | None = None,
+    wake_speed: ca.SX | None = None, circulation_source: bool = False,
 ) -> UnsteadyLoads:
-    """Strip loads of the nonlinear Theodorsen model (module docstring) *without* the
-    acceleration (added-mass) part, which :func:`with_added_mass` adds.
+    """Strip loads of the nonlinear Theodorsen model without the added mass' acceleration part (:func:`with_added_mass`).
 
-    ``plunge_rate``, ``pitch``, ``pitch_rate`` are column vectors over the strips; ``lag`` holds
-    the lag states strip by strip (``n_strips * n_lag``). ``lifting`` and ``induced`` (the
-    lifting line's induced-angle mode amplitudes, :mod:`flapocp.model.lifting_line`): the
-    finite-span correction (``aero.model: finite_span``); the induced angle is subtracted from the
-    filter input, so the effective upwash ``W_e`` and with it the suction drop: the lost suction is
-    the induced drag. ``strip_gains``: per-strip lag gains (``aero.shed_wake: finite_span``);
-    ``local_wind`` (``aero.induced_wind: local``): the induced angle turns the local wind, so the
-    filter input loses ``u_t alpha_i / U`` instead of ``alpha_i`` (docs/theory.md §5.5).
-    ``coeffs.airspeed`` may be a column over the strips (a free body: each strip's own stream,
-    elementwise everywhere); ``wake_speed`` is then the lifting line's one convection speed
-    (default ``coeffs.airspeed``).
+    ``plunge_rate``, ``pitch``, ``pitch_rate`` are column vectors over the strips; ``lag`` holds the lag
+    states strip by strip (``n_strips * n_lag``). ``lifting`` and ``induced`` (the lifting line's
+    induced-angle mode amplitudes, :mod:`flapocp.model.lifting_line`): the finite-span correction
+    (``aero.model: finite_span``); the induced angle is subtracted from the filter input, so the effective
+    upwash ``W_e`` and with it the suction drop: the lost suction is the induced drag. ``strip_gains``:
+    per-strip lag gains (``aero.shed_wake: finite_span``); ``local_wind`` (``aero.induced_wind: local``):
+    the filter input loses ``u_t alpha_i / U`` instead of ``alpha_i``; ``circulation_source``
+    (``aero.induced_source: circulation``): the lifting line is driven by the strips' circulation
+    ``Gamma_e / (b U) = c_l u_e / U`` instead of ``c_l`` (docs/theory.md §5.5). ``coeffs.airspeed`` may be
+    a column over the strips (a free body: each strip's own stream, elementwise everywhere);
+    ``wake_speed`` is then the lifting line's one convection speed (default ``coeffs.airspeed``).
     """
     b = 0.5 * coeffs.chord
     rho, u = coeffs.air_density, coeffs.airspeed
@@ -429,9 +428,10 @@ def unsteady_loads(
     lagged, lag_rate = _lagged_angles(wash / u, lag, coeffs, approx, induced_angle, nodes, sign * kappa, strip_gains)
     alpha_e, normal_c, suction = _circulatory_loads(wash, chordwise, u * lagged, sign, pitch, pitch_rate, coeffs)
     cl = sinusoidal_lift_coefficient(alpha_e, coeffs)
-    # the modes relax towards the lifting line's steady amplitudes N P c_l of the same lift coefficients
+    # the modes relax towards N P c_l of the same c_l (circulation_source: of Gamma_e / (b U) = c_l u_e / U)
     induced_rate = ca.SX(0, 1) if lifting is None else lifting.induced_angle_rate(
-        induced, cl, u if wake_speed is None else wake_speed)
+        induced, cl * ca.sqrt(chordwise**2 + (u * lagged) ** 2) / u if circulation_source else cl,
+        u if wake_speed is None else wake_speed)
     # profile drag along the wing-plane local wind (U, w34), as the quasi-steady model
     w34 = plunge_rate + b * (0.5 - a) * pitch_rate
     speed_sq = u**2 + w34**2

@@ -41,8 +41,7 @@ from flapocp.spec.metrics import (  # re-exported: the metric tables live in fla
 )
 from flapocp.spec.free_kinematics import (
     _FOURIER_TEXT, _HARMONICS_MAX, FOURIER_PATHS, AngleLimits, FourierSeries, NodeTrajectory, _check_free,
-    _check_limits, _check_trajectory, _trajectory_field,
-    _check_series, _limits_field, _series_field,
+    _check_limits, _check_trajectory, _trajectory_field, _check_series, _limits_field, _series_field,
 )
 
 __all__ = [
@@ -234,10 +233,11 @@ class Aero(_Section):
         "finite_span's shed wake: C(k, y) per strip with the sheet's span factor (default), or Theodorsen's 2-D sheet (theory §5.5)."))
     induced_wind: str = _enum("free_stream", "free_stream", "local", hashed_default=False, doc=(
         "finite_span's induced angle: subtracted as U alpha_i, or as u_t alpha_i (it turns the local wind; theory §5.5)."))
+    induced_source: str = _enum("lift_coefficient", "lift_coefficient", "circulation", hashed_default=False, doc=(
+        "finite_span's trailing wake: shed by the strips' c_l, or by their circulation c_l u_e / U (theory §5.5)."))
 
     def _check(self) -> None:
-        """``lag_nodes`` 0 under finite_span is :data:`FINITE_SPAN_LAG_NODES` (written out, so
-        that the problem's sha256 says which model it is)."""
+        """``lag_nodes`` 0 under finite_span is :data:`FINITE_SPAN_LAG_NODES` (written out: the sha256 says which)."""
         if self.model == "finite_span" and self.lag_nodes == 0:
             object.__setattr__(self, "lag_nodes", FINITE_SPAN_LAG_NODES)
 

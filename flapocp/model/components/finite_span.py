@@ -5,7 +5,8 @@ Glauert modes (:mod:`flapocp.model.lifting_line`), one state per mode after the 
 Two options (docs/theory.md §5.5; defaults: the model above): ``aero.shed_wake: finite_span``
 gives every strip its own lag gains, realising Theodorsen's function with the span factor of the
 shed sheet (:mod:`flapocp.model.shed_wake`); ``aero.induced_wind: local`` subtracts the induced
-angle in the local chordwise wind, ``u_t alpha_i``.
+angle in the local chordwise wind, ``u_t alpha_i``; ``aero.induced_source: circulation`` drives the
+lifting line with the strips' circulation ``Gamma_e / (b U) = c_l u_e / U`` instead of ``c_l``.
 """
 
 from __future__ import annotations
@@ -49,6 +50,12 @@ class FiniteSpanAero(TheodorsenAero):
     def local_wind(self) -> bool:
         """``aero.induced_wind: local``: the induced angle turns the local chordwise wind."""
         return self.spec.induced_wind == "local"
+
+    @property
+    def circulation_source(self) -> bool:
+        """``aero.induced_source: circulation``: the lifting line is driven by the strips' circulation
+        ``Gamma_e / (b U) = c_l u_e / U`` instead of their lift coefficients."""
+        return self.spec.induced_source == "circulation"
 
     def states(self, y: np.ndarray, nominal_angle: Callable[[np.ndarray], np.ndarray]) -> StateBlock:
         """The lag states, then the induced-angle modes, scaled as the modes of a wing whose strips

@@ -100,6 +100,12 @@ class TheodorsenAero(AeroModel):
         """Whether the induced angle turns the local chordwise wind (``FiniteSpanAero``'s option)."""
         return False
 
+    @property
+    def circulation_source(self) -> bool:
+        """Whether the strips' circulation, not their lift coefficient, sheds the trailing wake
+        (``FiniteSpanAero``'s option)."""
+        return False
+
     def loads(self, motion: StripMotion, states: ca.SX, coeffs: AeroCoefficients) -> AeroLoads:
         """Strip loads without the added mass' acceleration part; rates of the lag (and induced) states."""
         n_lag = self.lag_count()
@@ -108,7 +114,7 @@ class TheodorsenAero(AeroModel):
         nodes = None if self.node_points is None else self._lag_nodes(motion, coeffs, induced)
         partial = unsteady_loads(motion.plunge_rate, motion.pitch, motion.pitch_rate, lag, coeffs, self.approx, self.a,
                                  lifting, induced if lifting is not None else None, nodes, self.strip_gains,
-                                 self.local_wind, wake_speed(motion, coeffs))
+                                 self.local_wind, wake_speed(motion, coeffs), self.circulation_source)
         return AeroLoads(normal=partial.normal, thrust=partial.thrust, drag_backward=partial.drag_backward,
                          moment=partial.moment, alpha=partial.alpha_effective,
                          state_rates=ca.vertcat(partial.lag_rate, partial.induced_rate), detail=partial)

@@ -75,6 +75,7 @@ import numpy as np
 
 from flapocp.model.aero import AeroCoefficients, drag_coefficient, sinusoidal_lift_coefficient
 from flapocp.model.lifting_line import LiftingLine
+from flapocp.model.inflow_deficit import inflow_filter_speed, tilted_normal_force
 
 
 @dataclass(frozen=True)
@@ -383,7 +384,7 @@ def _circulatory_loads(
     circulation = b * ca.sqrt(chordwise**2 + wash_e**2) * sinusoidal_lift_coefficient(alpha_e, coeffs)
     normal_c = rho * sign * circulation * (chordwise + (wash - wash_e) * ca.tan(pitch))
     suction = rho * sign * circulation * (wash_e - b * pitch_rate) + 0.5 * ca.pi * rho * b**3 * pitch_rate**2
-    return alpha_e, normal_c, suction
+    return alpha_e, normal_c, suction, rho * sign * circulation
 
 
 def unsteady_loads(
@@ -397,28 +398,25 @@ def unsteady_loads(
     lifting: LiftingLine | None = None,
     induced: ca.SX | None = None,
     nodes: LagNodes | None = None,
-    strip_gains: np.ndarray | None = None,
-    local_wind: bool = False,
-    wake_speed: ca.SX | None = None, circulation_source: bool = False,
+    strip_gains: np.ndarray | None = None, local_wind: bool = False,
+    wake_speed: ca.SX | None = None, circulation_source: bool = False, inflow_deficit: bool = False,
 ) -> UnsteadyLoads:
     """Strip loads of the nonlinear Theodorsen model without the added mass' acceleration part (:func:`with_added_mass`).
 
-    ``plunge_rate``, ``pitch``, ``pitch_rate`` are column vectors over the strips; ``lag`` holds the lag
-    states strip by strip (``n_strips * n_lag``). ``lifting`` and ``induced`` (the lifting line's
-    induced-angle mode amplitudes, :mod:`flapocp.model.lifting_line`): the finite-span correction
-    (``aero.model: finite_span``); the induced angle is subtracted from the filter input, so the effective
-    upwash ``W_e`` and with it the suction drop: the lost suction is the induced drag. ``strip_gains``:
-    per-strip lag gains (``aero.shed_wake: finite_span``); ``local_wind`` (``aero.induced_wind: local``):
-    the filter input loses ``u_t alpha_i / U`` instead of ``alpha_i``; ``circulation_source``
-    (``aero.induced_source: circulation``): the lifting line is driven by the strips' circulation
-    ``Gamma_e / (b U) = c_l u_e / U`` instead of ``c_l`` (docs/theory.md §5.5). ``coeffs.airspeed`` may be
-    a column over the strips (a free body: each strip's own stream, elementwise everywhere);
-    ``wake_speed`` is then the lifting line's one convection speed (default ``coeffs.airspeed``).
+    ``plunge_rate``, ``pitch``, ``pitch_rate``: columns over the strips; ``lag``: the lag states strip by strip.
+    ``lifting``, ``induced`` (the lifting line's mode amplitudes): finite span, the induced angle subtracted from
+    the filter input (the lost suction is the induced drag). Options (docs/theory.md §5.5): ``strip_gains``
+    (``aero.shed_wake: finite_span``); ``local_wind`` (``aero.induced_wind: local``: the input loses
+    ``u_t alpha_i / U``); ``circulation_source`` (``aero.induced_source: circulation``: the lifting line driven
+    by ``Gamma_e / (b U) = c_l u_e / U``); ``inflow_deficit`` (``aero.shed_deficit: inflow``: the shed deficit
+    normal to the inflow, :mod:`flapocp.model.inflow_deficit`). ``coeffs.airspeed`` may be a column over the
+    strips (a free body); ``wake_speed`` is then the lifting line's one convection speed (default ``coeffs.airspeed``).
     """
     b = 0.5 * coeffs.chord
     rho, u = coeffs.air_density, coeffs.airspeed
     wash, chordwise = three_quarter_chord_inflow(plunge_rate, pitch, pitch_rate, u, coeffs.chord, a)
-    kappa = filter_speed(pitch, pitch_rate, u, coeffs.quarter_chord_offset)
+    kappa = (inflow_filter_speed(wash, chordwise, pitch_rate, u, b) if inflow_deficit
+             else filter_speed(pitch, pitch_rate, u, coeffs.quarter_chord_offset))
     sign = speed_sign(kappa, u)
     # finite span: ``induced`` holds the lifting line's mode amplitudes; the strips read alpha_i
     induced_angle = None if lifting is None else lifting.induced_angle(induced)
@@ -426,7 +424,9 @@ def unsteady_loads(
         induced_angle = induced_angle * chordwise / u
     # the filter runs in the reduced time of sigma kappa >= 0
     lagged, lag_rate = _lagged_angles(wash / u, lag, coeffs, approx, induced_angle, nodes, sign * kappa, strip_gains)
-    alpha_e, normal_c, suction = _circulatory_loads(wash, chordwise, u * lagged, sign, pitch, pitch_rate, coeffs)
+    alpha_e, normal_c, suction, kj = _circulatory_loads(wash, chordwise, u * lagged, sign, pitch, pitch_rate, coeffs)
+    if inflow_deficit:  # the shed part of the deficit normal to the inflow
+        normal_c = tilted_normal_force(normal_c, kj, wash, induced_angle, u * lagged, chordwise, pitch, u)
     cl = sinusoidal_lift_coefficient(alpha_e, coeffs)
     # the modes relax towards N P c_l of the same c_l (circulation_source: of Gamma_e / (b U) = c_l u_e / U)
     induced_rate = ca.SX(0, 1) if lifting is None else lifting.induced_angle_rate(

@@ -30,9 +30,8 @@ from flapocp.spec.checks import (
 )
 from flapocp.spec.errors import PYTHON_SOURCE, _filed, _Invalid, _unfiled
 from flapocp.spec.fields import (
-    AERO_MODELS, _registered_enum,
-    Bounded, FrozenMap, Value, _bool, _enum, _int, _options, _real, _record, _required_real, _required_value,
-    _value, _value_leaf,
+    AERO_MODELS, _registered_enum, Bounded, FrozenMap, Value, _bool, _enum, _int, _options, _real, _record,
+    _required_real, _required_value, _value, _value_leaf,
 )
 from flapocp.spec.metrics import (  # re-exported: the metric tables live in flapocp.spec.metrics
     FLEXIBLE_METRICS, FLIGHT_METRICS, LONGITUDINAL_KEYS, LONGITUDINAL_METRICS, METRIC_DOCS, METRIC_UNITS, METRICS,
@@ -46,10 +45,10 @@ from flapocp.spec.free_kinematics import (
 
 __all__ = [
     "METRICS", "METRIC_UNITS", "REPORTED_METRIC_UNITS", "METRIC_DOCS", "OBJECTIVE_METRICS", "UPPER_BOUND_METRICS",
-    "FLEXIBLE_METRICS", "FLIGHT_METRICS", "LONGITUDINAL_METRICS", "TRIM_METRICS", "FREE_ALLOWED", "FOURIER_PATHS", "POWER_MODELS",
-    "SENSES", "BOUND_KEYS", "VARIABLE_KEYS", "SIGN_RTOL", "price_unit", "efficiency_regime",
-    "FrozenMap", "Bounded", "Value", "FourierSeries", "AngleLimits", "Wing", "Structure", "Aero",
-    "Kinematics", "WingRoot", "Tail", "Flight", "Objective", "Bound", "Discretization", "Solver",
+    "FLEXIBLE_METRICS", "FLIGHT_METRICS", "LONGITUDINAL_METRICS", "TRIM_METRICS", "FREE_ALLOWED", "FOURIER_PATHS",
+    "POWER_MODELS", "SENSES", "BOUND_KEYS", "VARIABLE_KEYS", "SIGN_RTOL", "price_unit", "efficiency_regime",
+    "FrozenMap", "Bounded", "Value", "FourierSeries", "AngleLimits", "Wing", "Structure", "Aero", "Kinematics",
+    "WingRoot", "Tail", "Flight", "Objective", "Bound", "Discretization", "Solver",
 ]
 
 #: The numeric leaves that may be decision variables ``{min, max, guess}``.
@@ -227,12 +226,13 @@ class Aero(_Section):
     lag_nodes: int = _int(0, 0, 200, unit="", doc=(
         "Spanwise Gauss nodes that carry the lag states, interpolated to the strips (theodorsen, "
         "finite_span); >= strips: one set per strip; 0 (the default): one set per strip under theodorsen, "
-        "5 nodes (FINITE_SPAN_LAG_NODES) under finite_span, a cheaper NLP (docs/finite-span.md)."),
-        hashed_default=False)
+        "5 nodes (FINITE_SPAN_LAG_NODES) under finite_span, a cheaper NLP (docs/finite-span.md)."), hashed_default=False)
     shed_wake: str = _enum("finite_span", "infinite_span", "finite_span", hashed_default=False, doc=(
         "finite_span's shed wake: C(k, y) per strip with the sheet's span factor (default), or Theodorsen's 2-D sheet (theory §5.5)."))
     induced_wind: str = _enum("free_stream", "free_stream", "local", hashed_default=False, doc=(
         "finite_span's induced angle: subtracted as U alpha_i, or as u_t alpha_i (it turns the local wind; theory §5.5)."))
+    shed_deficit: str = _enum("wing_plane", "wing_plane", "inflow", hashed_default=False, doc=(
+        "theodorsen/finite_span's shed-wake deficit: normal to the wing plane, or to the local inflow (theory §5.5)."))
     induced_source: str = _enum("lift_coefficient", "lift_coefficient", "circulation", hashed_default=False, doc=(
         "finite_span's trailing wake: shed by the strips' c_l, or by their circulation c_l u_e / U (theory §5.5)."))
 

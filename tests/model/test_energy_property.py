@@ -160,6 +160,8 @@ BOTH_OPTIONS = SHED_WAKE + LOCAL_WIND
 #: The trailing wake shed by the strips' circulation Gamma_e / (b U) (docs/theory.md §5.5): the induced
 #: loss is then a quadratic form of one function, <sigma kappa Gamma_e L[Gamma_e]> / (b U).
 CIRCULATION = (("aero.induced_source", "circulation"),)
+#: The shed deficit normal to the local inflow (flapocp.model.inflow_deficit): (5.14) with kappa_t.
+INFLOW = (("aero.shed_deficit", "inflow"),)
 #: Large, fast pitching (theta_A 1.0 rad at 6 Hz, the motion that once made the strips create energy)
 LARGE_FAST_PITCHING = {"kinematics.frequency": 6.0, "kinematics.flap_amplitude": 0.6, "kinematics.pitch_amplitude": 1.0,
                        "kinematics.phase": 4.19, "kinematics.pitch_mean": 0.1}
@@ -171,7 +173,7 @@ LOCAL_WIND_COUNTEREXAMPLE = {"kinematics.frequency": 7.444, "kinematics.flap_amp
                              "kinematics.pitch_amplitude": 1.078, "kinematics.phase": 2.534, "kinematics.pitch_mean": -0.369}
 
 
-@pytest.mark.parametrize("options", [(), SHED_WAKE, LOCAL_WIND, BOTH_OPTIONS, CIRCULATION])
+@pytest.mark.parametrize("options", [(), SHED_WAKE, LOCAL_WIND, BOTH_OPTIONS, CIRCULATION, INFLOW, INFLOW + CIRCULATION])
 @pytest.mark.parametrize("flap_amplitude", [0.0, 0.6])
 def test_finite_span_options_under_large_fast_pitching(options: tuple, flap_amplitude: float) -> None:
     motion = {**LARGE_FAST_PITCHING, "kinematics.flap_amplitude": flap_amplitude}
@@ -195,9 +197,18 @@ def test_finite_shed_wake_harmonic_motions_leave_energy_in_the_wake(motion: dict
     _assert_wake_energy_non_negative("finite_span", False, motion, SHED_WAKE)
 
 
-def test_the_circulation_source_leaves_energy_where_the_local_wind_creates_it() -> None:
-    energy, scale = orbit("finite_span", False, CIRCULATION).wake_energy(LOCAL_WIND_COUNTEREXAMPLE)
+@pytest.mark.parametrize("options", [CIRCULATION, INFLOW])
+def test_the_new_options_leave_energy_where_the_local_wind_creates_it(options: tuple) -> None:
+    energy, scale = orbit("finite_span", False, options).wake_energy(LOCAL_WIND_COUNTEREXAMPLE)
     assert energy > 0.2 * scale
+
+
+@pytest.mark.slow
+@settings(derandomize=True, max_examples=200, deadline=None)
+@given(harmonic_motions())
+def test_inflow_deficit_harmonic_motions_leave_energy_in_the_wake(motion: dict[str, float]) -> None:
+    _assert_wake_energy_non_negative("theodorsen", False, motion, INFLOW)
+    _assert_wake_energy_non_negative("finite_span", False, motion, INFLOW)
 
 
 @pytest.mark.slow

@@ -2,11 +2,13 @@
 
 The strips' filter input is reduced by the induced angle of Prandtl's lifting line in a few
 Glauert modes (:mod:`flapocp.model.lifting_line`), one state per mode after the lag states.
-Two options (docs/theory.md §5.5; defaults: the model above): ``aero.shed_wake: finite_span``
+Options (docs/theory.md §5.5; defaults: the model above): ``aero.shed_wake: finite_span``
 gives every strip its own lag gains, realising Theodorsen's function with the span factor of the
 shed sheet (:mod:`flapocp.model.shed_wake`); ``aero.induced_wind: local`` subtracts the induced
 angle in the local chordwise wind, ``u_t alpha_i``; ``aero.induced_source: circulation`` drives the
-lifting line with the strips' circulation ``Gamma_e / (b U) = c_l u_e / U`` instead of ``c_l``.
+lifting line with the strips' circulation ``Gamma_e / (b U) = c_l u_e / U`` instead of ``c_l``;
+``aero.shed_deficit: inflow`` (of the strips, :mod:`flapocp.model.inflow_deficit`) tilts the shed deficit
+by the inflow angle instead of the pitch.
 """
 
 from __future__ import annotations

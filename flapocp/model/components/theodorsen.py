@@ -17,6 +17,7 @@ from flapocp.model.aero import AeroCoefficients
 from flapocp.model.components.aero import AeroLoads, AeroModel, register_aero_model
 from flapocp.model.components.base import StateBlock, StripMotion
 from flapocp.model.lifting_line import LiftingLine
+from flapocp.model.inflow_deficit import inflow_filter_speed
 from flapocp.model.structure import ShapeFunctions, gauss_points
 from flapocp.model.unsteady import (
     LagNodes,
@@ -101,6 +102,11 @@ class TheodorsenAero(AeroModel):
         return False
 
     @property
+    def inflow_deficit(self) -> bool:
+        """``aero.shed_deficit: inflow``: the shed deficit normal to the local inflow (both strip models)."""
+        return self.spec.shed_deficit == "inflow"
+
+    @property
     def circulation_source(self) -> bool:
         """Whether the strips' circulation, not their lift coefficient, sheds the trailing wake
         (``FiniteSpanAero``'s option)."""
@@ -114,7 +120,8 @@ class TheodorsenAero(AeroModel):
         nodes = None if self.node_points is None else self._lag_nodes(motion, coeffs, induced)
         partial = unsteady_loads(motion.plunge_rate, motion.pitch, motion.pitch_rate, lag, coeffs, self.approx, self.a,
                                  lifting, induced if lifting is not None else None, nodes, self.strip_gains,
-                                 self.local_wind, wake_speed(motion, coeffs), self.circulation_source)
+                                 self.local_wind, wake_speed(motion, coeffs), self.circulation_source,
+                                 self.inflow_deficit)
         return AeroLoads(normal=partial.normal, thrust=partial.thrust, drag_backward=partial.drag_backward,
                          moment=partial.moment, alpha=partial.alpha_effective,
                          state_rates=ca.vertcat(partial.lag_rate, partial.induced_rate), detail=partial)
@@ -133,7 +140,8 @@ class TheodorsenAero(AeroModel):
             if self.local_wind:
                 node_induced = node_induced * node_chordwise / stream
             node_input = node_input - node_induced
-        speed = filter_speed(pitch, pitch_rate, stream, coeffs.quarter_chord_offset)
+        speed = (inflow_filter_speed(node_wash, node_chordwise, pitch_rate, stream, 0.5 * self.wing.chord)
+                 if self.inflow_deficit else filter_speed(pitch, pitch_rate, stream, coeffs.quarter_chord_offset))
         speed = speed_sign(speed, stream) * speed
         return LagNodes(filter_input=node_input, interpolation=lagrange_matrix(y_nodes, motion.y), speed=speed)
 

@@ -11,7 +11,7 @@ deficit, ``W_in - W_e`` (``W_in`` the filter input times U: the wash less the in
 ``finite_span``), is tilted by the inflow angle instead of the pitch:
 
 ``N_c = rho sigma Gamma_e (u_t + (W - W_e) tan(theta) + (W_in - W_e) (t - tan(theta)))``,
-``t = W u_t / (u_t^2 + (eps U)^2)``  (``W / u_t`` in forward flow, 0 where ``u_t = 0``).
+``t = W u_t^3 / (u_t^4 + (eps U)^4)``  (``W / u_t`` in forward flow, 0 where ``u_t = 0``).
 
 Energy (eq. 5.9-5.10): ``N_c (W - b theta_dot) - S u_t = rho sigma Gamma_e [U alpha_i kappa +
 (W_in - W_e) kappa_t]`` with ``kappa_t = u_t + t (W - b theta_dot)``; so the shed filter runs in the
@@ -25,14 +25,16 @@ from __future__ import annotations
 
 import casadi as ca
 
-#: The chordwise speed's floor in the tilt, as a fraction of U: ``t = W u_t / (u_t^2 + (eps U)^2)``
-#: is ``W / u_t`` to -0.25 % at ``u_t = U`` and is bounded (0) where ``W / u_t`` is singular.
-TILT_FLOOR = 0.05
+#: The chordwise speed's floor in the tilt, as a fraction of U: ``t = W u_t^3 / (u_t^4 + (eps U)^4)`` is
+#: ``W / u_t`` to -0.8 % at ``u_t = U``, at most ``0.57 |W| / (eps U)``, and 0 where ``W / u_t`` is singular.
+#: Measured: with eps = 0.05 in the quadratic form ``W u_t / (u_t^2 + (eps U)^2)`` the orbit of
+#: ``bird_scale_flexible`` (tip plunge up to 2.3 U, reversed chordwise flow at the tip) did not converge.
+TILT_FLOOR = 0.3
 
 
 def inflow_tilt(wash: ca.SX, chordwise: ca.SX, airspeed: ca.SX) -> ca.SX:
-    """``t = W u_t / (u_t^2 + (eps U)^2)``: the tangent of the inflow angle against the chord, bounded."""
-    return wash * chordwise / (chordwise**2 + (TILT_FLOOR * airspeed) ** 2)
+    """``t = W u_t^3 / (u_t^4 + (eps U)^4)``: the tangent of the inflow angle against the chord, bounded."""
+    return wash * chordwise**3 / (chordwise**4 + (TILT_FLOOR * airspeed) ** 4)
 
 
 def inflow_filter_speed(wash: ca.SX, chordwise: ca.SX, pitch_rate: ca.SX, airspeed: ca.SX, semi_chord: float) -> ca.SX:

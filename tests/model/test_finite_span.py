@@ -101,7 +101,7 @@ def test_steady_lift_matches_lifting_line_theory(aspect_ratio: float) -> None:
 #: finite_span's options (docs/theory.md §5.5): none touches the steady lifting line (C_3D(0) = 1;
 #: the local wind differs from U by cos(theta) - 1 = -2e-4 at STEADY_ANGLE; the circulation
 #: source c_l u_e / U differs from c_l by u_e / U - 1, second order in the angle; steady, the inflow
-#: deficit's tilt W u_t / (u_t^2 + (eps U)^2) is tan(theta) to eps^2 / cos^2(theta)).
+#: deficit's tilt W u_t^3 / (u_t^4 + (eps U)^4) is tan(theta) to (eps / cos(theta))^4).
 OPTIONS = [{"aero.shed_wake": "finite_span"}, {"aero.induced_wind": "local"},
            {"aero.shed_wake": "finite_span", "aero.induced_wind": "local"}, {"aero.induced_source": "circulation"},
            {"aero.shed_deficit": "inflow"}]

@@ -22,7 +22,7 @@ def test_lattice_small_plunge_is_garrick() -> None:
 
 
 def test_inflow_deficit_closes_the_large_stroke_power_gap() -> None:
-    """r 1.26: the wing-plane deficit's power is 26 % below the lattice's, the inflow deficit's +0.8 %;
+    """r 1.26: the wing-plane deficit's power is 26 % below the lattice's, the inflow deficit's +0.7 %;
     at r 0.05 the two deficits agree (second order)."""
     lattice = vortex_plunge(K, 1.26)
     plane = strip_plunge(K, 1.26, 0.0, {})

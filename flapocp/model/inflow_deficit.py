@@ -28,7 +28,7 @@ import casadi as ca
 #: The chordwise speed's floor in the tilt, as a fraction of U: ``t = W u_t^3 / (u_t^4 + (eps U)^4)`` is
 #: ``W / u_t`` to -0.8 % at ``u_t = U``, at most ``0.57 |W| / (eps U)``, and 0 where ``W / u_t`` is singular.
 #: Measured: with eps = 0.05 in the quadratic form ``W u_t / (u_t^2 + (eps U)^2)`` the orbit of
-#: ``bird_scale_flexible`` (tip plunge up to 2.3 U, reversed chordwise flow at the tip) did not converge.
+#: ``bird_scale_flexible`` (peak tip deflection 0.55 m on a 0.5 m semi-span at 4 Hz) did not converge.
 TILT_FLOOR = 0.3
 
 

@@ -151,10 +151,17 @@ def test_finite_span_harmonic_motions_leave_energy_in_the_wake(motion: dict[str,
 
 
 #: finite_span's options (docs/theory.md §5.5). The finite shed wake's per-strip gains are >= 0 and
-#: sum to 1/2, so eq. 5.14 holds strip by strip: the property tests below hold it to the RK4 slack
-#: (200 harmonic and 200 Fourier motions). The induced angle in the local wind has no such
+#: sum to 1/2, so eq. 5.14 holds strip by strip: the property tests hold it to the RK4 slack
+#: (the default: 200 harmonic and 200 Fourier motions). The induced angle in the local wind has no such
 #: argument, and it fails: LOCAL_WIND_COUNTEREXAMPLE.
 SHED_WAKE = (("aero.shed_wake", "finite_span"),)
+#: The 2-D shed sheet (the default before the finite shed wake; eq. 5.14 holds with the common gains).
+TWO_DIMENSIONAL_SHED_WAKE = (("aero.shed_wake", "infinite_span"),)
+#: Random motions per property test of a non-default option (the 2-D sheet, the inflow deficit, the
+#: circulation source): the defaults keep the issue's 200 harmonic and 200 Fourier motions; each
+#: option's argument is the same identity (docs/theory.md §5.5), and 200 motions of each took 40-70 s
+#: of the suite. Measured with 200 before this cut: no negative wake energy under any option.
+OPTION_EXAMPLES = 50
 LOCAL_WIND = (("aero.induced_wind", "local"),)
 BOTH_OPTIONS = SHED_WAKE + LOCAL_WIND
 #: The trailing wake shed by the strips' circulation Gamma_e / (b U) (docs/theory.md §5.5): the induced
@@ -191,10 +198,10 @@ def test_the_local_wind_creates_energy(options: tuple) -> None:
 
 
 @pytest.mark.slow
-@settings(derandomize=True, max_examples=200, deadline=None)
+@settings(derandomize=True, max_examples=OPTION_EXAMPLES, deadline=None)
 @given(harmonic_motions())
-def test_finite_shed_wake_harmonic_motions_leave_energy_in_the_wake(motion: dict[str, float]) -> None:
-    _assert_wake_energy_non_negative("finite_span", False, motion, SHED_WAKE)
+def test_two_dimensional_shed_wake_harmonic_motions_leave_energy_in_the_wake(motion: dict[str, float]) -> None:
+    _assert_wake_energy_non_negative("finite_span", False, motion, TWO_DIMENSIONAL_SHED_WAKE)
 
 
 @pytest.mark.parametrize("options", [CIRCULATION, INFLOW])
@@ -204,7 +211,7 @@ def test_the_new_options_leave_energy_where_the_local_wind_creates_it(options: t
 
 
 @pytest.mark.slow
-@settings(derandomize=True, max_examples=200, deadline=None)
+@settings(derandomize=True, max_examples=OPTION_EXAMPLES, deadline=None)
 @given(harmonic_motions())
 def test_inflow_deficit_harmonic_motions_leave_energy_in_the_wake(motion: dict[str, float]) -> None:
     _assert_wake_energy_non_negative("theodorsen", False, motion, INFLOW)
@@ -212,7 +219,7 @@ def test_inflow_deficit_harmonic_motions_leave_energy_in_the_wake(motion: dict[s
 
 
 @pytest.mark.slow
-@settings(derandomize=True, max_examples=200, deadline=None)
+@settings(derandomize=True, max_examples=OPTION_EXAMPLES, deadline=None)
 @given(harmonic_motions())
 def test_circulation_source_harmonic_motions_leave_energy_in_the_wake(motion: dict[str, float]) -> None:
     _assert_wake_energy_non_negative("finite_span", False, motion, CIRCULATION)
@@ -221,8 +228,8 @@ def test_circulation_source_harmonic_motions_leave_energy_in_the_wake(motion: di
 @pytest.mark.slow
 @settings(derandomize=True, max_examples=200, deadline=None)
 @given(fourier_motions)
-def test_finite_shed_wake_fourier_motions_leave_energy_in_the_wake(motion: dict[str, float]) -> None:
-    _assert_wake_energy_non_negative("finite_span", True, motion, SHED_WAKE)
+def test_finite_span_fourier_motions_leave_energy_in_the_wake(motion: dict[str, float]) -> None:
+    _assert_wake_energy_non_negative("finite_span", True, motion)
 
 
 def test_the_orbit_is_the_evaluate_orbit() -> None:

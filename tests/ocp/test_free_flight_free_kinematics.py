@@ -10,8 +10,12 @@ problems' harmonic motion, flap
   metrics (to round-off) under every aero model, rigid massless and flexible wings of mass;
 - the collocated trajectory sampled from that motion (piecewise-constant accelerations) converges
   to it at second order in the intervals;
-- ``pigeon_free_flight_min_cost`` with free Fourier kinematics reaches a level cruise at least
-  as economical as the harmonic one, verified by CVODES (slow).
+- ``pigeon_free_flight_min_cost`` with free Fourier or collocated kinematics, posed by rate limits
+  above the harmonic optimum's peaks, reaches a level cruise cheaper than the harmonic one,
+  verified by CVODES. (Without limits the free problem moves the stroke into harmonics the grid
+  does not resolve: 388 iterations and a failed 2N check, docs/problem-file.md; with the stability
+  bound of pigeon_free_flight_stable_min_cost the posed Fourier cruise was measured at CoT 0.06755,
+  radius 0.99894 <= 0.999, 44 s: not kept in the suite for its time.)
 """
 
 from __future__ import annotations
@@ -44,9 +48,6 @@ COARSE_GAP = 3e-2
 HALVING_RATIO = 3.5
 #: Metrics of the convergence study (the free bird's own trim and power).
 CONVERGED_METRICS = ("flight_speed", "climb_rate", "mean_power", "mean_lift", "body_pitch_mean", "cost_of_transport")
-#: The free min-cost optimum may not be worse than the harmonic one (CoT 0.075657) by more than
-#: this (relative: IPOPT's tol on the scaled objective).
-NOT_WORSE_RTOL = 1e-6
 #: Level cruise: IPOPT's constraint tolerance leaves climb rate and speed this close (as in
 #: tests/ocp/test_free_flight_solve.py).
 CLIMB_ATOL = 1e-6  # m/s
@@ -125,27 +126,6 @@ def test_a_sampled_collocated_motion_converges_to_the_harmonic_one_at_second_ord
     assert np.all(middle * HALVING_RATIO < coarse) and np.all(fine * HALVING_RATIO < middle)
 
 
-@pytest.mark.slow
-def test_free_fourier_kinematics_cruise_at_least_as_cheaply_as_harmonic() -> None:
-    """``flapocp solve pigeon_free_flight_min_cost --set kinematics.type=free --set
-    kinematics.representation=fourier`` (five harmonics, started from the one-harmonic optimum)
-    against the harmonic optimum (measured: CoT 0.07244 against 0.07566, 388 + 32 iterations).
-    The switch drops the harmonic ``pitch_mean`` box, so ``pitch.mean`` is 0 here: the free motions
-    are not a superset of the harmonic ones, yet the higher harmonics more than pay for it."""
-    harmonic = strategy.solve(load_problem(LEVEL), workers=1, refine=False)
-    free = strategy.solve(load_problem(LEVEL, {"kinematics.type": "free", "kinematics.representation": "fourier",
-                                               "kinematics.guess_from_harmonic": True}), workers=1, refine=False)
-    assert harmonic.success and free.success and free.status == "optimal"
-    assert free.objective["value"] <= harmonic.objective["value"] * (1 + NOT_WORSE_RTOL)
-    assert free.verification["gain_over_harmonic"] >= 0  # and on its own one-harmonic start
-    assert abs(free.metrics["climb_rate"]) <= CLIMB_ATOL
-    assert free.metrics["flight_speed"] == pytest.approx(10.0, rel=SPEED_RTOL)
-    # the CVODES re-simulation: the orbit closes and the metrics are the evaluate path's
-    assert free.metrics_verified
-    assert free.verification["periodicity_defect"] <= PERIODICITY_TOLERANCE
-    assert free.verification["evaluate_mismatch"] <= SAME_MOTION_RTOL
-
-
 #: Rate and acceleration limits that keep the free cruise posed (docs/problem-file.md, free flight):
 #: above the harmonic optimum's own peaks (flap 9.2 rad/s and 580 rad/s^2, pitch 1.1 rad/s and
 #: 70 rad/s^2 at f = 10 Hz), so that optimum stays feasible.
@@ -188,20 +168,3 @@ def test_a_posed_free_cruise_beats_the_harmonic_one(representation: str) -> None
             "kinematics.trajectory": free.kinematics["trajectory"], "objective": None, "constraints": None}))
         assert replay.metrics["flight_speed"] == pytest.approx(10.0, rel=SPEED_RTOL)
         assert replay.metrics["cost_of_transport"] == pytest.approx(free.metrics["cost_of_transport"], rel=REPLAY_RTOL)
-
-
-@pytest.mark.slow
-def test_the_stability_bound_holds_with_free_kinematics() -> None:
-    """pigeon_free_flight_stable_min_cost (spectral radius <= 0.999) with posed free Fourier
-    kinematics (measured: CoT 0.06755, radius 0.99894, CVODES margin 5.5e-5; 44 s)."""
-    stable = load_problem("pigeon_free_flight_stable_min_cost")
-    box = stable.kinematics.pitch_mean
-    limit = dict(stable.constraints)["spectral_radius"].max
-    free = strategy.solve(load_problem("pigeon_free_flight_stable_min_cost", {
-        "kinematics.type": "free", **POSED_LIMITS,
-        "kinematics.pitch.mean": {"min": box.min, "max": box.max, "guess": box.guess}}), workers=1, refine=False)
-    assert free.success and free.status == "optimal"
-    assert free.stability["spectral_radius"] <= limit * (1 + 1e-6)
-    assert free.verification["spectral_radius_check_margin"] >= 0
-    assert free.verification["gain_over_harmonic"] >= 0
-    assert abs(free.metrics["climb_rate"]) <= CLIMB_ATOL

@@ -118,10 +118,11 @@ def test_evaluate_equals_the_cli(capsys: pytest.CaptureFixture) -> None:
 
 #: Left out of the API/CLI equivalence, for the suite's time (the CLI's solve is the same code on
 #: every problem; each has its own test): the soft-spar stability demonstration (tests/test_stability.py),
-#: the stable free-flying pigeon (tests/ocp/test_free_flight_solve.py; 78 s here) and the 3-D
-#: flagship (tests/test_cli.py solves it through README's command; 75 s here).
+#: the stable free-flying pigeon (tests/ocp/test_free_flight_solve.py; 78 s here), the 3-D
+#: flagship (tests/test_cli.py solves it through README's command; 75 s here) and the 3-D pigeon
+#: (tests/studies/test_check.py solves it against its reference; 18 s here).
 API_CLI_SKIPPED = ("bird_scale_soft_stable_max_efficiency", "pigeon_free_flight_stable_min_cost",
-                   "bird_scale_flexible_max_efficiency_3d")
+                   "bird_scale_flexible_max_efficiency_3d", "pigeon_flexible_cruise_min_power_3d")
 
 
 @pytest.mark.slow

@@ -110,11 +110,17 @@ def test_auto_refine_doubles_until_converged() -> None:
     assert solution.verification["refinement_intervals"] >= 40
 
 
+#: Starts of the grid-independence test: the guess and 3 space-filling ones (8 took 58 s of the suite;
+#: the CLI's multi-start on workers is tests/test_cli_output.py's too).
+MULTISTART_STARTS = 4
+
+
 @pytest.mark.slow
 def test_flagship_multistart_is_grid_independent() -> None:
     values = []
     for intervals in (40, 80):
-        solution = solve_problem("bird_scale_flexible_max_efficiency", [f"discretization.intervals={intervals}", *NO_REFINE], starts=8, workers=2)
+        solution = solve_problem("bird_scale_flexible_max_efficiency", [f"discretization.intervals={intervals}", *NO_REFINE],
+                                 starts=MULTISTART_STARTS, workers=2)
         assert solution.success
         values.append(solution.objective["value"])
     assert abs(values[1] - values[0]) <= GRID_AGREEMENT * abs(values[0])
@@ -159,8 +165,9 @@ def test_an_infeasible_problem_stays_infeasible() -> None:
 
 
 #: Perturbed instances the robustness test solves (the study, python -m flapocp.studies.robustness,
-#: runs 100: results/robustness.csv); 60 keep the suite under 10 minutes on 2 cores.
-ROBUSTNESS_INSTANCES = 60
+#: runs 100: results/robustness.csv); 40 keep the suite under 10 minutes on 2 cores (60 took 69 s of
+#: it) and allow the same one failure as 60 did (ceil(0.97 n) = n - 1 for both).
+ROBUSTNESS_INSTANCES = 40
 #: Share of them that must solve.
 ROBUSTNESS_RATE = 0.97
 

@@ -197,13 +197,6 @@ def test_the_local_wind_creates_energy(options: tuple) -> None:
     assert energy > 0.2 * scale
 
 
-@pytest.mark.slow
-@settings(derandomize=True, max_examples=OPTION_EXAMPLES, deadline=None)
-@given(harmonic_motions())
-def test_two_dimensional_shed_wake_harmonic_motions_leave_energy_in_the_wake(motion: dict[str, float]) -> None:
-    _assert_wake_energy_non_negative("finite_span", False, motion, TWO_DIMENSIONAL_SHED_WAKE)
-
-
 @pytest.mark.parametrize("options", [CIRCULATION, INFLOW])
 def test_the_new_options_leave_energy_where_the_local_wind_creates_it(options: tuple) -> None:
     energy, scale = orbit("finite_span", False, options).wake_energy(LOCAL_WIND_COUNTEREXAMPLE)
@@ -211,18 +204,14 @@ def test_the_new_options_leave_energy_where_the_local_wind_creates_it(options: t
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("aero_model, options", [("finite_span", TWO_DIMENSIONAL_SHED_WAKE), ("theodorsen", INFLOW),
+                                                 ("finite_span", INFLOW), ("finite_span", CIRCULATION)],
+                         ids=["2-D shed wake", "theodorsen inflow", "finite_span inflow", "circulation"])
 @settings(derandomize=True, max_examples=OPTION_EXAMPLES, deadline=None)
-@given(harmonic_motions())
-def test_inflow_deficit_harmonic_motions_leave_energy_in_the_wake(motion: dict[str, float]) -> None:
-    _assert_wake_energy_non_negative("theodorsen", False, motion, INFLOW)
-    _assert_wake_energy_non_negative("finite_span", False, motion, INFLOW)
-
-
-@pytest.mark.slow
-@settings(derandomize=True, max_examples=OPTION_EXAMPLES, deadline=None)
-@given(harmonic_motions())
-def test_circulation_source_harmonic_motions_leave_energy_in_the_wake(motion: dict[str, float]) -> None:
-    _assert_wake_energy_non_negative("finite_span", False, motion, CIRCULATION)
+@given(motion=harmonic_motions())
+def test_option_harmonic_motions_leave_energy_in_the_wake(aero_model: str, options: tuple,
+                                                          motion: dict[str, float]) -> None:
+    _assert_wake_energy_non_negative(aero_model, False, motion, options)
 
 
 @pytest.mark.slow

@@ -371,7 +371,7 @@ def filter_speed(pitch: ca.SX, pitch_rate: ca.SX, airspeed: ca.SX, quarter_chord
 def _circulatory_loads(
     wash: ca.SX, chordwise: ca.SX, wash_e: ca.SX, sign: ca.SX, pitch: ca.SX, pitch_rate: ca.SX, coeffs: AeroCoefficients
 ):
-    """Chord-frame circulatory loads of the effective inflow: the effective angle
+    """Chord-frame circulatory loads of the effective inflow, and ``Gamma_e``: the effective angle
     ``alpha_e = atan2(W_e, u_t)``, the circulation ``Gamma_e = b u_e c_l(alpha_e)``
     (``u_e = |(u_t, W_e)|``); Kutta-Joukowski with the effective wind, the 3/4-chord wind less the
     lag deficit ``(W - W_e) / cos(theta)`` normal to the wing plane: the normal force
@@ -384,7 +384,7 @@ def _circulatory_loads(
     circulation = b * ca.sqrt(chordwise**2 + wash_e**2) * sinusoidal_lift_coefficient(alpha_e, coeffs)
     normal_c = rho * sign * circulation * (chordwise + (wash - wash_e) * ca.tan(pitch))
     suction = rho * sign * circulation * (wash_e - b * pitch_rate) + 0.5 * ca.pi * rho * b**3 * pitch_rate**2
-    return alpha_e, normal_c, suction, rho * sign * circulation
+    return alpha_e, normal_c, suction, circulation
 
 
 def unsteady_loads(
@@ -424,13 +424,13 @@ def unsteady_loads(
         induced_angle = induced_angle * chordwise / u
     # the filter runs in the reduced time of sigma kappa >= 0
     lagged, lag_rate = _lagged_angles(wash / u, lag, coeffs, approx, induced_angle, nodes, sign * kappa, strip_gains)
-    alpha_e, normal_c, suction, kj = _circulatory_loads(wash, chordwise, u * lagged, sign, pitch, pitch_rate, coeffs)
+    alpha_e, normal_c, suction, gamma_e = _circulatory_loads(wash, chordwise, u * lagged, sign, pitch, pitch_rate, coeffs)
     if inflow_deficit:  # the shed part of the deficit normal to the inflow
-        normal_c = tilted_normal_force(normal_c, kj, wash, induced_angle, u * lagged, chordwise, pitch, u)
+        normal_c = tilted_normal_force(normal_c, rho * sign * gamma_e, wash, induced_angle, u * lagged, chordwise, pitch, u)
     cl = sinusoidal_lift_coefficient(alpha_e, coeffs)
     # the modes relax towards N P c_l of the same c_l (circulation_source: of Gamma_e / (b U) = c_l u_e / U)
     induced_rate = ca.SX(0, 1) if lifting is None else lifting.induced_angle_rate(
-        induced, cl * ca.sqrt(chordwise**2 + (u * lagged) ** 2) / u if circulation_source else cl,
+        induced, gamma_e / (b * u) if circulation_source else cl,
         u if wake_speed is None else wake_speed)
     # profile drag along the wing-plane local wind (U, w34), as the quasi-steady model
     w34 = plunge_rate + b * (0.5 - a) * pitch_rate

@@ -7,7 +7,8 @@ module assembles those rows once for both:
 - the grid-maximum metrics (``peak_root_stress``, ``peak_tip_deflection``, ``peak_tip_twist``)
   and, under a ``{max: x}`` constraint, their ``N d`` pointwise rows ``-x/r <= q/r <= x/r``;
   the free-kinematics angle limits at every collocation point (``ocp.interval_rows``);
-- a range metric's ``{max: x}`` as the rows of its band (``ocp.pitch_band``, collocation NLP only);
+- a range metric's (``spec.metrics.RANGE_METRICS``) ``{max: x}`` as the rows of its band
+  (``ocp.pitch_band``, collocation NLP only);
 - the cycle-average metric constraints ``lb/r <= M/r <= ub/r`` and the trim rows;
 - the objective ``sign * M / r``.
 
@@ -38,8 +39,6 @@ from flapocp.spec.metrics import RANGE_METRICS
 
 #: Metrics that are maxima over the collocation grid: a {max} constraint on one is pointwise rows.
 POINTWISE_METRICS = ("peak_root_stress", "peak_tip_deflection", "peak_tip_twist")
-#: Range metrics (max - min over the cycle): a {max} constraint on one is the rows of a band.
-BAND_METRICS = RANGE_METRICS
 #: On the collocation NLP an efficiency objective keeps the mean power above this fraction of
 #: its reference (the guess's power, floored by the physical scale); see :func:`add_power_floor_row`.
 POWER_FLOOR_FRACTION = 0.1
@@ -166,7 +165,7 @@ def add_metric_rows(rows: ConstraintRows, metrics: dict[str, Any], problem: Prob
     """The cycle-average metric constraints (not the pointwise ones, not the spectral radius,
     whose rows the collocation NLP appends last) and the trim rows of ``problem``."""
     for metric, bound in problem.constraints:
-        if metric in POINTWISE_METRICS or metric in BAND_METRICS or metric == "spectral_radius":
+        if metric in POINTWISE_METRICS or metric in RANGE_METRICS or metric == "spectral_radius":
             continue  # their rows are pointwise (add_pointwise_rows, add_band_rows) or last in g
         reference = metric_reference(scale, metric)
         lower, upper = bound_interval(bound)
@@ -248,7 +247,7 @@ def angle_limits(problem: Problem) -> dict[str, tuple[float, float]]:
 def pointwise_labels(metric: str, limit: float, transcription: Transcription) -> list[str]:
     """Labels of the N d pointwise rows of ``metric <= limit`` (of a band metric: its rows' points)."""
     unit = METRIC_UNITS.get(metric, "")
-    if metric in BAND_METRICS:
+    if metric in RANGE_METRICS:
         return [f"{metric} <= {limit:g} {unit}: 2 |theta_b - band mid| <= {limit:g} {unit} at tau = {tau:.4f}"
                 for tau in band_times(transcription)]
     n = transcription.layout.intervals

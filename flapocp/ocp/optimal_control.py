@@ -29,7 +29,7 @@ from flapocp.model.dynamics import build_model
 from flapocp.ocp.explicit import build_explicit_nlp, explicit_applies
 from flapocp.ocp.ipopt import IpoptOutcome, run_ipopt, without_active_floor
 from flapocp.ocp.layout import VectorLayout
-from flapocp.ocp.metric_rows import BAND_METRICS, needs_power_floor
+from flapocp.ocp.metric_rows import needs_power_floor
 from flapocp.ocp.nlp import PeriodicNLP, build_nlp
 from flapocp.ocp.orbit import metric_scale, orbit_state_scale, solve_orbit
 from flapocp.ocp.prescribed import trajectory_from_w, with_trajectory
@@ -37,6 +37,7 @@ from flapocp.ocp.spectral_rounds import spectral_rounds
 from flapocp.ocp.verify import spectral_radius_limit, unmet_constraints, unverified_solution, verified_solution
 from flapocp.results import Solution
 from flapocp.spec import FREE_ALLOWED, Problem, ProblemError, override_problem
+from flapocp.spec.metrics import RANGE_METRICS
 
 #: Keys of the problem file that are numbers outside the CasADi graph of the NLP, besides the
 #: FREE_ALLOWED parameters: changing them never rebuilds.
@@ -73,23 +74,23 @@ def structure_signature(problem: Problem) -> str:
     # power floor (ocp.metric_rows) and compiled derivatives (solver.compile)
     data["constraints"] = {m: b for m, b in data.get("constraints", {}).items() if m in ("spectral_radius", "trim")}
     # a range constraint adds its band's unknown and rows (ocp.pitch_band); its bound is a number
-    data["constraints"].update({m: "<band>" for m, _ in problem.constraints if m in BAND_METRICS})
+    data["constraints"].update({m: "<band>" for m, _ in problem.constraints if m in RANGE_METRICS})
     data["power_floor"] = needs_power_floor(problem)
     data["compiled"] = problem.solver.compile
     return json.dumps(data, sort_keys=True, default=str)
 
 
 def _check_solvable_constraints(problem: Problem) -> None:
-    """Refuse a solve that bounds a range metric (:data:`BAND_METRICS`) from below (one line, at its
+    """Refuse a solve that bounds a range metric (:data:`RANGE_METRICS`) from below (one line, at its
     key): ``{max: x}`` is the smooth rows of a band (``ocp.pitch_band``), but a max - min held up by
     ``{min}`` or ``{equal}`` is a choice of which points are the extremes, no smooth constraint."""
     for metric, bound in problem.constraints:
-        if metric in BAND_METRICS and (bound.min is not None or bound.equal is not None):
+        if metric in RANGE_METRICS and (bound.min is not None or bound.equal is not None):
             side = "equal" if bound.equal is not None else "min"
             raise ProblemError(problem.error_file, f"constraints.{metric}", f"a solve bounds this max - min over "
                                f"the cycle from above only, not by {{{side}: ...}} (not a smooth constraint)",
                                "{max: x}")
-        if metric in BAND_METRICS and not bound.max > 0:
+        if metric in RANGE_METRICS and not bound.max > 0:
             raise ProblemError(problem.error_file, f"constraints.{metric}.max", f"must be > 0, got {bound.max:g}",
                                "(0, inf)")
 

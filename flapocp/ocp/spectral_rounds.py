@@ -145,7 +145,7 @@ def _round(
     new_rows, new_unknowns = nlp.constraints.numel() - outcome.lam_g.size, nlp.v.numel() - outcome.lam_x.size
     lam_x = np.concatenate([outcome.lam_x, np.zeros(max(new_unknowns, 0))])
     if previous.stability_rows is None and (new_rows, new_unknowns) == (rows.rows.numel(), rows.unknowns.numel()):
-        lam_g = np.concatenate([outcome.lam_g, np.zeros(nlp.constraints.numel() - outcome.lam_g.size)])
+        lam_g = np.concatenate([outcome.lam_g, np.zeros(new_rows)])
         return run_ipopt(nlp, start, parameters, lam_g, lam_x, overrides=round_options(problem, FIRST_ROUND_OPTIONS))
     if previous.stability_rows is not None and abs(gap) <= WARM_GAP and (new_rows, new_unknowns) == (0, 0) \
             and rows.modes == previous.stability_rows.modes:

@@ -2,10 +2,11 @@
 
 Every field carries its rule (``kind``, ``range`` or ``choices``), its SI ``unit`` (``""`` when
 dimensionless) and a one-line ``doc`` in its dataclass ``metadata`` (declared with the helpers
-of :mod:`flapocp.spec.fields`); one generic validator (:func:`_check_field`) applies the rules,
-both for the parser and in ``__post_init__``. So a section built in Python (or by
-:func:`dataclasses.replace`) is checked exactly like one read from a file, and a mistake raises
-:class:`~flapocp.spec.errors.ProblemError` with the file ``<python>``. :class:`Bounded`,
+of :mod:`flapocp.spec.fields`); one generic validator applies the rules, both for the parser
+and in ``__post_init__`` (it and the sections' mixin are in :mod:`flapocp.spec.section`). So a
+section built in Python (or by :func:`dataclasses.replace`) is checked exactly like one read
+from a file, and a mistake raises :class:`~flapocp.spec.errors.ProblemError` with the file
+``<python>``. :class:`Bounded`,
 :class:`Bound` and the records of free kinematics (:mod:`flapocp.spec.free_kinematics`) are
 plain records checked by the section or problem that holds them (only there are the key path
 and the field's range known); the top-level :class:`~flapocp.spec.problem.Problem` is in
@@ -25,13 +26,11 @@ from dataclasses import MISSING, Field, dataclass, field, fields
 from math import pi
 from typing import Any, ClassVar
 
-from flapocp.spec.checks import (
-    VARIABLE_KEYS, _choice, _fmt, _integer, _ipopt, _key, _mapping, _ranged, _show, _unknown_key,
-)
-from flapocp.spec.errors import PYTHON_SOURCE, _filed, _Invalid, _unfiled
+from flapocp.spec.checks import VARIABLE_KEYS, _choice, _fmt, _key, _unknown_key
+from flapocp.spec.errors import PYTHON_SOURCE, _filed, _Invalid
 from flapocp.spec.fields import (
     AERO_MODELS, _registered_enum, Bounded, FrozenMap, Value, _bool, _enum, _int, _options, _real, _record,
-    _required_real, _required_value, _value, _value_leaf,
+    _required_real, _required_value, _value,
 )
 from flapocp.spec.metrics import (  # re-exported: the metric tables live in flapocp.spec.metrics
     FLEXIBLE_METRICS, FLIGHT_METRICS, LONGITUDINAL_KEYS, LONGITUDINAL_METRICS, METRIC_DOCS, METRIC_UNITS, METRICS,
@@ -39,9 +38,11 @@ from flapocp.spec.metrics import (  # re-exported: the metric tables live in fla
     price_unit,
 )
 from flapocp.spec.free_kinematics import (
-    _FOURIER_TEXT, _HARMONICS_MAX, FOURIER_PATHS, AngleLimits, FourierSeries, NodeTrajectory, _check_free,
-    _check_limits, _check_trajectory, _trajectory_field, _check_series, _limits_field, _series_field,
+    _HARMONICS_MAX, FOURIER_PATHS, AngleLimits, FourierSeries, NodeTrajectory, _check_free, _trajectory_field,
+    _limits_field, _series_field,
 )
+# re-exported: the checked section and its validator live in flapocp.spec.section
+from flapocp.spec.section import FREE_ALLOWED, _FREE_TEXT, _check_field, _Section
 
 __all__ = [
     "METRICS", "METRIC_UNITS", "REPORTED_METRIC_UNITS", "METRIC_DOCS", "OBJECTIVE_METRICS", "UPPER_BOUND_METRICS",
@@ -51,98 +52,9 @@ __all__ = [
     "WingRoot", "Tail", "Flight", "Objective", "Bound", "Discretization", "Solver",
 ]
 
-#: The numeric leaves that may be decision variables ``{min, max, guess}``.
-FREE_ALLOWED: tuple[str, ...] = (
-    "kinematics.frequency", "kinematics.flap_amplitude", "kinematics.heave_amplitude",
-    "kinematics.pitch_mean", "kinematics.pitch_amplitude", "kinematics.phase",
-    "structure.youngs_modulus", "aero.airspeed", "aero.air_density", "aero.stall_angle",
-    "aero.lift_slope", "aero.cd0", "aero.cd_max", "aero.cm_ac", "wing.thickness",
-    # free flight (flight.model: longitudinal): the body's inertia, the hinge and the tail
-    "flight.pitch_inertia", "flight.wing_root.x", "flight.wing_root.z", "flight.tail.area",
-    "flight.tail.aspect_ratio", "flight.tail.x", "flight.tail.z", "flight.tail.incidence", "flight.tail.cd0",
-    "flight.tail.lift_slope", *FOURIER_PATHS,
-)
-#: :data:`FREE_ALLOWED` in words (the Fourier coefficients as patterns), for messages.
-_FREE_TEXT = ", ".join(FREE_ALLOWED[:-len(FOURIER_PATHS)]) + ", " + _FOURIER_TEXT
 POWER_MODELS: tuple[str, ...] = ("net", "positive", "absolute")
 SENSES: tuple[str, ...] = ("maximize", "minimize")
 BOUND_KEYS: tuple[str, ...] = ("min", "max", "equal")
-
-
-def _check_field(f: Field, v: object, path: str) -> Any:
-    """``v`` validated by the rule of field ``f`` and in canonical form (raises ``_Invalid``)."""
-    meta = f.metadata
-    kind = meta["kind"]
-    if kind == "enum":
-        return _choice(v, path, meta["choices"])
-    if kind == "bool":
-        if not isinstance(v, bool):
-            raise _Invalid(path, f"must be true or false, got {_show(v)}", "true, false")
-        return v
-    if kind == "options":
-        return FrozenMap(_ipopt(v, path))
-    if kind == "series":
-        return _check_series(v, path, meta["mean"])
-    if kind == "limits":
-        return _check_limits(v, path)
-    if kind == "trajectory":
-        return _check_trajectory(v, path)
-    if kind == "record":
-        return _check_record(v, path, meta)
-    if kind == "value":
-        return None if v is None and meta.get("optional") else _value_leaf(v, path, meta["range"])
-    if isinstance(v, (dict, Bounded)):
-        raise _Invalid(path, "cannot be a decision variable", _FREE_TEXT)
-    if kind == "int":
-        return _integer(v, path, meta)
-    return _ranged(v, path, meta["range"])
-
-
-def _required(f: Field) -> bool:
-    """Whether a field has no default (a required key)."""
-    return f.default is MISSING and f.default_factory is MISSING
-
-
-def _check_record(v: object, path: str, meta: Mapping[str, Any]) -> Any:
-    """A nested record (``flight.tail``): an instance of ``meta["cls"]``, or a mapping of its keys
-    (checked in order, required keys present), or None when optional (raises ``_Invalid``)."""
-    cls = meta["cls"]
-    if v is None and meta["optional"]:
-        return None
-    if isinstance(v, cls):
-        return v
-    flds = {f.name: f for f in fields(cls)}
-    raw = _mapping(v, path, tuple(flds))
-    kwargs = {name: _check_field(flds[name], x, f"{path}.{name}") for name, x in raw.items()}
-    for f in flds.values():
-        if _required(f) and f.name not in kwargs:
-            raise _Invalid(f"{path}.{f.name}", f"required key missing in {path}", f.metadata["range"].label)
-    with _unfiled():
-        return cls(**kwargs)
-
-
-class _Section:
-    """Mixin of the section dataclasses: every field is checked on construction."""
-
-    #: The section's key in a problem file (first part of the key paths in errors).
-    key: ClassVar[str] = ""
-
-    def __post_init__(self) -> None:
-        """Validate and canonicalise every field, then the rules between fields.
-
-        Raises
-        ------
-        ProblemError
-            File ``<python>``, key path ``section.field``, the YAML path's message.
-        """
-        with _filed(PYTHON_SOURCE):
-            for f in fields(self):  # type: ignore[arg-type]
-                v = _check_field(f, getattr(self, f.name), f"{self.key}.{f.name}")
-                object.__setattr__(self, f.name, v)
-            self._check()
-
-    def _check(self) -> None:
-        """Rules between fields of the section (raises ``_Invalid``); none by default."""
 
 
 @dataclass(frozen=True)

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 #: The modules of flapocp.spec, bottom to top; each may import only modules before it.
-ORDER = ("errors", "checks", "yaml_text", "fields", "free_kinematics", "metrics", "schema", "leaves", "problem", "parse", "overrides", "catalogue", "examples", "reference")
+ORDER = ("errors", "checks", "yaml_text", "fields", "free_kinematics", "metrics", "section", "schema", "leaves", "problem", "parse", "overrides", "catalogue", "examples", "reference")
 #: Read from the source tree, not imported, so that an import cycle fails a test, not collection.
 PACKAGE = Path(__file__).resolve().parents[2] / "flapocp" / "spec"
 MODULES = {"flapocp.spec", *(f"flapocp.spec.{m}" for m in ORDER)}

@@ -38,7 +38,7 @@ from itertools import combinations
 
 import numpy as np
 
-from flapocp.model.unsteady import RationalApproximation
+from flapocp.model.theodorsen_function import RationalApproximation
 
 #: Gauss-Legendre nodes on the contour; with ``CONTOUR_EXTENT`` they give Theodorsen's C(k) to
 #: 5e-15 on k in [0.01, 10] against scipy's Hankel functions (tests/model/test_shed_wake.py).

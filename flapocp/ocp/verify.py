@@ -15,9 +15,6 @@ from __future__ import annotations
 import time
 from contextvars import ContextVar
 from dataclasses import dataclass, replace
-from functools import lru_cache
-from importlib.metadata import PackageNotFoundError, version
-from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -35,19 +32,14 @@ from flapocp.ocp.nlp import PeriodicNLP
 from flapocp.ocp.pitch_band import band_verification
 from flapocp.ocp.prescribed import trajectory_from_w
 from flapocp.ocp.sampling import OrbitSampler, output_columns, resimulation_dae
+from flapocp.ocp.solution_blocks import (  # noqa: F401  (unverified_solution: re-exported)
+    MISMATCH_FLOOR, _constraint_prices, _meta, _objective, _solver_block, _violation_lines, _warm_start, bound_report,
+    metric_floors, unverified_solution,
+)
 from flapocp.results import Solution, error_summary
 from flapocp.spec import METRIC_UNITS, Problem, efficiency_regime
 from flapocp.stdio import stdout_to_stderr
-from flapocp.version import __version__
 
-#: A decision variable within this fraction of its range from an end is reported ``at_bound``.
-AT_BOUND = 1e-4
-#: Relative floor of the evaluate-path mismatch in each metric's own scale (``metric_floors``);
-#: dimensionless metrics use it as an absolute floor.
-MISMATCH_FLOOR = 1e-6
-#: A metric constraint is active (listed with its price in the solve table) when its metric is
-#: within this fraction of its bound (of the metric's floor for a bound near zero).
-ACTIVE_RTOL = 1e-5
 #: A tip deflection beyond this fraction of the semi-span is outside the linear beam model.
 LINEAR_BEAM_RANGE = 0.15
 #: Some strip past the stall angle over more than this share of the cycle: outside the strips' range.
@@ -234,72 +226,6 @@ def _spectral_radius_broken(nlp: PeriodicNLP, outcome: IpoptOutcome, p_value: np
     return True
 
 
-def _constraint_prices(nlp: PeriodicNLP, outcome: IpoptOutcome, metrics: dict[str, float]) -> dict[str, dict[str, Any]]:
-    """:meth:`PeriodicNLP.constraint_prices`, each marked ``active`` when its metric sits on its
-    bound (within :data:`ACTIVE_RTOL` of the bound, or of the metric's floor near zero)."""
-    if not outcome.lam_g.size:
-        return {}
-    prices, floors = nlp.constraint_prices(outcome.lam_g), metric_floors(nlp.problem)
-    for entry in prices.values():
-        value, bound = metrics.get(entry["metric"]), entry["bound"]
-        entry["active"] = bound is None or (value is not None and abs(value - bound) <= ACTIVE_RTOL * max(
-            abs(bound), floors.get(entry["metric"], MISMATCH_FLOOR)))
-    return prices
-
-
-def unverified_solution(nlp: PeriodicNLP, outcome: IpoptOutcome, p_value: np.ndarray, elapsed_s: float) -> Solution:
-    """IPOPT's optimum with the NLP's own metrics and no independent check (``metrics_verified``
-    False, no trajectories): what a multi-start keeps of the starts it does not answer with."""
-    problem = nlp.problem
-    metrics = nlp.metrics(outcome.v, p_value)
-    return Solution(
-        problem=problem.name, status=outcome.status, success=outcome.success, metrics=metrics,
-        variables=nlp.unscale_decisions(outcome.v), objective=_objective(problem, metrics), stability={},
-        verification={}, solver=_solver_block(outcome, elapsed_s, 0.0), meta=_meta(problem),
-        violations=_violation_lines(outcome), warm_start=_warm_start(outcome), metrics_verified=False,
-    )
-
-
-def _objective(problem: Problem, metrics: dict[str, float]) -> dict[str, Any] | None:
-    """The ``objective`` block: the objective metric's value in ``metrics`` (None without one)."""
-    if problem.objective is None:
-        return None
-    metric = problem.objective.metric
-    return {"metric": metric, "sense": problem.objective.sense, "value": metrics[metric]}
-
-
-def _solver_block(outcome: IpoptOutcome, elapsed_s: float, verification_s: float) -> dict[str, Any]:
-    """The ``solver`` block of a solve that took ``elapsed_s`` to its verification and
-    ``verification_s`` in it."""
-    return {
-        "return_status": outcome.return_status,
-        "iterations": outcome.iterations,
-        "wall_time_s": elapsed_s + verification_s,
-        "ipopt_time_s": outcome.wall_time_s,
-        # of ipopt_time_s, CasADi's evaluation of the NLP functions; the rest is IPOPT itself
-        "function_evaluation_s": outcome.function_time_s,
-        # everything before the IPOPT call: model, guess orbit, NLP and solver construction
-        "construction_s": max(elapsed_s - outcome.wall_time_s, 0.0),
-        "verification_s": verification_s,
-        # the power floor bound IPOPT's optimum (ocp.ipopt.without_active_floor)
-        **({"power_floor": outcome.power_floor} if outcome.power_floor else {}),
-    }
-
-
-def _warm_start(outcome: IpoptOutcome) -> dict[str, list[float]]:
-    """IPOPT's primal and dual vectors, for a later warm start."""
-    return {"v": outcome.v.tolist(), "lam_g": outcome.lam_g.tolist(), "lam_x": outcome.lam_x.tolist()}
-
-
-def _violation_lines(outcome: IpoptOutcome) -> list[str]:
-    """The violated rows IPOPT returned, as report lines (and a power floor that decided the
-    optimum: ``ocp.ipopt.without_active_floor``)."""
-    lines = [f"{label} (violated by {amount:.3g})" for label, amount in outcome.violations]
-    if outcome.power_floor.startswith("binding"):
-        lines.append(f"power floor {outcome.power_floor}")
-    return lines
-
-
 def _free_kinematics(nlp: PeriodicNLP, w: np.ndarray, p_full: np.ndarray, metrics: dict[str, float],
                      verification: dict[str, float]) -> dict:
     """Free kinematics: its metrics and limit check into ``metrics`` and ``verification``, and the
@@ -318,46 +244,6 @@ def _free_kinematics(nlp: PeriodicNLP, w: np.ndarray, p_full: np.ndarray, metric
     metrics.update(free_kinematics_metrics(value, problem.kinematics.harmonics))
     verification["limit_excess_between_points"] = limit_excess(value, problem.kinematics.harmonics, limits)
     return kinematics_document(value, problem.kinematics.harmonics)
-
-
-def metric_floors(problem: Problem) -> dict[str, float]:
-    """Absolute floors of the relative checks, in each metric's own scale: 1e-6 of the dynamic
-    pressure force 1/2 rho V^2 c b (forces) and of its power (powers), so that a metric that is
-    zero at the optimum (net_thrust = 0 in trimmed cruise) cannot raise a false alarm."""
-    scales = quadrature_scale(problem)
-    force, power = float(scales[0]), float(scales[QUADRATURE_NAMES.index("power")])
-    floors = {name: MISMATCH_FLOOR * force for name in ("mean_lift", "mean_thrust", "mean_drag", "net_thrust")}
-    floors.update({"mean_power": MISMATCH_FLOOR * power, "body_drag_power": MISMATCH_FLOOR * power})
-    return floors
-
-
-def bound_report(nlp: PeriodicNLP, outcome: IpoptOutcome) -> dict[str, dict[str, float | str]]:
-    """Decision variables within ``AT_BOUND`` of their range's end, with the bound's price.
-
-    ``price`` is d(objective metric)/d(bound value) from IPOPT's bound multipliers summed over the
-    per-interval copies (IPOPT minimises ``f = s M / r_f`` over ``u = p / scale``; moving the
-    bound of p by dp moves f by ``-lambda dp / scale``): a large price says the bound, not the
-    physics, sets the optimum.
-    """
-    values = nlp.unscale_decisions(outcome.v)
-    layout, lam = nlp.layout, np.asarray(outcome.lam_x, dtype=float).ravel()
-    report: dict[str, dict[str, float | str]] = {}
-    for i, d in enumerate(nlp.decisions):
-        span = d.upper - d.lower
-        if d.path not in values or span <= 0 or lam.size < layout.variational_offset:
-            continue
-        value = values[d.path]
-        side = "max" if value >= d.upper - AT_BOUND * span else "min" if value <= d.lower + AT_BOUND * span else None
-        if side is None:
-            continue
-        total = sum(lam[layout.decision_offset + copy * layout.decision_count + i] for copy in range(layout.copies))
-        report[d.path] = {
-            "bound": side,
-            "bound_value": d.upper if side == "max" else d.lower,
-            "value": value,
-            "price": float(-nlp.objective_sign * total * nlp.objective_reference / d.scale),
-        }
-    return report
 
 
 def _failed_solution(
@@ -454,20 +340,6 @@ def _stability(nlp: PeriodicNLP, w: np.ndarray, x_start: np.ndarray, p_full: np.
     except (RuntimeError, np.linalg.LinAlgError, ValueError) as error:
         return {"spectral_radius": float("nan"), "spectral_radius_check": float("nan"), "multipliers": [],
                 "error": error_summary(error)}
-
-
-@lru_cache(maxsize=1)
-def installed_version() -> str:
-    """flapocp's installed version (the package metadata; the source's without one). Read once:
-    the metadata lookup costs more than a rigid wing's whole verification otherwise."""
-    try:
-        return version("flapocp")
-    except PackageNotFoundError:
-        return __version__
-
-
-def _meta(problem: Problem) -> dict[str, str]:
-    return {"flapocp_version": installed_version(), "casadi_version": ca.__version__, "spec_sha256": problem.sha256()}
 
 
 def trajectories(nlp: PeriodicNLP, w: np.ndarray, p_full: np.ndarray) -> dict[str, list[float]]:

@@ -188,16 +188,18 @@ def _weissinger_angle(aspect_ratio: float, numbers: np.ndarray, angles: np.ndarr
 
 
 def glauert_lifting_line(aspect_ratio: float, angle: float, weissinger: bool = False,
-                         terms: int = GLAUERT_TERMS) -> tuple[float, float]:
+                         terms: int = GLAUERT_TERMS, flapping: bool = False) -> tuple[float, float]:
     """``(C_L, C_Di)`` of a rectangular wing at ``angle`` (rad), section slope 2 pi: Glauert's series
     ``Gamma = 4 b U sum A_n sin(n t)`` (odd n) collocated at ``terms`` half-span angles,
     ``sum_n A_n (2 AR / pi) sin(n t) + alpha_i = angle``, with Prandtl's induced angle on the line or
     (``weissinger``) Weissinger's half a chord behind it; ``C_L = pi AR A_1`` and the Trefftz-plane
-    drag ``C_Di = pi AR sum_n n A_n^2`` (Kutta-Joukowski at the line)."""
+    drag ``C_Di = pi AR sum_n n A_n^2`` (Kutta-Joukowski at the line). ``flapping``: the angle grows
+    with the span, ``angle |y| / b`` (a flapping pair's quasi-steady incidence ``phi_dot |y| / U``)."""
     n = np.arange(1, 2 * terms, 2)
     t = (np.arange(1, terms + 1) - 0.5) * np.pi / (2 * terms)
     induced = _weissinger_angle(aspect_ratio, n, t) if weissinger else n[None, :] * np.sin(np.outer(t, n)) / np.sin(t)[:, None]
-    coefficients = np.linalg.solve((2 * aspect_ratio / np.pi) * np.sin(np.outer(t, n)) + induced, angle * np.ones(terms))
+    incidence = angle * (np.cos(t) if flapping else np.ones(terms))
+    coefficients = np.linalg.solve((2 * aspect_ratio / np.pi) * np.sin(np.outer(t, n)) + induced, incidence)
     return float(np.pi * aspect_ratio * coefficients[0]), float(np.pi * aspect_ratio * n @ coefficients**2)
 
 
@@ -265,6 +267,11 @@ def print_steady(rows: list[dict[str, Any]]) -> None:
         strip = next(r for r in rows if r["AR"] == row["AR"] and r["model"] == "finite_span")
         print(f"| {row['AR']:.2f} | {row['model']} | {row['lift']:.4f} | {row['drag']:.5f} | {row['factor']:.4f} | "
               f"{100 * (strip['lift'] / row['lift'] - 1):+.1f} % | {100 * (strip['drag'] / row['drag'] - 1):+.1f} % |")
+    print("\nquasi-steady flapping loading (angle 0.1 |y| / b): Weissinger / Prandtl - 1, lift and induced drag\n")
+    print("| AR | lift | induced drag |\n|---|---|---|")
+    for aspect_ratio in STEADY_ASPECT_RATIOS:
+        (lift_p, drag_p), (lift_w, drag_w) = (glauert_lifting_line(aspect_ratio, 0.1, w, flapping=True) for w in (False, True))
+        print(f"| {aspect_ratio:.2f} | {100 * (lift_w / lift_p - 1):+.1f} % | {100 * (drag_w / drag_p - 1):+.1f} % |")
 
 
 def main(argv: list[str] | None = None) -> int:

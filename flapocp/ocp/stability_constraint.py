@@ -52,6 +52,7 @@ import numpy as np
 from flapocp.ocp.collocation import CollocationScheme, Transcription, as_mx, variational_residual
 from flapocp.ocp.derivatives import IntervalRows, SliceRows, Trailing
 from flapocp.ocp.floquet import CollocationGrid, interval_sensitivities
+from flapocp.ocp.function_cache import remember
 from flapocp.ocp.interval_rows import decision_columns, local_parameters
 from flapocp.ocp.layout import DecisionParameter
 
@@ -84,7 +85,7 @@ class SpectralRadiusRows:
     lower: np.ndarray
     upper: np.ndarray
     labels: list[str]
-    #: ``(Y_N, lam) -> (jac, lam * hess)`` of the bound row (SX, for hand-assembled derivatives)
+    #: ``(Y_N, lam) -> (jac, lam * hess)`` of the bound row (for hand-assembled derivatives)
     bound_derivatives: ca.Function
     #: ``S^-1 Phi S Q_m`` (nx, m): the propagated columns after one period
     phi_columns: ca.MX
@@ -178,28 +179,46 @@ def matrix_power_bound(size: int, max_radius: float, squarings: int = SQUARINGS,
     return ca.Function("matrix_power_bound", [phi], [exponent], ["b0"], ["exponent"])
 
 
+#: ``(modes, max_radius, squarings, leading) -> (gradient, Hessian)`` SX Functions of
+#: :func:`matrix_power_bound` in ``B0``: they do not depend on ``Q``, which each spectral-radius
+#: round (``ocp.spectral_rounds``) refreshes. Measured on pigeon_free_flight_stable_min_cost:
+#: building them and an SX ``derivatives`` that inlines the 55,000-instruction Hessian took
+#: 0.07-0.1 s of each round's build.
+_bound_cache: dict[tuple, tuple[ca.Function, ca.Function]] = {}
+
+
+def _bound_derivatives_in_b(modes: int, max_radius: float, squarings: int, leading: int) -> tuple[ca.Function, ca.Function]:
+    """``B0 -> gradient`` and ``B0 -> Hessian`` of :func:`matrix_power_bound` (built once per process)."""
+    key = (modes, float(max_radius), squarings, leading)
+    if key not in _bound_cache:
+        explicit = matrix_power_bound(modes, max_radius, squarings, leading)
+        b0 = ca.SX.sym("b0", modes * modes)
+        remember(_bound_cache, key, (ca.Function("g", [b0], [ca.gradient(explicit(b0), b0)]),
+                                     ca.Function("h", [b0], [ca.hessian(explicit(b0), b0)[0]])))
+    return _bound_cache[key]
+
+
 def projected_bound(
     nx: int, modes: int, max_radius: float, similarity: np.ndarray, squarings: int = SQUARINGS, leading: int = 1
 ) -> tuple[ca.Function, ca.Function]:
-    """The bound row of the NLP and its derivatives, as SX Functions of ``Y_N`` (nx x m).
+    """The bound row of the NLP and its derivatives, as Functions of ``Y_N`` (nx x m).
 
     ``B0 = P_m Y_N`` (m x m, ``P_m`` the first m rows of ``Q^-1``; ``Y_N = S^-1 Phi S Q_m``), the
     row ``log ||(B0/r)^(2^s)||_F / 2^s`` (:func:`matrix_power_bound`). Returns
-    ``(Y_N) -> row`` and ``(Y_N, lam) -> (d row / d Y_N (1 x nx m), lam * Hessian)``: the
+    ``(Y_N) -> row`` (SX) and ``(Y_N, lam) -> (d row / d Y_N (1 x nx m), lam * Hessian)`` (MX
+    calls of the ``Q``-free SX derivatives in ``B0``, :func:`_bound_derivatives_in_b`): the
     Hessian is formed in the m^2 entries of ``B0`` and mapped by the constant ``I (x) P_m``.
     """
     p_m = np.linalg.inv(np.asarray(similarity, dtype=float))[:modes]
     explicit = matrix_power_bound(modes, max_radius, squarings, leading)
-    y_last, lam = ca.SX.sym("y_last", nx * modes), ca.SX.sym("lam")
-    b0 = ca.SX.sym("b0", modes * modes)
+    grad_b, hess_b = _bound_derivatives_in_b(modes, max_radius, squarings, leading)
     kron = ca.DM(np.kron(np.eye(modes), p_m))  # vec(P_m Y) = (I (x) P_m) vec(Y)
-    row = explicit(ca.mtimes(kron, y_last))
-    grad_b = ca.Function("g", [b0], [ca.gradient(explicit(b0), b0)])
-    hess_b = ca.Function("h", [b0], [ca.hessian(explicit(b0), b0)[0]])
-    b_of_y = ca.mtimes(kron, y_last)
-    value = ca.Function("spectral_radius_bound", [y_last], [row], ["y_last"], ["exponent"])
+    y_last = ca.SX.sym("y_last", nx * modes)
+    value = ca.Function("spectral_radius_bound", [y_last], [explicit(ca.mtimes(kron, y_last))], ["y_last"], ["exponent"])
+    y_mx, lam = ca.MX.sym("y_last", nx * modes), ca.MX.sym("lam")
+    b_of_y = ca.mtimes(kron, y_mx)
     derivatives = ca.Function(
-        "spectral_radius_bound_derivatives", [y_last, lam],
+        "spectral_radius_bound_derivatives", [y_mx, lam],
         [ca.mtimes(grad_b(b_of_y).T, kron), lam * ca.mtimes([kron.T, hess_b(b_of_y), kron])],
         ["y_last", "lam"], ["jac", "hess"],
     )

@@ -46,12 +46,16 @@ SPECTRAL_ROUND_OPTIONS = {"mu_init": 3e-4, "bound_push": 1e-4, "bound_frac": 1e-
 #: optimum's multipliers and zero for the new rows (``run_ipopt``'s warm-start pushes of 1e-9),
 #: at this barrier. Measured, iterations of that round on pigeon_free_flight_stable_min_cost at
 #: r = 0.999 / 0.998 / 1.0 and bird_scale_soft_stable_max_efficiency: primal at
-#: SPECTRAL_ROUND_OPTIONS 57 / 56 / 38 / 26; primal-dual at mu_init 1e-3 43 / 39 / 35 / 30 (kept),
+#: SPECTRAL_ROUND_OPTIONS 57 / 56 / 38 / 26; primal-dual at mu_init 1e-3 43 / 39 / 35 / 30,
 #: 3e-4 38 / 40 / 44 / 32, 1e-4 25 / 32 / 20 / 21 - but at r = 0.998 to another local optimum
 #: of the round (scaled objective 0.29246 instead of 0.28551; the answer 8e-5 worse after the
 #: rounds); every other cell the primal round's optimum (the answers to 2e-13). On the pigeon at
-#: r = 0.999 also: primal at mu_init 1e-4 80, primal-dual at 3e-5 33, at 1e-6 48.
-FIRST_ROUND_OPTIONS = {"mu_init": 1e-3, "mumps_scaling": 8}
+#: r = 0.999 also: primal at mu_init 1e-4 80, primal-dual at 3e-5 33, at 1e-6 48. Larger barriers
+#: (the same four cells, primal-dual): 1.5e-3 40 / - / - / -, 2e-3 26 / 32 / 22 / 26 (kept), 5e-3
+#: 38 / 29 / 26 / -, each to the 1e-3 round's optimum (final answers to 2e-14); 3e-3 (27 / 26 /
+#: 23) and 4e-3 (29 at 0.999) end one barrier step earlier (mu 3e-9 instead of IPOPT's floor
+#: tol / 11), at a point ~1e-8 off, which the later rounds carry to the answer (1e-9 to 1e-8).
+FIRST_ROUND_OPTIONS = {"mu_init": 2e-3, "mumps_scaling": 8}
 #: A refreshed round whose start (the last optimum) has a radius within this fraction of r
 #: (either side) starts primal-dual at ``run_ipopt``'s warm-start barrier (1e-8), the variational
 #: rows' multipliers carried to the new ``Q`` (:func:`carried_multipliers`); farther, the optimum

@@ -14,7 +14,8 @@ from flapocp.results import Tolerances
 from flapocp.spec import load_problem, override_problem
 
 #: The soft stable wing's first round with the rows took 26 iterations primal (mu_init 3e-4, bound
-#: push 1e-4, MUMPS scaling 8), 43-44 at IPOPT's defaults, 30 primal-dual (FIRST_ROUND_OPTIONS);
+#: push 1e-4, MUMPS scaling 8), 43-44 at IPOPT's defaults, 30 primal-dual at mu_init 1e-3, 26 at
+#: 2e-3 (FIRST_ROUND_OPTIONS);
 #: the refreshed ones 12 each primal, 4 and 3 primal-dual: more than this means a start was lost.
 ROUND_ITERATIONS = 32
 #: The named problem whose round this checks, and its reference (never regenerated here).
@@ -54,7 +55,7 @@ def test_soft_stable_round(monkeypatch):
     solution = OCP(problem).solve_problem(problem)
     assert solution.success
     # the first round (Q from the optimum without the rows) ends below the bound; the refreshed
-    # rounds (Q from the last optimum) move it onto the bound (measured: 3 rounds, 30 + 4 + 3; the
+    # rounds (Q from the last optimum) move it onto the bound (measured: 3 rounds, 26 + 4 + 3; the
     # refreshed ones start near the bound, so primal-dual with the carried multipliers)
     assert 1 < len(seen) <= spectral_rounds.SPECTRAL_ROUNDS
     assert seen[0][0] == FIRST_ROUND_OPTIONS

@@ -51,7 +51,8 @@ SPECTRAL_ROUND_OPTIONS = {"mu_init": 3e-4, "bound_push": 1e-4, "bound_frac": 1e-
 #: of the round (scaled objective 0.29246 instead of 0.28551; the answer 8e-5 worse after the
 #: rounds); every other cell the primal round's optimum (the answers to 2e-13). On the pigeon at
 #: r = 0.999 also: primal at mu_init 1e-4 80, primal-dual at 3e-5 33, at 1e-6 48. Larger barriers
-#: (the same four cells, primal-dual): 1.5e-3 40 / - / - / -, 2e-3 26 / 32 / 22 / 26 (kept), 5e-3
+#: (the same four cells, primal-dual): 1.5e-3 40 / - / - / -, 2e-3 26 / 32 / 22 / 26 (kept; 23 at
+#: 0.999 with the variational derivatives' round-off of ``stability_constraint``'s cse), 5e-3
 #: 38 / 29 / 26 / -, each to the 1e-3 round's optimum (final answers to 2e-14); 3e-3 (27 / 26 /
 #: 23) and 4e-3 (29 at 0.999) end one barrier step earlier (mu 3e-9 instead of IPOPT's floor
 #: tol / 11), at a point ~1e-8 off, which the later rounds carry to the answer (1e-9 to 1e-8).

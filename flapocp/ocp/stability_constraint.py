@@ -52,7 +52,7 @@ import numpy as np
 from flapocp.ocp.collocation import CollocationScheme, Transcription, as_mx, variational_residual
 from flapocp.ocp.derivatives import IntervalRows, SliceRows, Trailing
 from flapocp.ocp.floquet import CollocationGrid, interval_sensitivities
-from flapocp.ocp.function_cache import remember
+from flapocp.ocp.function_cache import content_key, remember
 from flapocp.ocp.interval_rows import decision_columns, local_parameters
 from flapocp.ocp.layout import DecisionParameter
 
@@ -156,7 +156,12 @@ def variational_interval(
     blocks (``collocation.collocation_blocks``) of the linearised rates.
     """
     m = ode.size1_in(0) if columns is None else columns
-    return variational_residual(ode, scheme, intervals, state_scale, m)
+    scale = np.asarray(state_scale, dtype=float)
+    key = (content_key(ode), scheme.points.tobytes(), scheme.derivative.tobytes(), scheme.continuity.tobytes(),
+           intervals, scale.tobytes(), m)
+    if key not in _interval_cache:  # Q-free: the same Function in every spectral-radius round
+        remember(_interval_cache, key, variational_residual(ode, scheme, intervals, scale, m))
+    return _interval_cache[key]
 
 
 def matrix_power_bound(size: int, max_radius: float, squarings: int = SQUARINGS, leading: int = 1) -> ca.Function:
@@ -185,6 +190,11 @@ def matrix_power_bound(size: int, max_radius: float, squarings: int = SQUARINGS,
 #: building them and an SX ``derivatives`` that inlines the 55,000-instruction Hessian took
 #: 0.07-0.1 s of each round's build.
 _bound_cache: dict[tuple, tuple[ca.Function, ca.Function]] = {}
+#: :func:`variational_interval` and the variational family's interval Function of
+#: :func:`spectral_radius_families` by content: ``Q`` changes neither (it is a constant input),
+#: so a refreshed round reuses them and ``ocp.derivatives``' cached derivatives by identity.
+_interval_cache: dict[tuple, ca.Function] = {}
+_family_cache: dict[tuple, ca.Function] = {}
 
 
 def _bound_derivatives_in_b(modes: int, max_radius: float, squarings: int, leading: int) -> tuple[ca.Function, ca.Function]:
@@ -377,13 +387,18 @@ def spectral_radius_families(
     z = ca.SX.sym("z", nx * d + n_dec + block + size)
     cuts = np.cumsum([0, nx * d, n_dec, d * size, size, size])
     xc, u, sens, y_next, y = (z[cuts[i] : cuts[i + 1]] for i in range(5))
-    p_sx, constants = ca.SX.sym("p", len(transcription.parameters)), ca.SX.sym("c", 1 + size)
-    p_local, period = local_parameters(p_sx, u, decisions, transcription.parameters)
-    residual = stability.interval(xc, p_local, period, constants[0], y + constants[1:], sens, y_next)
-    # common subexpressions eliminated: its SX Jacobian and Hessian (ocp.derivatives) then have
-    # 91,097 and 258,718 instructions per interval instead of 94,476 and 272,556 (the pigeon,
-    # nx = 4, m = 4), 6 % less time per Hessian; the same values to round-off
-    function = ca.Function("variational_rows", [z, p_sx, constants], [residual], ["z", "p", "c"], ["r"], {"cse": True})
+    key = (content_key(stability.interval), transcription.parameters.names,
+           tuple((decision.index, decision.scale) for decision in decisions), nx, d, size)
+    if key not in _family_cache:  # Q-free (Q is in the constants): one Function for every round
+        p_sx, constants = ca.SX.sym("p", len(transcription.parameters)), ca.SX.sym("c", 1 + size)
+        p_local, period = local_parameters(p_sx, u, decisions, transcription.parameters)
+        residual = stability.interval(xc, p_local, period, constants[0], y + constants[1:], sens, y_next)
+        # common subexpressions eliminated: its SX Jacobian and Hessian (ocp.derivatives) then
+        # have 91,097 and 258,718 instructions per interval instead of 94,476 and 272,556 (the
+        # pigeon, nx = 4, m = 4), 6 % less time per Hessian; the same values to round-off
+        remember(_family_cache, key, ca.Function(
+            "variational_rows", [z, p_sx, constants], [residual], ["z", "p", "c"], ["r"], {"cse": True}))
+    function = _family_cache[key]
     index = []
     for k in range(n):
         cols: list[int | None] = list(range(k * layout.block + nx, k * layout.block + nx * (d + 1)))

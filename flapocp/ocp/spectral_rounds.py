@@ -56,6 +56,9 @@ SPECTRAL_ROUND_OPTIONS = {"mu_init": 3e-4, "bound_push": 1e-4, "bound_frac": 1e-
 #: 38 / 29 / 26 / -, each to the 1e-3 round's optimum (final answers to 2e-14); 3e-3 (27 / 26 /
 #: 23) and 4e-3 (29 at 0.999) end one barrier step earlier (mu 3e-9 instead of IPOPT's floor
 #: tol / 11), at a point ~1e-8 off, which the later rounds carry to the answer (1e-9 to 1e-8).
+#: Three more cells, the pigeon at r = 0.995 / 0.99 and the soft wing at 0.975: 2e-3 75 / 41 / 30,
+#: 1e-3 53 / 67 / 34 (the same answers to 3e-12): the path is sensitive (the variational
+#: derivatives' round-off alone moved 26 to 23), 2e-3 wins 6 of the 7 cells, 249 iterations to 301.
 FIRST_ROUND_OPTIONS = {"mu_init": 2e-3, "mumps_scaling": 8}
 #: A refreshed round whose start (the last optimum) has a radius within this fraction of r
 #: (either side) starts primal-dual at ``run_ipopt``'s warm-start barrier (1e-8), the variational

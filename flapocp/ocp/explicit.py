@@ -49,7 +49,7 @@ from flapocp.ocp.metric_rows import (
     objective_expression,
 )
 from flapocp.ocp.metrics import orbit_metrics
-from flapocp.ocp.nlp import PeriodicNLP
+from flapocp.ocp.periodic_nlp import PeriodicNLP
 from flapocp.ocp.orbit import metric_scale
 from flapocp.spec import Problem
 

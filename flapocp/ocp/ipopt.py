@@ -18,7 +18,7 @@ import casadi as ca
 import numpy as np
 
 from flapocp.ocp.metric_rows import POWER_FLOOR_LABEL
-from flapocp.ocp.nlp import PeriodicNLP
+from flapocp.ocp.periodic_nlp import PeriodicNLP
 from flapocp.stdio import stdout_to_stderr
 
 #: IPOPT return status -> flapocp status

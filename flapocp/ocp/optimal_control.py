@@ -30,7 +30,8 @@ from flapocp.ocp.explicit import build_explicit_nlp, explicit_applies
 from flapocp.ocp.ipopt import IpoptOutcome, run_ipopt, without_active_floor
 from flapocp.ocp.layout import VectorLayout
 from flapocp.ocp.metric_rows import needs_power_floor
-from flapocp.ocp.nlp import PeriodicNLP, build_nlp
+from flapocp.ocp.nlp import build_nlp
+from flapocp.ocp.periodic_nlp import PeriodicNLP
 from flapocp.ocp.orbit import metric_scale, orbit_state_scale, solve_orbit
 from flapocp.ocp.prescribed import trajectory_from_w, with_trajectory
 from flapocp.ocp.spectral_rounds import spectral_rounds

@@ -15,7 +15,8 @@ import numpy as np
 from flapocp.model.dynamics import QUADRATURE_NAMES, build_model
 from flapocp.ocp.ipopt import IpoptOutcome, run_ipopt
 from flapocp.ocp.layout import quadrature_scale
-from flapocp.ocp.nlp import PeriodicNLP, build_nlp
+from flapocp.ocp.nlp import build_nlp
+from flapocp.ocp.periodic_nlp import PeriodicNLP
 from flapocp.ocp.prescribed import fill_motion_states
 from flapocp.spec import Problem
 

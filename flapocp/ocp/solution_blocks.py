@@ -17,7 +17,7 @@ import numpy as np
 from flapocp.model.dynamics import QUADRATURE_NAMES
 from flapocp.ocp.ipopt import IpoptOutcome
 from flapocp.ocp.layout import quadrature_scale
-from flapocp.ocp.nlp import PeriodicNLP
+from flapocp.ocp.periodic_nlp import PeriodicNLP
 from flapocp.results import Solution
 from flapocp.spec import Problem
 from flapocp.version import __version__

@@ -20,7 +20,8 @@ import numpy as np
 
 from flapocp.ocp.floquet import monodromy_from_collocation
 from flapocp.ocp.ipopt import IpoptOutcome, run_ipopt
-from flapocp.ocp.nlp import PeriodicNLP, build_nlp
+from flapocp.ocp.nlp import build_nlp
+from flapocp.ocp.periodic_nlp import PeriodicNLP
 from flapocp.ocp.stability_constraint import DEFAULT_MODES, dominant_modes, modal_similarity
 from flapocp.ocp.verify import STABILITY_CHECK_RTOL
 from flapocp.spec import Problem

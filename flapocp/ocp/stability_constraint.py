@@ -12,7 +12,7 @@
     optimum and CVODES confirms. Choice: that function's docstring.
 
 :func:`spectral_radius_families` declares these rows as ``ocp.derivatives`` row families
-(interval blocks in the NLP's own unknowns, and the bound row with its own SX derivatives), so
+(interval blocks in the NLP's own unknowns, and the bound row with its own derivatives), so
 ``ocp.derivatives.assembled_derivatives`` places their Jacobian and Lagrangian Hessian like every
 other row family's (CasADi's own took 13 s to generate and 0.5 s per Hessian at N = 10).
 
@@ -159,9 +159,10 @@ def variational_interval(
     scale = np.asarray(state_scale, dtype=float)
     key = (content_key(ode), scheme.points.tobytes(), scheme.derivative.tobytes(), scheme.continuity.tobytes(),
            intervals, scale.tobytes(), m)
-    if key not in _interval_cache:  # Q-free: the same Function in every spectral-radius round
-        remember(_interval_cache, key, variational_residual(ode, scheme, intervals, scale, m))
-    return _interval_cache[key]
+    cached = _interval_cache.get(key)
+    if cached is None:  # Q-free: the same Function in every spectral-radius round
+        cached = remember(_interval_cache, key, variational_residual(ode, scheme, intervals, scale, m))
+    return cached
 
 
 def matrix_power_bound(size: int, max_radius: float, squarings: int = SQUARINGS, leading: int = 1) -> ca.Function:
@@ -192,7 +193,8 @@ def matrix_power_bound(size: int, max_radius: float, squarings: int = SQUARINGS,
 _bound_cache: dict[tuple, tuple[ca.Function, ca.Function]] = {}
 #: :func:`variational_interval` and the variational family's interval Function of
 #: :func:`spectral_radius_families` by content: ``Q`` changes neither (it is a constant input),
-#: so a refreshed round reuses them and ``ocp.derivatives``' cached derivatives by identity.
+#: so a refreshed round reuses them and ``ocp.derivatives``' cached derivatives by identity
+#: (pigeon_free_flight_stable_min_cost, 3 rounds: a round's ``build_nlp`` 0.21 -> 0.097 s).
 _interval_cache: dict[tuple, ca.Function] = {}
 _family_cache: dict[tuple, ca.Function] = {}
 
@@ -200,12 +202,13 @@ _family_cache: dict[tuple, ca.Function] = {}
 def _bound_derivatives_in_b(modes: int, max_radius: float, squarings: int, leading: int) -> tuple[ca.Function, ca.Function]:
     """``B0 -> gradient`` and ``B0 -> Hessian`` of :func:`matrix_power_bound` (built once per process)."""
     key = (modes, float(max_radius), squarings, leading)
-    if key not in _bound_cache:
+    cached = _bound_cache.get(key)
+    if cached is None:
         explicit = matrix_power_bound(modes, max_radius, squarings, leading)
         b0 = ca.SX.sym("b0", modes * modes)
-        remember(_bound_cache, key, (ca.Function("g", [b0], [ca.gradient(explicit(b0), b0)]),
-                                     ca.Function("h", [b0], [ca.hessian(explicit(b0), b0)[0]])))
-    return _bound_cache[key]
+        cached = remember(_bound_cache, key, (ca.Function("g", [b0], [ca.gradient(explicit(b0), b0)]),
+                                              ca.Function("h", [b0], [ca.hessian(explicit(b0), b0)[0]])))
+    return cached
 
 
 def projected_bound(
@@ -375,8 +378,8 @@ def spectral_radius_families(
     Returns ``((blocks, equations), bound)``: the variational equations as interval blocks in
     the NLP's own unknowns ``[Xc_k, u_k, Z_k, Y_{k+1}, Y_k]`` (per-interval constants ``[tau_k;
     Y_0 offset]``: ``Y_0 = Q_m`` is a constant, added to the zero that stands for it), and the
-    bound row as :class:`~flapocp.ocp.derivatives.SliceRows` of ``Y_N`` with the SX derivatives
-    of :func:`projected_bound`. ``ocp.derivatives.assembled_derivatives`` places both (measured
+    bound row as :class:`~flapocp.ocp.derivatives.SliceRows` of ``Y_N`` with the derivatives
+    of :func:`projected_bound` (SX Functions of ``B0`` called from MX). ``ocp.derivatives.assembled_derivatives`` places both (measured
     on the flagship at N = 10: CasADi's own derivatives of the same rows took 12.9 s to generate
     and 0.52 s per Hessian; these well under a second and about a millisecond per interval).
     """
@@ -389,16 +392,16 @@ def spectral_radius_families(
     xc, u, sens, y_next, y = (z[cuts[i] : cuts[i + 1]] for i in range(5))
     key = (content_key(stability.interval), transcription.parameters.names,
            tuple((decision.index, decision.scale) for decision in decisions), nx, d, size)
-    if key not in _family_cache:  # Q-free (Q is in the constants): one Function for every round
+    function = _family_cache.get(key)
+    if function is None:  # Q-free (Q is in the constants): one Function for every round
         p_sx, constants = ca.SX.sym("p", len(transcription.parameters)), ca.SX.sym("c", 1 + size)
         p_local, period = local_parameters(p_sx, u, decisions, transcription.parameters)
         residual = stability.interval(xc, p_local, period, constants[0], y + constants[1:], sens, y_next)
         # common subexpressions eliminated: its SX Jacobian and Hessian (ocp.derivatives) then
         # have 91,097 and 258,718 instructions per interval instead of 94,476 and 272,556 (the
         # pigeon, nx = 4, m = 4), 6 % less time per Hessian; the same values to round-off
-        remember(_family_cache, key, ca.Function(
+        function = remember(_family_cache, key, ca.Function(
             "variational_rows", [z, p_sx, constants], [residual], ["z", "p", "c"], ["r"], {"cse": True}))
-    function = _family_cache[key]
     index = []
     for k in range(n):
         cols: list[int | None] = list(range(k * layout.block + nx, k * layout.block + nx * (d + 1)))

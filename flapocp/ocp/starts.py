@@ -191,7 +191,9 @@ def distinct_optima(solutions: Sequence[Solution], problem: Problem) -> list[dic
 
 
 def best_of_starts(problem: Problem, count: int, workers: int, dask: str | None, ocps: OCPCache,
-                    deadline: Deadline = Deadline(), on_start: Callable[[dict], None] | None = None) -> Solution:
+                   deadline: Deadline = Deadline(), on_start: Callable[[dict], None] | None = None) -> Solution:
+    """The best optimum of ``count`` starts (:func:`start_guesses`) solved on ``workers`` workers, with
+    its ``starts`` block; the first start's failure when none converged."""
     guesses = start_guesses(problem, count)
     items = [(i, tuple(g.items())) for i, g in enumerate(guesses)]
     chunks = [StartChunk(problem, tuple(part), deadline) for part in split_chunks(items, workers)]

@@ -28,7 +28,7 @@ from flapocp.ocp.ipopt import IpoptOutcome
 from flapocp.ocp.layout import quadrature_scale
 from flapocp.ocp.metrics import POWER_QUADRATURE
 from flapocp.ocp.metric_rows import angle_limits, constraint_label
-from flapocp.ocp.nlp import PeriodicNLP
+from flapocp.ocp.periodic_nlp import PeriodicNLP
 from flapocp.ocp.pitch_band import band_verification
 from flapocp.ocp.prescribed import trajectory_from_w
 from flapocp.ocp.sampling import OrbitSampler, output_columns, resimulation_dae

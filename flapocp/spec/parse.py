@@ -5,7 +5,7 @@ most specific key path: unknown keys, then each section's fields (the optional `
 last), then the kinematics keys its ``type`` does not use, then the rules within and across
 sections, then the constraints (with ``trim``) and what they need, the power model and the
 objective. Values are checked by the same rules the dataclasses apply on construction
-(:func:`~flapocp.spec.schema._check_field`), and the rules across sections are the functions
+(:func:`~flapocp.spec.section._check_field`), and the rules across sections are the functions
 :class:`~flapocp.spec.problem.Problem` calls, in the same order.
 """
 

@@ -36,12 +36,17 @@ import time
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 import flapocp
 from flapocp.results import with_unit
 from flapocp.studies.uvlm_comparison import (
     CASES,
     PREFIX,
     STRIP_MODELS,
+    Case,
+    case_problem,
+    cycles,
     merge_rows,
     plot,
     read_rows,
@@ -49,9 +54,7 @@ from flapocp.studies.uvlm_comparison import (
     strip_result,
     write_rows,
 )
-from flapocp.uvlm import METRICS
-
-import numpy as np
+from flapocp.uvlm import INVISCID_STRIP_OVERRIDES, METRICS, evaluate_uvlm
 
 
 #: DESIGN.md's target for finite_span against the UVLM (|strip / UVLM - 1|), at AR >= 6, k >= 0.1.
@@ -205,14 +208,12 @@ def glauert_lifting_line(aspect_ratio: float, angle: float, weissinger: bool = F
 
 def steady_case(aspect_ratio: float):
     """The steady wing as a study case (no flapping, no pitching; k only sets the averaged period)."""
-    from flapocp.studies.uvlm_comparison import Case
     return Case("steady", aspect_ratio, 0.251, 0.0, STEADY_PITCH, 0.0)
 
 
 def steady_lattice(aspect_ratio: float, spanwise: int, chordwise: int) -> tuple[float, float]:
     """``(lift, induced drag)`` per wing (N) of PteraSoftware's steady ring-vortex lattice (no cores)
     on the UVLM's airplane (:func:`flapocp.uvlm.geometry.build_airplane`)."""
-    from flapocp.studies.uvlm_comparison import case_problem
     from flapocp.uvlm.errors import require_pterasoftware
     from flapocp.uvlm.geometry import build_airplane, operating_point, wing_geometry
     from flapocp.uvlm.kinematics import ptera_motions, root_kinematics
@@ -230,8 +231,6 @@ def steady_lattice(aspect_ratio: float, spanwise: int, chordwise: int) -> tuple[
 def steady_rows(uvlm_meshes: list[tuple[int, int]]) -> list[dict[str, Any]]:
     """One row per wing and model: lift and induced drag per wing (N), and the drag factor
     ``C_Di pi AR / C_L^2`` (1 for the elliptic wing)."""
-    from flapocp.studies.uvlm_comparison import case_problem, cycles
-    from flapocp.uvlm import INVISCID_STRIP_OVERRIDES, evaluate_uvlm
     rows = []
     for aspect_ratio in STEADY_ASPECT_RATIOS:
         case = steady_case(aspect_ratio)
@@ -286,8 +285,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--uvlm-meshes", default="", help="--steady: also fly the UVLM on these meshes, e.g. 12x6")
     args = parser.parse_args(argv)
     if args.steady:
-        meshes = [tuple(int(v) for v in text.lower().split("x")) for text in args.uvlm_meshes.split(",") if text.strip()]
-        print_steady(steady_rows(meshes))  # type: ignore[arg-type]
+        if args.cases or args.set:
+            parser.error("--steady flies its own steady wings: it takes neither --cases nor --set")
+        print_steady(steady_rows(_meshes(args.uvlm_meshes, parser)))
         return 0
     wanted = [name.strip() for name in args.cases.split(",") if name.strip()]
     unknown = sorted(set(wanted) - {case.name for case in CASES})
@@ -304,6 +304,17 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{row['case']:<18} gaps (lift thrust net power eta) {gaps}")
     print(f"done in {time.perf_counter() - start:.0f} s", file=sys.stderr)
     return 0
+
+
+def _meshes(text: str, parser: argparse.ArgumentParser) -> list[tuple[int, int]]:
+    """``--uvlm-meshes`` as (spanwise, chordwise) pairs, e.g. ``12x6,18x9`` (one line and exit 2 else)."""
+    meshes = []
+    for item in (part.strip() for part in text.split(",") if part.strip()):
+        spanwise, sep, chordwise = item.lower().partition("x")
+        if not (sep and spanwise.isdigit() and chordwise.isdigit() and int(spanwise) > 0 and int(chordwise) > 0):
+            parser.error(f"--uvlm-meshes: {item!r} is not SPANWISExCHORDWISE panels (allowed: e.g. 12x6)")
+        meshes.append((int(spanwise), int(chordwise)))
+    return meshes
 
 
 if __name__ == "__main__":

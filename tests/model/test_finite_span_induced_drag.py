@@ -23,6 +23,11 @@ LIFT_TOLERANCE = 2.0e-3
 INVISCID = {"aero.cd0": 0.0, "aero.cd_max": 0.0, "aero.stall_angle": np.pi / 2}
 
 
+#: The reference itself: the elliptic limit at AR 1e5 (to 1e-4), Glauert's delta 0.048 at AR 6 (to
+#: 0.003), 80 against 160 terms (to 1e-6).
+ELLIPTIC_LIMIT_RTOL, REFERENCE_DELTA_ATOL, REFERENCE_SERIES_RTOL = 1e-4, 0.003, 1e-6
+
+
 def glauert_rectangular(aspect_ratio: float, angle: float, terms: int = 80) -> tuple[float, float]:
     """``(C_L, C_Di)`` of a rectangular wing at ``angle`` (rad), section slope 2 pi: the monoplane
     equation ``sum_n A_n sin(n t) (2 AR / pi + n / sin t) = angle`` at ``terms`` half-span angles."""
@@ -37,10 +42,10 @@ def test_glauert_drag_reference_itself() -> None:
     """Large AR: the elliptic limit; AR 6: delta = C_Di pi AR / C_L^2 - 1 = 0.048 (Glauert's
     rectangular-wing factor for a0 = 2 pi at AR 6 is about 0.05)."""
     lift, drag = glauert_rectangular(1.0e5, 0.1)
-    assert lift == pytest.approx(2 * np.pi * 0.1, rel=1e-4)
+    assert lift == pytest.approx(2 * np.pi * 0.1, rel=ELLIPTIC_LIMIT_RTOL)
     lift, drag = glauert_rectangular(6.0, 0.1)
-    assert drag * np.pi * 6.0 / lift**2 - 1 == pytest.approx(0.048, abs=0.003)
-    assert glauert_rectangular(6.0, 0.1, terms=160) == pytest.approx((lift, drag), rel=1e-6)
+    assert drag * np.pi * 6.0 / lift**2 - 1 == pytest.approx(0.048, abs=REFERENCE_DELTA_ATOL)
+    assert glauert_rectangular(6.0, 0.1, terms=160) == pytest.approx((lift, drag), rel=REFERENCE_SERIES_RTOL)
 
 
 @pytest.mark.parametrize("aspect_ratio", [6.0, 0.5 * 2 / 0.12, 12.0])

@@ -25,7 +25,7 @@ import casadi as ca
 import numpy as np
 
 from flapocp.ocp.compiled import compiled
-from flapocp.ocp.function_cache import content_key, remember
+from flapocp.ocp.function_cache import cached, content_key
 
 
 @dataclass(frozen=True)
@@ -125,17 +125,16 @@ _derivative_cache: dict[str, tuple[ca.Function, ca.Function]] = {}
 def interval_derivatives(function: ca.Function, compile_code: bool = False) -> tuple[ca.Function, ca.Function]:
     """``(z, p, c) -> d r / d z`` and ``(z, p, c, lam) -> Hessian of lam . r`` of an interval
     Function ``(z, p, c) -> r`` (SX; compiled with ``compile_code``), built once per process."""
-    key = content_key(function)
-    if key not in _derivative_cache:
+    def build() -> tuple[ca.Function, ca.Function]:
         z = ca.SX.sym("z", function.size1_in(0))
         p_sx = ca.SX.sym("p", function.size1_in(1))
         c = ca.SX.sym("c", function.size1_in(2))
         lam = ca.SX.sym("lam", function.size1_out(0))
         residual = function(z, p_sx, c)
-        jac_fn = ca.Function("interval_jacobian", [z, p_sx, c], [ca.jacobian(residual, z)])
-        hess_fn = ca.Function("interval_hessian", [z, p_sx, c, lam], [ca.hessian(ca.dot(lam, residual), z)[0]])
-        remember(_derivative_cache, key, (jac_fn, hess_fn))
-    jac_fn, hess_fn = _derivative_cache[key]
+        return (ca.Function("interval_jacobian", [z, p_sx, c], [ca.jacobian(residual, z)]),
+                ca.Function("interval_hessian", [z, p_sx, c, lam], [ca.hessian(ca.dot(lam, residual), z)[0]]))
+
+    jac_fn, hess_fn = cached(_derivative_cache, content_key(function), build)
     return (compiled(jac_fn), compiled(hess_fn)) if compile_code else (jac_fn, hess_fn)
 
 

@@ -4,13 +4,14 @@ Every OCP builds its own model, so the same graph arrives as a new Function obje
 re-solve, in each of a study's solves, in a benchmark's repeats and in each spectral-radius
 round: what is derived from it (variational integrators, interval Jacobians and Hessians) is
 keyed by a digest of its serialized form (:func:`content_key`), not by its identity, and kept in
-small first-in-first-out caches (:func:`remember`).
+small first-in-first-out caches (:func:`remember`, looked up and filled by :func:`cached`).
 """
 
 from __future__ import annotations
 
 import hashlib
 import uuid
+from collections.abc import Callable
 from typing import Any
 
 import casadi as ca
@@ -29,6 +30,13 @@ def remember(cache: dict, key: Any, value: Any) -> Any:
         cache.pop(next(iter(cache)))
     cache[key] = value
     return value
+
+
+def cached(cache: dict, key: Any, build: Callable[[], Any]) -> Any:
+    """``cache[key]``, or ``build()`` stored there (:func:`remember`) the first time: one lookup, so an
+    eviction between a check and a read cannot lose the entry."""
+    value = cache.get(key)
+    return remember(cache, key, build()) if value is None else value
 
 
 def content_key(function: ca.Function) -> str:

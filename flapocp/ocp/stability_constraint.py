@@ -52,7 +52,7 @@ import numpy as np
 from flapocp.ocp.collocation import CollocationScheme, Transcription, as_mx, variational_residual
 from flapocp.ocp.derivatives import IntervalRows, SliceRows, Trailing
 from flapocp.ocp.floquet import CollocationGrid, interval_sensitivities
-from flapocp.ocp.function_cache import content_key, remember
+from flapocp.ocp.function_cache import cached, content_key
 from flapocp.ocp.interval_rows import decision_columns, local_parameters
 from flapocp.ocp.layout import DecisionParameter
 
@@ -159,10 +159,8 @@ def variational_interval(
     scale = np.asarray(state_scale, dtype=float)
     key = (content_key(ode), scheme.points.tobytes(), scheme.derivative.tobytes(), scheme.continuity.tobytes(),
            intervals, scale.tobytes(), m)
-    cached = _interval_cache.get(key)
-    if cached is None:  # Q-free: the same Function in every spectral-radius round
-        cached = remember(_interval_cache, key, variational_residual(ode, scheme, intervals, scale, m))
-    return cached
+    # Q-free: the same Function in every spectral-radius round
+    return cached(_interval_cache, key, lambda: variational_residual(ode, scheme, intervals, scale, m))
 
 
 def matrix_power_bound(size: int, max_radius: float, squarings: int = SQUARINGS, leading: int = 1) -> ca.Function:
@@ -201,14 +199,13 @@ _family_cache: dict[tuple, ca.Function] = {}
 
 def _bound_derivatives_in_b(modes: int, max_radius: float, squarings: int, leading: int) -> tuple[ca.Function, ca.Function]:
     """``B0 -> gradient`` and ``B0 -> Hessian`` of :func:`matrix_power_bound` (built once per process)."""
-    key = (modes, float(max_radius), squarings, leading)
-    cached = _bound_cache.get(key)
-    if cached is None:
+    def build() -> tuple[ca.Function, ca.Function]:
         explicit = matrix_power_bound(modes, max_radius, squarings, leading)
         b0 = ca.SX.sym("b0", modes * modes)
-        cached = remember(_bound_cache, key, (ca.Function("g", [b0], [ca.gradient(explicit(b0), b0)]),
-                                              ca.Function("h", [b0], [ca.hessian(explicit(b0), b0)[0]])))
-    return cached
+        return (ca.Function("g", [b0], [ca.gradient(explicit(b0), b0)]),
+                ca.Function("h", [b0], [ca.hessian(explicit(b0), b0)[0]]))
+
+    return cached(_bound_cache, (modes, float(max_radius), squarings, leading), build)
 
 
 def projected_bound(
@@ -392,16 +389,17 @@ def spectral_radius_families(
     xc, u, sens, y_next, y = (z[cuts[i] : cuts[i + 1]] for i in range(5))
     key = (content_key(stability.interval), transcription.parameters.names,
            tuple((decision.index, decision.scale) for decision in decisions), nx, d, size)
-    function = _family_cache.get(key)
-    if function is None:  # Q-free (Q is in the constants): one Function for every round
+
+    def build() -> ca.Function:  # Q-free (Q is in the constants): one Function for every round
         p_sx, constants = ca.SX.sym("p", len(transcription.parameters)), ca.SX.sym("c", 1 + size)
         p_local, period = local_parameters(p_sx, u, decisions, transcription.parameters)
         residual = stability.interval(xc, p_local, period, constants[0], y + constants[1:], sens, y_next)
         # common subexpressions eliminated: its SX Jacobian and Hessian (ocp.derivatives) then
         # have 91,097 and 258,718 instructions per interval instead of 94,476 and 272,556 (the
         # pigeon, nx = 4, m = 4), 6 % less time per Hessian; the same values to round-off
-        function = remember(_family_cache, key, ca.Function(
-            "variational_rows", [z, p_sx, constants], [residual], ["z", "p", "c"], ["r"], {"cse": True}))
+        return ca.Function("variational_rows", [z, p_sx, constants], [residual], ["z", "p", "c"], ["r"], {"cse": True})
+
+    function = cached(_family_cache, key, build)
     index = []
     for k in range(n):
         cols: list[int | None] = list(range(k * layout.block + nx, k * layout.block + nx * (d + 1)))

@@ -99,7 +99,7 @@ def statuses() -> dict[str, tuple[str, str]]:
     """Every ``status`` a command reports: exit code and meaning."""
     from flapocp.cli.study import INTERRUPTED
     from flapocp.ocp.ipopt import STATUS_NAMES, SUCCESS_STATUSES
-    from flapocp.ocp.strategy import TIME_LIMIT
+    from flapocp.ocp.starts import TIME_LIMIT
 
     ipopt = {status: ", ".join(f"`{k}`" for k, v in STATUS_NAMES.items() if v == status) for status in STATUS_NAMES.values()}
     meaning = {

@@ -37,10 +37,7 @@ from flapocp.model.piecewise import sampled_trajectory
 from flapocp.ocp.ipopt import SUCCESS_STATUSES
 from flapocp.ocp.optimal_control import OCPCache
 from flapocp.ocp.prescribed import pitch_mean_guess, with_trajectory
-from flapocp.ocp.starts import (  # noqa: F401  (re-exported: where a solve starts, and its deadline)
-    MIN_IPOPT_S, TIME_LIMIT, TRAJECTORY_GUESS, Deadline, best_of_starts, latin_hypercube, start_guesses, start_of,
-    with_guesses,
-)
+from flapocp.ocp.starts import TIME_LIMIT, Deadline, best_of_starts, start_of, with_guesses
 from flapocp.results import Solution
 from flapocp.spec import Problem, override_problem
 

@@ -46,6 +46,7 @@ import numpy as np
 
 from flapocp.executors import report_item, run_chunks, split_chunks
 from flapocp.ocp import strategy
+from flapocp.ocp.starts import TRAJECTORY_GUESS, start_of, with_guesses
 from flapocp.ocp.optimal_control import OCPCache
 from flapocp.ocp.verify import CVODES_FLOQUET
 from flapocp.results import Solution
@@ -152,7 +153,7 @@ def _run_front_chunk(chunk: FrontChunk, ocps: OCPCache | None = None) -> list[di
             row["wall_time_s"] = row["wall_time_s"] + warm_row["wall_time_s"]
         solution = row["_solution"]
         if solution is not None and solution.success:
-            neighbour, warm = strategy.start_of(solution), solution
+            neighbour, warm = start_of(solution), solution
         report_item(row)  # whole, so that an interrupted front still writes this point's files
         rows.append(row)
     return rows
@@ -165,7 +166,7 @@ def solve_point(
     """One front point from the variables ``start`` (and the primal-dual solution ``warm``, with
     ``WARM_IPOPT`` and ``WARM_MAX_ITER``): its row, with the Solution (``_solution``) and the
     problem with its guesses at the optimum (``_problem``)."""
-    base = strategy.with_guesses(problem, start) if start else problem
+    base = with_guesses(problem, start) if start else problem
     solve_overrides = dict(overrides or {})
     if warm is not None:
         max_iter = int(solve_overrides.get("solver.ipopt.max_iter", _max_iter(problem)))
@@ -177,7 +178,7 @@ def solve_point(
     except ProblemError:
         point = None  # the row says why
     if point is not None and solution is not None and solution.success:
-        point = strategy.with_guesses(point, strategy.start_of(solution))
+        point = with_guesses(point, start_of(solution))
     row["_problem"] = point
     return row
 
@@ -332,9 +333,9 @@ def _starts(values: Sequence[float], anchors: Sequence[Solution]) -> list[tuple[
         t = 0.0 if high == low else (value - low) / (high - low)
         start = [(path, (1 - t) * one[path] + t * two.get(path, one[path])) for path in one]
         # a collocated trajectory is not interpolated: the nearer anchor's
-        nearer = strategy.start_of(anchors[0] if t < 0.5 else anchors[1])
-        if strategy.TRAJECTORY_GUESS in nearer:
-            start.append((strategy.TRAJECTORY_GUESS, nearer[strategy.TRAJECTORY_GUESS]))
+        nearer = start_of(anchors[0] if t < 0.5 else anchors[1])
+        if TRAJECTORY_GUESS in nearer:
+            start.append((TRAJECTORY_GUESS, nearer[TRAJECTORY_GUESS]))
         starts.append(tuple(start))
     return starts
 
@@ -349,8 +350,8 @@ def _repair(rows: list[dict], problem: Problem, key: str, anchors: Sequence[Solu
         # neighbours with a Solution to start from (a resumed front's kept rows have none)
         far = next((rows[j] for j in range(i + 1, len(rows)) if rows[j].get("success") and rows[j].get("_solution")), None)
         near = next((rows[j] for j in reversed(range(i)) if rows[j].get("success") and rows[j].get("_solution")), None)
-        tries = [("restart from the other end", _variables(far) if far else strategy.start_of(anchors[1]), None),
-                 (f"{RETRY_ITERATIONS}x iterations from the neighbour", _variables(near) if near else strategy.start_of(anchors[0]),
+        tries = [("restart from the other end", _variables(far) if far else start_of(anchors[1]), None),
+                 (f"{RETRY_ITERATIONS}x iterations from the neighbour", _variables(near) if near else start_of(anchors[0]),
                   {"solver.ipopt.max_iter": RETRY_ITERATIONS * max_iter})]
         notes = [rows[i].get("retry") or f"first attempt: {rows[i]['status']}"]
         for label, start, overrides in tries:
@@ -372,7 +373,7 @@ def _max_iter(problem: Problem) -> int:
 
 def _variables(row: dict) -> dict[str, Any]:
     """The decision variables of a solved row (and a collocated trajectory)."""
-    return strategy.start_of(row["_solution"])
+    return start_of(row["_solution"])
 
 
 def mark_front(rows: list[dict], first: Objective, second: Objective) -> None:

@@ -7,7 +7,7 @@ import pytest
 import flapocp
 from flapocp.ocp import strategy
 from flapocp.ocp.optimal_control import OCP, OCPCache
-from flapocp.ocp.strategy import latin_hypercube, start_guesses, with_guesses
+from flapocp.ocp.starts import latin_hypercube, start_guesses, with_guesses
 from flapocp.spec import load_problem
 
 

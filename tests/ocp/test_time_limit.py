@@ -7,7 +7,7 @@ import time
 import pytest
 
 import flapocp
-from flapocp.ocp.strategy import MIN_IPOPT_S, TIME_LIMIT, Deadline
+from flapocp.ocp.starts import MIN_IPOPT_S, TIME_LIMIT, Deadline
 
 FLAGSHIP = "bird_scale_flexible_max_efficiency"
 #: the flagship's construction and verification come on top of the capped IPOPT time (s)

@@ -44,11 +44,8 @@ scipy_special = pytest.importorskip("scipy.special")
 from scipy.special import hankel2  # noqa: E402
 
 from flapocp.model.dynamics import build_model  # noqa: E402
-from flapocp.model.unsteady import (  # noqa: E402
-    RATIONAL_APPROXIMATIONS,
-    pitch_axis_position,
-    theodorsen_approximation,
-)
+from flapocp.model.theodorsen_function import RATIONAL_APPROXIMATIONS, theodorsen_approximation  # noqa: E402
+from flapocp.model.unsteady import pitch_axis_position  # noqa: E402
 from flapocp.spec import load_problem  # noqa: E402
 
 # garrick_heave.yaml: b = 0.1 m, U = 10 m/s, rho = 1.225, span 1 m, one strip

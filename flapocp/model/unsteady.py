@@ -76,10 +76,7 @@ import numpy as np
 from flapocp.model.aero import AeroCoefficients, drag_coefficient, sinusoidal_lift_coefficient
 from flapocp.model.lifting_line import LiftingLine
 from flapocp.model.inflow_deficit import inflow_filter_speed, tilted_normal_force
-# re-exported: C(k)'s rational approximations live in flapocp.model.theodorsen_function
-from flapocp.model.theodorsen_function import (  # noqa: F401
-    RATIONAL_APPROXIMATIONS, RationalApproximation, rational_approximation, theodorsen_approximation,
-)
+from flapocp.model.theodorsen_function import RationalApproximation
 
 
 def pitch_axis_position(pitch_axis: float) -> float:

@@ -21,7 +21,7 @@ apart), so both transcriptions of one problem have the same optimum; the peak me
 pointwise rows sit at the same points; and ``discretization.*`` keeps its meaning (the 2N check
 halves the same step, ``auto_refine`` refines the same rule).
 
-The built NLP is a :class:`~flapocp.ocp.nlp.PeriodicNLP` whose layout has no orbit unknowns and
+The built NLP is a :class:`~flapocp.ocp.periodic_nlp.PeriodicNLP` whose layout has no orbit unknowns and
 one decision copy (``v = u``), so ``rebound``, IPOPT, the verification and the Solution work on
 it unchanged; its derivatives come from one interval's SX derivatives (``ocp.explicit_derivatives``).
 """

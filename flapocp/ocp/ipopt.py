@@ -1,4 +1,4 @@
-"""One IPOPT run on a :class:`~flapocp.ocp.nlp.PeriodicNLP`.
+"""One IPOPT run on a :class:`~flapocp.ocp.periodic_nlp.PeriodicNLP`.
 
 ``run_ipopt``: options (defaults, the problem file's ``solver.ipopt``, the caller's), one solve
 with IPOPT's C-level output sent to stderr (so ``--json`` keeps stdout clean), its status mapped

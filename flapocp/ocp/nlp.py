@@ -19,7 +19,7 @@ as row families placed the same way (``stability_constraint.spectral_radius_fami
 Without that constraint (or with ``stability=False``) nothing is added. A ``body_pitch_range:
 {max: x}`` puts its band's mid before them (``v = [w; u; band; variational]``, ``ocp.pitch_band``).
 
-The built NLP is a :class:`~flapocp.ocp.periodic_nlp.PeriodicNLP` (re-exported here). It is re-used
+The built NLP is a :class:`~flapocp.ocp.periodic_nlp.PeriodicNLP`. It is re-used
 for another problem of the same structure (:meth:`PeriodicNLP.rebound`):
 every entry of ``p``, every bound of a free parameter (or fixing it), and every bound of a metric
 constraint (or dropping it) are numbers outside the CasADi graph, so only ``lbv/ubv/lbg/ubg`` and
@@ -47,7 +47,7 @@ from flapocp.ocp.metric_rows import (
     objective_expression,
 )
 from flapocp.ocp.metrics import orbit_metrics, state_ranges
-from flapocp.ocp.periodic_nlp import PeriodicNLP  # re-exported: the built NLP's class
+from flapocp.ocp.periodic_nlp import PeriodicNLP
 from flapocp.ocp.pitch_band import PitchBand, pitch_band
 from flapocp.ocp.prescribed import (
     anchor_bounds,

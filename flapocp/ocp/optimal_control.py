@@ -4,7 +4,7 @@
 ``solve`` builds the optimisation NLP (its scaling comes from the orbit at the guess) and IPOPT.
 Every later ``solve`` / ``evaluate`` with new parameter values, variable bounds, guesses,
 constraint bounds or a warm start re-uses them: those are numbers outside the CasADi graph
-(``nlp.PeriodicNLP.rebound``). A change that alters the graph (wing geometry, number of modes or
+(``periodic_nlp.PeriodicNLP.rebound``). A change that alters the graph (wing geometry, number of modes or
 strips, aerodynamic model, a new free variable or constraint, the grid) rebuilds, and ``builds``
 counts every construction.
 
@@ -35,7 +35,8 @@ from flapocp.ocp.periodic_nlp import PeriodicNLP
 from flapocp.ocp.orbit import metric_scale, orbit_state_scale, solve_orbit
 from flapocp.ocp.prescribed import trajectory_from_w, with_trajectory
 from flapocp.ocp.spectral_rounds import spectral_rounds
-from flapocp.ocp.verify import spectral_radius_limit, unmet_constraints, unverified_solution, verified_solution
+from flapocp.ocp.solution_blocks import unverified_solution
+from flapocp.ocp.verify import spectral_radius_limit, unmet_constraints, verified_solution
 from flapocp.results import Solution
 from flapocp.spec import FREE_ALLOWED, Problem, ProblemError, override_problem
 from flapocp.spec.metrics import RANGE_METRICS
@@ -393,7 +394,7 @@ class Optimum:
     elapsed_s: float
 
     def unverified(self) -> Solution:
-        """The optimum as a Solution without its verification (:func:`ocp.verify.unverified_solution`)."""
+        """The optimum as a Solution without its verification (:func:`ocp.solution_blocks.unverified_solution`)."""
         return unverified_solution(self.nlp, self.outcome, self.parameters, self.elapsed_s)
 
 

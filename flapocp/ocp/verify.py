@@ -32,9 +32,9 @@ from flapocp.ocp.periodic_nlp import PeriodicNLP
 from flapocp.ocp.pitch_band import band_verification
 from flapocp.ocp.prescribed import trajectory_from_w
 from flapocp.ocp.sampling import OrbitSampler, output_columns, resimulation_dae
-from flapocp.ocp.solution_blocks import (  # noqa: F401  (unverified_solution: re-exported)
+from flapocp.ocp.solution_blocks import (
     MISMATCH_FLOOR, _constraint_prices, _meta, _objective, _solver_block, _violation_lines, _warm_start, bound_report,
-    metric_floors, unverified_solution,
+    metric_floors,
 )
 from flapocp.results import Solution, error_summary
 from flapocp.spec import METRIC_UNITS, Problem, efficiency_regime

@@ -17,7 +17,7 @@ from scipy.special import i1, k1, modstruve
 
 from flapocp.model.lifting_line import chebyshev_u, first_moment_matrix, lifting_line, mode_numbers
 from flapocp.model.structure import gauss_points
-from flapocp.model.unsteady import rational_approximation
+from flapocp.model.theodorsen_function import rational_approximation
 
 SEMI_SPAN, CHORD, AIRSPEED, SLOPE = 0.5, 0.12, 6.0, 2 * np.pi
 #: Elliptic loading at 20 strips: the downwash's deviation from uniform, relative, pointwise

@@ -21,7 +21,7 @@ from flapocp.model.shed_wake import (
     wake_integrals,
 )
 from flapocp.model.structure import gauss_points
-from flapocp.model.unsteady import RATIONAL_APPROXIMATIONS, rational_approximation
+from flapocp.model.theodorsen_function import RATIONAL_APPROXIMATIONS, rational_approximation
 
 #: The contour quadrature against the Hankel functions (measured 3.6e-15 on C, 2.3e-14 on N / H1).
 QUADRATURE_TOLERANCE = 1.0e-12

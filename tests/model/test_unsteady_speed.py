@@ -128,7 +128,8 @@ def test_unsteady_named_problem_matches_its_reference() -> None:
 def test_lag_nodes_at_the_strips_are_the_strip_model() -> None:
     """The node path with the strips as nodes (identity interpolation) is the strip model."""
     from flapocp.model.aero import AeroCoefficients
-    from flapocp.model.unsteady import LagNodes, lagrange_matrix, rational_approximation, unsteady_loads
+    from flapocp.model.theodorsen_function import rational_approximation
+    from flapocp.model.unsteady import LagNodes, lagrange_matrix, unsteady_loads
 
     strips, approx = 4, rational_approximation(2)
     rng = np.random.default_rng(1)

@@ -19,6 +19,7 @@ from flapocp.model.components.base import StateBlock, StripMotion
 from flapocp.model.lifting_line import LiftingLine
 from flapocp.model.inflow_deficit import inflow_filter_speed
 from flapocp.model.structure import ShapeFunctions, gauss_points
+from flapocp.model.theodorsen_function import rational_approximation
 from flapocp.model.unsteady import (
     LagNodes,
     added_mass_matrix,
@@ -26,7 +27,6 @@ from flapocp.model.unsteady import (
     lag_state_names,
     lagrange_matrix,
     pitch_axis_position,
-    rational_approximation,
     speed_sign,
     three_quarter_chord_inflow,
     unsteady_loads,

@@ -10,7 +10,9 @@ one worker, 2N check off:
 - the level-cruise pigeon under free flight (``pigeon_free_flight_min_cost``: the orbit of the
   whole bird, ``climb_rate = 0``, ``flight_speed = 10``): target <= 3x the trimmed one;
 - the same with the stability bound binding (``pigeon_free_flight_stable_min_cost``): target
-  <= 10x.
+  <= 10x;
+- for context, the three with ``solver.threads: 2`` (the interval functions' maps on two threads;
+  the same iterates), each against the trimmed pigeon on one thread.
 
 Then where each solve's time goes (its last run): every IPOPT run's iterations (the ``iterations``
 column: the first NLP's, then each spectral-radius round's, which builds an NLP with the
@@ -63,36 +65,39 @@ def _recorded() -> Iterator[list]:
             caller.run_ipopt = original
 
 
-def _timed_solve(name: str, explicit: bool = True) -> tuple[float, object, list]:
+def _timed_solve(name: str, explicit: bool = True, threads: int = 1) -> tuple[float, object, list]:
     """Wall time of one solve of ``name`` as ``flapocp solve NAME`` runs it in process (2N check
-    off; ``explicit=False``: on the collocation NLP even for a wing without states), the solution
-    and every IPOPT run's outcome."""
+    off; ``explicit=False``: on the collocation NLP even for a wing without states; ``threads``:
+    ``solver.threads``), the solution and every IPOPT run's outcome."""
+    problem = load_problem(name, {**NO_REFINE, "solver.threads": threads})
     with _recorded() as runs:
         start = time.perf_counter()
-        solution = strategy.solve(load_problem(name, NO_REFINE), workers=1, ocps=OCPCache(explicit), refine=False)
+        solution = strategy.solve(problem, workers=1, ocps=OCPCache(explicit), refine=False)
         seconds = time.perf_counter() - start
     return seconds, solution, runs
 
 
 def free_flight_rows(repeats: int, quick: bool) -> list[dict]:
     """The rows of the module docstring."""
-    cases = {"trimmed": (TRIMMED, True), "trimmed, collocation NLP": (TRIMMED, False), "level": (LEVEL, True),
-             "stable": (STABLE, True)}
+    cases = {"trimmed": (TRIMMED, True, 1), "trimmed, collocation NLP": (TRIMMED, False, 1), "level": (LEVEL, True, 1),
+             "stable": (STABLE, True, 1), "trimmed, 2 threads": (TRIMMED, True, 2), "level, 2 threads": (LEVEL, True, 2),
+             "stable, 2 threads": (STABLE, True, 2)}
     times: dict[str, list[float]] = {case: [] for case in cases}
     last: dict[str, tuple] = {}
     _timed_solve(TRIMMED)  # untimed: the process's first solve loads IPOPT and MUMPS
     for _ in range(1 if quick else max(repeats, 1)):
-        for case, (name, explicit) in cases.items():
-            seconds, solution, runs = _timed_solve(name, explicit)
+        for case, (name, explicit, threads) in cases.items():
+            seconds, solution, runs = _timed_solve(name, explicit, threads)
             times[case].append(seconds)
             last[case] = (seconds, solution, runs)
     base = statistics.median(times["trimmed"])
     labels = {"trimmed": f"trimmed pigeon ({TRIMMED}, explicit averages: no states)",
               "trimmed, collocation NLP": f"trimmed pigeon on the collocation NLP ({TRIMMED}) / trimmed",
               "level": f"free flight ({LEVEL}) / trimmed",
-              "stable": f"free flight, stability bound binding ({STABLE}) / trimmed"}
+              "stable": f"free flight, stability bound binding ({STABLE}) / trimmed",
+              **{f"{case}, 2 threads": f"{case}, solver.threads 2 / trimmed (1 thread)" for case in ("trimmed", "level", "stable")}}
     rows = []
-    for case, (name, _) in cases.items():
+    for case, (name, _, threads) in cases.items():
         seconds, solution, runs = last[case]
         median = statistics.median(times[case])
         figures = {"iterations": " + ".join(str(run.iterations) for run in runs), "status": solution.status,
@@ -100,7 +105,7 @@ def free_flight_rows(repeats: int, quick: bool) -> list[dict]:
         if case == "trimmed":
             rows.append({"section": "free_flight", "case": labels[case], "median_s": median, **figures})
         else:
-            target = None if quick or name not in TARGETS else ("<=", TARGETS[name])
+            target = None if quick or name not in TARGETS or threads > 1 else ("<=", TARGETS[name])
             rows.append(ratio_row("free_flight", labels[case], median, base, target, **figures))
         rows.extend(_split_rows(case, seconds, solution, runs))
     return rows

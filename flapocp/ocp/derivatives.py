@@ -13,7 +13,9 @@ the objective) are few and touch few unknowns: they keep CasADi's MX derivatives
 The result is a pair of Functions for ``nlpsol``'s ``jac_g`` and ``hess_lag`` options; a test
 compares both with CasADi's own derivatives of the same NLP. With ``compile_code``
 (``solver.compile``) the interval Jacobian and Hessian are compiled C from the disk cache of
-``ocp.compiled`` instead of CasADi's virtual machine: the same matrices up to round-off.
+``ocp.compiled`` instead of CasADi's virtual machine: the same matrices up to round-off. With
+``threads`` > 1 (``solver.threads``) their maps over the intervals run on that many threads
+(CasADi's thread map: each thread a contiguous share of the intervals, the same matrices bit for bit).
 """
 
 from __future__ import annotations
@@ -168,6 +170,7 @@ def assembled_derivatives(
     objective: ca.MX,
     compile_code: bool = False,
     trailing: Sequence[Trailing] = (),
+    threads: int = 1,
 ) -> dict[str, ca.Function]:
     """``jac_g`` and ``hess_lag`` Functions for ``nlpsol`` of ``g = [g_1; ...; g_F; g_other;
     trailing]``.
@@ -179,7 +182,8 @@ def assembled_derivatives(
     the whole map (16 ms per Hessian on the flagship). ``trailing`` are families after
     ``g_other`` (the spectral-radius rows, whose unknowns come last in ``v``): interval
     families, or :class:`SliceRows`. The Hessian sums the families in ``g``'s order.
-    ``compile_code``: the interval derivatives are compiled (:func:`family_derivatives`).
+    ``compile_code``: the interval derivatives are compiled (:func:`family_derivatives`);
+    ``threads``: their maps run on that many threads (:func:`mapped`).
     """
     n_v = v.numel()
     segments: list[Trailing | None] = [*families, None, *trailing]  # None: g_other
@@ -198,7 +202,7 @@ def assembled_derivatives(
         elif isinstance(seg, SliceRows):
             jac, hess_seg = _slice_derivatives(seg, x, lam)
         else:
-            jac, hess_seg = placed_derivatives(seg[0], mapped_inputs(seg[0], x, p), lam, n_v, compile_code)
+            jac, hess_seg = placed_derivatives(seg[0], mapped_inputs(seg[0], x, p), lam, n_v, compile_code, threads)
         jac_parts.append(jac)
         hess = hess + hess_seg
         first += count
@@ -221,17 +225,23 @@ def mapped_inputs(blocks: IntervalRows, x: ca.MX, p: ca.MX) -> tuple[ca.MX, ca.M
     return interval_inputs(blocks, x), ca.repmat(p, 1, blocks.intervals), ca.DM(blocks.constants)
 
 
+def mapped(function: ca.Function, count: int, threads: int = 1) -> ca.Function:
+    """``function`` mapped over ``count`` columns, serially or on ``threads`` threads."""
+    return function.map(count) if threads <= 1 else function.map(count, "thread", min(threads, count))
+
+
 def placed_derivatives(
-    blocks: IntervalRows, inputs: tuple[ca.MX, ca.MX, ca.DM], lam: ca.MX, n_v: int, compile_code: bool = False
+    blocks: IntervalRows, inputs: tuple[ca.MX, ca.MX, ca.DM], lam: ca.MX, n_v: int, compile_code: bool = False,
+    threads: int = 1,
 ) -> tuple[ca.MX, ca.MX]:
     """A family's Jacobian rows and ``lam``-weighted Hessian in the NLP's unknowns, from its
-    :func:`mapped_inputs` (interval derivatives: :func:`family_derivatives`)."""
+    :func:`mapped_inputs` (interval derivatives: :func:`family_derivatives`; maps: :func:`mapped`)."""
     jac_fn, hess_fn, (jac_pattern, jac_gather), (hess_pattern, hess_gather) = family_derivatives(
         blocks, n_v, compile_code
     )
-    jac = place(jac_fn.map(blocks.intervals)(*inputs), jac_pattern, jac_gather)
+    jac = place(mapped(jac_fn, blocks.intervals, threads)(*inputs), jac_pattern, jac_gather)
     lam_blocks = ca.reshape(lam, blocks.rows_per_interval, blocks.intervals)
-    return jac, place(hess_fn.map(blocks.intervals)(*inputs, lam_blocks), hess_pattern, hess_gather)
+    return jac, place(mapped(hess_fn, blocks.intervals, threads)(*inputs, lam_blocks), hess_pattern, hess_gather)
 
 
 def _slice_derivatives(rows: SliceRows, x: ca.MX, lam: ca.MX) -> tuple[ca.MX, ca.MX]:

@@ -27,7 +27,9 @@ from dataclasses import replace
 import casadi as ca
 import numpy as np
 
-from flapocp.ocp.derivatives import IntervalRows, family_derivatives, mapped_inputs, place, placed_derivatives, placement
+from flapocp.ocp.derivatives import (
+    IntervalRows, family_derivatives, mapped, mapped_inputs, place, placed_derivatives, placement,
+)
 
 
 def explicit_derivatives(
@@ -36,13 +38,14 @@ def explicit_derivatives(
     outer: ca.Function,
     v: ca.MX,
     p: ca.MX,
+    threads: int = 1,
 ) -> dict[str, ca.Function]:
     """``jac_g`` and ``hess_lag`` Functions for ``nlpsol`` of the NLP
     ``min outer_f(A(v), v, p)`` s.t. ``g = [families; outer_g(A(v), v, p)]``.
 
     ``shares`` is the family whose rows summed over the intervals are ``A``; ``outer`` maps
     ``(z = [A; v], p)`` to ``(f, g_outer)`` and must be an SX Function (its derivatives are
-    taken symbolically once).
+    taken symbolically once); ``threads``: the interval maps' threads (``ocp.derivatives.mapped``).
     """
     n_v, n_a = v.numel(), shares.rows_per_interval
     n_family_rows = [blocks.intervals * blocks.rows_per_interval for blocks in families]
@@ -66,7 +69,7 @@ def explicit_derivatives(
 
     # the averages, and the Jacobian of the used ones: each interval's share, summed into the same rows
     share_in, share_p, share_c = mapped_inputs(shares, x, p)
-    averages = ca.sum2(shares.function.map(shares.intervals)(share_in, share_p, share_c))
+    averages = ca.sum2(mapped(shares.function, shares.intervals, threads)(share_in, share_p, share_c))
     z_value = ca.vertcat(averages, x)
     g_outer, jac_outer_g = outer_first(z_value, p)
     chain, share_hessian = ca.MX.eye(n_v), None  # d(A_used, v)/dv
@@ -79,7 +82,7 @@ def explicit_derivatives(
         jac_pattern, jac_gather = placement(
             share_jac.sparsity_out(0), used_shares, (len(used), n_v), lambda k, i: i, lambda k, j: index[k][j],
         )
-        d_averages = place(share_jac.map(shares.intervals)(share_in, share_p, share_c), jac_pattern, jac_gather)
+        d_averages = place(mapped(share_jac, shares.intervals, threads)(share_in, share_p, share_c), jac_pattern, jac_gather)
         chain = ca.vertcat(ca.densify(d_averages), chain)
 
     # the pointwise families: stacked Jacobians, Hessians summed into u's block
@@ -87,8 +90,8 @@ def explicit_derivatives(
     g_parts, first = [], 0
     for blocks, count in zip(families, n_family_rows):
         inputs = mapped_inputs(blocks, x, p)
-        g_parts.append(ca.vec(blocks.function.map(blocks.intervals)(*inputs)))
-        jac, hess_family = placed_derivatives(blocks, inputs, lam_g[first : first + count], n_v)
+        g_parts.append(ca.vec(mapped(blocks.function, blocks.intervals, threads)(*inputs)))
+        jac, hess_family = placed_derivatives(blocks, inputs, lam_g[first : first + count], n_v, threads=threads)
         jac_parts.append(jac)
         hess = hess + hess_family
         first += count
@@ -96,7 +99,8 @@ def explicit_derivatives(
     if share_hessian is not None:
         # every interval's share weighted by the same mu = dL_outer/dA
         mu_blocks = ca.repmat(mu, 1, shares.intervals)
-        hess = hess + place(share_hess.map(shares.intervals)(share_in, share_p, share_c, mu_blocks), *share_hessian)
+        hess = hess + place(mapped(share_hess, shares.intervals, threads)(share_in, share_p, share_c, mu_blocks),
+                            *share_hessian)
     hess = hess + ca.mtimes([chain.T, hess_outer, chain])
     g = ca.vertcat(*g_parts, g_outer)
     return {

@@ -110,7 +110,7 @@ def build_nlp(
         add_metric_rows(rows, metrics, problem, model, p_expr, scale)
         add_power_floor_row(rows, metrics, problem, scale)
     v, derivatives = _derivatives(rows, transcription, decisions, spectral, v, p_nlp, objective,
-                                  free and problem.solver.compile)
+                                  free and problem.solver.compile, problem.solver.threads)
     lbv, ubv = _variable_bounds(problem, model, transcription, decisions, copies, spectral, free, band)
     lbg, ubg = rows.bounds()
     # collocated free kinematics: controls, phase anchor, or the fixed motion of the orbit system
@@ -230,6 +230,7 @@ def _derivatives(
     p_nlp: ca.MX,
     objective: ca.MX,
     compile_code: bool,
+    threads: int = 1,
 ) -> tuple[ca.MX, dict[str, ca.Function]]:
     """All unknowns and ``nlpsol``'s ``jac_g`` / ``hess_lag`` (``ocp.derivatives``): the interval
     families from one interval's SX derivatives, every later row CasADi's MX derivatives, and the
@@ -237,7 +238,7 @@ def _derivatives(
 
     ``compile_code`` (``solver.compile``): the optimisation NLP only; the square orbit system
     converges in a few iterations, too few to win back even a warm cache's key
-    (docs/performance.md)."""
+    (docs/performance.md). ``threads`` (``solver.threads``): the interval derivatives' maps."""
     other = ca.vertcat(*rows.expressions[len(rows.families):])
     trailing = ()
     if spectral is not None:
@@ -245,7 +246,7 @@ def _derivatives(
         trailing = spectral_radius_families(spectral, transcription, decisions, v.numel())
         v = ca.vertcat(v, spectral.unknowns)
         rows.add(spectral.rows, spectral.lower, spectral.upper, spectral.labels)
-    return v, assembled_derivatives(rows.families, v, p_nlp, other, objective, compile_code, trailing)
+    return v, assembled_derivatives(rows.families, v, p_nlp, other, objective, compile_code, trailing, threads)
 
 
 def _variable_bounds(

@@ -55,7 +55,7 @@ def structure_signature(problem: Problem) -> str:
 
     Everything but the values of the model parameters (``FREE_ALLOWED``, fixed or free), the
     bounds of metric constraints (the spectral-radius bound, trim and whether the power floor is
-    there are in the graph), the solver options but ``solver.compile``, the refinement settings,
+    there are in the graph), the solver options but ``solver.compile`` and ``solver.threads``, the refinement settings,
     the name and the description.
     """
     data = problem.to_dict()
@@ -73,12 +73,13 @@ def structure_signature(problem: Problem) -> str:
         else:
             data.get(section, {}).pop(name, None)
     # the spectral-radius bound and the trim rows are built into the graph, and so are the
-    # power floor (ocp.metric_rows) and compiled derivatives (solver.compile)
+    # power floor (ocp.metric_rows), compiled derivatives (solver.compile) and threads
     data["constraints"] = {m: b for m, b in data.get("constraints", {}).items() if m in ("spectral_radius", "trim")}
     # a range constraint adds its band's unknown and rows (ocp.pitch_band); its bound is a number
     data["constraints"].update({m: "<band>" for m, _ in problem.constraints if m in RANGE_METRICS})
     data["power_floor"] = needs_power_floor(problem)
     data["compiled"] = problem.solver.compile
+    data["threads"] = problem.solver.threads
     return json.dumps(data, sort_keys=True, default=str)
 
 

@@ -62,3 +62,43 @@ def test_assembled_derivatives_match_casadi(name: str, overrides: list[str], fre
     assert _largest(hess - hess_ref) <= DERIVATIVE_TOLERANCE * max(_largest(hess_ref), 1.0)
     # the assembled pattern has no structural entry that CasADi's lacks beyond round-off zeros
     assert jac.sparsity().nnz() <= jac_ref.sparsity().nnz() + jac.size1()
+
+
+# ------------------------------------------------------------------ solver.threads
+
+#: (problem, overrides, NLP builder): the collocation NLP with its spectral-radius rows, and an
+#: explicit-averages NLP (a rigid quasi-steady wing: ocp.explicit)
+THREAD_CASES = [
+    ("bird_scale_flexible_stable_max_efficiency", ["discretization.intervals=6"], "collocation"),
+    ("bird_scale_max_efficiency", ["discretization.intervals=6"], "explicit"),
+]
+
+
+def _called_classes(function: ca.Function) -> set[str]:
+    """The classes of the Functions an MX Function calls."""
+    return {function.instruction_MX(k).which_function().class_name()
+            for k in range(function.n_instructions()) if function.instruction_MX(k).is_call()}
+
+
+@pytest.mark.parametrize("name, overrides, builder", THREAD_CASES)
+def test_threads_give_the_serial_derivatives_bit_for_bit(name: str, overrides: list[str], builder: str) -> None:
+    """``solver.threads: 3`` maps the interval functions on threads (CasADi's ThreadMap) and the
+    NLP's constraints, Jacobian and Hessian equal the serial ones exactly."""
+    from flapocp.ocp.explicit import build_explicit_nlp
+
+    values = []
+    for threads in (1, 3):
+        problem = load_problem(name, [*overrides, f"solver.threads={threads}"])
+        model = build_model(problem)
+        nlp = build_nlp(problem, model, **BUILD_OPTIONS.get(name, {})) if builder == "collocation" \
+            else build_explicit_nlp(problem, model)
+        rng = np.random.default_rng(2)
+        v = rng.uniform(0.3, 0.9, size=nlp.v.numel())
+        lam = rng.normal(size=nlp.constraints.numel())
+        p = model.parameter_values(problem)
+        values.append([*nlp.derivatives["jac_g"](v, p), nlp.derivatives["hess_lag"](v, p, 0.7, lam)])
+        for function in nlp.derivatives.values():
+            assert ("ThreadMap" in _called_classes(function)) == (threads > 1)
+    for serial, threaded in zip(*values):
+        assert serial.sparsity() == threaded.sparsity()
+        assert np.array_equal(np.array(serial.nonzeros()), np.array(threaded.nonzeros()))

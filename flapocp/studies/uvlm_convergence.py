@@ -2,6 +2,7 @@
 
     python -m flapocp.studies.uvlm_convergence [--out results] [--cases NAME,...] [--meshes 6x3,18x9]
     python -m flapocp.studies.uvlm_convergence --refit   # no UVLM runs: today's strip columns
+    python -m flapocp.studies.uvlm_convergence --cases AR6_flap --meshes 12x6 --core-scale 0.3 [--no-core-growth]
 
 The UVLM references of :mod:`flapocp.studies.uvlm_comparison` are runs at 12 x 6 panels per
 half-wing (:data:`~flapocp.studies.uvlm_comparison.REFINED`, 75 steps per cycle on the bird
@@ -19,6 +20,15 @@ Writes ``uvlm_convergence.csv``: per case and metric, the UVLM on every mesh, th
 the extrapolated value, the finest run's own error against it, and the finite_span strips' gap
 (``fs_*`` of ``uvlm_comparison.csv``) against the refined (stored) run, the finest run and the
 extrapolation.
+
+``--core-scale`` / ``--no-core-growth`` (docs/uvlm.md §7.6) fly the wanted cases on ``--meshes``
+(default 12 x 6) with Ptera's vortex-core radii scaled, or their age growth off
+(:func:`flapocp.uvlm.cores.vortex_cores`, a study-only knob), and write ``uvlm_cores.csv``
+instead: per case, mesh, core setting and metric, the UVLM, the stored run of that mesh with
+Ptera's own cores and the change against it, and finite_span (default and
+``aero.shed_deficit: inflow``) with its gap, the largest per-step lift (a blown-up run shows
+there), and the command that made the row.
+``uvlm_convergence.csv`` is then left alone.
 """
 
 from __future__ import annotations
@@ -43,7 +53,10 @@ from flapocp.studies.uvlm_comparison import (
     case_problem,
     cycles,
 )
+from flapocp.api import evaluate
+from flapocp.spec import ProblemError, override_problem
 from flapocp.uvlm import METRICS, evaluate_uvlm
+from flapocp.uvlm.cores import check_core_scale, vortex_cores
 
 #: Meshes flown beside the stored base (8 x 4) and refined (12 x 6) runs (panels per half-wing).
 EXTRA_MESHES: tuple[Resolution, ...] = (Resolution(6, 3), Resolution(18, 9))
@@ -151,20 +164,41 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=Path("results"))
     parser.add_argument("--cases", default="", help="comma-separated case names (default: every rigid case)")
-    parser.add_argument("--meshes", default=",".join(_label(m)[5:] for m in EXTRA_MESHES),
-                        help="comma-separated extra meshes SPANWISExCHORDWISE (default: %(default)s)")
+    parser.add_argument("--meshes", default=None,
+                        help="comma-separated extra meshes SPANWISExCHORDWISE (default: "
+                             + ",".join(_label(m)[5:] for m in EXTRA_MESHES) + "; with the core options 12x6)")
     parser.add_argument("--refit", action="store_true",
                         help="fly nothing: re-fit the CSV's earlier runs against today's uvlm_comparison.csv")
+    parser.add_argument("--core-scale", default=None,
+                        help="factor on Ptera's vortex-core radii (study-only; writes uvlm_cores.csv)")
+    parser.add_argument("--no-core-growth", action="store_true",
+                        help="wake cores do not grow with age (study-only; writes uvlm_cores.csv)")
     args = parser.parse_args(argv)
+    cores = args.core_scale is not None or args.no_core_growth
+    core_scale = 1.0
+    if args.core_scale is not None:
+        try:
+            core_scale = check_core_scale(args.core_scale)
+        except ProblemError as error:
+            parser.error(f"--core-scale: {error}")
+    if cores and args.refit:
+        parser.error("--refit flies nothing: it takes no --core-scale or --no-core-growth")
+    meshes = args.meshes if args.meshes is not None else (
+        _label(REFINED)[5:] if cores else ",".join(_label(m)[5:] for m in EXTRA_MESHES))
     try:
-        extra = [_resolution(text) for text in args.meshes.split(",") if text.strip()]
+        extra = [_resolution(text) for text in meshes.split(",") if text.strip()]
     except ValueError:
-        parser.error(f"--meshes: {args.meshes}: expected e.g. 6x3,18x9")
+        parser.error(f"--meshes: {meshes}: expected e.g. 6x3,18x9")
+    if not extra or any(m.spanwise_panels < 1 or m.chordwise_panels < 1 for m in extra):
+        parser.error(f"--meshes: {meshes}: expected e.g. 6x3,18x9 (positive panel counts)")
     wanted = [name.strip() for name in args.cases.split(",") if name.strip()]
     unknown = sorted(set(wanted) - {case.name for case in CASES})
     if unknown:
         parser.error(f"unknown case(s) {', '.join(unknown)} (allowed: {', '.join(c.name for c in CASES)})")
     stored, rows = _stored(args.out)
+    if cores:
+        command = " ".join(["python -m flapocp.studies.uvlm_convergence", *(sys.argv[1:] if argv is None else argv)])
+        return core_study(args.out, wanted, extra, core_scale, not args.no_core_growth, stored, command)
     path = args.out / "uvlm_convergence.csv"
     # cases of an earlier run are kept (a long study may run in parts)
     flown = flown_before(path)
@@ -199,6 +233,97 @@ def _write(path: Path, flown: dict[str, dict[Resolution, dict[str, float]]], sto
             out += case_rows(case.name, flown[case.name], stored[case.name], rows[case.name])
     atomic_write_text(path, csv_text(rows_to_columns(out)))
     return out
+
+#: The file of the core-sensitivity rows (``--core-scale`` / ``--no-core-growth``).
+CORES_FILE = "uvlm_cores.csv"
+#: The finite_span variants the core rows compare: name -> overrides of the case problem.
+STRIP_VARIANTS: dict[str, dict[str, Any]] = {"default": {}, "inflow": {"aero.shed_deficit": "inflow"}}
+#: The columns that identify a core row (a later run of the same key replaces it).
+CORE_KEY = ("case", "mesh", "core_scale", "core_growth", "metric")
+
+
+def _ptera_cores_run(name: str, mesh: Resolution, stored: dict[str, Any], out: Path) -> dict[str, float] | None:
+    """The stored run of ``name`` on ``mesh`` with Ptera's own cores, or None when there is none."""
+    if mesh == REFINED:
+        return stored[name]["uvlm"]
+    if mesh == BASE:
+        return stored[name]["uvlm_base"]
+    return flown_before(out / "uvlm_convergence.csv").get(name, {}).get(mesh)
+
+
+def strip_variants(case: Any) -> dict[str, dict[str, float]]:
+    """finite_span's metrics on ``case`` per :data:`STRIP_VARIANTS`: variant -> metric -> value."""
+    out = {}
+    for variant, overrides in STRIP_VARIANTS.items():
+        problem = case_problem(case, "finite_span")
+        if overrides:
+            problem = override_problem(problem, overrides)
+        solution = evaluate(problem)
+        if solution.status != "converged":
+            raise SystemExit(f"{case.name}: finite_span ({variant}): the orbit did not converge ({solution.status})")
+        out[variant] = {name: solution.metrics[name] for name in METRICS}
+    return out
+
+
+def core_rows(name: str, mesh: Resolution, scale: float, growth: bool, run: dict[str, float],
+              reference: dict[str, float] | None, strips: dict[str, dict[str, float]], extra: dict[str, Any]) -> list[dict]:
+    """One row per metric of one cored run (module docstring)."""
+    out = []
+    for metric in METRICS:
+        value, ptera = run[metric], (reference or {}).get(metric, math.nan)
+        row = {"case": name, "mesh": _label(mesh)[5:], "core_scale": scale, "core_growth": int(growth),
+               "metric": metric, "unit": _unit(metric) or "-", "uvlm": value, "uvlm_ptera_cores": ptera,
+               "core_change": value / ptera - 1}
+        for variant, metrics in strips.items():
+            row[f"fs_{variant}"] = metrics[metric]
+            row[f"fs_gap_{variant}"] = metrics[metric] / value - 1
+        out.append({**row, **extra})
+    return out
+
+
+def _merge_core_rows(path: Path, new: list[dict]) -> list[dict]:
+    """``path``'s earlier rows with ``new`` replacing those of the same :data:`CORE_KEY`, ordered."""
+    def key(row: dict) -> tuple[str, ...]:
+        return tuple(str(row[name]) if name != "core_scale" else f"{float(row[name]):g}" for name in CORE_KEY)
+
+    merged: dict[tuple[str, ...], dict] = {}
+    if path.exists():
+        with path.open(newline="") as handle:
+            merged = {key(row): row for row in csv.DictReader(handle)}
+    merged.update({key(row): row for row in new})
+    order = {case.name: index for index, case in enumerate(CASES)}
+    return sorted(merged.values(), key=lambda r: (order[r["case"]], _mesh_size(_resolution(r["mesh"])) * -1,
+                                                  -int(r["core_growth"]), -float(r["core_scale"]),
+                                                  METRICS.index(r["metric"])))
+
+
+def core_study(out: Path, wanted: list[str], meshes: list[Resolution], scale: float, growth: bool,
+               stored: dict[str, Any], command: str) -> int:
+    """Fly the wanted cases on ``meshes`` with scaled cores, merge the rows into :data:`CORES_FILE`."""
+    path = out / CORES_FILE
+    start = time.perf_counter()
+    for case in CASES:
+        if wanted and case.name not in wanted:
+            continue
+        strips = strip_variants(case)
+        for mesh in meshes:
+            with vortex_cores(scale, growth):
+                run = evaluate_uvlm(case_problem(case), spanwise_panels=mesh.spanwise_panels,
+                                    chordwise_panels=mesh.chordwise_panels, cycles=cycles(case))
+            print(f"{case.name}: {_label(mesh)} cores x{scale:g}{'' if growth else ' no growth'} "
+                  f"{run.wall_time_s:.1f} s", file=sys.stderr)
+            extra = {"last_cycle_change_max": max(run.last_cycle_change.values()),
+                     "uvlm_peak_abs_lift": float(abs(run.lift).max()),
+                     "uvlm_time_s": run.wall_time_s, "command": command}
+            rows = core_rows(case.name, mesh, scale, growth, run.metrics(),
+                             _ptera_cores_run(case.name, mesh, stored, out), strips, extra)
+            atomic_write_text(path, csv_text(rows_to_columns(_merge_core_rows(path, rows))))
+            for row in rows:
+                print(f"{row['case']:<18} {row['mesh']:>5} x{scale:<4g} {'grow' if growth else 'fixed'} "
+                      f"{row['metric']:<12} {row['uvlm']:.6g}  vs Ptera's cores {row['core_change']:+.4f}"
+                      f"  fs gap default {row['fs_gap_default']:+.3f} inflow {row['fs_gap_inflow']:+.3f}")
+    print(f"done in {time.perf_counter() - start:.0f} s", file=sys.stderr)
+    return 0
 
 
 if __name__ == "__main__":

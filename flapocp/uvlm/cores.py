@@ -15,7 +15,7 @@ UVLM runs are Ptera's cores as they are; ``scale=1``, ``growth=True`` still goes
 wrappers (``r_c0s · 1.0`` is exact), so such a run reproduces the stored one bit-for-bit and
 checks that the wrapping itself changes nothing. The patch is process-wide while the
 block runs (every Ptera ring solver, steady or unsteady, sees it); it is undone on exit, also on
-an exception, and blocks do not nest.
+an exception, and blocks do not nest (a wrapper marks itself: no module-level flag).
 """
 
 from __future__ import annotations
@@ -38,7 +38,8 @@ PATCHED_FUNCTIONS: tuple[str, ...] = ("expanded_velocities_from_ring_vortices",
 #: Allowed ``scale``: ``(low, high]``. Zero would leave the bound rings' collinear legs singular.
 CORE_SCALE_RANGE = (0.0, 10.0)
 
-_active = False
+#: The attribute a wrapper carries, so that a nested block sees the patch in place.
+_MARK = "__flapocp_vortex_cores__"
 
 
 def check_core_scale(scale: float) -> float:
@@ -64,6 +65,7 @@ def _wrapped(original: Callable[..., Any], scale: float, growth: bool) -> Callab
         if not growth:
             kwargs["ages"] = None
         return original(**kwargs)
+    setattr(call, _MARK, True)
     return call
 
 
@@ -88,15 +90,13 @@ def vortex_cores(scale: float = 1.0, growth: bool = True) -> Iterator[None]:
     UvlmUnavailable
         PteraSoftware is not installed.
     """
-    global _active
     scale = check_core_scale(scale)
-    if _active:
-        raise RuntimeError("vortex_cores blocks do not nest")
     require_pterasoftware()
     from pterasoftware import _aerodynamics_functions as functions
 
     originals = {name: getattr(functions, name) for name in PATCHED_FUNCTIONS}
-    _active = True
+    if any(getattr(original, _MARK, False) for original in originals.values()):
+        raise RuntimeError("vortex_cores blocks do not nest")
     try:
         for name, original in originals.items():
             setattr(functions, name, _wrapped(original, scale, growth))
@@ -104,4 +104,3 @@ def vortex_cores(scale: float = 1.0, growth: bool = True) -> Iterator[None]:
     finally:
         for name, original in originals.items():
             setattr(functions, name, original)
-        _active = False

@@ -39,7 +39,9 @@ import json
 import math
 import sys
 import time
+from collections.abc import Mapping
 from pathlib import Path
+from types import MappingProxyType
 from typing import Any
 
 from flapocp.results import atomic_write_text, csv_text, with_unit
@@ -237,7 +239,8 @@ def _write(path: Path, flown: dict[str, dict[Resolution, dict[str, float]]], sto
 #: The file of the core-sensitivity rows (``--core-scale`` / ``--no-core-growth``).
 CORES_FILE = "uvlm_cores.csv"
 #: The finite_span variants the core rows compare: name -> overrides of the case problem.
-STRIP_VARIANTS: dict[str, dict[str, Any]] = {"default": {}, "inflow": {"aero.shed_deficit": "inflow"}}
+STRIP_VARIANTS: Mapping[str, Mapping[str, Any]] = MappingProxyType(
+    {"default": {}, "inflow": {"aero.shed_deficit": "inflow"}})
 #: The columns that identify a core row (a later run of the same key replaces it).
 CORE_KEY = ("case", "mesh", "core_scale", "core_growth", "metric")
 

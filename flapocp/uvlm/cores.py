@@ -14,8 +14,9 @@ This is a study instrument (docs/uvlm.md §7.6), not a setting of the reference:
 UVLM runs are Ptera's cores as they are; ``scale=1``, ``growth=True`` still goes through the
 wrappers (``r_c0s · 1.0`` is exact), so such a run reproduces the stored one bit-for-bit and
 checks that the wrapping itself changes nothing. The patch is process-wide while the
-block runs (every Ptera ring solver, steady or unsteady, sees it); it is undone on exit, also on
-an exception, and blocks do not nest (a wrapper marks itself: no module-level flag).
+block runs (every Ptera ring solver sees it, but the steady ones pass zero core radii, so there it
+changes nothing); it is undone on exit, also on an exception, and blocks do not nest (a wrapper
+marks itself: no module-level flag).
 """
 
 from __future__ import annotations

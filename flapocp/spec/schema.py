@@ -389,9 +389,10 @@ class Solver(_Section):
         "cached on disk per model ($FLAPOCP_CACHE_DIR, else ~/.cache/flapocp); CasADi's VM if that fails."),
         hashed_default=False)
     threads: int = _int(1, 1, 64, unit="", doc=(
-        "Threads that evaluate the NLP's interval functions and their derivatives (CasADi's thread map "
-        "over the collocation intervals; IPOPT and MUMPS stay on one). The same iterates and answer bit "
-        "for bit; worth it where cores are free (not beside parallel workers)."), hashed_default=False)
+        "Threads for the interval maps inside the NLP's Jacobian and Lagrangian Hessian (CasADi's thread "
+        "map over the collocation intervals; IPOPT, MUMPS and the objective and constraint evaluations stay "
+        "on one). The same iterates and answer bit for bit; worth it where cores are free (not beside "
+        "parallel workers)."), hashed_default=False)
 
 
 _SECTIONS: dict[str, type] = {cls.key: cls for cls in (Wing, Structure, Aero, Kinematics, Discretization, Solver)}

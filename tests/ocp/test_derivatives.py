@@ -70,14 +70,16 @@ def test_assembled_derivatives_match_casadi(name: str, overrides: list[str], fre
 #: explicit-averages NLP (a rigid quasi-steady wing: ocp.explicit)
 THREAD_CASES = [
     ("bird_scale_flexible_stable_max_efficiency", ["discretization.intervals=6"], "collocation"),
-    ("bird_scale_max_efficiency", ["discretization.intervals=6"], "explicit"),
+    ("bird_scale_max_efficiency", ["discretization.intervals=7"], "explicit"),  # 7 intervals on 3 threads
 ]
 
 
 def _called_classes(function: ca.Function) -> set[str]:
-    """The classes of the Functions an MX Function calls."""
-    return {function.instruction_MX(k).which_function().class_name()
-            for k in range(function.n_instructions()) if function.instruction_MX(k).is_call()}
+    """The classes of the Functions an MX Function calls, through nested MX Functions (CasADi wraps
+    a ThreadMap whose intervals do not divide among the threads in one)."""
+    called = [function.instruction_MX(k).which_function()
+              for k in range(function.n_instructions()) if function.instruction_MX(k).is_call()]
+    return {f.class_name() for f in called}.union(*(_called_classes(f) for f in called if f.class_name() == "MXFunction"))
 
 
 @pytest.mark.parametrize("name, overrides, builder", THREAD_CASES)

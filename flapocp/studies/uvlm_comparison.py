@@ -253,6 +253,19 @@ def reference_document(results: list[dict[str, Any]]) -> dict[str, Any]:
     }
 
 
+#: What the studies that re-read the stored UVLM runs need in their ``--out`` folder.
+STORED_FILES = ("uvlm_reference.json", "uvlm_comparison.csv")
+
+
+def missing_stored_files(out: Path) -> str | None:
+    """The one-line reason why ``out`` cannot serve the stored UVLM runs, or None when it can."""
+    missing = [name for name in STORED_FILES if not (out / name).is_file()]
+    if not missing:
+        return None
+    return (f"--out {out}: no {' or '.join(missing)} there (the stored UVLM runs; "
+            "written by python -m flapocp.studies.uvlm_comparison)")
+
+
 def _number(row: dict[str, str], name: str) -> float:
     """A CSV cell as a float (NaN when empty or missing)."""
     cell = row.get(name, "")

@@ -54,6 +54,7 @@ from flapocp.studies.uvlm_comparison import (
     _unit,
     case_problem,
     cycles,
+    missing_stored_files,
 )
 from flapocp.api import evaluate
 from flapocp.spec import ProblemError, override_problem
@@ -197,6 +198,8 @@ def main(argv: list[str] | None = None) -> int:
     unknown = sorted(set(wanted) - {case.name for case in CASES})
     if unknown:
         parser.error(f"unknown case(s) {', '.join(unknown)} (allowed: {', '.join(c.name for c in CASES)})")
+    if (reason := missing_stored_files(args.out)) is not None:
+        parser.error(reason)
     stored, rows = _stored(args.out)
     if cores:
         command = " ".join(["python -m flapocp.studies.uvlm_convergence", *(sys.argv[1:] if argv is None else argv)])

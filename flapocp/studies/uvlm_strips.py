@@ -48,6 +48,7 @@ from flapocp.studies.uvlm_comparison import (
     case_problem,
     cycles,
     merge_rows,
+    missing_stored_files,
     plot,
     read_rows,
     strip_cells,
@@ -293,6 +294,8 @@ def main(argv: list[str] | None = None) -> int:
     unknown = sorted(set(wanted) - {case.name for case in CASES})
     if unknown:
         parser.error(f"unknown case(s) {', '.join(unknown)} (allowed: {', '.join(c.name for c in CASES)})")
+    if (reason := missing_stored_files(args.out)) is not None:
+        parser.error(reason)
     start = time.perf_counter()
     if args.set:
         print_variant(variant_gaps(args.out, wanted, _overrides(args.set, parser)))

@@ -47,3 +47,20 @@ def test_unknown_case_is_a_usage_error(tmp_path: Path) -> None:
     with pytest.raises(SystemExit) as exit_info:
         uvlm_strips.main(["--out", str(tmp_path), "--cases", "no_such_case"])
     assert exit_info.value.code == 2
+
+
+@pytest.mark.parametrize("study, argv", [(uvlm_strips, []), (uvlm_strips, ["--set", "aero.strips=8"]),
+                                         ("uvlm_convergence", ["--refit"]),
+                                         ("uvlm_convergence", ["--cases", "AR6_flap", "--core-scale", "0.5"])])
+def test_an_out_folder_without_the_stored_runs_is_one_line_and_exit_2(
+        study, argv: list[str], tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Before anything is flown or written: the folder and the two files it lacks, no traceback."""
+    from flapocp.studies import uvlm_convergence
+
+    main = uvlm_convergence.main if study == "uvlm_convergence" else study.main
+    with pytest.raises(SystemExit) as exit_info:
+        main(["--out", str(tmp_path / "empty"), *argv])
+    assert exit_info.value.code == 2
+    last = capsys.readouterr().err.strip().splitlines()[-1]
+    assert "uvlm_reference.json or uvlm_comparison.csv" in last and "Traceback" not in last
+    assert not (tmp_path / "empty").exists()

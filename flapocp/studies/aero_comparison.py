@@ -18,7 +18,8 @@ from pathlib import Path
 from flapocp.api import OCP
 from flapocp.plots import plt, save_figure
 from flapocp.results import atomic_write_text, csv_text
-from flapocp.spec import load_problem
+from flapocp.spec import ProblemError, load_problem
+from flapocp.studies import unwritable_out
 from flapocp.studies.sweep import rows_to_columns, solution_row
 from flapocp.studies.uvlm_check import uvlm_report
 
@@ -80,7 +81,17 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--problems", default=",".join(DEFAULT_PROBLEMS))
     parser.add_argument("--uvlm", action="store_true", help="fly every optimum with PteraSoftware's UVLM too")
     args = parser.parse_args(argv)
-    rows = compare(tuple(name.strip() for name in args.problems.split(",") if name.strip()), uvlm=args.uvlm)
+    names = tuple(name.strip() for name in args.problems.split(",") if name.strip())
+    if not names:
+        parser.error(f"--problems: {args.problems!r}: expected a comma list of problem names or files")
+    for name in names:  # every problem and model loads (is valid) before anything is solved
+        try:
+            [load_problem(name, overrides) for _, overrides in MODELS]
+        except ProblemError as error:
+            parser.error(f"--problems: {error}")
+    if (reason := unwritable_out(args.out)) is not None:
+        parser.error(reason)
+    rows = compare(names, uvlm=args.uvlm)
     first = ("problem", "aero_model", "status", "efficiency", "strouhal", "reduced_frequency")
     atomic_write_text(args.out / "aero_model_comparison.csv", csv_text(rows_to_columns(rows, first=first)))
     plot(rows, args.out / "aero_model_comparison.png")

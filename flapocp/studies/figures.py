@@ -47,6 +47,7 @@ from flapocp.ocp.orbit import OrbitEvaluator
 from flapocp.plots import plt, save_figure
 from flapocp.results import atomic_write_text, csv_text
 from flapocp.spec import Problem, load_problem
+from flapocp.studies import unwritable_out
 
 FIGURES = ("fig3", "fig4", "fig5", "fig6")
 THETA_A_FIG3 = tuple(np.round(np.arange(0.0, 0.601, 0.05), 3))
@@ -453,6 +454,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"error: --only: unknown figure {', '.join(unknown) or '(none)'} (allowed: {', '.join(FIGURES)})",
               file=sys.stderr)
         return 2
+    if (reason := unwritable_out(args.out)) is not None:
+        parser.error(reason)
     for name in chosen:
         start = time.perf_counter()
         summary = BUILDERS[name](args.out)

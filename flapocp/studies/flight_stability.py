@@ -47,6 +47,7 @@ from flapocp.api import OCP
 from flapocp.plots import plot_flight_stability
 from flapocp.results import Solution, atomic_write_text, csv_text, error_summary, with_unit
 from flapocp.spec import METRIC_UNITS, ProblemError, load_problem
+from flapocp.studies import unwritable_out
 
 PROBLEM = "pigeon_free_flight"
 #: Hinge positions ahead of the CoM (m): the shoulder 6 cm behind to 6 cm ahead of it, every
@@ -309,6 +310,8 @@ def main(argv: list[str] | None = None) -> int:
         xs = _numbers(args.wing_root_x, "--wing-root-x", parser, -0.2, 0.2)
     if args.tail_area:
         areas = _numbers(args.tail_area, "--tail-area", parser, 0.0, 0.2)
+    if (reason := unwritable_out(args.out)) is not None:
+        parser.error(reason)
     args.out.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     rows = run(xs, areas, report=lambda row: print(describe(row), flush=True))

@@ -35,6 +35,7 @@ import numpy as np
 from flapocp.api import evaluate
 from flapocp.results import atomic_write_text, csv_text, with_unit
 from flapocp.spec import load_problem
+from flapocp.studies import unwritable_out
 
 #: Airspeed (m/s), chord (m) and density (kg/m^3) of ``garrick_heave``.
 AIRSPEED, CHORD, DENSITY = 10.0, 0.2, 1.225
@@ -144,6 +145,8 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=Path("results"))
     args = parser.parse_args(argv)
+    if (reason := unwritable_out(args.out)) is not None:
+        parser.error(reason)
     table = rows()
     atomic_write_text(args.out / "plunge_2d.csv", csv_text({name: [row[name] for row in table] for name in table[0]}))
     return 0

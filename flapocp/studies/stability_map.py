@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from flapocp.studies import unwritable_out
 from flapocp.studies.figures import figure6
 
 #: f = 1-8 Hz: St = f phi_A b / V = 0.05-0.4 for the reference wing.
@@ -29,6 +30,8 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=Path("results"))
     args = parser.parse_args(argv)
+    if (reason := unwritable_out(args.out)) is not None:
+        parser.error(reason)
     print(figure6(args.out, frequencies=FREQUENCIES_HZ, youngs_moduli=YOUNGS_MODULI_PA, name="stability_map"))
     return 0
 

@@ -43,6 +43,7 @@ from flapocp.executors import run_chunks
 from flapocp.plots import plt, save_figure
 from flapocp.results import Solution, atomic_write_text, csv_text, error_summary, with_unit
 from flapocp.spec import METRIC_UNITS, load_problem
+from flapocp.studies import unwritable_out
 
 AERO_MODELS = ("quasi_steady", "theodorsen", "finite_span")
 #: Taylor, Nudds & Thomas (2003): cruising flyers and swimmers, peak-to-peak tip excursion.
@@ -268,6 +269,8 @@ def main(argv: list[str] | None = None) -> int:
     aero = _words(args.aero, AERO_MODELS, "--aero", parser)
     if args.workers < 1:
         parser.error("--workers: must be >= 1")
+    if (reason := unwritable_out(args.out)) is not None:
+        parser.error(reason)
     start = time.perf_counter()
     rows = run(args.quick, cases, aero, args.workers)
     atomic_write_text(args.out / "strouhal_optimum.csv", csv_text(columns(rows)))

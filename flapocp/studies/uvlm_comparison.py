@@ -44,6 +44,7 @@ from flapocp.api import evaluate, solve
 from flapocp.plots import plt, save_figure
 from flapocp.results import atomic_write_text, with_unit
 from flapocp.spec import METRIC_UNITS, Problem, ProblemError, load_problem, override_problem
+from flapocp.studies import unwritable_out
 from flapocp.studies.uvlm_check import uvlm_replay
 from flapocp.uvlm import INVISCID_STRIP_OVERRIDES, METRICS, UvlmResult, evaluate_uvlm, uvlm_gap
 from flapocp.uvlm.compare import INVISCID_FLEXIBLE_OVERRIDES
@@ -442,6 +443,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--cases", default="", help="comma-separated case names (default: all)")
     parser.add_argument("--flexible", action="store_true", help="the flexible cases only (their CSV rows replaced)")
     args = parser.parse_args(argv)
+    if (reason := unwritable_out(args.out)) is not None:
+        parser.error(reason)
     if args.flexible:
         return main_flexible(args.out)
     wanted = [name.strip() for name in args.cases.split(",") if name.strip()]

@@ -20,6 +20,7 @@ import numpy as np
 
 from flapocp.results import atomic_write_text, csv_text, error_summary
 from flapocp.spec import Problem, load_problem
+from flapocp.studies import unwritable_out
 from flapocp.api import solve
 from flapocp.executors import run_chunks, split_chunks
 from flapocp.studies.sweep import rows_to_columns
@@ -115,6 +116,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--out", type=Path, default=Path("results"))
     args = parser.parse_args(argv)
+    for option, value in (("--count", args.count), ("--workers", args.workers)):
+        if value < 1:
+            parser.error(f"{option}: {value}: must be >= 1")
+    if (reason := unwritable_out(args.out)) is not None:
+        parser.error(reason)
     rows = run(args.count, args.seed, args.workers)
     atomic_write_text(args.out / "robustness.csv", csv_text(rows_to_columns(rows)))
     for name in PROBLEMS:

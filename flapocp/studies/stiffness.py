@@ -40,6 +40,7 @@ from flapocp.executors import default_workers, run_chunks
 from flapocp.plots import plt, save_figure
 from flapocp.results import atomic_write_text, csv_text, error_summary
 from flapocp.spec import Problem, load_problem
+from flapocp.studies import unwritable_out
 from flapocp.studies.sweep import rows_to_columns
 
 BASE = "bird_scale_flexible_max_efficiency"
@@ -205,6 +206,10 @@ def main(argv: list[str] | None = None) -> int:
     aero = tuple(args.aero.split(",")) if args.aero else None
     if aero and not set(aero) <= set(AERO_MODELS):
         parser.error(f"--aero: {args.aero}: allowed: {', '.join(AERO_MODELS)}")
+    if args.workers is not None and args.workers < 1:
+        parser.error(f"--workers: {args.workers}: must be >= 1")
+    if (reason := unwritable_out(args.out)) is not None:
+        parser.error(reason)
     configs = configurations(args.quick, args.split, aero)
     rows = [row for _, part in run_chunks(run_configuration, configs, args.workers or default_workers()) for row in part]
     order = {(c.power_model, c.aero_model, c.tip_bound, c.varied): i for i, c in enumerate(configs)}

@@ -29,6 +29,7 @@ from flapocp.executors import default_workers, run_chunks
 from flapocp.model.section import section_properties
 from flapocp.results import atomic_write_text, csv_text
 from flapocp.spec import load_problem
+from flapocp.studies import unwritable_out
 from flapocp.studies.stiffness import AERO_MODELS, BASE, TIP_BOUND
 from flapocp.studies.sweep import rows_to_columns
 
@@ -98,6 +99,10 @@ def main(argv: list[str] | None = None) -> int:
     aero = tuple(args.aero.split(","))
     if not set(aero) <= set(AERO_MODELS):
         parser.error(f"--aero: {args.aero}: allowed: {', '.join(AERO_MODELS)}")
+    if args.workers is not None and args.workers < 1:
+        parser.error(f"--workers: {args.workers}: must be >= 1")
+    if (reason := unwritable_out(args.out)) is not None:
+        parser.error(reason)
     configs = configurations(aero)
     rows = [row for _, row in run_chunks(solve_one, configs, args.workers or default_workers())]
     path = args.out / "stiffness_claim.csv"

@@ -40,6 +40,7 @@ import numpy as np
 
 import flapocp
 from flapocp.results import with_unit
+from flapocp.spec import Problem, ProblemError
 from flapocp.studies.uvlm_comparison import (
     CASES,
     PREFIX,
@@ -108,14 +109,18 @@ def _in_target_range(definition: dict[str, float]) -> bool:
     return definition["aspect_ratio"] >= 6 and definition["reduced_frequency"] >= 0.1
 
 
+def variant_problems(out: Path, wanted: list[str], overrides: dict[str, Any]) -> list[tuple[dict[str, Any], Problem]]:
+    """Every wanted case of the reference file with its finite_span problem under ``overrides``,
+    all loaded (so validated: a bad override raises ProblemError) before any is flown."""
+    reference = json.loads((out / "uvlm_reference.json").read_text(encoding="utf-8"))
+    return [(case, flapocp.load(case["problem"], {**case["overrides"], "aero.model": "finite_span", **overrides}))
+            for case in reference["cases"] if not wanted or case["name"] in wanted]
+
+
 def variant_gaps(out: Path, wanted: list[str], overrides: dict[str, Any]) -> dict[str, dict[str, float]]:
     """finite_span with ``overrides`` on every wanted case of the reference file: case -> metric -> gap."""
-    reference = json.loads((out / "uvlm_reference.json").read_text(encoding="utf-8"))
     gaps = {}
-    for case in reference["cases"]:
-        if wanted and case["name"] not in wanted:
-            continue
-        problem = flapocp.load(case["problem"], {**case["overrides"], "aero.model": "finite_span", **overrides})
+    for case, problem in variant_problems(out, wanted, overrides):
         solution = flapocp.evaluate(problem)
         if solution.status != "converged":  # evaluate's name for IPOPT's optimal on the orbit
             raise SystemExit(f"{case['name']}: the periodic orbit did not converge (IPOPT: {solution.status})")
@@ -298,7 +303,12 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(reason)
     start = time.perf_counter()
     if args.set:
-        print_variant(variant_gaps(args.out, wanted, _overrides(args.set, parser)))
+        overrides = _overrides(args.set, parser)
+        try:
+            variant_problems(args.out, wanted, overrides)
+        except ProblemError as error:
+            parser.error(f"--set: {error}")
+        print_variant(variant_gaps(args.out, wanted, overrides))
         print(f"done in {time.perf_counter() - start:.0f} s", file=sys.stderr)
         return 0
     for row in refresh(args.out, wanted):

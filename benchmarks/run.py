@@ -57,6 +57,7 @@ from flapocp.api import OCP
 from flapocp.plots import plt, save_figure
 from flapocp.results import atomic_write_text, csv_text
 from flapocp.spec import load_problem, problem_names
+from flapocp.studies import unwritable_out
 
 SECTIONS = ("problems", "split", "intervals", "modes", "baseline", "rigid", "studies", "finite_span", "free_flight",
             "nsga", "nsga_flexible")
@@ -122,10 +123,15 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=Path("results"))
     parser.add_argument("--sections", default=",".join(SECTIONS), help=f"comma-separated subset of {', '.join(SECTIONS)}")
     args = parser.parse_args(argv)
-    sections = set(args.sections.split(","))
+    sections = {name.strip() for name in args.sections.split(",") if name.strip()}
     unknown = sections - set(SECTIONS)
-    if unknown:
-        parser.error(f"unknown sections: {', '.join(sorted(unknown))}")
+    if unknown or not sections:
+        parser.error(f"--sections: {args.sections!r}: unknown {', '.join(sorted(unknown)) or '(none)'} "
+                     f"(allowed: {', '.join(SECTIONS)})")
+    if args.repeats < 1:
+        parser.error(f"--repeats: {args.repeats}: must be >= 1")
+    if (reason := unwritable_out(args.out)) is not None:
+        parser.error(reason)
     rows: list[dict] = []
 
     def add(new: list[dict]) -> None:

@@ -119,6 +119,8 @@ def main(argv: list[str] | None = None) -> int:
     for option, value in (("--count", args.count), ("--workers", args.workers)):
         if value < 1:
             parser.error(f"{option}: {value}: must be >= 1")
+    if args.seed < 0:
+        parser.error(f"--seed: {args.seed}: must be >= 0")
     if (reason := unwritable_out(args.out)) is not None:
         parser.error(reason)
     rows = run(args.count, args.seed, args.workers)

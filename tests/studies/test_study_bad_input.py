@@ -23,6 +23,7 @@ CASES = [
     ("robustness", ["--count", "0", "--out", "NEW"], "--count"),
     ("robustness", ["--workers", "0", "--out", "NEW"], "--workers"),
     ("robustness", ["--count", "1", "--out", "FILE"], "--out"),
+    ("robustness", ["--seed", "-1", "--out", "NEW"], "--seed"),
     ("stability_map", ["--out", "FILE/sub"], "--out"),
     ("stiffness", ["--quick", "--workers", "-1", "--out", "NEW"], "--workers"),
     ("stiffness", ["--quick", "--out", "FILE/sub"], "--out"),

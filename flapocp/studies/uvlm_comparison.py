@@ -71,6 +71,15 @@ class Resolution:
     chordwise_panels: int
 
 
+def parse_resolution(text: str) -> Resolution:
+    """``"SPANWISExCHORDWISE"`` (e.g. ``12x6``) as a :class:`Resolution`; ValueError unless both are
+    positive integers."""
+    spanwise, sep, chordwise = text.strip().lower().partition("x")
+    if not (sep and spanwise.isdigit() and chordwise.isdigit() and int(spanwise) > 0 and int(chordwise) > 0):
+        raise ValueError(f"{text!r} is not SPANWISExCHORDWISE panels")
+    return Resolution(int(spanwise), int(chordwise))
+
+
 #: The base and the refined UVLM resolution.
 BASE = Resolution(8, 4)
 REFINED = Resolution(12, 6)
@@ -140,8 +149,10 @@ def cycles(case: Case) -> int:
     return max(MIN_CYCLES, 1 + math.ceil(START_CHORDS * case.reduced_frequency / math.pi))
 
 
-def _uvlm(problem: Problem, resolution: Resolution, case: Case) -> UvlmResult:
-    return evaluate_uvlm(problem, spanwise_panels=resolution.spanwise_panels,
+def fly_uvlm(case: Case, resolution: Resolution, problem: Problem | None = None) -> UvlmResult:
+    """The UVLM run of ``case`` (its :func:`case_problem` unless ``problem`` is given) on ``resolution``,
+    over its :func:`cycles`."""
+    return evaluate_uvlm(case_problem(case) if problem is None else problem, spanwise_panels=resolution.spanwise_panels,
                          chordwise_panels=resolution.chordwise_panels, cycles=cycles(case))
 
 
@@ -171,9 +182,9 @@ def strip_result(case: Case, model: str, uvlm: UvlmResult) -> dict[str, Any]:
 def run_case(case: Case) -> dict[str, Any]:
     """Every number of one case (UVLM at both resolutions, the strip models)."""
     problem = case_problem(case)
-    base = _uvlm(problem, BASE, case)
+    base = fly_uvlm(case, BASE, problem)
     print(f"  uvlm {BASE.spanwise_panels}x{BASE.chordwise_panels}: {base.wall_time_s:.1f} s", file=sys.stderr)
-    refined = _uvlm(problem, REFINED, case)
+    refined = fly_uvlm(case, REFINED, problem)
     print(f"  uvlm {REFINED.spanwise_panels}x{REFINED.chordwise_panels}: {refined.wall_time_s:.1f} s",
           file=sys.stderr)
     return {"case": case, "problem": problem, "uvlm": refined, "uvlm_base": base,

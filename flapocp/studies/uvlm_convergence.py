@@ -53,12 +53,13 @@ from flapocp.studies.uvlm_comparison import (
     Resolution,
     _unit,
     case_problem,
-    cycles,
+    fly_uvlm,
     missing_stored_files,
+    parse_resolution,
 )
 from flapocp.api import evaluate
 from flapocp.spec import ProblemError, override_problem
-from flapocp.uvlm import METRICS, evaluate_uvlm
+from flapocp.uvlm import METRICS
 from flapocp.uvlm.cores import check_core_scale, vortex_cores
 
 #: Meshes flown beside the stored base (8 x 4) and refined (12 x 6) runs (panels per half-wing).
@@ -142,11 +143,6 @@ def case_rows(name: str, flown: dict[Resolution, dict[str, float]], stored: dict
     return out
 
 
-def _resolution(text: str) -> Resolution:
-    spanwise, chordwise = (int(part) for part in text.lower().split("x"))
-    return Resolution(spanwise, chordwise)
-
-
 def flown_before(path: Path) -> dict[str, dict[Resolution, dict[str, float]]]:
     """The extra meshes' UVLM values of an earlier run's CSV: case -> mesh -> metric -> value."""
     if not path.exists():
@@ -157,7 +153,7 @@ def flown_before(path: Path) -> dict[str, dict[Resolution, dict[str, float]]]:
         for row in csv.DictReader(handle):
             for column, cell in row.items():
                 if column.startswith("uvlm_") and column not in stored_meshes and cell not in ("", None):
-                    mesh = _resolution(column[5:])
+                    mesh = parse_resolution(column[5:])
                     out.setdefault(row["case"], {}).setdefault(mesh, {})[row["metric"]] = float(cell)
     return out
 
@@ -189,10 +185,10 @@ def main(argv: list[str] | None = None) -> int:
     meshes = args.meshes if args.meshes is not None else (
         _label(REFINED)[5:] if cores else ",".join(_label(m)[5:] for m in EXTRA_MESHES))
     try:
-        extra = [_resolution(text) for text in meshes.split(",") if text.strip()]
+        extra = [parse_resolution(text) for text in meshes.split(",") if text.strip()]
     except ValueError:
-        parser.error(f"--meshes: {meshes}: expected e.g. 6x3,18x9")
-    if not extra or any(m.spanwise_panels < 1 or m.chordwise_panels < 1 for m in extra):
+        extra = []
+    if not extra:
         parser.error(f"--meshes: {meshes}: expected e.g. 6x3,18x9 (positive panel counts)")
     wanted = [name.strip() for name in args.cases.split(",") if name.strip()]
     unknown = sorted(set(wanted) - {case.name for case in CASES})
@@ -213,8 +209,7 @@ def main(argv: list[str] | None = None) -> int:
             continue
         flown[case.name] = {}
         for mesh in extra:
-            run = evaluate_uvlm(case_problem(case), spanwise_panels=mesh.spanwise_panels,
-                                chordwise_panels=mesh.chordwise_panels, cycles=cycles(case))
+            run = fly_uvlm(case, mesh)
             print(f"{case.name}: {_label(mesh)} {run.wall_time_s:.1f} s", file=sys.stderr)
             flown[case.name][mesh] = run.metrics()
         _write(path, flown, stored, rows)
@@ -298,7 +293,7 @@ def _merge_core_rows(path: Path, new: list[dict]) -> list[dict]:
             merged = {key(row): row for row in csv.DictReader(handle)}
     merged.update({key(row): row for row in new})
     order = {case.name: index for index, case in enumerate(CASES)}
-    return sorted(merged.values(), key=lambda r: (order[r["case"]], _mesh_size(_resolution(r["mesh"])) * -1,
+    return sorted(merged.values(), key=lambda r: (order[r["case"]], _mesh_size(parse_resolution(r["mesh"])) * -1,
                                                   -int(r["core_growth"]), -float(r["core_scale"]),
                                                   METRICS.index(r["metric"])))
 
@@ -314,8 +309,7 @@ def core_study(out: Path, wanted: list[str], meshes: list[Resolution], scale: fl
         strips = strip_variants(case)
         for mesh in meshes:
             with vortex_cores(scale, growth):
-                run = evaluate_uvlm(case_problem(case), spanwise_panels=mesh.spanwise_panels,
-                                    chordwise_panels=mesh.chordwise_panels, cycles=cycles(case))
+                run = fly_uvlm(case, mesh)
             print(f"{case.name}: {_label(mesh)} cores x{scale:g}{'' if growth else ' no growth'} "
                   f"{run.wall_time_s:.1f} s", file=sys.stderr)
             extra = {"last_cycle_change_max": max(run.last_cycle_change.values()),

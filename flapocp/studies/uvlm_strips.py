@@ -46,17 +46,19 @@ from flapocp.studies.uvlm_comparison import (
     PREFIX,
     STRIP_MODELS,
     Case,
+    Resolution,
     case_problem,
-    cycles,
+    fly_uvlm,
     merge_rows,
     missing_stored_files,
+    parse_resolution,
     plot,
     read_rows,
     strip_cells,
     strip_result,
     write_rows,
 )
-from flapocp.uvlm import INVISCID_STRIP_OVERRIDES, METRICS, evaluate_uvlm
+from flapocp.uvlm import METRICS
 
 
 #: DESIGN.md's target for finite_span against the UVLM (|strip / UVLM - 1|), at AR >= 6, k >= 0.1.
@@ -117,10 +119,10 @@ def variant_problems(out: Path, wanted: list[str], overrides: dict[str, Any]) ->
             for case in reference["cases"] if not wanted or case["name"] in wanted]
 
 
-def variant_gaps(out: Path, wanted: list[str], overrides: dict[str, Any]) -> dict[str, dict[str, float]]:
-    """finite_span with ``overrides`` on every wanted case of the reference file: case -> metric -> gap."""
+def variant_gaps(problems: list[tuple[dict[str, Any], Problem]]) -> dict[str, dict[str, float]]:
+    """finite_span on every case of :func:`variant_problems`: case -> metric -> gap."""
     gaps = {}
-    for case, problem in variant_problems(out, wanted, overrides):
+    for case, problem in problems:
         solution = flapocp.evaluate(problem)
         if solution.status != "converged":  # evaluate's name for IPOPT's optimal on the orbit
             raise SystemExit(f"{case['name']}: the periodic orbit did not converge (IPOPT: {solution.status})")
@@ -234,7 +236,7 @@ def steady_lattice(aspect_ratio: float, spanwise: int, chordwise: int) -> tuple[
     return float(force[2] / 2), float(force[0] / 2)  # Ptera's x is aft, z up
 
 
-def steady_rows(uvlm_meshes: list[tuple[int, int]]) -> list[dict[str, Any]]:
+def steady_rows(uvlm_meshes: list[Resolution]) -> list[dict[str, Any]]:
     """One row per wing and model: lift and induced drag per wing (N), and the drag factor
     ``C_Di pi AR / C_L^2`` (1 for the elliptic wing)."""
     rows = []
@@ -244,9 +246,7 @@ def steady_rows(uvlm_meshes: list[tuple[int, int]]) -> list[dict[str, Any]]:
         force = 0.5 * problem.value("aero.air_density") * problem.value("aero.airspeed") ** 2 * \
             problem.wing.semi_span * problem.wing.chord
         loads: dict[str, tuple[float, float]] = {}
-        metrics = flapocp.evaluate(flapocp.load("bird_scale_rigid", {
-            **case.overrides(problem.wing.chord, problem.value("aero.airspeed")), **INVISCID_STRIP_OVERRIDES,
-            "aero.model": "finite_span"})).metrics
+        metrics = flapocp.evaluate(case_problem(case, "finite_span")).metrics
         loads["finite_span"] = metrics["mean_lift"], -metrics["mean_thrust"]
         for name, weissinger in (("Prandtl", False), ("Weissinger", True)):
             # the strips' 2 pi sin(alpha), the lattice's normal wash U sin(theta): both linear in sin(theta)
@@ -254,9 +254,9 @@ def steady_rows(uvlm_meshes: list[tuple[int, int]]) -> list[dict[str, Any]]:
             loads[name] = lift * force, drag * force
         for spanwise, chordwise in STEADY_MESHES:
             loads[f"lattice {spanwise}x{chordwise}"] = steady_lattice(aspect_ratio, spanwise, chordwise)
-        for spanwise, chordwise in uvlm_meshes:
-            run = evaluate_uvlm(problem, spanwise_panels=spanwise, chordwise_panels=chordwise, cycles=cycles(case))
-            loads[f"UVLM {spanwise}x{chordwise}"] = run.mean_lift, -run.mean_thrust
+        for mesh in uvlm_meshes:
+            run = fly_uvlm(case, mesh, problem)
+            loads[f"UVLM {mesh.spanwise_panels}x{mesh.chordwise_panels}"] = run.mean_lift, -run.mean_thrust
         for name, (lift, drag) in loads.items():
             rows.append({"AR": aspect_ratio, "model": name, "lift": lift, "drag": drag,
                          "factor": (drag / force) * math.pi * aspect_ratio / (lift / force) ** 2})
@@ -303,12 +303,11 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(reason)
     start = time.perf_counter()
     if args.set:
-        overrides = _overrides(args.set, parser)
         try:
-            variant_problems(args.out, wanted, overrides)
+            problems = variant_problems(args.out, wanted, _overrides(args.set, parser))
         except ProblemError as error:
             parser.error(f"--set: {error}")
-        print_variant(variant_gaps(args.out, wanted, overrides))
+        print_variant(variant_gaps(problems))
         print(f"done in {time.perf_counter() - start:.0f} s", file=sys.stderr)
         return 0
     for row in refresh(args.out, wanted):
@@ -319,15 +318,12 @@ def main(argv: list[str] | None = None) -> int:
     return 0
 
 
-def _meshes(text: str, parser: argparse.ArgumentParser) -> list[tuple[int, int]]:
-    """``--uvlm-meshes`` as (spanwise, chordwise) pairs, e.g. ``12x6,18x9`` (one line and exit 2 else)."""
-    meshes = []
-    for item in (part.strip() for part in text.split(",") if part.strip()):
-        spanwise, sep, chordwise = item.lower().partition("x")
-        if not (sep and spanwise.isdigit() and chordwise.isdigit() and int(spanwise) > 0 and int(chordwise) > 0):
-            parser.error(f"--uvlm-meshes: {item!r} is not SPANWISExCHORDWISE panels (allowed: e.g. 12x6)")
-        meshes.append((int(spanwise), int(chordwise)))
-    return meshes
+def _meshes(text: str, parser: argparse.ArgumentParser) -> list[Resolution]:
+    """``--uvlm-meshes``, e.g. ``12x6,18x9`` (one line and exit 2 else)."""
+    try:
+        return [parse_resolution(part) for part in text.split(",") if part.strip()]
+    except ValueError as error:
+        parser.error(f"--uvlm-meshes: {error} (allowed: e.g. 12x6)")
 
 
 if __name__ == "__main__":

@@ -131,7 +131,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.repeats < 1:
         parser.error(f"--repeats: {args.repeats}: must be >= 1")
     if (reason := unwritable_out(args.out)) is not None:
-        parser.error(reason)
+        parser.error(str(reason))
     rows: list[dict] = []
 
     def add(new: list[dict]) -> None:

@@ -173,12 +173,19 @@ def test_out_that_is_a_file_is_refused(tmp_path: Path, capsys: pytest.CaptureFix
 def test_out_that_cannot_be_written_is_refused_before_any_work(
     tmp_path: Path, capsys: pytest.CaptureFixture, monkeypatch: pytest.MonkeyPatch,
 ) -> None:
-    import os
+    import tempfile
 
     import flapocp.api
 
     monkeypatch.setattr(flapocp.api, "evaluate", lambda problem: pytest.fail("work started"))
-    monkeypatch.setattr(os, "access", lambda path, mode: Path(path) != tmp_path)
+    real = tempfile.TemporaryFile
+
+    def refusing(*args, dir=None, **kwargs):  # the --out check's probe file in tmp_path is refused
+        if dir is not None and Path(dir) == tmp_path:
+            raise PermissionError(13, "Permission denied")
+        return real(*args, dir=dir, **kwargs)
+
+    monkeypatch.setattr(tempfile, "TemporaryFile", refusing)
     out = tmp_path / "new" / "deeper"
     code, _, err = run_main(["evaluate", "bird_scale_rigid", "--out", str(out)], capsys)
     assert code == 2

@@ -17,15 +17,14 @@ from flapocp.cli.interrupt import _CtrlC
 from flapocp.results import with_unit
 from flapocp.spec import METRIC_UNITS, REPORTED_METRIC_UNITS, ProblemError, efficiency_regime, price_unit  # noqa: F401 (re-exported)
 from flapocp.spec.schema import _field
+from flapocp.studies import unwritable_out
 
 
 def _check_out(out: Path, files: Sequence[str], force: bool) -> None:
-    """Refuse (exit 2, before any work) an ``--out`` folder that already holds a result."""
-    if out.exists() and not out.is_dir():
-        raise ProblemError(str(out), "--out", "is a file, not a folder", "a new folder")
-    existing = next(folder for folder in (out.absolute(), *out.absolute().parents) if folder.exists())
-    if not os.access(existing, os.W_OK | os.X_OK):
-        raise ProblemError(str(out), "--out", f"cannot write in {existing} (permission denied)", "a writable folder")
+    """Refuse (exit 2, before any work) an ``--out`` folder that cannot be written
+    (``flapocp.studies.unwritable_out``) or already holds a result."""
+    if (error := unwritable_out(out, instead_of_a_file="a new folder")) is not None:
+        raise error
     if force:
         return
     for name in files:

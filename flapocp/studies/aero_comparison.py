@@ -90,7 +90,7 @@ def main(argv: list[str] | None = None) -> int:
         except ProblemError as error:
             parser.error(f"--problems: {error}")
     if (reason := unwritable_out(args.out)) is not None:
-        parser.error(reason)
+        parser.error(str(reason))
     rows = compare(names, uvlm=args.uvlm)
     first = ("problem", "aero_model", "status", "efficiency", "strouhal", "reduced_frequency")
     atomic_write_text(args.out / "aero_model_comparison.csv", csv_text(rows_to_columns(rows, first=first)))

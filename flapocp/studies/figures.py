@@ -455,7 +455,7 @@ def main(argv: Sequence[str] | None = None) -> int:
               file=sys.stderr)
         return 2
     if (reason := unwritable_out(args.out)) is not None:
-        parser.error(reason)
+        parser.error(str(reason))
     for name in chosen:
         start = time.perf_counter()
         summary = BUILDERS[name](args.out)

@@ -311,7 +311,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.tail_area:
         areas = _numbers(args.tail_area, "--tail-area", parser, 0.0, 0.2)
     if (reason := unwritable_out(args.out)) is not None:
-        parser.error(reason)
+        parser.error(str(reason))
     args.out.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     rows = run(xs, areas, report=lambda row: print(describe(row), flush=True))

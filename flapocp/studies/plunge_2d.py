@@ -146,7 +146,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=Path("results"))
     args = parser.parse_args(argv)
     if (reason := unwritable_out(args.out)) is not None:
-        parser.error(reason)
+        parser.error(str(reason))
     table = rows()
     atomic_write_text(args.out / "plunge_2d.csv", csv_text({name: [row[name] for row in table] for name in table[0]}))
     return 0

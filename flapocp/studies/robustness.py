@@ -122,7 +122,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.seed < 0:
         parser.error(f"--seed: {args.seed}: must be >= 0")
     if (reason := unwritable_out(args.out)) is not None:
-        parser.error(reason)
+        parser.error(str(reason))
     rows = run(args.count, args.seed, args.workers)
     atomic_write_text(args.out / "robustness.csv", csv_text(rows_to_columns(rows)))
     for name in PROBLEMS:

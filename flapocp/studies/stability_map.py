@@ -31,7 +31,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=Path("results"))
     args = parser.parse_args(argv)
     if (reason := unwritable_out(args.out)) is not None:
-        parser.error(reason)
+        parser.error(str(reason))
     print(figure6(args.out, frequencies=FREQUENCIES_HZ, youngs_moduli=YOUNGS_MODULI_PA, name="stability_map"))
     return 0
 

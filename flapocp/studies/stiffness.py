@@ -209,7 +209,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.workers is not None and args.workers < 1:
         parser.error(f"--workers: {args.workers}: must be >= 1")
     if (reason := unwritable_out(args.out)) is not None:
-        parser.error(reason)
+        parser.error(str(reason))
     configs = configurations(args.quick, args.split, aero)
     rows = [row for _, part in run_chunks(run_configuration, configs, args.workers or default_workers()) for row in part]
     order = {(c.power_model, c.aero_model, c.tip_bound, c.varied): i for i, c in enumerate(configs)}

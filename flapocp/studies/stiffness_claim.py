@@ -102,7 +102,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.workers is not None and args.workers < 1:
         parser.error(f"--workers: {args.workers}: must be >= 1")
     if (reason := unwritable_out(args.out)) is not None:
-        parser.error(reason)
+        parser.error(str(reason))
     configs = configurations(aero)
     rows = [row for _, row in run_chunks(solve_one, configs, args.workers or default_workers())]
     path = args.out / "stiffness_claim.csv"

@@ -270,7 +270,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.workers < 1:
         parser.error("--workers: must be >= 1")
     if (reason := unwritable_out(args.out)) is not None:
-        parser.error(reason)
+        parser.error(str(reason))
     start = time.perf_counter()
     rows = run(args.quick, cases, aero, args.workers)
     atomic_write_text(args.out / "strouhal_optimum.csv", csv_text(columns(rows)))

@@ -455,7 +455,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--flexible", action="store_true", help="the flexible cases only (their CSV rows replaced)")
     args = parser.parse_args(argv)
     if (reason := unwritable_out(args.out)) is not None:
-        parser.error(reason)
+        parser.error(str(reason))
     if args.flexible:
         return main_flexible(args.out)
     wanted = [name.strip() for name in args.cases.split(",") if name.strip()]

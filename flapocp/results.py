@@ -15,10 +15,11 @@ import json
 import math
 import operator
 import os
+import shutil
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Iterator, Protocol, Sequence
+from typing import Any, Callable, ContextManager, Iterator, Protocol, Sequence
 
 import yaml
 
@@ -187,6 +188,35 @@ def atomic_path(path: Path, suffix: str = ".tmp") -> Iterator[Path]:
         with contextlib.suppress(OSError):
             os.unlink(temp)
         raise
+
+
+@contextlib.contextmanager
+def staged_folder(out: Path, names: Sequence[str], guard: Callable[[], ContextManager[Any]] = contextlib.nullcontext,
+                  before_moving: Callable[[], None] = lambda: None) -> Iterator[Path]:
+    """A hidden temporary folder inside ``out`` to write the files ``names`` to, so that they land
+    together: when the block succeeds each one written is renamed into ``out`` (``names[0]``, the
+    main result, last); when it fails nothing reaches ``out``. The folder, and ``out`` if this made
+    it and it stayed empty, are removed either way. ``guard`` wraps the moves and the clean-up (the
+    command line's Ctrl-C shield); ``before_moving`` runs first inside it (its Ctrl-C check)."""
+    out = Path(out)
+    created = not out.exists()
+    out.mkdir(parents=True, exist_ok=True)
+    stage = Path(tempfile.mkdtemp(dir=out, prefix=".flapocp-"))
+    try:
+        yield stage
+        with guard():
+            before_moving()
+            for name in reversed(names):
+                if (stage / name).exists():
+                    if (stage / name).is_dir() and (out / name).is_dir():  # --force: the old folder goes
+                        shutil.rmtree(out / name)
+                    os.replace(stage / name, out / name)
+    finally:
+        with guard():
+            shutil.rmtree(stage, ignore_errors=True)
+            if created:
+                with contextlib.suppress(OSError):  # only if still empty: nothing was written
+                    out.rmdir()
 
 
 def atomic_write_text(path: Path, text: str) -> None:

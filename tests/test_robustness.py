@@ -15,7 +15,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from flapocp.results import atomic_write_text
+from flapocp.results import atomic_write_text, staged_folder
 from cli_runner import run_main
 
 #: the end of every bad-input line (DESIGN.md §4)
@@ -133,3 +133,32 @@ def test_atomic_write_keeps_the_old_file_on_failure(tmp_path: Path, monkeypatch:
         atomic_write_text(target, "new\n")
     assert target.read_text() == "old\n"
     assert [p.name for p in tmp_path.iterdir()] == ["solution.json"]
+
+
+def test_staged_files_land_together_or_not_at_all(tmp_path: Path) -> None:
+    # a study's CSV and its figure: a failure after the first is written leaves both old files
+    (tmp_path / "table.csv").write_text("old\n")
+    (tmp_path / "table.png").write_text("old png\n")
+    with pytest.raises(RuntimeError):
+        with staged_folder(tmp_path, ("table.csv", "table.png")) as stage:
+            atomic_write_text(stage / "table.csv", "new\n")
+            raise RuntimeError("the figure failed")
+    assert (tmp_path / "table.csv").read_text() == "old\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["table.csv", "table.png"]
+    with staged_folder(tmp_path, ("table.csv", "table.png")) as stage:
+        atomic_write_text(stage / "table.csv", "new\n")
+        atomic_write_text(stage / "table.png", "new png\n")
+    assert (tmp_path / "table.csv").read_text() == "new\n" and (tmp_path / "table.png").read_text() == "new png\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["table.csv", "table.png"]
+
+
+def test_a_staged_folder_it_made_goes_when_nothing_lands(tmp_path: Path) -> None:
+    out = tmp_path / "new"
+    with pytest.raises(RuntimeError):
+        with staged_folder(out, ("table.csv",)) as stage:
+            atomic_write_text(stage / "table.csv", "new\n")
+            raise RuntimeError("failed")
+    assert not out.exists()
+    with staged_folder(out, ("table.csv", "unwritten.png")) as stage:
+        atomic_write_text(stage / "table.csv", "new\n")
+    assert [p.name for p in out.iterdir()] == ["table.csv"]  # a name never written is not created

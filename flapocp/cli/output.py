@@ -7,14 +7,11 @@ from __future__ import annotations
 
 import contextlib
 import math
-import os
-import shutil
-import tempfile
 from pathlib import Path
 from typing import Any, Iterator, Sequence
 
 from flapocp.cli.interrupt import _CtrlC
-from flapocp.results import with_unit
+from flapocp.results import staged_folder, with_unit
 from flapocp.spec import METRIC_UNITS, REPORTED_METRIC_UNITS, ProblemError, efficiency_regime, price_unit  # noqa: F401 (re-exported)
 from flapocp.spec.schema import _field
 from flapocp.studies import unwritable_out
@@ -34,31 +31,13 @@ def _check_out(out: Path, files: Sequence[str], force: bool) -> None:
 
 @contextlib.contextmanager
 def _staged(out: Path, files: Sequence[str], ctrl_c: "_CtrlC") -> Iterator[Path]:
-    """A hidden temporary folder inside ``out`` to write ``files`` to. When the block succeeds
-    they are renamed into ``out``, the main result (``files[0]``) last; when it fails or is
-    interrupted (Ctrl-C at any time during the command) nothing reaches ``out``. The temporary
-    folder, and ``out`` if this made it and it stayed empty, are removed either way."""
+    """``flapocp.results.staged_folder`` for ``files`` in ``out``, the moves and the clean-up shielded
+    from Ctrl-C: interrupted at any time during the command, nothing reaches ``out``."""
     from flapocp.executors import shielded
 
     ctrl_c.check()
-    created = not out.exists()
-    out.mkdir(parents=True, exist_ok=True)
-    stage = Path(tempfile.mkdtemp(dir=out, prefix=".flapocp-"))
-    try:
+    with staged_folder(out, files, guard=shielded, before_moving=ctrl_c.check) as stage:
         yield stage
-        with shielded():
-            ctrl_c.check()
-            for name in reversed(files):
-                if (stage / name).exists():
-                    if (stage / name).is_dir() and (out / name).is_dir():  # --force: the old folder goes
-                        shutil.rmtree(out / name)
-                    os.replace(stage / name, out / name)
-    finally:
-        with shielded():
-            shutil.rmtree(stage, ignore_errors=True)
-            if created:
-                with contextlib.suppress(OSError):  # only if still empty: nothing was written
-                    out.rmdir()
 
 
 def _study_document(problem: Any, columns: dict[str, list], out: Path, files: Sequence[str], **head: Any) -> dict[str, Any]:

@@ -17,7 +17,7 @@ from pathlib import Path
 
 from flapocp.api import OCP
 from flapocp.plots import plt, save_figure
-from flapocp.results import atomic_write_text, csv_text
+from flapocp.results import atomic_write_text, csv_text, staged_folder
 from flapocp.spec import ProblemError, load_problem
 from flapocp.studies import unwritable_out
 from flapocp.studies.sweep import rows_to_columns, solution_row
@@ -93,8 +93,9 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(str(reason))
     rows = compare(names, uvlm=args.uvlm)
     first = ("problem", "aero_model", "status", "efficiency", "strouhal", "reduced_frequency")
-    atomic_write_text(args.out / "aero_model_comparison.csv", csv_text(rows_to_columns(rows, first=first)))
-    plot(rows, args.out / "aero_model_comparison.png")
+    with staged_folder(args.out, ("aero_model_comparison.csv", "aero_model_comparison.png")) as stage:
+        atomic_write_text(stage / "aero_model_comparison.csv", csv_text(rows_to_columns(rows, first=first)))
+        plot(rows, stage / "aero_model_comparison.png")
     for row in rows:
         gaps = ""
         if "uvlm.efficiency" in row:

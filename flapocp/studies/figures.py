@@ -45,7 +45,7 @@ from flapocp.api import OCP
 from flapocp.ocp.floquet import floquet_multipliers, monodromy_from_collocation
 from flapocp.ocp.orbit import OrbitEvaluator
 from flapocp.plots import plt, save_figure
-from flapocp.results import atomic_write_text, csv_text
+from flapocp.results import atomic_write_text, csv_text, staged_folder
 from flapocp.spec import Problem, load_problem
 from flapocp.studies import unwritable_out
 
@@ -101,10 +101,15 @@ def _frequency(problem: Problem, strouhal: float) -> float:
     return strouhal * problem.value("aero.airspeed") / (amplitude * problem.wing.semi_span)
 
 
-def _write(out: Path, name: str, figure: "plt.Figure", rows: list[dict]) -> None:
-    """``name.png`` and ``name.csv`` (one row per plotted point) in ``out``."""
-    atomic_write_text(Path(out) / f"{name}.csv", csv_text({k: [row[k] for row in rows] for k in rows[0]}))
-    save_figure(figure, Path(out) / f"{name}.png")
+def _write(out: Path, name: str, figure: "plt.Figure", rows: list[dict], extra: dict[str, str] | None = None) -> None:
+    """``name.png`` and ``name.csv`` (one row per plotted point) in ``out``, landing together, and
+    the files of ``extra`` (file name -> text) with them."""
+    extra = extra or {}
+    with staged_folder(Path(out), (f"{name}.csv", f"{name}.png", *extra)) as stage:
+        atomic_write_text(stage / f"{name}.csv", csv_text({k: [row[k] for row in rows] for k in rows[0]}))
+        save_figure(figure, stage / f"{name}.png")
+        for file_name, text in extra.items():
+            atomic_write_text(stage / file_name, text)
 
 
 def _st(sr0: float) -> float:
@@ -324,8 +329,7 @@ def figure5(out: Path, strouhal: Sequence[float] | None = None, stall_angles: Se
     figure.suptitle("Fig. 5: rigid bird-scale wing with drag (bird_scale_rigid), θ0 = 0.3, θA = 0.1, φA = 0.6, "
                     "V = 6 m/s; η = V (T - D) / ⟨P_net⟩ (η < 0: drag exceeds thrust)", fontsize=10)
     figure.tight_layout()
-    _write(out, "fig5", figure, rows)
-    atomic_write_text(Path(out) / "fig5_summary.csv", csv_text({k: col(k) for k in summary[0]}))
+    _write(out, "fig5", figure, rows, extra={"fig5_summary.csv": csv_text({k: col(k) for k in summary[0]})})
     return "fig5: alpha_s " + ", ".join(f"{s['stall_angle']}: St_T {s['st_thrust_max']:.3f} St_(T-D) "
                                         f"{s['st_net_thrust_max']:.3f} eta_max {s['eta_max']:.3f}" for s in summary)
 

@@ -45,7 +45,7 @@ import numpy as np
 
 from flapocp.api import OCP
 from flapocp.plots import plot_flight_stability
-from flapocp.results import Solution, atomic_write_text, csv_text, error_summary, with_unit
+from flapocp.results import Solution, atomic_write_text, csv_text, error_summary, staged_folder, with_unit
 from flapocp.spec import METRIC_UNITS, ProblemError, load_problem
 from flapocp.studies import unwritable_out
 
@@ -315,8 +315,9 @@ def main(argv: list[str] | None = None) -> int:
     args.out.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     rows = run(xs, areas, report=lambda row: print(describe(row), flush=True))
-    atomic_write_text(args.out / "flight_stability.csv", csv_text(columns(rows)))
-    plot_flight_stability(columns(rows), args.out / "flight_stability.png")
+    with staged_folder(args.out, ("flight_stability.csv", "flight_stability.png")) as stage:
+        atomic_write_text(stage / "flight_stability.csv", csv_text(columns(rows)))
+        plot_flight_stability(columns(rows), stage / "flight_stability.png")
     good = [r for r in rows if r["success"]]
     print(f"{len(rows)} points, {len(good)} converged, {sum(bool(r['stable']) for r in good)} stable, "
           f"{sum(bool(r['real_above_one']) for r in good)} with a real multiplier > 1; "

@@ -38,7 +38,7 @@ import numpy as np
 from flapocp.api import OCP
 from flapocp.executors import default_workers, run_chunks
 from flapocp.plots import plt, save_figure
-from flapocp.results import atomic_write_text, csv_text, error_summary
+from flapocp.results import atomic_write_text, csv_text, error_summary, staged_folder
 from flapocp.spec import Problem, load_problem
 from flapocp.studies import unwritable_out
 from flapocp.studies.sweep import rows_to_columns
@@ -216,8 +216,9 @@ def main(argv: list[str] | None = None) -> int:
     key = lambda r: order[(r["power_model"], r["aero_model"], r["tip_bound"], r["varied"])]  # noqa: E731
     rows.sort(key=lambda r: (key(r), r["E_free"], r["youngs_modulus"]))
     stem = "bending_torsion" if args.split else "stiffness"
-    atomic_write_text(args.out / f"{stem}.csv", csv_text(rows_to_columns(rows)))
-    (plot_split if args.split else plot)(rows, args.out / f"{stem}.png")
+    with staged_folder(args.out, (f"{stem}.csv", f"{stem}.png")) as stage:
+        atomic_write_text(stage / f"{stem}.csv", csv_text(rows_to_columns(rows)))
+        (plot_split if args.split else plot)(rows, stage / f"{stem}.png")
     for index, config in enumerate(configs):
         curve = [r for r in rows if key(r) == index and r.get("success")]
         best = [r for r in curve if r["E_free"]] or sorted(curve, key=lambda r: -r["efficiency"])[:1]

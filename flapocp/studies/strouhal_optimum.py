@@ -41,7 +41,7 @@ from pathlib import Path
 from flapocp.api import OCP
 from flapocp.executors import run_chunks
 from flapocp.plots import plt, save_figure
-from flapocp.results import Solution, atomic_write_text, csv_text, error_summary, with_unit
+from flapocp.results import Solution, atomic_write_text, csv_text, error_summary, staged_folder, with_unit
 from flapocp.spec import METRIC_UNITS, load_problem
 from flapocp.studies import unwritable_out
 
@@ -273,8 +273,9 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(str(reason))
     start = time.perf_counter()
     rows = run(args.quick, cases, aero, args.workers)
-    atomic_write_text(args.out / "strouhal_optimum.csv", csv_text(columns(rows)))
-    plot(rows, args.out / "strouhal_optimum.png")
+    with staged_folder(args.out, ("strouhal_optimum.csv", "strouhal_optimum.png")) as stage:
+        atomic_write_text(stage / "strouhal_optimum.csv", csv_text(columns(rows)))
+        plot(rows, stage / "strouhal_optimum.png")
     for row in rows:
         st, pp = row["strouhal [-]"], row["strouhal_peak_to_peak [-]"]
         numbers = f"St {st:.3f}  St_pp {pp:.3f}" if isinstance(st, float) and math.isfinite(st) else "St -"

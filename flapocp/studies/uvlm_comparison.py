@@ -42,7 +42,7 @@ from typing import Any
 
 from flapocp.api import evaluate, solve
 from flapocp.plots import plt, save_figure
-from flapocp.results import atomic_write_text, with_unit
+from flapocp.results import atomic_write_text, staged_folder, with_unit
 from flapocp.spec import METRIC_UNITS, Problem, ProblemError, load_problem, override_problem
 from flapocp.studies import unwritable_out
 from flapocp.studies.uvlm_check import uvlm_replay
@@ -439,10 +439,10 @@ def main_flexible(out: Path) -> int:
                          for m in STRIP_MODELS)
         print(f"{name:<22} uvlm(fs orbit) L {result['uvlm'].mean_lift:.4f} T {result['uvlm'].mean_thrust:.4f} "
               f"P {result['uvlm'].mean_power:.4f} eta {result['uvlm'].efficiency:.4f}  gaps {gaps}")
-    path = out / "uvlm_comparison.csv"
-    header, merged = merge_rows(read_rows(path), rows)
-    write_rows(path, header, merged)
-    plot(read_rows(path), out / "uvlm_comparison.png")
+    header, merged = merge_rows(read_rows(out / "uvlm_comparison.csv"), rows)
+    with staged_folder(out, ("uvlm_comparison.csv", "uvlm_comparison.png")) as stage:
+        write_rows(stage / "uvlm_comparison.csv", header, merged)
+        plot(read_rows(stage / "uvlm_comparison.csv"), stage / "uvlm_comparison.png")
     print(f"done in {time.perf_counter() - start:.0f} s", file=sys.stderr)
     return 0
 
@@ -469,10 +469,12 @@ def main(argv: list[str] | None = None) -> int:
         print(f"[{i}/{len(cases)}] {case.name}: AR {case.aspect_ratio:.2f}, k {case.reduced_frequency:.3f}, "
               f"phi_A {case.flap_amplitude}, theta {case.pitch_mean} + {case.pitch_amplitude}", file=sys.stderr)
         results.append(run_case(case))
-    path = args.out / "uvlm_comparison.csv"  # rows of other cases (the flexible ones) are kept
-    write_rows(path, *merge_rows(read_rows(path), [csv_row(r) for r in results]))
-    plot(read_rows(path), args.out / "uvlm_comparison.png")
-    atomic_write_text(args.out / "uvlm_reference.json", json.dumps(reference_document(results), indent=2) + "\n")
+    # rows of other cases (the flexible ones) are kept; the three files land together
+    merged = merge_rows(read_rows(args.out / "uvlm_comparison.csv"), [csv_row(r) for r in results])
+    with staged_folder(args.out, ("uvlm_comparison.csv", "uvlm_comparison.png", "uvlm_reference.json")) as stage:
+        write_rows(stage / "uvlm_comparison.csv", *merged)
+        plot(read_rows(stage / "uvlm_comparison.csv"), stage / "uvlm_comparison.png")
+        atomic_write_text(stage / "uvlm_reference.json", json.dumps(reference_document(results), indent=2) + "\n")
     for r in results:
         gaps = "  ".join(f"{PREFIX[m]} " + " ".join(f"{r['strip'][m]['gap'][n]:+.3f}" for n in METRICS)
                          if r["strip"][m] else f"{PREFIX[m]} -" for m in STRIP_MODELS)

@@ -125,3 +125,17 @@ def test_finite_span_moves_the_pigeon_into_the_band_and_the_rigid_wing_above_it(
         assert theodorsen["success"] and finite["success"]
         # the rigid wing at fixed lift: 2-D Theodorsen strips inside the band, finite span above it
         assert low <= theodorsen["strouhal_peak_to_peak [-]"] <= high < finite["strouhal_peak_to_peak [-]"]
+
+
+def test_a_failed_figure_leaves_the_old_table(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    # the CSV and the PNG land together (flapocp.results.staged_folder), not the table alone
+    (tmp_path / "strouhal_optimum.csv").write_text("old\n")
+
+    def broken_plot(rows, path) -> None:
+        raise RuntimeError("matplotlib failed")
+
+    monkeypatch.setattr(study, "plot", broken_plot)
+    with pytest.raises(RuntimeError, match="matplotlib failed"):
+        study.main(["--quick", "--cases", "pigeon", "--aero", "quasi_steady", "--out", str(tmp_path)])
+    assert (tmp_path / "strouhal_optimum.csv").read_text() == "old\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["strouhal_optimum.csv"]

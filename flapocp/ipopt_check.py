@@ -34,6 +34,12 @@ def ipopt_option_error(name: str, value: str | int | float) -> tuple[str, str] |
     x = ca.SX.sym("x")
     options = {"print_time": False, "ipopt": {"print_level": 0, "sb": "yes", name: value}}
     text, error = _capture_stdout(lambda: ca.nlpsol("option_check", "ipopt", {"x": x, "f": x**2}, options))
+    if error is None and not _solves_with(options):
+        # parsed, but refused when the solve starts: a linear solver this IPOPT was not built with
+        # (ma27, ma57, pardiso: HSL and Pardiso are not in CasADi's wheel) ends Invalid_Option
+        if name == "linear_solver":
+            return f"{value!r} is not available in this IPOPT", ", ".join(available_linear_solvers())
+        return f"IPOPT refuses {value!r} when it starts (Invalid_Option)", "see IPOPT's option list"
     if error is None:
         if isinstance(value, float) and not value.is_integer():
             # CasADi truncates a float given to an integer option (max_iter: 1.5 -> 1); a
@@ -50,7 +56,41 @@ def ipopt_option_error(name: str, value: str | int | float) -> tuple[str, str] |
         return "not an IPOPT option", "see IPOPT's option list"
     if "type mismatch" in message:
         return f"has the wrong type for this option ({type(value).__name__})", _allowed(text) or "see IPOPT's option list"
+    if name == "linear_solver":  # IPOPT's list names solvers this build cannot load
+        return f"IPOPT rejects {value!r}", ", ".join(available_linear_solvers())
     return f"IPOPT rejects {value!r}", _allowed(text) or "see IPOPT's option list"
+
+
+#: The ``linear_solver`` settings that need no library of their own (HSL's ma27 ... ma97 and Pardiso
+#: are loaded at run time, and CasADi's wheel has none): which of these a build has is probed. Only
+#: these are probed because IPOPT crashes (segmentation fault) when one process asks it for several
+#: missing HSL solvers in a row.
+BUILT_IN_LINEAR_SOLVERS = ("mumps", "spral")
+
+
+def _solves_with(options: dict) -> bool:
+    """False when IPOPT with ``options`` (already parsed) refuses to start: status Invalid_Option."""
+    import casadi as ca
+
+    x = ca.SX.sym("x")
+    solver = ca.nlpsol("option_check", "ipopt", {"x": x, "f": (x - 1) ** 2}, options)
+    _capture_stdout(lambda: solver(x0=0))
+    return solver.stats().get("return_status") != "Invalid_Option"
+
+
+@functools.lru_cache(maxsize=1)
+def available_linear_solvers() -> tuple[str, ...]:
+    """The settings of :data:`BUILT_IN_LINEAR_SOLVERS` this IPOPT can run (probed once: ~4 ms each)."""
+    import casadi as ca
+
+    x = ca.SX.sym("x")
+    available = []
+    for name in BUILT_IN_LINEAR_SOLVERS:
+        options = {"print_time": False, "ipopt": {"print_level": 0, "sb": "yes", "linear_solver": name}}
+        _, error = _capture_stdout(lambda: ca.nlpsol("option_check", "ipopt", {"x": x, "f": x**2}, options))
+        if error is None and _solves_with(options):
+            available.append(name)
+    return tuple(available)
 
 
 def check_ipopt_options(options: Mapping[str, str | int | float]) -> tuple[str, str, str] | None:

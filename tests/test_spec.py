@@ -273,6 +273,12 @@ BAD = [
     (mutate("solver.ipopt.tol", "abc"), "solver.ipopt.tol", "wrong type for this option (str)", "see IPOPT's option list"),
     (mutate("solver.ipopt.max_iter", 1.5), "solver.ipopt.max_iter", "must be an integer, got 1.5", "an integer"),
     (mutate("solver.ipopt.mu_strategy", "fast"), "solver.ipopt.mu_strategy", "IPOPT rejects 'fast'", "monotone, adaptive"),
+    # parsed by IPOPT but refused when it starts (HSL and Pardiso are not in CasADi's wheel): the
+    # solve used to end 'error (Invalid_Option, <garbage> iterations)' with a nonsense table
+    (mutate("solver.ipopt.linear_solver", "ma27"), "solver.ipopt.linear_solver", "'ma27' is not available in this IPOPT",
+     "mumps, spral"),
+    (mutate("solver.ipopt.linear_solver", "pardisomkl"), "solver.ipopt.linear_solver", "IPOPT rejects 'pardisomkl'",
+     "mumps, spral"),
     (mutate("constraints.spectral_radius", {"min": 0.5}), "constraints.spectral_radius.min",
      "only an upper bound", "max: a number > 0"),
     (mutate("constraints.spectral_radius", {"equal": 0.5}), "constraints.spectral_radius.equal",

@@ -198,7 +198,8 @@ def run_ipopt(
         return_status=return_status,
         status=status,
         success=status in SUCCESS_STATUSES,
-        iterations=int(stats.get("iter_count", 0)),
+        # IPOPT leaves iter_count unset when it refuses to start (Invalid_Option): garbage, not a count
+        iterations=0 if return_status == "Invalid_Option" else int(stats.get("iter_count", 0)),
         wall_time_s=wall,
         objective=float(result["f"]),
         function_time_s=float(sum(value for key, value in stats.items() if key.startswith("t_wall_nlp"))),

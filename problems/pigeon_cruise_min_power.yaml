@@ -30,7 +30,9 @@ kinematics:
   flap_amplitude: {min: 0.2, max: 1.0, guess: 0.7}
   pitch_mean: {min: -0.2, max: 0.6, guess: 0.2}
   pitch_amplitude: {min: 0.0, max: 0.8, guess: 0.3}
-  phase: {min: 0.0, max: 6.28318, guess: 4.71}
+  # the phase is periodic: the box [-pi, pi] puts its wrap-around far from the optimum (psi = 0.24
+  # rad); the box [0, 2 pi] with a guess of 4.71 ended on its end 2 pi, a local optimum of the box
+  phase: {min: -3.14159, max: 3.14159, guess: 1.5707963267948966}
 power_model: positive
 objective: {minimize: mean_power}
 constraints: {trim: true}

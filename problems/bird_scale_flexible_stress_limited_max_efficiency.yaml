@@ -1,8 +1,11 @@
-# The flagship bird_scale_flexible_max_efficiency.yaml with the root bending stress capped:
-# sigma = 6 M_phi / (c t^2) <= 1.2 MPa at every collocation point (flapocp/ocp/interval_rows.py),
-# 70 % of the flagship optimum's 1.72 MPa. Measured (N = 40, Radau 3): the cap binds, the wing
-# flaps slower (f 3.44 -> 2.72 Hz, pitch amplitude 0.50 -> 0.37 rad) and eta falls 0.8004 -> 0.7953;
-# E stays at its 5e8 upper bound. 59 IPOPT iterations, 2.5 s.
+# The 2-D flagship bird_scale_flexible_max_efficiency.yaml (strip model) with the root bending stress
+# capped: sigma = 6 M_phi / (c t^2) <= 1.2 MPa at every collocation point (flapocp/ocp/interval_rows.py),
+# 84 % of the flagship optimum's 1.435 MPa. Measured with `flapocp solve <name> --json` (N = 40, Radau 3):
+# the cap binds, the wing flaps slower (f 3.096 -> 2.722 Hz, pitch amplitude 0.425 -> 0.369 rad),
+# eta falls 0.7992 -> 0.7953 and the tip-deflection bound (active at the flagship optimum) is then
+# inactive (peak 0.042 m); E stays at its 5e8 upper bound. 55 IPOPT iterations.
+# (The description's "70 % of ... 1.72 MPa" is out of date; it is left as is because the
+# description is part of the problem's sha256, which results/ and tests/spec store.)
 name: bird_scale_flexible_stress_limited_max_efficiency
 description: "The flagship with the root bending stress capped at 1.2 MPa (70 % of its unconstrained optimum's 1.72 MPa)"
 wing: {semi_span: 0.5, chord: 0.12, pitch_axis: 0.25, mass_axis: 0.5, thickness: 0.008, density: 100.0}

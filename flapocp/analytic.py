@@ -1,13 +1,13 @@
 """The seed's closed forms for a rigid wing (Paranjape, Chung & Hilton, §III, eqs. 8-16)
-and what the DESIGN.md §2 model actually gives, for alpha_stall = 45 deg (p = 2).
+and what flapocp's model (docs/theory.md §4) actually gives, for alpha_stall = 45 deg (p = 2).
 
-Model and units (seed §III, DESIGN §1-2). Rigid, quasi-steady, drag-free strip theory:
+Model and units (seed §III, docs/metrics.md §1, docs/theory.md §4). Rigid, quasi-steady, drag-free strip theory:
 ``s = xi_dot/V_inf = Sr(y) cos wt``, ``Sr(y) = Sr0 y/b``, ``Sr0 = w phi_A b/V_inf = 2 pi St``,
-``theta = theta0 + thA cos wt`` (DESIGN's psi = pi/2), ``gamma = atan s``, ``alpha = theta +
+``theta = theta0 + thA cos wt`` (flapocp's psi = pi/2), ``gamma = atan s``, ``alpha = theta +
 gamma``, ``l_n = (V/V_inf)^2 sin(p alpha)/p`` so ``l = 0.5 rho V_inf^2 c 2pi l_n``. Thrust
 ``l_n sin gamma``, plunge power ``xi_dot l cos gamma`` (over V_inf). ``<.>`` is the cycle mean;
 wing values are per unit span (``<int_0^b . dy>/b``); ``printed_*`` take ``span`` like the seed.
-The seed's "lift" is ``<int l dy>``, not DESIGN's ``mean_lift`` (``l cos gamma cos phi``), which
+The seed's "lift" is ``<int l dy>``, not flapocp's ``mean_lift`` (``l cos gamma cos phi``), which
 :func:`reference_averages` returns as ``vertical_force``. Verdicts below come from
 :func:`reference_averages` (brute-force quadrature) and the exact p = 2 results here;
 ``tests/test_analytic.py`` holds the numbers.
@@ -65,11 +65,11 @@ Eq. (15), printed ``P_beat/V_inf = b (Sr0 thA/4 + Sr0^2/6 + 3/32 Sr0^3 thA + 2 S
   NOT CONFIRMED anywhere tested: it exceeds the model's ``<int |s l_n cos gamma| dy>`` (the
   plunge work is done by the normal force ``l cos gamma``) 2.2 to 29 times for St = 0.02-0.8.
   The model's leading order is :func:`mean_abs_power_leading_p2` (closed form of
-  ``<|a c + beta c^2|>``; relative error O(amplitude^2)); ``where="root"`` gives DESIGN's
+  ``<|a c + beta c^2|>``; relative error O(amplitude^2)); ``where="root"`` gives flapocp's
   ``absolute`` model ``<|int . dy|>`` (root moment times flap rate, massless wing).
 Eq. (16), printed ``eta = (1/pi)(2 thA + Sr0 - 4 thA Sr0^2/9) / (eq. 15 bracket)``: divides a
   high-Sr thrust by a (wrong) low-Sr power, so it mixes regimes (it even exceeds 1 at low
-  Sr: 3.3 at St = 0.02 for th0 = 0.05, thA = 0.02); NOT CONFIRMED. With DESIGN's
+  Sr: 3.3 at St = 0.02 for th0 = 0.05, thA = 0.02); NOT CONFIRMED. With flapocp's
   ``net`` power the model gives eta = 1 exactly (``xi_dot l cos gamma = V_inf l sin gamma`` as
   ``tan gamma = s``; drag-free lift does no net work; feathering moment is zero for x_e = 0,
   C_mac = 0). With absolute power (seed's P_beat), eta_abs = thrust/<int|power|> < 1 only where
@@ -137,7 +137,7 @@ def normalised_power_to_watts(value: ArrayLike, air_density: float, airspeed: fl
 
 
 def strouhal_from_sr0(sr0: ArrayLike) -> np.ndarray:
-    """``St = f phi_A b / V_inf = Sr0 / (2 pi)`` (seed §III.A, DESIGN §1)."""
+    """``St = f phi_A b / V_inf = Sr0 / (2 pi)`` (seed §III.A, docs/metrics.md §2.5)."""
     return np.asarray(sr0) / TWO_PI
 
 
@@ -232,7 +232,7 @@ def printed_efficiency_eq16(sr0: ArrayLike, theta0: ArrayLike,
             / printed_beat_power_eq15(sr0, theta0, theta_a))
 
 
-# ------------------------------------------------------ re-derived from DESIGN.md §2
+# ------------------------------------------------------ re-derived from docs/theory.md §4
 def bessel_j(n: int, x: ArrayLike, terms: int = 30) -> np.ndarray:
     """Bessel function ``J_n(x)`` of integer order ``n >= 0`` by its power series.
 
@@ -391,7 +391,7 @@ def mean_abs_power_leading_p2(sr0: float, theta0: float, theta_a: float,
     ``xi_dot l cos(gamma) / V_inf ~ Sr c (th0 + (thA + Sr) c)``. ``where="section"``:
     ``<int |.| dy>/b`` (the seed's P_beat), by the closed form of ``<|a c + beta c^2|>``
     and Gauss-Legendre in ``y`` split at its kinks (accurate to ~1e-9); ``where="root"``:
-    ``<|int . dy|>/b`` (DESIGN's ``absolute`` power of a massless rigid wing), closed form.
+    ``<|int . dy|>/b`` (flapocp's ``absolute`` power of a massless rigid wing), closed form.
     """
     if where == "root":
         return float(_mean_abs_linear_quadratic(np.asarray(sr0 * theta0 / 2.0),
@@ -421,7 +421,7 @@ def efficiency_abs_leading_p2(sr0: float, theta0: float, theta_a: float,
 def reference_averages(sr0: float, theta0: float, theta_a: float, p: float = 2.0,
                        nt: int | None = None, ny: int | None = None,
                        flap_amplitude: float | None = None) -> dict[str, float]:
-    """Brute-force cycle means of the DESIGN.md §2 rigid, quasi-steady, drag-free model.
+    """Brute-force cycle means of flapocp's rigid, quasi-steady, drag-free model.
 
     Sections ``y = eta b``: ``s = Sr0 eta cos wt``, ``theta = theta0 + thA cos wt``,
     ``gamma = atan s``, ``l_n = (1 + s^2) sin(p (theta + gamma)) / p``. Gauss-Legendre with
@@ -436,7 +436,7 @@ def reference_averages(sr0: float, theta0: float, theta_a: float, p: float = 2.0
         ``lift`` ``<int l_n>`` (the seed's L_n), ``normal_force`` ``<int l_n cos g>``,
         ``thrust`` ``<int l_n sin g>``, ``power_net`` ``<int s l_n cos g>``,
         ``power_abs_section`` ``<int |s l_n cos g|>`` (seed's P_beat), ``power_abs_root``
-        ``<|int s l_n cos g|>`` (DESIGN ``absolute``), ``efficiency_net``,
+        ``<|int s l_n cos g|>`` (flapocp's ``absolute``), ``efficiency_net``,
         ``efficiency_abs`` (thrust / power_abs_section) and, if ``flap_amplitude`` is
         given, ``vertical_force`` ``<int l_n cos g cos phi>`` with ``phi = phi_A sin wt``.
     """

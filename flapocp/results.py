@@ -1,6 +1,6 @@
 """Results: the :class:`Solution` record, its JSON/CSV forms and atomic file output.
 
-``Solution.to_json()`` is the document of DESIGN.md §5 (``solve --json`` / ``solution.json``;
+``Solution.to_json()`` is the document of docs/metrics.md §6 (``solve --json`` / ``solution.json``;
 ``evaluate`` omits ``objective`` and ``variables``). Files are written atomically: to a
 temporary file in the same folder, then renamed, so a killed run never leaves half a file.
 No CasADi here.
@@ -119,7 +119,7 @@ class Solution:
         return self.sampler(values)
 
     def to_json(self, include_warm_start: bool = False) -> dict[str, Any]:
-        """The DESIGN.md §5 document."""
+        """The solution document (docs/metrics.md §6)."""
         doc: dict[str, Any] = {"problem": self.problem, "status": self.status, "success": self.success}
         if self.objective is not None:
             doc["objective"] = self.objective
@@ -402,7 +402,7 @@ def lagrangian_loss(new: dict[str, Any], at_reference: dict[str, Any]) -> float:
 
 def compare_solutions(reference: dict[str, Any], new: dict[str, Any], tolerances: Tolerances = Tolerances(),
                       at_reference: dict[str, Any] | None = None) -> Comparison:
-    """Compare two solution documents (DESIGN.md §5) with named tolerances.
+    """Compare two solution documents (docs/metrics.md §6) with named tolerances.
 
     ``at_reference``: the new code's evaluation at the reference's decision variables; with it
     the variables are compared by :func:`lagrangian_loss` (and a loose backstop per variable),

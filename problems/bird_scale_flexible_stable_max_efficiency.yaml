@@ -1,5 +1,5 @@
 # The flagship bird_scale_flexible_max_efficiency.yaml plus a dynamic-stability constraint: the
-# Floquet multipliers of the periodic orbit inside the circle of radius 0.98 (DESIGN.md §2), by
+# Floquet multipliers of the periodic orbit inside the circle of radius 0.98 (docs/theory.md §8), by
 # the smooth matrix-power bound on the collocated variational equations (flapocp/ocp/stability_constraint.py).
 # Measured: at the flagship optimum (E = 5e8 Pa at its upper bound, f = 3.44 Hz, eta 0.8004) the
 # spectral radius is 0.019 (CVODES agrees to 1e-6): air damps the wing strongly, so the bound is

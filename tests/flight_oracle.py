@@ -1,4 +1,4 @@
-"""Independent test oracle of longitudinal free flight (DESIGN.md §2 "Free flight", issue 28).
+"""Independent test oracle of longitudinal free flight (docs/theory.md §11.1, issue 28).
 
 The rigid, massless, quasi-steady bird, written again in plain numpy/scipy (nothing of flapocp is
 imported) so that flapocp's ``flight.model: longitudinal`` can be held to it:

@@ -1,4 +1,4 @@
-"""Tests of flapocp.analytic: the seed's closed forms (eqs. 8-16) against the DESIGN.md §2
+"""Tests of flapocp.analytic: the seed's closed forms (eqs. 8-16) against flapocp's docs/theory.md §4
 rigid quasi-steady model, computed by brute-force quadrature (``reference_averages``)."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The command line as a user runs it: exit codes, one-line errors, JSON on stdout (DESIGN.md §5)."""
+"""The command line as a user runs it: exit codes, one-line errors, JSON on stdout (docs/cli.md)."""
 
 import json
 import re

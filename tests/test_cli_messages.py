@@ -1,5 +1,5 @@
 """Every kind of bad input, through ``flapocp.cli.main``: exit 2, one stderr line naming the file
-(or flag) and the key, ending with what is allowed (DESIGN.md §4: ``error: FILE: key.path: what
+(or flag) and the key, ending with what is allowed (docs/cli.md: ``error: FILE: key.path: what
 is wrong (allowed: ...)``). One row per kind of error; none of them starts any work.
 
 ``test_every_raise_names_what_is_allowed`` holds the code to it where the table cannot reach:

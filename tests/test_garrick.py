@@ -291,7 +291,7 @@ def _check(motion: str, k: float, lag_states: int, thrust_tol: float, eta_tol: f
 
 @pytest.mark.parametrize("k", K_FAST)
 def test_heave_jones_two_states(k: float) -> None:
-    """DESIGN: efficiency within 3 %, thrust within 5 % with Jones' two states."""
+    """The target: efficiency within 3 %, thrust within 5 % with Jones' two states."""
     _check("heave", k, 2, thrust_tol=0.05, eta_tol=0.03, power_tol=0.05)
 
 

@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 from flapocp.results import atomic_write_text, staged_folder
 from cli_runner import run_main
 
-#: the end of every bad-input line (DESIGN.md §4)
+#: the end of every bad-input line (docs/cli.md § Exit codes and error messages)
 ALLOWED_TAIL = re.compile(r" \(allowed: \S.*\)$")
 KEYS = [
     "wing.semi_span", "wing.chord", "wing.thickness", "wing.density", "wing.pitch_axis",

@@ -1,7 +1,7 @@
 """Tests of flapocp.ocp.stability: Floquet multipliers by collocation sensitivities (method a)
 and by CVODES variational equations (method b), against closed forms (damped oscillator,
-DESIGN.md §2's exp(-zeta omega_1 T) for the wing in vacuum), the Mathieu stability chart,
-scipy's solve_ivp, and each other (DESIGN.md §7)."""
+docs/theory.md §7's exp(-zeta omega_1 T) for the wing in vacuum), the Mathieu stability chart,
+scipy's solve_ivp, and each other (docs/theory.md §13)."""
 
 from __future__ import annotations
 
@@ -270,7 +270,7 @@ def wing_stability(overrides: list[str]) -> tuple[dict, float, np.ndarray, np.nd
 
 
 def test_wing_in_vacuum_decays_at_first_mode_damping() -> None:
-    """DESIGN.md §2: rho = 0, modal damping zeta: spectral radius = exp(-zeta omega_1 T), already
+    """docs/theory.md §7: rho = 0, modal damping zeta: spectral radius = exp(-zeta omega_1 T), already
     on the coarse grid N = 40, Radau degree 3 (method (a) 3.7e-7 off, method (b) 1e-13)."""
     summary, vacuum, _, _ = wing_stability(
         ["aero.air_density=0", "discretization.intervals=40", "discretization.degree=3"])

@@ -1,4 +1,4 @@
-"""Quasi-steady strip aerodynamics of the seed (DESIGN.md §2, seed eqs. 2-4).
+"""Quasi-steady strip aerodynamics of the seed (docs/theory.md §4, seed eqs. 2-4).
 
 Every function works elementwise on CasADi expressions (one entry per strip), so the same
 code builds the loads of all strips at once. Conventions: plunge velocity ``xi_dot`` is
@@ -59,7 +59,7 @@ def sinusoidal_lift_coefficient(alpha: ca.SX, coeffs: AeroCoefficients) -> ca.SX
 
 
 def drag_coefficient(alpha: ca.SX, coeffs: AeroCoefficients) -> ca.SX:
-    """DESIGN.md §2 drag law ``C_d = c_d0 + c_dmax sin^2(alpha)`` (both aerodynamic models)."""
+    """The drag law of docs/theory.md §4, ``C_d = c_d0 + c_dmax sin^2(alpha)`` (both aerodynamic models)."""
     return coeffs.cd0 + coeffs.cd_max * ca.sin(alpha) ** 2
 
 

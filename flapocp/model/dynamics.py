@@ -22,7 +22,7 @@ and elastic coordinates ``q``,
 ``M_ee q_ddot + C q_dot + K q = Q_e - M_eR r_R_ddot`` and the root actuator loads
 ``Q_act = M_RR r_R_ddot + M_Re q_ddot - Q_R`` (the elastic forces act on elastic coordinates
 only, so they reach the root through the inertia coupling and the aerodynamic loads). The input
-power is ``P = Q_act . r_R_dot`` (DESIGN.md §2). Generalised aerodynamic forces follow from
+power is ``P = Q_act . r_R_dot`` (docs/theory.md §3). Generalised aerodynamic forces follow from
 virtual work: ``Q = sum_s w_s (-f_n,s d xi_s/dr + M_s d theta_s/dr)`` (``f_n`` is positive up,
 ``xi`` positive down).
 

@@ -1,4 +1,4 @@
-"""The free-flying body's equations (DESIGN.md §2 "Free flight") as CasADi expressions.
+"""The free-flying body's equations (docs/theory.md §11.1) as CasADi expressions.
 
 Pure functions, no problem sections: the longitudinal body component (issue #28) builds its
 states, parameters and rows from them. Body axes at the centre of mass (CoM), x forward, z up;

@@ -1,6 +1,6 @@
 """Prandtl's lifting line in Glauert's spanwise modes: the induced angle of a finite wing.
 
-``aero.model: finite_span`` (DESIGN.md §2) corrects the 2-D Theodorsen strips of
+``aero.model: finite_span`` (docs/theory.md §5.4) corrects the 2-D Theodorsen strips of
 :mod:`flapocp.model.unsteady` for the trailing vorticity of a wing of finite span, as the
 unsteady lifting-line theory of Boutet & Dimitriadis (Aerospace 5(3):92, 2018) does: the
 spanwise change of the strips' circulation sheds trailing vortices that induce a downwash along

@@ -2,7 +2,7 @@
 
 Uncoupled frequencies are the Galerkin bending block alone and torsion block alone (mass
 coupling through ``x_ec`` removed); for the uniform wing and its exact assumed modes they
-equal the exact beam values of DESIGN.md §7. Coupled frequencies are those of the full
+equal the exact beam values of docs/theory.md §13. Coupled frequencies are those of the full
 elastic mass and stiffness matrices (the root held fixed).
 """
 

@@ -1,4 +1,4 @@
-"""Unsteady thin-aerofoil strip aerodynamics, ``aero.model: theodorsen`` (DESIGN.md §2).
+"""Unsteady thin-aerofoil strip aerodynamics, ``aero.model: theodorsen`` (docs/theory.md §5).
 
 Every strip is a 2-D flat plate of semi-chord ``b = c / 2`` pitching about the pitch (elastic)
 axis at ``x = a b`` from mid-chord, ``a = 2 * wing.pitch_axis - 1`` (Theodorsen's ``a``), and

@@ -2,7 +2,7 @@
 
 The orbit ``x(tau)``, ``tau = f t in [0, 1)``, of ``dx/dt = xdot(x, p, tau)`` is stable when the
 eigenvalues (Floquet multipliers) of its monodromy matrix ``Phi = dx(1)/dx(0)`` lie inside the
-unit circle; ``spectral_radius`` is their largest modulus (DESIGN.md §2 "Stability"). Two
+unit circle; ``spectral_radius`` is their largest modulus (docs/theory.md §7). Two
 independent computations:
 
 ``monodromy_from_collocation`` (method a, the reported value)
@@ -36,7 +36,7 @@ independent computations:
     ``S^-1 Phi S`` (``S = diag(state_scale)``) so one absolute tolerance suits amplitudes and
     rates whose physical magnitudes differ by ``omega``. Cost: ``nx + nx^2`` states.
 
-``floquet_summary`` turns both into the DESIGN.md §5 ``stability`` block. Each multiplier is
+``floquet_summary`` turns both into the ``stability`` block (docs/metrics.md §3). Each multiplier is
 labelled with the mode it mostly belongs to by *participation factors*
 ``p_i = |v_i w_i|`` (``v`` right, ``w`` left eigenvector, ``w^T v = 1``) summed over the states
 of one mode (amplitude and rate: "bending 1", "torsion 2", every aerodynamic lag state
@@ -313,7 +313,7 @@ def floquet_summary(
     state_names: Sequence[str],
     labels: Sequence[str] | None = None,
 ) -> dict:
-    """The DESIGN.md §5 ``stability`` block.
+    """The ``stability`` block (docs/metrics.md §3).
 
     Parameters
     ----------

@@ -1,4 +1,4 @@
-"""Cycle-averaged metrics (DESIGN.md §2 "Power and efficiency", "Free flight") from the quadrature states.
+"""Cycle-averaged metrics (docs/metrics.md §2, §2.9) from the quadrature states.
 
 All metrics are scalar expressions of the averages and the parameters, so a ratio such as
 the efficiency stays a ratio of scalars and the KKT matrix stays sparse. The speed they are
@@ -44,7 +44,7 @@ def _fixed_body_metrics(par: dict, avg: dict, mean_power: Any, net_thrust: Any,
 
 def _free_flight_metrics(par: dict, avg: dict, mean_power: Any, net_thrust: Any,
                          flight: Flight | None) -> tuple[Any, dict[str, Any]]:
-    """Free flight (DESIGN.md §2): the speed ``V = flight_speed = <u cos theta_b - w sin theta_b>``;
+    """Free flight (docs/metrics.md §2.9): the speed ``V = flight_speed = <u cos theta_b - w sin theta_b>``;
     ``efficiency = <P_drag,body + P_drag,tail> / 2 <P>`` (the power the body and tail dissipate
     over the wings' input power), ``cost_of_transport = 2 <P> / (m g V)``, ``body_drag_power =
     <1/2 rho |v|^3 (C_D S)_body> / 2`` (per wing), ``climb_rate = <dh/dt>``, ``body_pitch_mean =

@@ -1,4 +1,4 @@
-"""Solve rounds of a ``spectral_radius: {max: r}`` constraint (DESIGN.md §2 "Stability").
+"""Solve rounds of a ``spectral_radius: {max: r}`` constraint (docs/theory.md §8).
 
 The NLP is first solved *without* the spectral-radius rows: if that optimum's spectral radius is
 <= r the constraint is inactive and the point is a local optimum of the constrained problem too

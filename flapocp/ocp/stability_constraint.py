@@ -1,4 +1,4 @@
-"""The NLP constraint ``spectral_radius: {max: r}`` (DESIGN.md §2 "Stability").
+"""The NLP constraint ``spectral_radius: {max: r}`` (docs/theory.md §8).
 
 ``spectral_radius_rows`` (the NLP constraint ``spectral_radius: {max: r}``)
     The collocated variational equations of the ``m`` dominant Floquet modes of a start orbit
@@ -247,7 +247,7 @@ def spectral_radius_rows(
     squarings: int = SQUARINGS,
     leading: int = 1,
 ) -> SpectralRadiusRows:
-    """``spectral_radius <= max_radius`` as smooth NLP rows (DESIGN.md §2 "Stability").
+    """``spectral_radius <= max_radius`` as smooth NLP rows (docs/theory.md §8).
 
     ``p_intervals`` and ``period`` are what :func:`~flapocp.ocp.collocation.transcribe` got (MX:
     one column, or one per interval: the per-interval parameter copies of ``build_nlp``).

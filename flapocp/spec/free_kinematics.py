@@ -341,7 +341,7 @@ def _check_free(kin: Any) -> dict[str, FourierSeries]:
                        ", ".join(_IMPLEMENTED))
     if kin.representation == "collocated":
         # the collocated motion is the trajectory: the Fourier keys would be ignored, except the
-        # pitch mean as a number, the centre of the guess motion (DESIGN.md: "pitch.mean optional (a guess)")
+        # pitch mean as a number, the centre of the guess motion (pitch.mean is optional: a guess)
         if kin.flap != FourierSeries():
             raise _Invalid("kinematics.flap", "not used by representation: collocated (its motion is "
                            "free at every collocation point)", "kinematics.trajectory, kinematics.limits")

@@ -55,7 +55,7 @@ def efficiency_regime(metrics: dict[str, float]) -> str | None:
     ``"a windmilling wing"`` (mean power <= 0: the air drives the wing), ``"a drag-producing
     wing"`` (net thrust < 0 at positive power); None when it is one (or a metric is missing).
 
-    A free-flying bird (its metrics carry ``flight_speed``) has DESIGN.md §2's efficiency, the
+    A free-flying bird (its metrics carry ``flight_speed``) has the efficiency of docs/metrics.md §2.9, the
     body's and tail's drag power over the wings' power: its wings balance the body's and tail's
     drag, so a negative body-axis net thrust of the wings is what level flight needs, not a
     drag-producing wing; only a windmilling wing is flagged there."""

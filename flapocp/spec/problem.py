@@ -44,7 +44,7 @@ CONSTRAINT_KEYS: tuple[str, ...] = (*METRICS, TRIM_KEY)
 #: The metrics measured at the wing root or tip: they need a wing flapping about its root.
 _FLAPPING_METRICS: tuple[str, ...] = ("peak_root_stress", *FLEXIBLE_METRICS)
 _FLIGHT_TEXT = "a flight block {mass, gravity, body_drag_area}"
-#: Whether ``flight.model: longitudinal`` may be flown: True since the body model of DESIGN.md §2
+#: Whether ``flight.model: longitudinal`` may be flown: True since the body model (docs/theory.md §11.1)
 #: "Free flight" exists (issue 28; what it does not take yet, ``model.dynamics`` refuses at its key);
 #: its keys are checked either way.
 LONGITUDINAL_AVAILABLE = True

@@ -308,7 +308,7 @@ def _longitudinal_lines() -> list[str]:
         "collocated, max_iter); with `limits: {flap_rate: 12, pitch_rate: 3, flap_acceleration: 1500, "
         "pitch_acceleration: 400}` (above the harmonic optimum's peaks) it solves in 78 iterations with the "
         "pitch-mean box (CoT 0.0667 against the harmonic 0.0757; collocated 0.0658 in 116).",
-        "The body flies in the longitudinal plane (DESIGN.md §2 \"Free flight\"): states `u, w, q, "
+        "The body flies in the longitudinal plane (docs/theory.md §11.1): states `u, w, q, "
         "theta_b` (CoM velocity in body axes, x forward and z up, nose-up pitch rate and attitude), "
         "every wing strip seeing the body's motion at its own point, a horizontal tail, body drag "
         "and gravity; the periodic orbit is that of the whole bird, so trim is exact and the "

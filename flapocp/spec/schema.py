@@ -233,8 +233,8 @@ class Tail(_Section):
 class Flight(_Section):
     """The bird: trimmed level flight (model trim) or free longitudinal flight (model longitudinal).
 
-    Optional; needed by constraints.trim and the flight metrics. ``model: longitudinal`` (DESIGN.md
-    §2 "Free flight") adds the body's pitch inertia, the hinge position and a tail, every number of
+    Optional; needed by constraints.trim and the flight metrics. ``model: longitudinal`` (docs/theory.md
+    §11.1) adds the body's pitch inertia, the hinge position and a tail, every number of
     them a possible decision variable.
     """
 

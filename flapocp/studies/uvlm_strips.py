@@ -13,7 +13,7 @@ and every other column are kept. The figure is redrawn from the CSV.
 
 ``--set KEY=VALUE`` (repeatable, e.g. ``--set aero.shed_wake=finite_span``) evaluates a variant
 of ``finite_span`` instead: only that model, with the overrides on top of each case's, against
-the same stored UVLM; it prints the gaps as a table and the cases within DESIGN.md's target
+the same stored UVLM; it prints the gaps as a table and the cases within the finite_span accuracy target
 (:data:`TARGET`, at AR >= 6 and k >= 0.1) and writes nothing.
 
 ``--steady`` (docs/uvlm.md §7.4) prints, for a rectangular flat wing held at
@@ -61,7 +61,7 @@ from flapocp.studies.uvlm_comparison import (
 from flapocp.uvlm import METRICS
 
 
-#: DESIGN.md's target for finite_span against the UVLM (|strip / UVLM - 1|), at AR >= 6, k >= 0.1.
+#: The accuracy target for finite_span (docs/uvlm.md §7) against the UVLM (|strip / UVLM - 1|), at AR >= 6, k >= 0.1.
 TARGET = {"mean_lift": 0.05, "mean_power": 0.05, "mean_thrust": 0.10, "efficiency": 0.10}
 
 
@@ -107,7 +107,7 @@ def refresh(out: Path, wanted: list[str]) -> list[dict[str, Any]]:
 
 
 def _in_target_range(definition: dict[str, float]) -> bool:
-    """The cases DESIGN.md's target is set on: AR >= 6, k >= 0.1."""
+    """The cases the finite_span accuracy target is set on: AR >= 6, k >= 0.1."""
     return definition["aspect_ratio"] >= 6 and definition["reduced_frequency"] >= 0.1
 
 

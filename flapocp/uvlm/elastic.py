@@ -1,6 +1,6 @@
 """A flexible wing's periodic orbit as smooth functions of time, for the UVLM to replay.
 
-flapocp's flexible wing moves as (DESIGN.md §2, seed eq. 1) ``ξ(y, t) = y φ(t) + w(y, t)``
+flapocp's flexible wing moves as (docs/theory.md §2, seed eq. 1) ``ξ(y, t) = y φ(t) + w(y, t)``
 (positive down) and ``θ(y, t) = θ_root(t) + ϑ(y, t)`` (positive nose up), with the bending
 ``w = Σ W_i(y) q_bi(t)`` and the elastic twist ``ϑ = Σ T_j(y) q_tj(t)`` on the clamped-free
 assumed modes of :mod:`flapocp.model.structure` (unit tip value, so ``q`` is a tip deflection

@@ -1,7 +1,7 @@
 """The root angles of a problem over one period, in flapocp's and in PteraSoftware's conventions.
 
 flapocp prescribes the flap angle φ (about the flight direction x at the root, positive tip
-**down**) and the feathering angle θ (about the pitch axis, positive nose **up**), DESIGN.md §1:
+**down**) and the feathering angle θ (about the pitch axis, positive nose **up**), docs/metrics.md §1:
 
 * harmonic: ``φ = φ_A sin ωt``, ``θ = θ0 + θ_A sin(ωt + ψ)``;
 * free (Fourier): ``φ = Σ s_k sin 2πkτ + c_k cos 2πkτ``, ``θ = θ_m + Σ (...)``, τ = f t.

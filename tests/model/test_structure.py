@@ -1,4 +1,4 @@
-"""Galerkin structure against exact uniform-beam theory (DESIGN.md §2 and §7)."""
+"""Galerkin structure against exact uniform-beam theory (docs/theory.md §2 and §13)."""
 
 import numpy as np
 import pytest
@@ -8,9 +8,9 @@ from flapocp.model.section import section_properties
 from flapocp.model.structure import bending_shapes, gauss_points, structural_matrices, torsion_shapes
 from flapocp.spec import load_problem
 
-#: DESIGN.md: first three bending and two torsion frequencies within 0.5 % of exact.
+#: The target: first three bending and two torsion frequencies within 0.5 % of exact.
 FREQUENCY_TOLERANCE = 0.005
-#: beta_n L of a clamped-free beam, as DESIGN.md §7 prints them (4-5 significant digits).
+#: beta_n L of a clamped-free beam, as docs/theory.md §13 gives them (4-5 significant digits).
 EXACT_BETA_L = (1.8751, 4.6941, 7.8548)
 
 

@@ -1,6 +1,6 @@
 """The periodic orbit and its cycle averages against references (issue #2).
 
-References: DESIGN.md's sanity law (eta = 1 for a drag-free rigid wing with net power), the
+References: the sanity law of docs/metrics.md §2.4 (eta = 1 for a drag-free rigid wing with net power), the
 seed's closed forms eqs. (9) and (12) (flapocp.analytic, small-amplitude limit), an independent
 brute-force quadrature of the same strip model (analytic.reference_averages, numpy only), and an
 independent CVODES re-simulation of the orbit.
@@ -14,7 +14,7 @@ from flapocp import evaluate
 from flapocp.ocp.orbit import OrbitEvaluator
 from flapocp.spec import load_problem
 
-#: DESIGN.md §2: eta = 1 for rigid, quasi-steady, drag-free, net power.
+#: docs/metrics.md §2.4: eta = 1 for rigid, quasi-steady, drag-free, net power.
 EFFICIENCY_LAW_TOLERANCE = 1e-6
 #: Issue #2: closed forms within 2 % where the expansion holds.
 CLOSED_FORM_TOLERANCE = 0.02

@@ -1,4 +1,4 @@
-"""The free-flight keys of the flight block (flight.model: longitudinal, DESIGN.md §2 and §4).
+"""The free-flight keys of the flight block (flight.model: longitudinal, docs/theory.md §11.1, docs/problem-file.md).
 
 The body model exists, so the gate ``flapocp.spec.problem.LONGITUDINAL_AVAILABLE`` is open; closed
 (monkeypatched), a problem refuses ``model: longitudinal`` with one line and the keys are checked

@@ -397,7 +397,7 @@ def test_the_collocated_example_of_the_reference_is_valid_and_consistent() -> No
 
 
 def test_collocated_takes_a_pitch_mean_as_the_guess() -> None:
-    """DESIGN.md: with collocated kinematics ``pitch.mean`` is optional, a guess: it centres the
+    """With collocated kinematics ``pitch.mean`` is optional, a guess: it centres the
     start motion, is kept by the plain form, and is not a decision variable."""
     from flapocp.ocp.prescribed import default_trajectory
 

@@ -1,7 +1,7 @@
 """``aero.model: finite_span`` against the stored PteraSoftware UVLM references.
 
 ``results/uvlm_reference.json`` is written by ``python -m flapocp.studies.uvlm_comparison`` (the
-UVLM at its refined resolution); these tests need no PteraSoftware. DESIGN.md's target — lift and
+UVLM at its refined resolution); these tests need no PteraSoftware. finite_span's accuracy target (docs/uvlm.md §7) — lift and
 power within 5 %, thrust and efficiency within 10 % at AR >= 6, k >= 0.1 — is NOT met on every
 case: the tolerances below are the measured worst gaps of the moderate cases (AR >= 6, flap
 amplitude <= 0.5 rad, mean pitch <= 0.1 rad) rounded up, so a change that makes the model worse
@@ -23,7 +23,7 @@ REFERENCES = Path(__file__).resolve().parents[2] / "results" / "uvlm_reference.j
 #: Largest |finite_span / UVLM - 1| per metric over the moderate cases (measured, rounded up),
 #: with the default finite shed wake (aero.shed_wake: finite_span, docs/uvlm.md §7): lift 0.044
 #: (AR12_pitch), power 0.051 (AR12_pitch), thrust 0.088 and efficiency 0.098 (k0.1_flap) —
-#: DESIGN.md's target but power 6 %. Measured by python -m flapocp.studies.uvlm_strips.
+#: the finite_span target but power 6 %. Measured by python -m flapocp.studies.uvlm_strips.
 TOLERANCE = {"mean_lift": 0.05, "mean_power": 0.06, "mean_thrust": 0.10, "efficiency": 0.10}
 #: The same with Theodorsen's 2-D shed sheet (aero.shed_wake: infinite_span, the default before):
 #: lift 0.044 (AR12_pitch), power 0.083 (AR6_k0.6_pitch), thrust 0.164 (k0.1_flap), efficiency

@@ -1,4 +1,4 @@
-"""The free-flying body (``flight.model: longitudinal``, DESIGN.md §2 "Free flight", issue #28).
+"""The free-flying body (``flight.model: longitudinal``, docs/theory.md §11.1, issue #28).
 
 :class:`LongitudinalBody` is the body component of a bird that flies: four states
 ``u, w, q, theta_b`` (CoM velocity in body axes, nose-up pitch rate and attitude), the strips'

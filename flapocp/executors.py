@@ -17,7 +17,10 @@ import signal
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from pathlib import Path
+from types import ModuleType
 from typing import Any, TypeVar
+
+from flapocp.spec.errors import ProblemError
 
 Chunk = TypeVar("Chunk")
 
@@ -240,12 +243,48 @@ def is_shielded() -> bool:
     return _shield_depth[0] > 0
 
 
-def _run_dask(function: Callable[[Chunk], list[dict]], chunks: Sequence[Chunk], address: str) -> Iterator[tuple[int, list[dict]]]:
+#: What :class:`DaskUnavailable` says is wrong (flapocp is not on the package index: the extra
+#: is installed from a checkout).
+DASK_HINT = "--dask needs dask.distributed: pip install '.[dask]' (from the flapocp folder)"
+#: Its ``(allowed: ...)`` tail.
+WITHOUT_DASK = "no --dask (local workers), or the dask extra installed"
+
+
+class DaskUnavailable(ProblemError):
+    """``--dask`` was given but ``dask.distributed`` cannot be imported: bad input (the CLI's
+    one ``error:`` line, exit 2), as a missing PteraSoftware is (``flapocp.uvlm.errors``)."""
+
+    def __init__(self) -> None:
+        super().__init__("--dask", "dask.distributed", DASK_HINT, WITHOUT_DASK)
+
+    def __str__(self) -> str:
+        return f"{DASK_HINT} (allowed: {WITHOUT_DASK})"
+
+
+def require_dask() -> ModuleType:
+    """The ``dask.distributed`` module.
+
+    Raises
+    ------
+    DaskUnavailable
+        It cannot be imported.
+    """
     try:
-        from dask.distributed import Client, as_completed as dask_completed
-    except ImportError as error:  # optional extra
-        raise RuntimeError("--dask needs the optional extra: pip install 'flapocp[dask]'") from error
-    with Client(address) as client:
+        import dask.distributed
+    except ImportError:
+        raise DaskUnavailable() from None
+    return dask.distributed
+
+
+def _run_dask(function: Callable[[Chunk], list[dict]], chunks: Sequence[Chunk], address: str) -> Iterator[tuple[int, list[dict]]]:
+    distributed = require_dask()
+    Client, dask_completed = distributed.Client, distributed.as_completed
+    try:
+        client = Client(address)
+    except OSError as error:  # no scheduler there: the address is the user's, not a bug
+        raise ProblemError("--dask", address, f"cannot connect to a dask scheduler ({str(error).splitlines()[0]})",
+                           "the address of a running dask.distributed scheduler, e.g. tcp://HOST:8786") from None
+    with client:
         futures = client.map(function, list(chunks), pure=False)
         index_of = {future.key: index for index, future in enumerate(futures)}
         for future in dask_completed(futures):

@@ -120,6 +120,10 @@ def _run(argv: Sequence[str] | None, ctrl_c: "_CtrlC | None" = None) -> int:
         if args.command == "check":
             return _check(args)
         problem = load_problem(args.problem, args.overrides)
+        if getattr(args, "dask", None) is not None:
+            from flapocp.executors import require_dask
+
+            require_dask()  # a missing extra is exit 2 before any work, as --verify-uvlm's is
         if args.command == "modes":
             return _modes(problem, args.json)
         if args.command == "evaluate":

@@ -113,7 +113,7 @@ def _parser() -> argparse.ArgumentParser:
     samples_option(evaluate)
     evaluate.add_argument("--aero", choices=("strips", "uvlm"), default="strips",
                           help="uvlm: fly the wing with PteraSoftware's UVLM beside the inviscid strip model "
-                               "(pip install 'flapocp[uvlm]'; docs/uvlm.md)")
+                               "(pip install '.[uvlm]'; docs/uvlm.md)")
     solve = problem_command("solve", "optimise the problem with IPOPT")
     out_options(solve, "write solution.json, trajectories.csv, cycle.png, cycle.gif here")
     exaggerate_option(solve)

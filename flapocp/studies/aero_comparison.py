@@ -6,7 +6,7 @@ For each problem (default: the rigid ``bird_scale_max_efficiency`` and the flexi
 optimum is solved with ``aero.model: quasi_steady``, with ``theodorsen`` at 2 (Jones) and 4
 (fitted) lag states, and with ``finite_span`` (2 lag states), all else equal; ``aero_model_comparison.csv`` lists efficiency, Strouhal
 number, reduced frequency and the optimal variables, and ``aero_model_comparison.png`` plots them.
-``--uvlm`` flies every optimum with PteraSoftware's UVLM as well (``pip install 'flapocp[uvlm]'``):
+``--uvlm`` flies every optimum with PteraSoftware's UVLM as well (``pip install '.[uvlm]'``):
 ``uvlm.*`` columns and the inviscid strips' ``uvlm_gap.*`` (docs/uvlm.md).
 """
 

@@ -4,7 +4,7 @@
 one on the orbit given as ``orbit=``, replayed on a chain of cross sections) with PteraSoftware's unsteady ring-vortex lattice method and returns the cycle averages per
 wing (:class:`UvlmResult`); ``uvlm_gap(strip_metrics, result)`` is a strip model's relative gap
 to it. docs/uvlm.md describes the conventions and the comparison. numpy only here:
-PteraSoftware (``pip install 'flapocp[uvlm]'``) is imported when a run starts, and its absence
+PteraSoftware (``pip install '.[uvlm]'``) is imported when a run starts, and its absence
 raises :class:`UvlmUnavailable`.
 
 Modules: ``errors`` (the lazy import), ``kinematics`` (root angles, Ptera's angle motions),

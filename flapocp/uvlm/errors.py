@@ -1,6 +1,6 @@
 """The UVLM's one error of its own, :class:`UvlmUnavailable`, and the lazy PteraSoftware import.
 
-PteraSoftware is an optional dependency (``pip install 'flapocp[uvlm]'``): it pulls in numba,
+PteraSoftware is an optional dependency (``pip install '.[uvlm]'``): it pulls in numba,
 VTK, PyVista and MuJoCo (about 1.3 GB), which flapocp's optimiser never needs. So it is imported
 only when a UVLM run starts, through :func:`require_pterasoftware`.
 """
@@ -14,7 +14,7 @@ from flapocp.spec import ProblemError
 __all__ = ["UvlmUnavailable", "require_pterasoftware", "INSTALL_HINT"]
 
 #: What :class:`UvlmUnavailable` says is wrong.
-INSTALL_HINT = "the UVLM needs PteraSoftware: pip install 'flapocp[uvlm]'"
+INSTALL_HINT = "the UVLM needs PteraSoftware: pip install '.[uvlm]'"
 #: Its ``(allowed: ...)`` tail, as every bad-input message has one.
 WITHOUT_UVLM = "the strips alone (no --aero uvlm, no --verify-uvlm), or PteraSoftware installed"
 

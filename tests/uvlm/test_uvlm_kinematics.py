@@ -69,7 +69,7 @@ def test_unavailable_without_pterasoftware(monkeypatch: pytest.MonkeyPatch) -> N
     monkeypatch.setitem(sys.modules, "pterasoftware", None)  # makes `import pterasoftware` fail
     with pytest.raises(UvlmUnavailable) as caught:
         evaluate_uvlm(load_problem("bird_scale_rigid"))
-    assert INSTALL_HINT == "the UVLM needs PteraSoftware: pip install 'flapocp[uvlm]'"
+    assert INSTALL_HINT == "the UVLM needs PteraSoftware: pip install '.[uvlm]'"
     assert str(caught.value) == f"{INSTALL_HINT} (allowed: the strips alone (no --aero uvlm, no --verify-uvlm), or " \
                                 "PteraSoftware installed)"
     assert "\n" not in str(caught.value)

@@ -175,6 +175,13 @@ CASES: list[tuple[str, list[str], dict[str, str | bytes], tuple[str, ...]]] = [
      ("problems/bird_scale_free_max_efficiency.yaml", "kinematics.flap.sin.9", "1..5")),
     # ---- flags
     ("solve without objective", ["solve", "bird_scale_rigid"], {}, (RIGID, "objective", "maximize: METRIC")),
+    ("solve with nothing free", ["solve", "bird_scale_rigid", "--set", "objective.maximize=efficiency"], {},
+     (RIGID, "(variables): no free variables: solve has nothing to optimise", "{min, max} variable", "flapocp evaluate")),
+    ("sweep of solves with nothing free", ["sweep", "bird_scale_rigid", "--set", "objective.maximize=efficiency",
+                                           "--param", "kinematics.frequency", "--values", "3,4"], {},
+     (RIGID, "(variables): no free variables: a sweep of solves", "{min, max} variable", "no objective")),
+    ("pareto with nothing free", ["pareto", "bird_scale_rigid", "--objectives", "efficiency,net_thrust", "--points", "3"],
+     {}, (RIGID, "(variables): no free variables: a front has nothing to optimise", "{min, max} variable")),
     ("--starts 0", ["solve", "bird_scale_max_efficiency", "--starts", "0"], {}, ("--starts", "0", ">= 1")),
     ("--workers 0", ["solve", "bird_scale_max_efficiency", "--workers", "0"], {}, ("--workers", "0", ">= 1")),
     ("--warm-start missing", ["solve", "bird_scale_max_efficiency", "--warm-start", "{tmp}/none.json"], {},
@@ -295,3 +302,14 @@ def _raise_sites() -> list[tuple[str, int, str]]:
 
 def test_every_raise_names_what_is_allowed() -> None:
     assert _raise_sites() == []
+
+
+def test_what_has_something_to_optimise_is_not_refused() -> None:
+    from flapocp.cli.study import require_freedom
+    from flapocp.spec import ProblemError, load_problem
+
+    require_freedom(load_problem("bird_scale_rigid", ["kinematics.frequency={min: 2, max: 8, guess: 4}"]), "solve")
+    # collocated free motion is decided by the solver even at a fixed frequency
+    require_freedom(load_problem("bird_scale_free_collocated_max_efficiency", ["kinematics.frequency=4"]), "solve")
+    with pytest.raises(ProblemError, match="no free variables: solve has nothing to optimise"):
+        require_freedom(load_problem("bird_scale_rigid"), "solve")

@@ -25,7 +25,7 @@ from flapocp.spec import ProblemError, load_problem, problem_names
 from flapocp.cli.interrupt import UNCHECKED, _CtrlC, _stdout_to_devnull
 from flapocp.cli.parser import EXIT_BAD_INPUT, EXIT_INTERNAL_ERROR, EXIT_OK, EXIT_SOLVER_FAILED, _parser, _subcommands
 from flapocp.cli.output import _check_out, _print_solution, _print_uvlm, _staged
-from flapocp.cli.study import PARETO_FILES, SWEEP_FILES, run_pareto, run_sweep
+from flapocp.cli.study import FREEDOM_TEXT, PARETO_FILES, SWEEP_FILES, require_freedom, run_pareto, run_sweep
 from flapocp.version import __version__
 
 #: set to 1 to see the traceback of an internal error (exit 3) instead of its one line
@@ -276,6 +276,7 @@ def _solve(problem: Any, args: argparse.Namespace) -> int:
             raise ProblemError(str(args.warm_start), "warm_start", "missing: not a flapocp solution.json", _WARM_TEXT)
     if problem.objective is None:
         raise ProblemError(getattr(problem, "error_file", problem.source), "objective", "solve needs an objective (use evaluate otherwise)", "maximize: METRIC or minimize: METRIC")
+    require_freedom(problem, "solve", f"{FREEDOM_TEXT}, or flapocp evaluate")
     if args.out is not None:
         _check_out(args.out, OUT_FILES["solve"], args.force)
     starts = problem.solver.starts if args.starts is None else args.starts

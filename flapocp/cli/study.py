@@ -23,6 +23,29 @@ SWEEP_FILES = ("sweep.csv", "sweep.png")
 PARETO_FILES = ("front.csv", "front.png", "points")
 
 
+#: The ``(allowed: ...)`` of a solve, sweep of solves or front of a problem with nothing free.
+FREEDOM_TEXT = ("a problem with at least one {min, max} variable, e.g. --set 'kinematics.frequency={min: 2, max: 8, "
+                "guess: 4}'")
+
+
+def require_freedom(problem: Any, what: str, allowed: str = FREEDOM_TEXT) -> None:
+    """Refuse (exit 2, before any work) to optimise a problem that has nothing to optimise: no
+    free variable and no collocated motion. Its "optimum" would be its evaluation, reported as
+    optimal (a front of N identical points, "N/N optimal", a knee and prices).
+
+    Raises
+    ------
+    ProblemError
+        ``problem`` has no decision.
+    """
+    from flapocp.model.kinematics import is_collocated
+
+    if problem.free_variables() or is_collocated(problem.kinematics):
+        return
+    raise ProblemError(getattr(problem, "error_file", problem.source), "(variables)",
+                       f"no free variables: {what} has nothing to optimise", allowed)
+
+
 def run_sweep(problem: Any, args: argparse.Namespace) -> int:
     """``flapocp sweep``: every value validated before any work, then the points."""
     from flapocp.studies.sweep import is_numeric, parse_values, sweep
@@ -33,6 +56,8 @@ def run_sweep(problem: Any, args: argparse.Namespace) -> int:
         raise ProblemError("--values", args.values, str(error), "A:B:N or v1,v2,...") from None
     for value in values:  # a bad key or value stops here, exit 2, naming the key and what it allows
         override_problem(problem, {args.param: value}, origin="--param")
+    if problem.objective is not None:  # an evaluate sweep (no objective) of a fixed problem is fine
+        require_freedom(problem, "a sweep of solves", f"{FREEDOM_TEXT}, or no objective (a sweep of evaluations)")
     workers = args.workers
     kept, again = {}, list(range(len(values)))
     if getattr(args, "resume", None) is not None:
@@ -102,11 +127,11 @@ def _write_sweep(rows: list[dict], problem: Any, args: argparse.Namespace, out: 
 def run_pareto(problem: Any, args: argparse.Namespace) -> int:
     """``flapocp pareto``: the anchors, the points, the repairs; then the front and every point."""
     from flapocp.studies.pareto import front, parse_objectives
-    from flapocp.studies.sweep import rows_to_columns
 
     first, second = parse_objectives(args.objectives)
     if args.points < 2:
         raise ProblemError("--points", str(args.points), "must be >= 2", "an integer >= 2")
+    require_freedom(problem, "a front")
     workers = args.workers
     kept: dict[int, dict] = {}
     if getattr(args, "resume", None) is not None:

@@ -20,8 +20,6 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any, TypeVar
 
-from flapocp.spec.errors import ProblemError
-
 Chunk = TypeVar("Chunk")
 
 
@@ -243,22 +241,28 @@ def is_shielded() -> bool:
     return _shield_depth[0] > 0
 
 
-#: What :class:`DaskUnavailable` says is wrong (flapocp is not on the package index: the extra
-#: is installed from a checkout).
+#: What a missing dask extra says (flapocp is not on the package index: the extra is installed
+#: from a checkout).
 DASK_HINT = "--dask needs dask.distributed: pip install '.[dask]' (from the flapocp folder)"
 #: Its ``(allowed: ...)`` tail.
 WITHOUT_DASK = "no --dask (local workers), or the dask extra installed"
 
 
-class DaskUnavailable(ProblemError):
-    """``--dask`` was given but ``dask.distributed`` cannot be imported: bad input (the CLI's
-    one ``error:`` line, exit 2), as a missing PteraSoftware is (``flapocp.uvlm.errors``)."""
+class DaskInputError(Exception):
+    """``--dask`` cannot be used: the extra is missing, or no scheduler answers at the address.
 
-    def __init__(self) -> None:
-        super().__init__("--dask", "dask.distributed", DASK_HINT, WITHOUT_DASK)
+    Bad input, not a bug; the layers above :mod:`flapocp.spec` (which this module may not import)
+    report it as they report a ``ProblemError``: the CLI prints ``error: {self}`` and exits 2.
+    ``str()`` is ``[--dask: VALUE: ]MESSAGE (allowed: ALLOWED)``.
+    """
+
+    def __init__(self, value: str, message: str, allowed: str) -> None:
+        super().__init__(value, message, allowed)
+        self.value, self.message, self.allowed = value, message, allowed
 
     def __str__(self) -> str:
-        return f"{DASK_HINT} (allowed: {WITHOUT_DASK})"
+        where = f"--dask: {self.value}: " if self.value else ""
+        return f"{where}{self.message} (allowed: {self.allowed})"
 
 
 def require_dask() -> ModuleType:
@@ -266,13 +270,13 @@ def require_dask() -> ModuleType:
 
     Raises
     ------
-    DaskUnavailable
+    DaskInputError
         It cannot be imported.
     """
     try:
         import dask.distributed
     except ImportError:
-        raise DaskUnavailable() from None
+        raise DaskInputError("", DASK_HINT, WITHOUT_DASK) from None
     return dask.distributed
 
 
@@ -282,8 +286,8 @@ def _run_dask(function: Callable[[Chunk], list[dict]], chunks: Sequence[Chunk], 
     try:
         client = Client(address)
     except OSError as error:  # no scheduler there: the address is the user's, not a bug
-        raise ProblemError("--dask", address, f"cannot connect to a dask scheduler ({str(error).splitlines()[0]})",
-                           "the address of a running dask.distributed scheduler, e.g. tcp://HOST:8786") from None
+        raise DaskInputError(address, f"cannot connect to a dask scheduler ({str(error).splitlines()[0]})",
+                             "the address of a running dask.distributed scheduler, e.g. tcp://HOST:8786") from None
     with client:
         futures = client.map(function, list(chunks), pure=False)
         index_of = {future.key: index for index, future in enumerate(futures)}

@@ -52,3 +52,12 @@ def test_no_scheduler_at_the_address_is_one_line_exit_2(tmp_path: Path, capsys: 
     assert last.startswith(f"error: --dask: {address}: cannot connect to a dask scheduler")
     assert last.endswith("(allowed: the address of a running dask.distributed scheduler, e.g. tcp://HOST:8786)")
     assert "internal error" not in stderr
+
+
+def test_the_library_raises_the_same_error_without_the_extra(monkeypatch: pytest.MonkeyPatch) -> None:
+    from flapocp.executors import DaskInputError, run_chunks
+
+    monkeypatch.setitem(sys.modules, "dask.distributed", None)
+    with pytest.raises(DaskInputError) as info:
+        list(run_chunks(len, [[1], [2]], workers=2, dask_address="localhost:8786"))
+    assert str(info.value) == f"{DASK_HINT} (allowed: {WITHOUT_DASK})"

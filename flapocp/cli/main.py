@@ -21,6 +21,7 @@ import warnings
 from pathlib import Path
 from typing import Any, Sequence
 
+from flapocp.executors import DaskInputError, require_dask
 from flapocp.spec import ProblemError, load_problem, problem_names
 from flapocp.cli.interrupt import UNCHECKED, _CtrlC, _stdout_to_devnull
 from flapocp.cli.parser import EXIT_BAD_INPUT, EXIT_INTERNAL_ERROR, EXIT_OK, EXIT_SOLVER_FAILED, _parser, _subcommands
@@ -121,8 +122,6 @@ def _run(argv: Sequence[str] | None, ctrl_c: "_CtrlC | None" = None) -> int:
             return _check(args)
         problem = load_problem(args.problem, args.overrides)
         if getattr(args, "dask", None) is not None:
-            from flapocp.executors import require_dask
-
             require_dask()  # a missing extra is exit 2 before any work, as --verify-uvlm's is
         if args.command == "modes":
             return _modes(problem, args.json)
@@ -135,7 +134,7 @@ def _run(argv: Sequence[str] | None, ctrl_c: "_CtrlC | None" = None) -> int:
             args.workers = _workers(args.workers)
             return run_pareto(problem, args)
         return _solve(problem, args)
-    except ProblemError as error:
+    except (ProblemError, DaskInputError) as error:
         sys.stderr.write(f"error: {error}\n")
         return EXIT_BAD_INPUT
 

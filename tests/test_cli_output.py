@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from flapocp.cli import _json_value, _print_solution, main, unit_headers
+from flapocp.cli import _json_value, _print_solution, unit_headers
 from flapocp.version import __version__
 from cli_runner import run_main
 
@@ -91,6 +91,33 @@ def test_unit_headers_name_the_metrics_units() -> None:
         "price.mean_lift >= 0.8 N", "periodicity_defect [-]", "iterations", "wall_time_s",
     ]
     assert list(renamed.values()) == list(columns.values())
+
+
+@pytest.mark.parametrize("key, unit", [
+    ("flight.tail.area", "m^2"), ("flight.tail.incidence", "rad"), ("flight.tail.lift_slope", "1/rad"),
+    ("flight.tail.aspect_ratio", ""), ("flight.wing_root.x", "m"), ("flight.wing_root.z", "m"),
+    ("flight.pitch_inertia", "kg m^2"), ("flight.mass", "kg"), ("kinematics.frequency", "Hz"),
+    ("kinematics.flap.sin.1", "rad"), ("constraints.mean_lift.min", "N"),
+    ("flight.tail", None), ("flight.tail.nosuch", None), ("nosuch.key", None),  # no number's key: no unit
+])
+def test_nested_flight_keys_have_their_fields_units(key: str, unit: str | None) -> None:
+    from flapocp.cli.output import _key_unit
+
+    assert _key_unit(key) == unit
+
+
+def test_the_table_and_csv_headers_give_nested_variables_units(capsys: pytest.CaptureFixture) -> None:
+    _print_solution({"problem": "p", "status": "optimal", "success": True, "metrics": {},
+                     "solver": {"return_status": "Solve_Succeeded", "iterations": 3, "wall_time_s": 0.5},
+                     "objective": {"sense": "minimize", "metric": "cost_of_transport", "value": 1.0},
+                     "stability": {"spectral_radius": 0.5, "spectral_radius_check": 0.5}, "verification": {},
+                     "variables": {"flight.tail.area": 0.002, "flight.tail.incidence": 0.31, "flight.wing_root.x": 0.01}})
+    out = capsys.readouterr().out
+    assert re.search(r"flight\.tail\.area\s+0\.002 m\^2\n", out)
+    assert re.search(r"flight\.tail\.incidence\s+0\.31 rad\n", out)
+    assert re.search(r"flight\.wing_root\.x\s+0\.01 m\n", out)
+    assert list(unit_headers({"variables.flight.tail.area": [0.002], "variables.flight.wing_root.z": [0.0]})) == [
+        "variables.flight.tail.area [m^2]", "variables.flight.wing_root.z [m]"]
 
 
 def test_plots_read_headers_with_units_and_label_axes(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:

@@ -12,7 +12,7 @@ from typing import Any, Iterator, Sequence
 
 from flapocp.cli.interrupt import _CtrlC
 from flapocp.results import staged_folder, with_unit
-from flapocp.spec import METRIC_UNITS, REPORTED_METRIC_UNITS, ProblemError, efficiency_regime, price_unit  # noqa: F401 (re-exported)
+from flapocp.spec import METRIC_UNITS, REPORTED_METRIC_UNITS, ProblemError, efficiency_regime
 from flapocp.spec.schema import _field
 from flapocp.studies import unwritable_out
 
@@ -63,16 +63,20 @@ def _json_value(value: Any) -> Any:
 def _key_unit(path: str) -> str | None:
     """The SI unit of a problem-file key path ("" dimensionless, None unknown):
     ``kinematics.frequency`` Hz, ``kinematics.flap.sin.1`` rad, ``constraints.mean_lift.min`` N,
-    ``flight.mass`` kg; the spec's own field table (``spec.schema._field``) says."""
+    ``flight.mass`` kg, ``flight.tail.area`` m^2; the spec's own field table (``spec.schema._field``)
+    says, one level into a nested record (``flight.tail``, ``flight.wing_root``)."""
     parts = path.split(".")
     if len(parts) >= 2 and parts[0] == "constraints":
         return METRIC_UNITS.get(parts[1])
     if len(parts) < 2:
         return None
     try:
-        unit = _field(parts[0], parts[1]).metadata.get("unit")
+        field = _field(parts[0], parts[1])
+        if field.metadata.get("kind") == "record":  # its own unit is no number's: its field's is
+            field = _field(parts[0], ".".join(parts[1:3])) if len(parts) == 3 else None
     except KeyError:
         return None
+    unit = None if field is None else field.metadata.get("unit")
     return unit if isinstance(unit, str) else None
 
 

@@ -11,9 +11,9 @@ from pathlib import Path
 from typing import Any, Callable, Sequence
 
 from flapocp.cli.interrupt import UNCHECKED, _CtrlC
-from flapocp.cli.output import _check_out, _key_unit, _staged, _study_document, price_unit, unit_headers
+from flapocp.cli.output import _check_out, _key_unit, _staged, _study_document, unit_headers
 from flapocp.results import with_unit
-from flapocp.spec import METRIC_UNITS, ProblemError, override_problem
+from flapocp.spec import METRIC_UNITS, ProblemError, override_problem, price_unit
 
 EXIT_OK, EXIT_SOLVER_FAILED = 0, 1
 #: the status of a point that a Ctrl-C stopped before it finished

@@ -107,13 +107,25 @@ class Solution:
         count = operator.index(n)
         return self.sample_at([i / (count - 1) for i in range(count)])
 
-    def sample_at(self, tau: Sequence[float]) -> dict[str, list[float]]:
+    def sample_at(self, tau: float | Sequence[float]) -> dict[str, list[float]]:
         """The orbit at any ``tau`` in [0, 1] (:meth:`sample`); at the collocation grid's own
-        ``tau`` it reproduces :attr:`trajectories` to round-off. ValueError without an orbit."""
+        ``tau`` it reproduces :attr:`trajectories` to round-off.
+
+        ``tau`` is a sequence of numbers or one number; one number gives the same columns with
+        one value each (``sample_at(0.5)["lift"][0]``). ValueError without an orbit, for a tau
+        outside [0, 1] and for what is not a number.
+        """
         if self.sampler is None:
             raise ValueError(f"{self.problem}: this solution has no orbit to sample (status {self.status}, "
                              "not verified)")
-        values = [float(t) for t in tau]
+        try:
+            points = list(tau)  # type: ignore[arg-type]
+        except TypeError:  # one number: one row, so that every call returns the same kind of columns
+            points = [tau]
+        try:
+            values = [float(t) for t in points]
+        except (TypeError, ValueError):
+            raise ValueError(f"tau must be a number in [0, 1] or a sequence of them, got {tau!r}") from None
         if any(not (0.0 <= t <= 1.0) for t in values):
             raise ValueError("tau must lie in [0, 1] (one period)")
         return self.sampler(values)

@@ -121,6 +121,22 @@ def test_sample_needs_an_orbit(flexible: Solution) -> None:
     assert flexible.sample(2)["tau"] == [0.0, 1.0]
 
 
+def test_one_tau_gives_the_columns_with_one_value_each(flexible: Solution) -> None:
+    one = flexible.sample_at(0.3)
+    listed = flexible.sample_at([0.1, 0.3])
+    assert list(one) == list(listed) == list(flexible.trajectories)
+    assert all(len(values) == 1 for values in one.values())
+    for name, values in one.items():  # the same point as in a list of several
+        assert values[0] == pytest.approx(listed[name][1], rel=1e-12, abs=1e-15), name
+    assert flexible.sample_at(np.float64(0.3))["tau"] == [0.3]
+    with pytest.raises(ValueError, match=r"\[0, 1\]"):
+        flexible.sample_at(1.5)
+    with pytest.raises(ValueError, match="tau must be a number in \\[0, 1\\] or a sequence of them"):
+        flexible.sample_at("half")  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="tau must be a number"):
+        flexible.sample_at(None)  # type: ignore[arg-type]
+
+
 def test_the_basis_is_exact_at_its_nodes_and_interval_ends_snap_to_the_next_start() -> None:
     nodes = np.array([0.0, 0.155, 0.645, 1.0])
     assert np.array_equal(lagrange_basis(nodes, nodes), np.eye(4))

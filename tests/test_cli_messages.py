@@ -145,7 +145,8 @@ CASES: list[tuple[str, list[str], dict[str, str | bytes], tuple[str, ...]]] = [
      ("p.yaml", "solver.ipopt", "mapping")),
     # ---- --set
     ("--set without =", ["evaluate", "bird_scale_rigid", "--set", "kinematics.frequency"], {}, (RIGID, "--set", "KEY=VALUE")),
-    ("--set empty key", ["evaluate", "bird_scale_rigid", "--set", "=5"], {}, (RIGID, "--set", "empty key")),
+    ("--set empty key", ["evaluate", "bird_scale_rigid", "--set", "=5"], {},
+     (f"{RIGID}: --set: '=5': expected KEY=VALUE (the KEY is empty)", "kinematics.frequency=5")),
     ("--set value not YAML", ["evaluate", "bird_scale_rigid", "--set", "kinematics.frequency={min: 1"], {},
      (RIGID, "kinematics.frequency", "cannot read the value")),
     ("--set unknown section", ["evaluate", "bird_scale_rigid", "--set", "geometry.semi_spn=0.3"], {},

@@ -346,8 +346,9 @@ def test_set_creates_sections() -> None:
 
 @pytest.mark.parametrize("assignment, key_path, fragment", [
     ("kinematics.frequency", "--set", "expected KEY=VALUE"),
-    ("=5", "--set", "empty key"),
-    ("kinematics..frequency=5", "--set", "empty key"),
+    ("=5", "--set", "'=5': expected KEY=VALUE (the KEY is empty)"),
+    (" =5", "--set", "' =5': expected KEY=VALUE (the KEY is empty)"),
+    ("kinematics..frequency=5", "--set", "'kinematics..frequency=5': empty key in 'kinematics..frequency'"),
     ("kinematic.frequency=5", "kinematic", "--set: unknown key"),
     ("kinematics.freq=5", "kinematics.freq", "--set: unknown key"),
     ("kinematics.phase.max=1", "kinematics.phase", "--set: is fixed (a number), not a {min, max, guess} variable"),

@@ -39,11 +39,13 @@ _INDEX_RE = re.compile(r"[0-9]+")
 _Fail = Callable[..., ProblemError]
 
 
-def _split(key: str, source: str, origin: str) -> list[str]:
-    """The stripped parts of a dotted key (ProblemError on an empty part)."""
+def _split(key: str, source: str, origin: str, argument: str | None = None) -> list[str]:
+    """The stripped parts of a dotted key (ProblemError on an empty part); ``argument``, the
+    whole ``--set`` argument the key came from, is named first in the error."""
     parts = [p.strip() for p in key.split(".")]
     if not all(parts):
-        raise ProblemError(source, origin, f"empty key in {key.strip()!r}", ", ".join(_TOP_KEYS))
+        named = "" if argument is None else f"{argument!r}: "
+        raise ProblemError(source, origin, f"{named}empty key in {key.strip()!r}", ", ".join(_TOP_KEYS))
     return parts
 
 
@@ -162,7 +164,10 @@ def apply_override(data: dict, assignment: str, source: str) -> dict:
         raise ProblemError(source, SET_ORIGIN, f"expected KEY=VALUE, got {_show(assignment)}",
                            "KEY=VALUE, e.g. kinematics.frequency=5")
     key, _, text = assignment.partition("=")
-    parts = _split(key, source, SET_ORIGIN)
+    if not key.strip():  # '=3': the argument is what is wrong, not an (empty) key of the file
+        raise ProblemError(source, SET_ORIGIN, f"{assignment!r}: expected KEY=VALUE (the KEY is empty)",
+                           "KEY=VALUE, e.g. kinematics.frequency=5")
+    parts = _split(key, source, SET_ORIGIN, assignment)
     try:
         value = _safe_load(text)
     except Exception:
@@ -212,7 +217,6 @@ def apply_value(data: dict, key: str, value: Any, source: str, *, origin: str = 
     if not isinstance(key, str):
         raise ProblemError(source, origin, f"expected a dotted key, got {_show(key)}", ", ".join(_TOP_KEYS))
     parts = _split(key, source, origin)
-    path = ".".join(map(_key, parts))
     if not isinstance(data, dict):
         raise ProblemError(source, "(file)", f"the top level must be a mapping, got {_show(data)}",
                            "a mapping of the keys " + ", ".join(_TOP_KEYS))

@@ -111,6 +111,10 @@ ASSIGNMENTS = [
 ]
 
 
+#: The assignments whose --set error names the whole argument ('=5': expected KEY=VALUE).
+WHOLE_ARGUMENT_ERRORS = ("=5", "kinematics..frequency=5")
+
+
 @pytest.mark.parametrize("assignment", ASSIGNMENTS)
 def test_apply_value_follows_the_set_rules(assignment: str) -> None:
     data = load_problem(FLAGSHIP).to_dict()
@@ -120,6 +124,9 @@ def test_apply_value_follows_the_set_rules(assignment: str) -> None:
     except ProblemError as e:
         with pytest.raises(ProblemError) as info:
             apply_value(data, key, yaml.safe_load(text), "f.yaml")
-        assert str(info.value) == str(e)
+        if assignment in WHOLE_ARGUMENT_ERRORS:  # --set names the argument it was given; apply_value has none
+            assert (info.value.key_path, e.key_path) == ("--set", "--set") and e.message.startswith(f"{assignment!r}: ")
+        else:
+            assert str(info.value) == str(e)
     else:
         assert apply_value(data, key, yaml.safe_load(text), "f.yaml") == expected

@@ -77,8 +77,10 @@ def plot(rows: list[dict], path: Path) -> None:
 def main(argv: list[str] | None = None) -> int:
     """Solve, write the CSV and the figure, print one line per optimum."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path, default=Path("results"))
-    parser.add_argument("--problems", default=",".join(DEFAULT_PROBLEMS))
+    parser.add_argument("--out", type=Path, default=Path("results"), metavar="DIR",
+                        help="write the study's table and figure in this folder (default: results)")
+    parser.add_argument("--problems", default=",".join(DEFAULT_PROBLEMS),
+                        help="comma list of problem names or files (default: the study's own)")
     parser.add_argument("--uvlm", action="store_true", help="fly every optimum with PteraSoftware's UVLM too")
     args = parser.parse_args(argv)
     names = tuple(name.strip() for name in args.problems.split(",") if name.strip())

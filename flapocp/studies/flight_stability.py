@@ -299,7 +299,8 @@ def _numbers(text: str, option: str, parser: argparse.ArgumentParser, low: float
 def main(argv: list[str] | None = None) -> int:
     """Run the study, write the CSV and the figure, print one line per point and the run time."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path, default=Path("results"))
+    parser.add_argument("--out", type=Path, default=Path("results"), metavar="DIR",
+                        help="write the study's table and figure in this folder (default: results)")
     parser.add_argument("--quick", action="store_true", help="a 2 x 2 grid (x -0.01, 0 m; S 0, 0.02 m^2)")
     parser.add_argument("--wing-root-x", help="comma list of flight.wing_root.x (m), each in [-0.2, 0.2]")
     parser.add_argument("--tail-area", help="comma list of tail areas (m^2), each in [0, 0.2]; 0 = no tail")

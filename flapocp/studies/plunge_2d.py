@@ -143,7 +143,8 @@ def rows() -> list[dict[str, Any]]:
 def main(argv: list[str] | None = None) -> int:
     """Run the rows, write ``plunge_2d.csv``."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path, default=Path("results"))
+    parser.add_argument("--out", type=Path, default=Path("results"), metavar="DIR",
+                        help="write plunge_2d.csv in this folder (default: results)")
     args = parser.parse_args(argv)
     if (reason := unwritable_out(args.out)) is not None:
         parser.error(str(reason))

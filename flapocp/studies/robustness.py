@@ -111,10 +111,11 @@ def run(count: int = 100, seed: int = 7, workers: int = 1) -> list[dict]:
 def main(argv: list[str] | None = None) -> int:
     """Run, write robustness.csv, print the success rate per problem."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--count", type=int, default=100)
-    parser.add_argument("--seed", type=int, default=7)
-    parser.add_argument("--workers", type=int, default=2)
-    parser.add_argument("--out", type=Path, default=Path("results"))
+    parser.add_argument("--count", type=int, default=100, help="perturbed instances to solve (>= 1)")
+    parser.add_argument("--seed", type=int, default=7, help="seed of the random scale factors (>= 0)")
+    parser.add_argument("--workers", type=int, default=2, help="processes (>= 1)")
+    parser.add_argument("--out", type=Path, default=Path("results"), metavar="DIR",
+                        help="write robustness.csv in this folder (default: results)")
     args = parser.parse_args(argv)
     for option, value in (("--count", args.count), ("--workers", args.workers)):
         if value < 1:

@@ -28,7 +28,8 @@ YOUNGS_MODULI_PA = (1e7, 2e7, 5e7, 1e8, 5e8)
 def main(argv: list[str] | None = None) -> int:
     """Write the map and print its one-line summary."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path, default=Path("results"))
+    parser.add_argument("--out", type=Path, default=Path("results"), metavar="DIR",
+                        help="write the study's files in this folder (default: results)")
     args = parser.parse_args(argv)
     if (reason := unwritable_out(args.out)) is not None:
         parser.error(str(reason))

@@ -197,9 +197,10 @@ def plot(rows: list[dict], path: Path) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path, default=Path("results"))
+    parser.add_argument("--out", type=Path, default=Path("results"), metavar="DIR",
+                        help="write the study's tables and figures in this folder (default: results)")
     parser.add_argument("--quick", action="store_true", help="quasi-steady only, 5 moduli")
-    parser.add_argument("--workers", type=int, default=None)
+    parser.add_argument("--workers", type=int, default=None, help="processes (>= 1; default: the cores this process may use)")
     parser.add_argument("--split", action="store_true", help="bending-only and torsion-only stiffness families")
     parser.add_argument("--aero", default=None, help=f"comma list of aero models (of {', '.join(AERO_MODELS)})")
     args = parser.parse_args(argv)

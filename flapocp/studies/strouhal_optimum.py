@@ -259,9 +259,10 @@ def _words(text: str, allowed: tuple[str, ...], option: str, parser: argparse.Ar
 def main(argv: list[str] | None = None) -> int:
     """Run the study, write the CSV and the figure, print one line per point and the run time."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path, default=Path("results"))
+    parser.add_argument("--out", type=Path, default=Path("results"), metavar="DIR",
+                        help="write the study's table and figure in this folder (default: results)")
     parser.add_argument("--quick", action="store_true", help=f"two airspeeds per case, {QUICK_INTERVALS} intervals")
-    parser.add_argument("--workers", type=int, default=1)
+    parser.add_argument("--workers", type=int, default=1, help="processes (>= 1)")
     parser.add_argument("--cases", default=",".join(CASE_KEYS), help=f"comma list of {', '.join(CASE_KEYS)}")
     parser.add_argument("--aero", default=",".join(AERO_MODELS), help=f"comma list of {', '.join(AERO_MODELS)}")
     args = parser.parse_args(argv)

@@ -450,7 +450,8 @@ def main_flexible(out: Path) -> int:
 def main(argv: list[str] | None = None) -> int:
     """Run the cases, write the CSV, the figure and the reference JSON, print a summary."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path, default=Path("results"))
+    parser.add_argument("--out", type=Path, default=Path("results"), metavar="DIR",
+                        help="the results folder: uvlm_comparison.csv there is merged with the cases flown (default: results)")
     parser.add_argument("--cases", default="", help="comma-separated case names (default: all)")
     parser.add_argument("--flexible", action="store_true", help="the flexible cases only (their CSV rows replaced)")
     args = parser.parse_args(argv)

@@ -161,7 +161,8 @@ def flown_before(path: Path) -> dict[str, dict[Resolution, dict[str, float]]]:
 def main(argv: list[str] | None = None) -> int:
     """Fly the extra meshes for every wanted case (or re-fit an earlier run's), write the CSV, print a summary."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path, default=Path("results"))
+    parser.add_argument("--out", type=Path, default=Path("results"), metavar="DIR",
+                        help="the results folder: reads uvlm_reference.json there, writes uvlm_convergence.csv (default: results)")
     parser.add_argument("--cases", default="", help="comma-separated case names (default: every rigid case)")
     parser.add_argument("--meshes", default=None,
                         help="comma-separated extra meshes SPANWISExCHORDWISE (default: "

@@ -282,7 +282,8 @@ def print_steady(rows: list[dict[str, Any]]) -> None:
 def main(argv: list[str] | None = None) -> int:
     """Refresh the strip columns, print each case's gaps."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path, default=Path("results"))
+    parser.add_argument("--out", type=Path, default=Path("results"), metavar="DIR",
+                        help="the results folder: reads uvlm_reference.json there, writes the study's files (default: results)")
     parser.add_argument("--cases", default="", help="comma-separated case names (default: every rigid case)")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="a finite_span variant: print its gaps only, write nothing (repeatable)")

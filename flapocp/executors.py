@@ -17,6 +17,7 @@ import signal
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from pathlib import Path
+from types import ModuleType
 from typing import Any, TypeVar
 
 Chunk = TypeVar("Chunk")
@@ -240,12 +241,54 @@ def is_shielded() -> bool:
     return _shield_depth[0] > 0
 
 
-def _run_dask(function: Callable[[Chunk], list[dict]], chunks: Sequence[Chunk], address: str) -> Iterator[tuple[int, list[dict]]]:
+#: What a missing dask extra says (flapocp is not on the package index: the extra is installed
+#: from a checkout).
+DASK_HINT = "--dask needs dask.distributed: pip install '.[dask]' (from the flapocp folder)"
+#: Its ``(allowed: ...)`` tail.
+WITHOUT_DASK = "no --dask (local workers), or the dask extra installed"
+
+
+class DaskInputError(Exception):
+    """``--dask`` cannot be used: the extra is missing, or no scheduler answers at the address.
+
+    Bad input, not a bug; the layers above :mod:`flapocp.spec` (which this module may not import)
+    report it as they report a ``ProblemError``: the CLI prints ``error: {self}`` and exits 2.
+    ``str()`` is ``[--dask: VALUE: ]MESSAGE (allowed: ALLOWED)``.
+    """
+
+    def __init__(self, value: str, message: str, allowed: str) -> None:
+        super().__init__(value, message, allowed)
+        self.value, self.message, self.allowed = value, message, allowed
+
+    def __str__(self) -> str:
+        where = f"--dask: {self.value}: " if self.value else ""
+        return f"{where}{self.message} (allowed: {self.allowed})"
+
+
+def require_dask() -> ModuleType:
+    """The ``dask.distributed`` module.
+
+    Raises
+    ------
+    DaskInputError
+        It cannot be imported.
+    """
     try:
-        from dask.distributed import Client, as_completed as dask_completed
-    except ImportError as error:  # optional extra
-        raise RuntimeError("--dask needs the optional extra: pip install 'flapocp[dask]'") from error
-    with Client(address) as client:
+        import dask.distributed
+    except ImportError:
+        raise DaskInputError("", DASK_HINT, WITHOUT_DASK) from None
+    return dask.distributed
+
+
+def _run_dask(function: Callable[[Chunk], list[dict]], chunks: Sequence[Chunk], address: str) -> Iterator[tuple[int, list[dict]]]:
+    distributed = require_dask()
+    Client, dask_completed = distributed.Client, distributed.as_completed
+    try:
+        client = Client(address)
+    except OSError as error:  # no scheduler there: the address is the user's, not a bug
+        raise DaskInputError(address, f"cannot connect to a dask scheduler ({str(error).splitlines()[0]})",
+                             "the address of a running dask.distributed scheduler, e.g. tcp://HOST:8786") from None
+    with client:
         futures = client.map(function, list(chunks), pure=False)
         index_of = {future.key: index for index, future in enumerate(futures)}
         for future in dask_completed(futures):

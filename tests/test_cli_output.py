@@ -300,3 +300,18 @@ def test_json_rows_are_plain_json() -> None:
 
     assert [_json_value(v) for v in ("", None, float("nan"), np.float64(1.5), np.int64(3), np.bool_(True), "ok")] == [
         None, None, None, 1.5, 3, True, "ok"]
+
+
+def test_grid_note_tells_an_unconverged_objective_from_a_flat_optimum() -> None:
+    from flapocp.cli.output import grid_note
+
+    base = {"refinement_tolerance": 1e-4, "refinement_intervals": 80}
+    assert grid_note({**base, "refinement_objective_change": 1e-6, "refinement_variable_change": 5e-5}) is None
+    flat = grid_note({**base, "refinement_objective_change": 7.8e-6, "refinement_variable_change": 8.7e-4})
+    assert flat is not None and flat.startswith("note: ") and "flat optimum" in flat and "0.00087" in flat
+    moved = grid_note({**base, "refinement_objective_change": 3e-3, "refinement_variable_change": 8.7e-4})
+    assert moved is not None and moved.startswith("warning: not grid-converged") and "0.003" in moved
+    # a failed 2N solve (NaN entries are None in JSON) or no check at all: nothing to say
+    assert grid_note({**base, "refinement_objective_change": None, "refinement_variable_change": None}) is None
+    assert grid_note({**base, "refinement_objective_change": float("nan"), "refinement_variable_change": 1.0}) is None
+    assert grid_note({}) is None

@@ -107,7 +107,7 @@ def unit_headers(columns: dict[str, list], extra: dict[str, str | None] | None =
 #: The verification entries (docs/metrics.md §4): relative figures, dimensionless ...
 _VERIFICATION_KEYS = ("periodicity_defect", "quadrature_defect", "evaluate_mismatch", "spectral_radius_check_margin",
                       "spectral_radius_bound", "refinement_change", "refinement_objective_change",
-                      "refinement_variable_change")
+                      "refinement_variable_change", "refinement_tolerance")
 #: ... except in these units (the refinement's interval count has none; "-" is dimensionless).
 _VERIFICATION_UNITS = {"spectral_radius_check_margin": METRIC_UNITS["spectral_radius"],
                        "spectral_radius_bound": METRIC_UNITS["spectral_radius"], "refinement_intervals": None,
@@ -124,6 +124,23 @@ def _number(value: Any, spec: str) -> str:
     if isinstance(value, str):
         return f" {value}" if not width else f"{value:>{width}}"
     return format(value, spec)
+
+
+def grid_note(verification: dict[str, Any]) -> str | None:
+    """A line when the 2N check moved the answer by more than ``refinement_tolerance``: a
+    warning when the objective moved, a note when only variables did (a flat optimum: the
+    objective is grid-converged, some variables are not); None otherwise."""
+    tolerance = verification.get("refinement_tolerance")
+    objective, variables = verification.get("refinement_objective_change"), verification.get("refinement_variable_change")
+    numbers = (tolerance, objective, variables)
+    if any(x is None or not math.isfinite(x) for x in numbers) or max(objective, variables) <= tolerance:
+        return None  # no check, or a failed 2N solve (NaN: refinement_status says why)
+    moved = (f"the 2N check ({verification.get('refinement_intervals')} intervals) moved the objective {objective:.3g} "
+             f"and the variables {variables:.3g} of their ranges (refinement_tolerance {tolerance:g})")
+    fix = "discretization.auto_refine: true doubles N until both are within it"
+    if objective > tolerance:
+        return f"warning: not grid-converged: {moved}; {fix}"
+    return f"note: {moved}: the objective is grid-converged, the variables of this flat optimum are not; {fix}"
 
 
 #: A bound "sets the optimum" when the objective's elasticity to it, |price * bound| / |objective|,
@@ -201,6 +218,8 @@ def _print_solution(doc: dict[str, Any]) -> None:
             continue
         unit = _VERIFICATION_UNITS.get(key, "")
         print(f"  {key:<28}{_number(value, '14.3g')} {'' if unit is None else unit or '-'}".rstrip())
+    if (note := grid_note(doc["verification"])) is not None:
+        print(note)
     if "starts" in doc:
         starts = doc["starts"]
         print(f"starts    {starts['converged']}/{starts['count']} converged, {len(starts['distinct_optima'])} distinct optima, spread {starts['spread']}")

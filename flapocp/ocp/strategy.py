@@ -160,7 +160,8 @@ def _solve(
         objective_change, variable_change = refinement_changes(solution, fine, problem)
         change = max(objective_change, variable_change)
         solution.verification.update(refinement_change=change, refinement_objective_change=objective_change,
-                                     refinement_variable_change=variable_change, refinement_intervals=2 * intervals)
+                                     refinement_variable_change=variable_change, refinement_intervals=2 * intervals,
+                                     refinement_tolerance=disc.refinement_tolerance)
         if not fine.success:  # the changes are NaN: say why, or a failed check reads as a missing one
             solution.verification["refinement_status"] = f"the 2N solve ended {fine.status} ({fine.solver.get('return_status')})"
         converged = change <= disc.refinement_tolerance

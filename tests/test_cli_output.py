@@ -315,3 +315,18 @@ def test_grid_note_tells_an_unconverged_objective_from_a_flat_optimum() -> None:
     assert grid_note({**base, "refinement_objective_change": None, "refinement_variable_change": None}) is None
     assert grid_note({**base, "refinement_objective_change": float("nan"), "refinement_variable_change": 1.0}) is None
     assert grid_note({}) is None
+
+
+@pytest.mark.parametrize("bound, shifted", [(6.28318, "{min: -3.14159, max: 3.14159}"), (-3.14159, "{min: 0, max: 6.28318}")])
+def test_a_phase_on_its_bound_is_the_box_wrapping(bound: float, shifted: str, capsys: pytest.CaptureFixture) -> None:
+    from flapocp.cli.output import _print_bounds
+
+    doc = {"success": True, "objective": {"value": 1.5},
+           "at_bound": {"kinematics.phase": {"bound": "max", "bound_value": bound, "value": bound, "price": -0.005},
+                        "kinematics.frequency": {"bound": "max", "bound_value": 10.0, "value": 10.0, "price": -0.1}}}
+    _print_bounds(doc)
+    lines = capsys.readouterr().out.splitlines()
+    assert any(line.startswith("warning: kinematics.phase stops on its bound") and shifted in line for line in lines)
+    # the other variable keeps the plain warning, without the phase
+    assert any(line.startswith("warning: the optimum is set by the bound of kinematics.frequency,") for line in lines)
+    assert not any("bound of kinematics.phase" in line for line in lines)

@@ -143,6 +143,9 @@ def grid_note(verification: dict[str, Any]) -> str | None:
     return f"note: {moved}: the objective is grid-converged, the variables of this flat optimum are not; {fix}"
 
 
+#: Decision variables that are angles modulo 2 pi: a bound of theirs is where the box wraps.
+PERIODIC_VARIABLES = frozenset({"kinematics.phase"})
+
 #: A bound "sets the optimum" when the objective's elasticity to it, |price * bound| / |objective|,
 #: exceeds this (a 1 % move of the bound then moves the objective by more than 1e-6 relative).
 BOUND_ELASTICITY = 1e-4
@@ -159,7 +162,15 @@ def _print_bounds(doc: dict[str, Any]) -> None:
     objective = abs((doc.get("objective") or {}).get("value") or 0.0) or 1.0
     setting = [key for key, entry in at_bound.items()
                if entry.get("price") is not None and abs(entry["price"] * entry["bound_value"]) > BOUND_ELASTICITY * objective]
-    if setting and doc.get("success", True):
+    if not doc.get("success", True):
+        return
+    for key in [key for key in setting if key in PERIODIC_VARIABLES]:
+        setting.remove(key)
+        bound = at_bound[key]["bound_value"]
+        shifted = "{min: 0, max: 6.28318}" if abs(abs(bound) - math.pi) < 0.01 else "{min: -3.14159, max: 3.14159}"
+        print(f"warning: {key} stops on its bound {_number(bound, '.6g')} rad, but it is periodic: the box's end, not "
+              f"the physics, sets the optimum; shift its box so that the wrap-around lies elsewhere (e.g. {shifted})")
+    if setting:
         print(f"warning: the optimum is set by the bound of {', '.join(setting)}, not by the physics alone: "
               "moving it moves the answer")
 

@@ -124,6 +124,8 @@ def statuses() -> dict[str, tuple[str, str]]:
                                           "`constraints.spectral_radius`")
     out[TIME_LIMIT] = ("1", "`solver.time_limit` ran out: the last iterate's orbit is reported, with what the "
                             "deadline skipped")
+    out["error"] = ("1", "any other IPOPT return status (e.g. `Invalid_Option`, `Internal_Error`); the table names "
+                         "IPOPT's own beside it")
     out[INTERRUPTED] = ("130", "Ctrl-C: a sweep's or front's points not finished, or a multi-start's best "
                                "finished start (`--out DIR/solution.json`)")
     return out

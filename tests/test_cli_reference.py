@@ -83,7 +83,8 @@ def test_trajectories_and_statuses_cover_the_code() -> None:
         assert f"`{name} [{unit or '-'}]`" in table, name
     assert "`t [s]`" in table
     documented = statuses()
-    assert set(STATUS_NAMES.values()) | {"converged", "time_limit", "interrupted", "stability_check_failed"} == set(documented)
+    # "error": run_ipopt's name for any return status outside STATUS_NAMES
+    assert set(STATUS_NAMES.values()) | {"converged", "time_limit", "interrupted", "stability_check_failed", "error"} == set(documented)
     for status in documented:
         assert f"| `{status}` |" in block("statuses")
 

@@ -1,8 +1,8 @@
 # The flagship bird_scale_flexible_max_efficiency.yaml plus a dynamic-stability constraint: the
 # Floquet multipliers of the periodic orbit inside the circle of radius 0.98 (docs/theory.md §8), by
 # the smooth matrix-power bound on the collocated variational equations (flapocp/ocp/stability_constraint.py).
-# Measured: at the flagship optimum (E = 5e8 Pa at its upper bound, f = 3.44 Hz, eta 0.8004) the
-# spectral radius is 0.019 (CVODES agrees to 1e-6): air damps the wing strongly, so the bound is
+# Measured: at the flagship optimum (E = 5e8 Pa at its upper bound, f = 3.096 Hz, eta 0.7992) the
+# spectral radius is 0.012 (CVODES agrees to 1e-6): air damps the wing strongly, so the bound is
 # inactive, the optimum is the flagship's and the solve costs what the flagship's does (the NLP
 # is solved without the stability rows first; they are added only if that optimum violates the
 # bound). Only a much softer spar loses stability in this set-up (results/stability_map.csv:

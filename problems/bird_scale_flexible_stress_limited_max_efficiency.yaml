@@ -4,10 +4,8 @@
 # the cap binds, the wing flaps slower (f 3.096 -> 2.722 Hz, pitch amplitude 0.425 -> 0.369 rad),
 # eta falls 0.7992 -> 0.7953 and the tip-deflection bound (active at the flagship optimum) is then
 # inactive (peak 0.042 m); E stays at its 5e8 upper bound. 55 IPOPT iterations.
-# (The description's "70 % of ... 1.72 MPa" is out of date; it is left as is because the
-# description is part of the problem's sha256, which results/ and tests/spec store.)
 name: bird_scale_flexible_stress_limited_max_efficiency
-description: "The flagship with the root bending stress capped at 1.2 MPa (70 % of its unconstrained optimum's 1.72 MPa)"
+description: "The 2-D flagship with the root bending stress capped at 1.2 MPa (84 % of its unconstrained optimum's 1.435 MPa)"
 wing: {semi_span: 0.5, chord: 0.12, pitch_axis: 0.25, mass_axis: 0.5, thickness: 0.008, density: 100.0}
 structure: {model: flexible, bending_modes: 4, torsion_modes: 2, poisson_ratio: 0.3, damping_ratio: 0.02,
             youngs_modulus: {min: 1.0e7, max: 5.0e8, guess: 1.0e8}}

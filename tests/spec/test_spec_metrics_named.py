@@ -161,13 +161,14 @@ def test_new_constraints_by_override() -> None:
 # ------------------------------------------------------------------ the named problems
 
 #: sha256 of the named problems (= results/*/solution.json meta.spec_sha256); the three flagship
-#: variants changed deliberately when they gained the tip-deflection bound (issue #13).
+#: variants changed deliberately when they gained the tip-deflection bound (issue #13); the
+#: stress-limited one again when its description's stale numbers were corrected (text only).
 SHA256 = {
     "bird_scale_flexible": "5fef5f9c8702e0e7f48735e9e38a1f653c13d246f86ff80b5f9406330619743e",
     "bird_scale_flexible_max_efficiency": "9aeefa784e03625c6face245f257f52939eb9752119653d91b1789e44f56548c",
     "bird_scale_flexible_stable_max_efficiency": "2748d9d51cab68b979ed9828dff1bfda5ffadf30761d98e89b1f4dec41800a76",
     "bird_scale_flexible_stress_limited_max_efficiency":
-        "e2b257ca71155abed1fad2a9e4817813752241cff3ad1965e105c6fedf61860c",
+        "9c19716e5733628dac1a11fca387bf8e153c8f9540ba53cd633c9972417169d9",
     "bird_scale_max_efficiency": "2b26a09be400767c9ec263cde46d4d27ff1ba73bccd1eeaf528aa2a4b4bda7da",
     "bird_scale_max_efficiency_unsteady": "5823539a3ff6e79f28de07c0dacf644a27d9bd3154a32f3e784eb7899fa9ae09",
     "bird_scale_min_power_cruise": "ee9ba29e6392ea3d471cde75342cfbb9d7d69a20e22a3b141a3acca3afc3d3e3",

@@ -42,6 +42,10 @@ def price_unit(objective: str | None, metric: str) -> str | None:
         return ""
     if not bottom:
         return top
+    if "/" in bottom and " " not in bottom and bottom.count("/") == 1:
+        # per m/s: a dimensionless objective is in s/m, a dimensional one in W s/m ("1/m/s" misread)
+        numerator, denominator = bottom.split("/")
+        return f"{denominator}/{numerator}" if not top else f"{top} {denominator}/{numerator}"
     return f"{top or '1'}/{f'({bottom})' if ' ' in bottom else bottom}"
 
 

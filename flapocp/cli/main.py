@@ -168,7 +168,9 @@ def _modes(problem: Any, as_json: bool) -> int:
     if as_json:
         print(json.dumps(summary))
         return EXIT_OK
-    print(f"problem  {problem.name}  (E = {problem.value('structure.youngs_modulus'):.4g} Pa)")
+    rigid = "; the problem's wing is rigid (structure.model: rigid): these are the modes it would have if flexible" \
+        if problem.structure.model == "rigid" else ""
+    print(f"problem  {problem.name}  (E = {problem.value('structure.youngs_modulus'):.4g} Pa{rigid})")
     for key, label in (("bending_hz", "bending (uncoupled)"), ("torsion_hz", "torsion (uncoupled)"), ("coupled_hz", "coupled")):
         print(f"{label:<22}" + "  ".join(f"{value:9.3f}" for value in summary[key]) + "  Hz")
     units = {"bending_stiffness": "N m^2", "torsional_stiffness": "N m^2", "mass_per_length": "kg/m",

@@ -233,7 +233,7 @@ def _print_solution(doc: dict[str, Any]) -> None:
         print(note)
     if "starts" in doc:
         starts = doc["starts"]
-        print(f"starts    {starts['converged']}/{starts['count']} converged, {len(starts['distinct_optima'])} distinct optima, spread {starts['spread']}")
+        print(f"starts    {starts['converged']}/{starts['count']} converged, {len(starts['distinct_optima'])} distinct optima, spread {_number(starts['spread'], '.4g')}")
         for optimum in starts["distinct_optima"]:
             print(f"  objective {optimum['objective']:.8g} reached by {optimum['starts']} start(s)")
     for line in doc.get("violations", []):

@@ -283,9 +283,15 @@ def model_range_warnings(problem: Problem, metrics: dict[str, float], columns: d
     lines = []
     deflection, semi_span = metrics.get("peak_tip_deflection"), problem.wing.semi_span
     if deflection is not None and abs(deflection) > LINEAR_BEAM_RANGE * semi_span:
+        bound = getattr(dict(problem.constraints).get("peak_tip_deflection"), "max", None)
+        if bound is None:
+            advice = "bound it with constraints.peak_tip_deflection"
+        elif abs(deflection) <= bound:
+            advice = f"its bound constraints.peak_tip_deflection ({bound:g} m) allows it; lower the bound"
+        else:  # an evaluate at a guess that breaks the bound (a solve meets it)
+            advice = f"constraints.peak_tip_deflection ({bound:g} m) bounds it when solved"
         lines.append(f"the tip deflects {abs(deflection):.3g} m = {abs(deflection) / semi_span:.0%} of the semi-span: "
-                     f"beyond the linear beam model's range ({LINEAR_BEAM_RANGE:.0%}); bound it with "
-                     "constraints.peak_tip_deflection")
+                     f"beyond the linear beam model's range ({LINEAR_BEAM_RANGE:.0%}); {advice}")
     speed = metrics.get("flight_speed")
     if speed is not None and speed <= 0.0:  # a coexisting orbit (theory §11.1): the strips assume forward flight
         lines.append(f"the bird flies backwards (flight_speed {speed:.4g} m/s): the strips are written for air meeting "

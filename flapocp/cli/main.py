@@ -367,8 +367,10 @@ def _check(args: argparse.Namespace) -> int:
         load_problem(name)  # bad names stop here with exit 2, before any solve
     references = args.references or default_references()
     if references is None:
+        here = Path("results")  # the likely case: a checkout's folder after a non-editable pip install .
+        hint = "--references results (this folder's), or " if (here / "bird_scale_rigid" / "solution.json").is_file() else ""
         raise ProblemError("--references", "(default)", "no results/ beside the named problems (an installed package "
-                           "ships none)", "--references PATH/TO/results of a source checkout")
+                           "ships none)", f"{hint}--references PATH/TO/results of a source checkout")
     if not args.update and not references.is_dir():
         raise ProblemError(str(references), "--references", "no such folder", "a folder of NAME/solution.json references")
     from flapocp.studies.check import check

@@ -99,3 +99,18 @@ def test_a_references_folder_that_is_not_there_is_exit_2(tmp_path: Path) -> None
                              str(tmp_path / "nowhere")], capture_output=True, text=True, timeout=300)
     assert result.returncode == 2 and result.stdout == ""
     assert result.stderr == f"error: {tmp_path / 'nowhere'}: --references: no such folder (allowed: a folder of NAME/solution.json references)\n"
+
+
+@pytest.mark.parametrize("in_checkout", [True, False])
+def test_no_default_references_suggests_the_folder_s_results(in_checkout: bool, tmp_path: Path,
+                                                             monkeypatch: pytest.MonkeyPatch,
+                                                             capsys: pytest.CaptureFixture) -> None:
+    # an installed (non-editable) package has no results/ beside its problems; run from a checkout,
+    # the one line names the checkout's results/ as the way out
+    from cli_runner import run_main
+
+    monkeypatch.setattr(check_module, "default_references", lambda: None)
+    monkeypatch.chdir(Path(__file__).resolve().parents[2] if in_checkout else tmp_path)
+    code, _, err = run_main(["check", "bird_scale_rigid"], capsys)
+    assert code == 2 and len(err.strip().splitlines()) == 1
+    assert ("(allowed: --references results (this folder's), or --references PATH/TO/results" in err) == in_checkout

@@ -60,6 +60,12 @@ def _legend(ax: "plt.Axes", *others: "plt.Axes") -> None:
     ax.legend(lines, [line.get_label() for line in lines], fontsize=8)
 
 
+#: cycle.png's names of the root pitch and the elastic tip motion, as docs/metrics.md writes them
+#: (trajectories.csv's ``pitch_angle_root``, ``tip_deflection``, ``tip_twist``): the tip twist
+#: ϑ(b) is not the root pitch θ_root.
+ROOT_PITCH, TIP_DEFLECTION, TIP_TWIST = "root pitch θ_root", "tip deflection w(b)", "elastic tip twist ϑ(b)"
+
+
 def plot_cycle(
     columns: dict[str, list[float]], title: str, path: Path, reference: dict[str, list[float]] | None = None,
     reference_label: str = "", elastic: bool | None = None,
@@ -92,26 +98,27 @@ def plot_cycle(
         motion.plot(tau, columns["heave"], label="heave h", color="C0")
         pitch_axis = twins[motion] = _second_axis(motion, "C1")
         motion.set_ylabel("heave h [m]")
-        pitch_axis.set_ylabel("root pitch θ [rad]")
+        pitch_axis.set_ylabel(f"{ROOT_PITCH} [rad]")
     else:
         motion.plot(tau, columns["flap_angle"], label="flap angle φ", color="C0")
         pitch_axis = motion
         motion.set_ylabel("angle [rad]")
-    pitch_axis.plot(tau, columns["pitch_angle_root"], label="root pitch θ", color="C1")
+    pitch_axis.plot(tau, columns["pitch_angle_root"], label=ROOT_PITCH, color="C1")
     if reference:
         symbol = "h" if plunge == "heave" else "φ"
         motion.plot(reference["tau"], reference[plunge], "--", color="C0", label=f"{symbol}, {reference_label}")
-        pitch_axis.plot(reference["tau"], reference["pitch_angle_root"], "--", color="C1", label=f"θ, {reference_label}")
+        pitch_axis.plot(reference["tau"], reference["pitch_angle_root"], "--", color="C1",
+                        label=f"θ_root, {reference_label}")
         forces.plot(reference["tau"], reference["thrust"], "--", color="C1", label=f"thrust, {reference_label}")
         power.plot(reference["tau"], reference["power"], "--", color="C0", label=f"power, {reference_label}")
     motion.set_title("root motion")
     if tip is not None:
-        tip.plot(tau, columns["tip_deflection"], label="tip deflection w", color="C0")
+        tip.plot(tau, columns["tip_deflection"], label=TIP_DEFLECTION, color="C0")
         twist = twins[tip] = _second_axis(tip, "C1")
-        twist.plot(tau, columns["tip_twist"], label="tip twist ϑ", color="C1")
+        twist.plot(tau, columns["tip_twist"], label=TIP_TWIST, color="C1")
         tip.set_title("elastic tip motion")
-        tip.set_ylabel("tip deflection w [m]")
-        twist.set_ylabel("tip twist ϑ [rad]")
+        tip.set_ylabel(f"{TIP_DEFLECTION}, + down [m]")
+        twist.set_ylabel(f"{TIP_TWIST}, + nose up [rad]")
     forces.plot(tau, columns["lift"], label="lift")
     forces.plot(tau, columns["thrust"], label="thrust")
     forces.plot(tau, columns["drag"], label="drag")
@@ -239,7 +246,8 @@ def plot_sweep(
     variables = _variables(columns)
     cells = _variable_cells(len(variables))
     rows = 2 + (cells + 1) // 2
-    figure, grid = plt.subplots(rows, 2, figsize=(10, 3.5 * rows), sharex=True, squeeze=False)
+    # constrained layout keeps the title above the first row's panel titles (tight_layout let them overlap)
+    figure, grid = plt.subplots(rows, 2, figsize=(10, 3.5 * rows), sharex=True, squeeze=False, layout="constrained")
     # words are categories: points without lines between them
     style: dict[str, Any] = {"marker": "o", "ls": "none"} if ticks else {"marker": "."}
 
@@ -280,7 +288,6 @@ def plot_sweep(
             ax.set_xticks(x)
             ax.set_xticklabels(ticks)
     figure.suptitle(title)
-    figure.tight_layout()
     save_figure(figure, path)
 
 

@@ -1,4 +1,5 @@
-"""What a readable figure keeps: every text it draws inside the figure, one unit per axis label."""
+"""What a readable figure keeps: every text it draws inside the figure and clear of the others, one
+unit per axis label."""
 
 import re
 
@@ -6,12 +7,8 @@ from matplotlib.figure import Figure
 from matplotlib.text import Text
 
 
-def texts_outside(figure: Figure) -> list[tuple[str, tuple[float, ...]]]:
-    """Every drawn, non-empty text artist whose box leaves the figure (pixels), as (text,
-    extents). Tick labels of ticks outside their axis' view interval are not drawn and not
-    counted."""
-    figure.canvas.draw()
-    renderer = figure.canvas.get_renderer()
+def _hidden(figure: Figure) -> set[int]:
+    """The ids of the tick labels of ticks outside their axis' view interval (not drawn)."""
     hidden = set()
     for ax in figure.axes:
         for axis in [getattr(ax, name) for name in ("xaxis", "yaxis", "zaxis") if hasattr(ax, name)]:
@@ -20,15 +17,42 @@ def texts_outside(figure: Figure) -> list[tuple[str, tuple[float, ...]]]:
             for tick in axis.get_major_ticks() + axis.get_minor_ticks():
                 if not low - pad <= tick.get_loc() <= high + pad:
                     hidden.update({id(tick.label1), id(tick.label2)})
+    return hidden
+
+
+def drawn_texts(figure: Figure) -> list[Text]:
+    """Every drawn, non-empty text artist of ``figure`` (after drawing it), each once."""
+    figure.canvas.draw()
+    hidden, texts = _hidden(figure), {}
+    for text in figure.findobj(Text):
+        if id(text) not in hidden and text.get_visible() and text.get_text().strip():
+            texts[id(text)] = text
+    return list(texts.values())
+
+
+def texts_outside(figure: Figure) -> list[tuple[str, tuple[float, ...]]]:
+    """Every drawn, non-empty text artist whose box leaves the figure (pixels), as (text,
+    extents). Tick labels of ticks outside their axis' view interval are not drawn and not
+    counted."""
+    renderer = figure.canvas.get_renderer()
     inside = figure.bbox.padded(0.5)
     outside = []
-    for text in figure.findobj(Text):
-        if id(text) in hidden or not text.get_visible() or not text.get_text().strip():
-            continue
+    for text in drawn_texts(figure):
         box = text.get_window_extent(renderer)
         if box.x0 < inside.x0 or box.y0 < inside.y0 or box.x1 > inside.x1 or box.y1 > inside.y1:
             outside.append((text.get_text(), tuple(round(v, 1) for v in box.extents)))
     return outside
+
+
+def overlapping_texts(figure: Figure, leave_out: tuple[Text, ...] = (), gap: float = 0.0) -> list[tuple[str, str]]:
+    """Pairs of drawn texts (:func:`drawn_texts`) whose boxes overlap or come closer than ``gap``
+    pixels, as their strings; ``leave_out``: texts not checked (a slanted label's upright box is
+    larger than its ink)."""
+    texts = [text for text in drawn_texts(figure) if not any(text is other for other in leave_out)]
+    renderer = figure.canvas.get_renderer()
+    boxes = [text.get_window_extent(renderer).padded(gap / 2) for text in texts]
+    return [(texts[i].get_text(), texts[j].get_text()) for i in range(len(texts)) for j in range(i + 1, len(texts))
+            if boxes[i].overlaps(boxes[j])]
 
 
 def units_of(label: str) -> list[str]:

@@ -13,7 +13,7 @@ import flapocp
 from flapocp import plots
 from flapocp.cli import main
 from flapocp.results import TIME_COLUMN, trajectory_unit, with_time, with_unit
-from figure_checks import texts_outside, units_of
+from figure_checks import overlapping_texts, texts_outside, units_of
 
 CYCLE = {"tau": [0.0, 0.5], "flap_angle": [0.0, 0.1], "pitch_angle_root": [0.1, 0.2], "lift": [1.0, 0.5],
          "thrust": [0.2, 0.3], "drag": [0.1, 0.1], "power": [3.0, 4.0]}
@@ -104,6 +104,36 @@ def test_cycle_png_labels_stay_inside_with_one_unit_per_axis(figures: list, tmp_
     for ax in figure.axes:
         assert len(units_of(ax.get_ylabel())) == 1, ax.get_ylabel()  # one unit per axis, and one there is
     assert {ax.get_xlabel() for ax in figure.axes if ax.get_xlabel()} == {"τ = f t [-]"}
+    assert overlapping_texts(figure, gap=4) == []
+
+
+def test_cycle_png_names_the_tip_twist_apart_from_the_root_pitch_and_gives_the_signs(figures: list,
+                                                                                     tmp_path: Path) -> None:
+    """A new user's review: θ named both the root pitch and the tip twist, and w's sign was not said.
+    The names are docs/metrics.md's (θ_root; w(b) positive down, ϑ(b) positive nose up)."""
+    plots.plot_cycle(FLEXIBLE, "flexible", tmp_path / "c.png", elastic=True)
+    plots.plot_cycle(HEAVE, "heave", tmp_path / "c.png", elastic=False)
+    flexible, heave = figures
+    labels = {ax.get_ylabel() for ax in flexible.axes}
+    assert {"tip deflection w(b), + down [m]", "elastic tip twist ϑ(b), + nose up [rad]"} <= labels
+    lines = {line.get_label() for ax in flexible.axes for line in ax.get_lines()}
+    assert {"root pitch θ_root", "tip deflection w(b)", "elastic tip twist ϑ(b)"} <= lines
+    assert "root pitch θ_root [rad]" in {ax.get_ylabel() for ax in heave.axes}
+
+
+def test_sweep_title_clears_the_panel_titles(figures: list, tmp_path: Path) -> None:
+    """A new user's review: sweep.png's title overlapped "forces (one wing)" and "input power"."""
+    columns = {"value [Hz]": [2.0, 3.0, 4.0], "success": [True] * 3, "mean_lift [N]": [0.8] * 3,
+               "mean_thrust [N]": [0.5, 0.9, 1.4], "mean_drag [N]": [0.1] * 3, "net_thrust [N]": [0.4, 0.8, 1.2],
+               "mean_power [W]": [3.3, 6.0, 9.1], "efficiency [-]": [0.77, 0.8, 0.81], "spectral_radius [-]": [0.0] * 3,
+               **{f"variables.kinematics.{name} [rad]": [0.1, 0.2, 0.3]
+                  for name in ("flap_amplitude", "pitch_mean", "pitch_amplitude", "phase")}}
+    title = "bird_scale_max_efficiency: sweep of kinematics.frequency"
+    plots.plot_sweep(columns, "kinematics.frequency", title, tmp_path / "s.png", xlabel="kinematics.frequency [Hz]")
+    (figure,) = figures
+    assert figure.get_suptitle() == title
+    # 4 pixels apart or more (tight_layout left 2: the letters touched)
+    assert texts_outside(figure) == [] and overlapping_texts(figure, gap=4) == []
 
 
 def test_samples_write_trajectories_on_a_uniform_grid(tmp_path: Path, capsys: pytest.CaptureFixture,

@@ -15,6 +15,7 @@ path the CoM flies is left out (trajectories.csv's ``h`` and ``distance``).
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping
@@ -25,7 +26,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (backend first)
 import numpy as np  # noqa: E402
 from matplotlib.animation import PillowWriter  # noqa: E402
-from matplotlib.ticker import MaxNLocator  # noqa: E402
+from matplotlib.ticker import FixedLocator, MaxNLocator  # noqa: E402
 
 from flapocp.model.structure import bending_shapes, torsion_shapes  # noqa: E402
 from flapocp.results import atomic_path  # noqa: E402
@@ -294,34 +295,131 @@ def cycle_figure(surfaces: np.ndarray, wing: Wing, title: str,
     ax = figure.add_axes((0.02, 0.04, 0.9, 0.78), projection="3d")
     for set_limits, centre, size in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), middle, extent):
         set_limits(centre - size / 2, centre + size / 2)
-    for axis, label, ticks in zip((ax.xaxis, ax.yaxis, ax.zaxis), ("x, forward", "y, span", "z, up"), (2, 3, 3)):
+    for axis, label, ticks in zip((ax.xaxis, ax.yaxis, ax.zaxis), ("x, forward", "y, span", "z, up"), (*TICKS, 3)):
         axis.set_major_locator(MaxNLocator(ticks))  # the chord is short: two ticks keep its labels apart
         axis.set_label_text(f"{label} [m]", fontsize=7)
         axis.labelpad = 0
     ax.tick_params(labelsize=6, pad=0)
+    # the z labels start right of the axis: centred, a minus sign sat on the tick mark (-0.4 read 0.4)
+    for label in ax.get_zticklabels():
+        label.set_horizontalalignment("left")
     ax.view_init(elev=25, azim=-35)  # from ahead, above and the root side
-    figure.suptitle(title, fontsize=7, y=0.985, va="top", wrap=True)
+    figure.suptitle(wrapped(figure, title, 7), fontsize=7, y=0.985, va="top")
     clock = figure.text(0.02, 0.83, "", fontsize=7)
     _fit(figure, ax, tuple(extent), surfaces[0], None if outlines is None else outlines[0])
     return figure, ax, clock
 
 
-#: The 3-D box's zoom, tried in turn until the axis labels lie inside the figure.
+#: The widest a title line may be, as a fraction of the figure's width (the rest: margins).
+TITLE_WIDTH = 0.92
+
+
+def wrapped(figure: "plt.Figure", title: str, fontsize: float) -> str:
+    """``title`` with each line broken after a `` · `` or ``,`` separator where it would be wider
+    than :data:`TITLE_WIDTH` of ``figure`` at ``fontsize`` (a headline with ``elastic part xK`` ran
+    to the frame's edges); a piece without a separator is never broken."""
+    probe = figure.text(0, 0, "", fontsize=fontsize)
+    renderer = figure.canvas.get_renderer()
+    limit = TITLE_WIDTH * figure.bbox.width
+
+    def width(text: str) -> float:
+        probe.set_text(text)
+        return probe.get_window_extent(renderer).width
+
+    def greedy(pieces: list[str], most: float) -> list[str]:
+        lines, current = [], ""
+        for piece in pieces:
+            candidate = f"{current} {piece}" if current else piece
+            if current and width(candidate) > most:
+                lines.append(current)
+                current = piece
+            else:
+                current = candidate
+        return [*lines, current]
+
+    out: list[str] = []
+    try:
+        for line in title.split("\n"):
+            pieces = re.split(r"(?<=[·,]) ", line)
+            lines = greedy(pieces, limit)
+            # as many lines, of even widths: no last word alone on its line
+            most = width(line) / len(lines)
+            while most < limit and len(even := greedy(pieces, most)) > len(lines):
+                most *= 1.05
+            out += even if most < limit and len(lines) > 1 else lines
+    finally:
+        probe.remove()
+    return "\n".join(out)
+
+
+#: The 3-D box's zoom, tried in turn until the axis labels lie inside the figure; the z label's
+#: pad (points), raised in turn until it clears the z tick labels.
 ZOOMS = (1.0, 0.9, 0.8, 0.7, 0.6, 0.5)
+LABELPADS = (0, 4, 8, 12, 16, 20, 24)
+#: Tick counts (MaxNLocator) of x and y before :func:`_thin`.
+TICKS = (2, 3)
+
+
+def tick_label_boxes(axis: Any, renderer: Any) -> list:
+    """The window boxes of ``axis``' drawn major tick labels (those inside its view interval)."""
+    low, high = sorted(axis.get_view_interval())
+    return [tick.label1.get_window_extent(renderer) for tick in axis.get_major_ticks()
+            if low <= tick.get_loc() <= high and tick.label1.get_text()]
+
+
+def _crowded(ax: Any, renderer: Any) -> bool:
+    """Whether the z label lies on, or within 2 pixels of, a z tick label."""
+    label = ax.zaxis.label.get_window_extent(renderer).padded(2)
+    return any(label.overlaps(box) for box in tick_label_boxes(ax.zaxis, renderer))
+
+
+def _thin(figure: "plt.Figure", axis: Any, renderer: Any) -> None:
+    """Fewer ticks on ``axis`` while its tick labels overlap (a foreshortened side): two, then
+    the one nearest 0."""
+    for fewer in (2, 1):
+        boxes = tick_label_boxes(axis, renderer)
+        if not any(a.overlaps(b) for i, a in enumerate(boxes) for b in boxes[i + 1:]):
+            return
+        if fewer == 2:
+            axis.set_major_locator(MaxNLocator(2))
+        else:
+            low, high = sorted(axis.get_view_interval())
+            axis.set_major_locator(FixedLocator([min((loc for loc in axis.get_majorticklocs() if low <= loc <= high),
+                                                     key=abs)]))
+        figure.canvas.draw()
 
 
 def _fit(figure: "plt.Figure", ax: Any, extent: tuple, surface: np.ndarray, outline: np.ndarray | None) -> None:
     """The largest :data:`ZOOMS` whose drawn axes (tick and axis labels, with a frame's
-    surface and body outline) lie inside the figure: mplot3d places its labels itself, outside the box."""
+    surface and body outline) lie inside the figure: mplot3d places its labels itself, outside the
+    box. At each zoom the z label's pad is the first of :data:`LABELPADS` that keeps it off the z
+    tick labels, and x and y get fewer ticks where their labels would overlap (:func:`_thin`)."""
     clock = figure.text(0, 0, "")
     drawn = [clock, *draw_frame(ax, clock, surface, 0.0, outline, None if outline is None else 0.0)]
     inside = figure.bbox.padded(0.5)
+
+    def fits() -> bool:
+        figure.canvas.draw()
+        box = ax.get_tightbbox(figure.canvas.get_renderer())
+        return inside.x0 <= box.x0 and inside.y0 <= box.y0 and box.x1 <= inside.x1 and box.y1 <= inside.y1
+
     try:
         for zoom in ZOOMS:
             ax.set_box_aspect(extent, zoom=zoom)
-            figure.canvas.draw()
-            box = ax.get_tightbbox(figure.canvas.get_renderer())
-            if inside.x0 <= box.x0 and inside.y0 <= box.y0 and box.x1 <= inside.x1 and box.y1 <= inside.y1:
+            ax.zaxis.labelpad = LABELPADS[0]
+            for axis, ticks in zip((ax.xaxis, ax.yaxis), TICKS):
+                axis.set_major_locator(MaxNLocator(ticks))
+            if not fits():  # one drawing for each zoom too large
+                continue
+            renderer = figure.canvas.get_renderer()
+            for pad in LABELPADS[1:]:
+                if not _crowded(ax, renderer):
+                    break
+                ax.zaxis.labelpad = pad
+                figure.canvas.draw()
+            for axis in (ax.xaxis, ax.yaxis):
+                _thin(figure, axis, renderer)
+            if fits():
                 return
     finally:
         for artist in drawn:

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from figure_checks import texts_outside, units_of
+from figure_checks import overlapping_texts, texts_outside, units_of
 
 from flapocp import animation, plots
 from flapocp.cli import main
@@ -153,9 +153,71 @@ def test_gif_labels_stay_inside_the_frame(flap: float) -> None:
             for artist in drawn:
                 artist.remove()
         assert [units_of(axis.get_label_text()) for axis in (ax.xaxis, ax.yaxis, ax.zaxis)] == [["m"]] * 3
-        assert figure.get_suptitle() == HEADLINE
+        assert figure.get_suptitle().replace("\n", " ") == HEADLINE.replace("\n", " ")  # wrapped, not cut
     finally:
         animation.plt.close(figure)
+
+
+#: bird_scale_flexible's cycle, roughly: flap amplitude 0.6 rad, the tip bending 0.45 m (a tall, thin box)
+SOFT = {**FLEXIBLE, "flap_angle": [1.5 * v for v in FLEXIBLE["flap_angle"]],
+        "bending_1": [15 * v for v in FLEXIBLE["bending_1"]],
+        "tip_deflection": [18 * v for v in FLEXIBLE["tip_deflection"]]}
+
+
+def _gif_figure(title: str, exaggerate: float = 1.0, columns: dict = SOFT) -> tuple:
+    tau, surfaces = animation.cycle_surfaces(columns, WING, exaggerate)
+    figure, ax, clock = animation.cycle_figure(surfaces, WING, title)
+    animation.draw_frame(ax, clock, surfaces[0], tau[0])
+    return figure, ax
+
+
+@pytest.mark.parametrize("columns", [FLEXIBLE, SOFT], ids=["stiff", "soft"])
+@pytest.mark.parametrize("exaggerate", [1.0, 3.0])
+def test_gif_texts_do_not_overlap(exaggerate: float, columns: dict) -> None:
+    """A new user's review: the z label sat on the z tick labels, the two x tick labels on each other."""
+    figure, ax = _gif_figure(HEADLINE, exaggerate, columns)
+    try:  # x and y labels are slanted: their upright boxes cover more than their letters
+        assert overlapping_texts(figure, (ax.xaxis.label, ax.yaxis.label)) == []
+    finally:
+        animation.plt.close(figure)
+
+
+def test_gif_minus_signs_clear_the_z_tick_marks() -> None:
+    """A new user's review: a centred -0.4 had its minus sign on the tick mark and read 0.4."""
+    figure, ax = _gif_figure(HEADLINE)
+    try:
+        figure.canvas.draw()
+        renderer = figure.canvas.get_renderer()
+        low, high = ax.get_zlim()
+        ticks = [tick for tick in ax.zaxis.get_major_ticks() if low <= tick.get_loc() <= high]
+        assert any(tick.label1.get_text().startswith("\N{MINUS SIGN}") for tick in ticks)
+        for tick in ticks:  # the labels on the right of the z axis, 2 pixels or more beyond its tick's end
+            mark = tick.tick1line.get_window_extent(renderer)
+            assert tick.label1.get_window_extent(renderer).x0 >= mark.x1 + 2, tick.label1.get_text()
+    finally:
+        animation.plt.close(figure)
+
+
+def test_a_long_title_is_wrapped_clear_of_the_frame_edges(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A new user's review: with --exaggerate 3 the title ran to the frame's edges."""
+    titles: list = []  # the title as drawn, its box and the frame's width (pixels)
+    figure_of = animation.cycle_figure
+
+    def spy(*args: object, **kwargs: object) -> tuple:
+        figure, ax, clock = figure_of(*args, **kwargs)
+        figure.canvas.draw()
+        box = figure._suptitle.get_window_extent(figure.canvas.get_renderer())
+        titles.append((figure.get_suptitle(), box, figure.bbox.width))
+        return figure, ax, clock
+
+    monkeypatch.setattr(animation, "cycle_figure", spy)
+    animation.write_cycle_gif(FLEXIBLE, WING, tmp_path / "cycle.gif", HEADLINE, exaggerate=3.0, frames=2)
+    ((text, box, width),) = titles
+    assert text.replace("\n", " ") == HEADLINE.replace("\n", " ") + ", elastic part x3"
+    lines = text.splitlines()
+    assert len(lines) == 3 and lines[1].endswith(" ·")  # broken after a separator, into even lines
+    assert abs(len(lines[1]) - len(lines[2])) < 0.5 * len(lines[1])
+    assert box.x0 >= 0.03 * width and box.x1 <= 0.97 * width
 
 
 # ------------------------------------------------------------------ free flight: the body pitching (issue 28)

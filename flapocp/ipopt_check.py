@@ -34,12 +34,6 @@ def ipopt_option_error(name: str, value: str | int | float) -> tuple[str, str] |
     x = ca.SX.sym("x")
     options = {"print_time": False, "ipopt": {"print_level": 0, "sb": "yes", name: value}}
     text, error = _capture_stdout(lambda: ca.nlpsol("option_check", "ipopt", {"x": x, "f": x**2}, options))
-    if error is None and not _solves_with(options):
-        # parsed, but refused when the solve starts: a linear solver this IPOPT was not built with
-        # (ma27, ma57, pardiso: HSL and Pardiso are not in CasADi's wheel) ends Invalid_Option
-        if name == "linear_solver":
-            return f"{value!r} is not available in this IPOPT", ", ".join(available_linear_solvers())
-        return f"IPOPT refuses {value!r} when it starts (Invalid_Option)", "see IPOPT's option list"
     if error is None:
         if isinstance(value, float) and not value.is_integer():
             # CasADi truncates a float given to an integer option (max_iter: 1.5 -> 1); a
@@ -61,11 +55,14 @@ def ipopt_option_error(name: str, value: str | int | float) -> tuple[str, str] |
     return f"IPOPT rejects {value!r}", _allowed(text) or "see IPOPT's option list"
 
 
-#: The ``linear_solver`` settings that need no library of their own (HSL's ma27 ... ma97 and Pardiso
-#: are loaded at run time, and CasADi's wheel has none): which of these a build has is probed. Only
-#: these are probed because IPOPT crashes (segmentation fault) when one process asks it for several
-#: missing HSL solvers in a row.
+#: The ``linear_solver`` settings that need no library of their own: which of these a build has is
+#: probed (a one-variable solve each). HSL's ma27 ... ma97 and Pardiso are loaded at run time from
+#: a library CasADi's wheel does not have; IPOPT parses them and then refuses to start
+#: (Invalid_Option), and starting ma97 without its library crashes the process (segmentation
+#: fault), so they are never started here: they pass only with the option naming their library.
 BUILT_IN_LINEAR_SOLVERS = ("mumps", "spral")
+#: The options that give IPOPT the library of a solver it does not have built in.
+LIBRARY_OPTIONS = ("hsllib", "pardisolib")
 
 
 def _solves_with(options: dict) -> bool:
@@ -81,24 +78,27 @@ def _solves_with(options: dict) -> bool:
 @functools.lru_cache(maxsize=1)
 def available_linear_solvers() -> tuple[str, ...]:
     """The settings of :data:`BUILT_IN_LINEAR_SOLVERS` this IPOPT can run (probed once: ~4 ms each)."""
-    import casadi as ca
-
-    x = ca.SX.sym("x")
-    available = []
-    for name in BUILT_IN_LINEAR_SOLVERS:
-        options = {"print_time": False, "ipopt": {"print_level": 0, "sb": "yes", "linear_solver": name}}
-        _, error = _capture_stdout(lambda: ca.nlpsol("option_check", "ipopt", {"x": x, "f": x**2}, options))
-        if error is None and _solves_with(options):
-            available.append(name)
-    return tuple(available)
+    options = {"print_time": False, "ipopt": {"print_level": 0, "sb": "yes"}}
+    return tuple(name for name in BUILT_IN_LINEAR_SOLVERS if ipopt_option_error("linear_solver", name) is None
+                 and _solves_with({**options, "ipopt": {**options["ipopt"], "linear_solver": name}}))
 
 
 def check_ipopt_options(options: Mapping[str, str | int | float]) -> tuple[str, str, str] | None:
-    """The first rejected option as ``(name, reason, allowed)``, or None if IPOPT takes them all."""
+    """The first rejected option as ``(name, reason, allowed)``, or None if IPOPT takes them all.
+
+    A ``linear_solver`` IPOPT parses but cannot start (ma27, ma57, pardiso: not in CasADi's wheel)
+    is refused unless the options also name its library (:data:`LIBRARY_OPTIONS`); before, every
+    solve of it ended ``error (Invalid_Option)`` with a nonsense table."""
     for name, value in options.items():
         problem = ipopt_option_error(name, value)
         if problem is not None:
             return (name, *problem)
+    solver = options.get("linear_solver")
+    if solver is not None and not any(key in options for key in LIBRARY_OPTIONS):
+        available = available_linear_solvers()
+        if str(solver).lower() not in available:
+            return ("linear_solver", f"{solver!r} is not available in this IPOPT (its library is not loaded: "
+                    f"give {' or '.join(LIBRARY_OPTIONS)})", ", ".join(available))
     return None
 
 

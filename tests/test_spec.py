@@ -277,6 +277,9 @@ BAD = [
     # solve used to end 'error (Invalid_Option, <garbage> iterations)' with a nonsense table
     (mutate("solver.ipopt.linear_solver", "ma27"), "solver.ipopt.linear_solver", "'ma27' is not available in this IPOPT",
      "mumps, spral"),
+    # never started without its library: IPOPT's ma97 then crashes the process (segmentation fault)
+    (mutate("solver.ipopt.linear_solver", "ma97"), "solver.ipopt.linear_solver", "'ma97' is not available in this IPOPT",
+     "mumps, spral"),
     (mutate("solver.ipopt.linear_solver", "pardisomkl"), "solver.ipopt.linear_solver", "IPOPT rejects 'pardisomkl'",
      "mumps, spral"),
     (mutate("constraints.spectral_radius", {"min": 0.5}), "constraints.spectral_radius.min",
@@ -472,3 +475,11 @@ def test_override_messages_are_one_line(assignment: str) -> None:
 def test_override_strips_whitespace() -> None:
     out = apply_override(base(), " wing . chord =0.1", "o.yaml")
     assert parse_problem(out, "o.yaml").wing.chord == 0.1
+
+
+def test_a_linear_solver_with_its_library_named_is_left_to_ipopt() -> None:
+    # hsllib / pardisolib load HSL's or Pardiso's solvers at run time: with one given, the check
+    # cannot know whether the library is there and leaves the solver to IPOPT
+    data = mutate("solver.ipopt.linear_solver", "ma27")
+    data["solver"]["ipopt"]["hsllib"] = "/opt/hsl/libcoinhsl.so"
+    assert parse_problem(data, "prob.yaml").solver.ipopt["linear_solver"] == "ma27"

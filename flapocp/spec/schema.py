@@ -378,15 +378,15 @@ class Solver(_Section):
 
     ipopt: Mapping[str, str | int | float] = _options(doc=(
         "IPOPT options passed through (names [a-z_0-9]+, scalar values; YAML booleans become "
-        "IPOPT's yes/no; IPOPT checks each, and a linear_solver this IPOPT cannot load is refused: "
-        "CasADi's IPOPT has mumps and spral, not HSL's ma27/ma57 or Pardiso); read-only."))
+        "IPOPT's yes/no; IPOPT checks each; CasADi's IPOPT has the linear solvers mumps and spral, and "
+        "HSL's ma27 ... ma97 or Pardiso are refused unless hsllib or pardisolib names their library); read-only."))
     starts: int = _int(1, 1, 1000, unit="", doc="Number of multi-start solves.")
     time_limit: float = _real(0.0, "[0, 1e7]", 0.0, 1e7, unit="s", doc=(
         "Wall-clock cap of the whole solve: every IPOPT call, the fallbacks, the starts and the 2N check "
         "(0: none). A solve it stops ends with status time_limit and what it has; a 2N check it stops "
         "is skipped and says so. IPOPT stops at it (max_wall_time: the time left, at least 0.5 s) and "
         "each step checks it before it starts, but a model or NLP construction and the CVODES check of "
-        "an answer run to their end: a 3-D flexible wing's solve with a 5 s limit ends after 15-23 s."),
+        "an answer run to their end, so a solve may end later by their time (docs/cli.md)."),
         hashed_default=False)
     compile: bool = _bool(False, doc=(
         "Compile the optimisation NLP's interval Jacobian and Hessian to C with the system compiler, "

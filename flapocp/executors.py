@@ -285,8 +285,11 @@ def _run_dask(function: Callable[[Chunk], list[dict]], chunks: Sequence[Chunk], 
     Client, dask_completed = distributed.Client, distributed.as_completed
     try:
         client = Client(address)
-    except OSError as error:  # no scheduler there: the address is the user's, not a bug
-        raise DaskInputError(address, f"cannot connect to a dask scheduler ({str(error).splitlines()[0]})",
+    except (OSError, ValueError, TypeError) as error:
+        # no scheduler there (OSError) or no address at all (foo://x:1, localhost:abc: ValueError
+        # from dask's address parser): the address is the user's, not a bug
+        reason = "cannot connect to a dask scheduler" if isinstance(error, OSError) else "not a dask scheduler address"
+        raise DaskInputError(address, f"{reason} ({(str(error).splitlines() or [type(error).__name__])[0]})",
                              "the address of a running dask.distributed scheduler, e.g. tcp://HOST:8786") from None
     with client:
         futures = client.map(function, list(chunks), pure=False)

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from flapocp.executors import DASK_HINT, WITHOUT_DASK
-from tests.cli_runner import run_main
+from cli_runner import run_main
 
 COMMANDS = [
     ["solve", "bird_scale_max_efficiency", "--starts", "2"],
@@ -52,6 +52,16 @@ def test_no_scheduler_at_the_address_is_one_line_exit_2(tmp_path: Path, capsys: 
     assert last.startswith(f"error: --dask: {address}: cannot connect to a dask scheduler")
     assert last.endswith("(allowed: the address of a running dask.distributed scheduler, e.g. tcp://HOST:8786)")
     assert "internal error" not in stderr
+
+
+@pytest.mark.parametrize("address", ["foo://x:1", "localhost:abc"])
+def test_a_malformed_address_is_one_line_exit_2(address: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    # dask's address parser raises ValueError: the user's address, not 'internal error', exit 3
+    pytest.importorskip("dask.distributed")
+    code, _, stderr = run_main([*COMMANDS[1], "--out", str(tmp_path / "out"), "--dask", address], capsys)
+    assert code == 2 and "internal error" not in stderr
+    assert stderr.strip().splitlines()[-1].startswith(f"error: --dask: {address}: not a dask scheduler address (")
+    assert not (tmp_path / "out").exists()
 
 
 def test_the_library_raises_the_same_error_without_the_extra(monkeypatch: pytest.MonkeyPatch) -> None:

@@ -317,16 +317,37 @@ def test_grid_note_tells_an_unconverged_objective_from_a_flat_optimum() -> None:
     assert grid_note({}) is None
 
 
-@pytest.mark.parametrize("bound, shifted", [(6.28318, "{min: -3.14159, max: 3.14159}"), (-3.14159, "{min: 0, max: 6.28318}")])
-def test_a_phase_on_its_bound_is_the_box_wrapping(bound: float, shifted: str, capsys: pytest.CaptureFixture) -> None:
+@pytest.mark.parametrize("bound, box, shifted", [
+    (6.28318, [0.0, 6.28318], "{min: -3.14159, max: 3.14159}"),
+    (0.0, [0.0, 6.28318], "{min: -3.14159, max: 3.14159}"),  # |price * 0| was 0: judged by the box's width
+    (-3.14159, [-3.14159, 3.14159], "{min: 0, max: 6.28318}"),
+    (3.14159, [0.0, 3.14159], None),  # a phase held in [0, pi] on purpose: a real limit, not a wrap
+])
+def test_a_phase_on_its_bound_is_the_box_wrapping(bound: float, box: list[float], shifted: str | None,
+                                                  capsys: pytest.CaptureFixture) -> None:
     from flapocp.cli.output import _print_bounds
 
     doc = {"success": True, "objective": {"value": 1.5},
-           "at_bound": {"kinematics.phase": {"bound": "max", "bound_value": bound, "value": bound, "price": -0.005},
-                        "kinematics.frequency": {"bound": "max", "bound_value": 10.0, "value": 10.0, "price": -0.1}}}
+           "at_bound": {"kinematics.phase": {"bound": "max", "bound_value": bound, "range": box, "value": bound,
+                                             "price": -0.005},
+                        "kinematics.frequency": {"bound": "max", "bound_value": 10.0, "range": [3.0, 10.0],
+                                                 "value": 10.0, "price": -0.1}}}
     _print_bounds(doc)
     lines = capsys.readouterr().out.splitlines()
-    assert any(line.startswith("warning: kinematics.phase stops on its bound") and shifted in line for line in lines)
-    # the other variable keeps the plain warning, without the phase
-    assert any(line.startswith("warning: the optimum is set by the bound of kinematics.frequency,") for line in lines)
-    assert not any("bound of kinematics.phase" in line for line in lines)
+    wrap = [line for line in lines if line.startswith("warning: kinematics.phase stops on its bound")]
+    plain = [line for line in lines if line.startswith("warning: the optimum is set by the bound of")]
+    if shifted is None:
+        assert not wrap and plain == ["warning: the optimum is set by the bound of kinematics.phase, kinematics.frequency, "
+                                      "not by the physics alone: moving it moves the answer"]
+    else:
+        assert len(wrap) == 1 and shifted in wrap[0]
+        assert plain and "kinematics.phase" not in plain[0] and "kinematics.frequency" in plain[0]
+
+
+def test_a_bound_at_zero_is_judged_by_the_box_s_width(capsys: pytest.CaptureFixture) -> None:
+    from flapocp.cli.output import _print_bounds
+
+    # pitch_amplitude on its lower bound 0 with a real price: |price * 0| said nothing before
+    entry = {"bound": "min", "bound_value": 0.0, "range": [0.0, 0.8], "value": 0.0, "price": -0.05}
+    _print_bounds({"success": True, "objective": {"value": 1.5}, "at_bound": {"kinematics.pitch_amplitude": entry}})
+    assert "warning: the optimum is set by the bound of kinematics.pitch_amplitude" in capsys.readouterr().out

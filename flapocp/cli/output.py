@@ -158,13 +158,11 @@ def _print_bounds(doc: dict[str, Any]) -> None:
         unit = _key_unit(key) or ""
         print(f"  at bound: {key} = {_number(entry['bound_value'], '.6g')} {unit} ({entry['bound']}); "
               f"d objective / d bound = {_number(entry['price'], '.3g')}".replace("  (", " ("))
-    # the elasticity of the objective to the bound, |price * bound| / |objective|, says whether it matters
-    objective = abs((doc.get("objective") or {}).get("value") or 0.0) or 1.0
-    setting = [key for key, entry in at_bound.items()
-               if entry.get("price") is not None and abs(entry["price"] * entry["bound_value"]) > BOUND_ELASTICITY * objective]
     if not doc.get("success", True):
         return
-    for key in [key for key in setting if key in PERIODIC_VARIABLES]:
+    objective = abs((doc.get("objective") or {}).get("value") or 0.0) or 1.0
+    setting = [key for key, entry in at_bound.items() if _sets_the_optimum(key, entry, objective)]
+    for key in [key for key in setting if _wraps(key, at_bound[key])]:
         setting.remove(key)
         bound = at_bound[key]["bound_value"]
         shifted = "{min: 0, max: 6.28318}" if abs(abs(bound) - math.pi) < 0.01 else "{min: -3.14159, max: 3.14159}"
@@ -173,6 +171,31 @@ def _print_bounds(doc: dict[str, Any]) -> None:
     if setting:
         print(f"warning: the optimum is set by the bound of {', '.join(setting)}, not by the physics alone: "
               "moving it moves the answer")
+
+
+def _span(entry: dict[str, Any]) -> float | None:
+    """The width of a variable's box (``at_bound``'s ``range``; None in an older solution.json)."""
+    box = entry.get("range")
+    return float(box[1] - box[0]) if box else None
+
+
+def _sets_the_optimum(key: str, entry: dict[str, Any], objective: float) -> bool:
+    """The objective's elasticity to the bound, |price * scale| / |objective| > BOUND_ELASTICITY,
+    the scale being the bound's value, or the box's width for a bound at 0 and for an angle
+    modulo 2 pi (whose value says nothing of how far it may move)."""
+    price, scale = entry.get("price"), abs(entry["bound_value"])
+    if price is None:
+        return False
+    if (key in PERIODIC_VARIABLES or scale == 0.0) and _span(entry):
+        scale = _span(entry)
+    return abs(price * scale) > BOUND_ELASTICITY * objective
+
+
+def _wraps(key: str, entry: dict[str, Any]) -> bool:
+    """A periodic variable whose box spans a whole turn: its bound is where the box wraps (a
+    narrower box, such as a phase held in [0, pi] on purpose, is a real limit)."""
+    span = _span(entry)
+    return key in PERIODIC_VARIABLES and span is not None and span >= 2 * math.pi * (1 - 1e-4)
 
 
 #: how a constraint's side reads in the table

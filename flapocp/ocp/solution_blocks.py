@@ -136,6 +136,7 @@ def bound_report(nlp: PeriodicNLP, outcome: IpoptOutcome) -> dict[str, dict[str,
         report[d.path] = {
             "bound": side,
             "bound_value": d.upper if side == "max" else d.lower,
+            "range": [d.lower, d.upper],
             "value": value,
             "price": float(-nlp.objective_sign * total * nlp.objective_reference / d.scale),
         }

@@ -312,6 +312,9 @@ def test_grid_note_tells_an_unconverged_objective_from_a_flat_optimum() -> None:
     moved = grid_note({**base, "refinement_objective_change": 3e-3, "refinement_variable_change": 8.7e-4})
     assert moved is not None and moved.startswith("warning: not grid-converged") and "0.003" in moved
     # a failed 2N solve (NaN entries are None in JSON) or no check at all: nothing to say
+    capped = grid_note({**base, "refinement_objective_change": 3e-3, "refinement_variable_change": 1e-3,
+                        "refinement_status": "auto_refine stopped at its cap, N = 640 checked against 1280"})
+    assert capped is not None and capped.endswith("auto_refine stopped at its cap, N = 640 checked against 1280")
     assert grid_note({**base, "refinement_objective_change": None, "refinement_variable_change": None}) is None
     assert grid_note({**base, "refinement_objective_change": float("nan"), "refinement_variable_change": 1.0}) is None
     assert grid_note({}) is None

@@ -135,9 +135,11 @@ def grid_note(verification: dict[str, Any]) -> str | None:
     numbers = (tolerance, objective, variables)
     if any(x is None or not math.isfinite(x) for x in numbers) or max(objective, variables) <= tolerance:
         return None  # no check, or a failed 2N solve (NaN: refinement_status says why)
-    moved = (f"the 2N check ({verification.get('refinement_intervals')} intervals) moved the objective {objective:.3g} "
-             f"and the variables {variables:.3g} of their ranges (refinement_tolerance {tolerance:g})")
-    fix = "discretization.auto_refine: true doubles N until both are within it"
+    moved = (f"the 2N check ({verification.get('refinement_intervals')} intervals) moved the objective by {objective:.3g} "
+             f"of its value and the variables by {variables:.3g} of their scales max(|min|, |max|) "
+             f"(refinement_tolerance {tolerance:g})")
+    capped = str(verification.get("refinement_status", ""))
+    fix = capped if capped.startswith("auto_refine") else "discretization.auto_refine: true doubles N until both are within it"
     if objective > tolerance:
         return f"warning: not grid-converged: {moved}; {fix}"
     return f"note: {moved}: the objective is grid-converged, the variables of this flat optimum are not; {fix}"

@@ -55,7 +55,8 @@ from bench_rigid import accuracy_rows, rigid_rows
 from bench_studies import flexible_front, full_sizes, rigid_front, study_rows
 from flapocp.api import OCP
 from flapocp.plots import plt, save_figure
-from flapocp.results import atomic_write_text, csv_text
+from flapocp.results import csv_text
+from flapocp.files import atomic_write_text
 from flapocp.spec import load_problem, problem_names
 from flapocp.studies import unwritable_out
 

@@ -29,7 +29,7 @@ from matplotlib.animation import PillowWriter  # noqa: E402
 from matplotlib.ticker import FixedLocator, MaxNLocator  # noqa: E402
 
 from flapocp.model.structure import bending_shapes, torsion_shapes  # noqa: E402
-from flapocp.results import atomic_path  # noqa: E402
+from flapocp.files import atomic_path  # noqa: E402
 from flapocp.spec import Problem, Wing  # noqa: E402
 
 Columns = dict[str, list[float]]

@@ -14,12 +14,14 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (backend first)
 
-from flapocp.results import atomic_path, with_unit  # noqa: E402
+from flapocp.results import with_unit  # noqa: E402
+
+from flapocp.files import atomic_path
 from flapocp.spec import METRIC_UNITS, REPORTED_METRIC_UNITS  # noqa: E402
 
 
 def save_figure(figure: "plt.Figure", path: Path) -> None:
-    """Save through a temporary file and a rename (``results.atomic_path``), then close the figure."""
+    """Save through a temporary file and a rename (``flapocp.files.atomic_path``), then close the figure."""
     try:
         # the temporary name keeps the real suffix: matplotlib picks the format from it
         with atomic_path(path, suffix=Path(path).suffix) as temp:

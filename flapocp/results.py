@@ -1,27 +1,25 @@
 """Results: the :class:`Solution` record, its JSON/CSV forms and atomic file output.
 
 ``Solution.to_json()`` is the document of docs/metrics.md §6 (``solve --json`` / ``solution.json``;
-``evaluate`` omits ``objective`` and ``variables``). Files are written atomically: to a
-temporary file in the same folder, then renamed, so a killed run never leaves half a file.
-No CasADi here.
+``evaluate`` omits ``objective`` and ``variables``). Files are written whole
+(:mod:`flapocp.files`). No CasADi here.
 """
 
 from __future__ import annotations
 
-import contextlib
 import csv
 import io
 import json
 import math
 import operator
-import os
-import shutil
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, ContextManager, Iterator, Protocol, Sequence
+from typing import Any, Protocol, Sequence
 
 import yaml
+
+from flapocp.files import atomic_write_text
+
 
 
 class OrbitSampler(Protocol):
@@ -182,59 +180,6 @@ def error_summary(error: BaseException) -> str:
     one-line status such as a failed point's ``"error: ..."``."""
     text = str(error)
     return text.splitlines()[0] if text.strip() else error.__class__.__name__
-
-
-@contextlib.contextmanager
-def atomic_path(path: Path, suffix: str = ".tmp") -> Iterator[Path]:
-    """A temporary path beside ``path`` to write to; renamed onto ``path`` (mode 0644) when the
-    block succeeds, removed when it fails, so ``path`` is never half-written."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, temp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=suffix)
-    os.close(handle)
-    try:
-        yield Path(temp)
-        os.chmod(temp, 0o644)  # mkstemp creates 0600; results are meant to be shared
-        os.replace(temp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(temp)
-        raise
-
-
-@contextlib.contextmanager
-def staged_folder(out: Path, names: Sequence[str], guard: Callable[[], ContextManager[Any]] = contextlib.nullcontext,
-                  before_moving: Callable[[], None] = lambda: None) -> Iterator[Path]:
-    """A hidden temporary folder inside ``out`` to write the files ``names`` to, so that they land
-    together: when the block succeeds each one written is renamed into ``out`` (``names[0]``, the
-    main result, last); when it fails nothing reaches ``out``. The folder, and ``out`` if this made
-    it and it stayed empty, are removed either way. ``guard`` wraps the moves and the clean-up (the
-    command line's Ctrl-C shield); ``before_moving`` runs first inside it (its Ctrl-C check)."""
-    out = Path(out)
-    created = not out.exists()
-    out.mkdir(parents=True, exist_ok=True)
-    stage = Path(tempfile.mkdtemp(dir=out, prefix=".flapocp-"))
-    try:
-        yield stage
-        with guard():
-            before_moving()
-            for name in reversed(names):
-                if (stage / name).exists():
-                    if (stage / name).is_dir() and (out / name).is_dir():  # --force: the old folder goes
-                        shutil.rmtree(out / name)
-                    os.replace(stage / name, out / name)
-    finally:
-        with guard():
-            shutil.rmtree(stage, ignore_errors=True)
-            if created:
-                with contextlib.suppress(OSError):  # only if still empty: nothing was written
-                    out.rmdir()
-
-
-def atomic_write_text(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file and a rename."""
-    with atomic_path(path) as temp:
-        temp.write_text(text, encoding="utf-8", newline="")
 
 
 def with_unit(name: str, unit: str | None) -> str:

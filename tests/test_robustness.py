@@ -15,7 +15,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from flapocp.results import atomic_write_text, staged_folder
+from flapocp.files import atomic_write_text, staged_folder
 from cli_runner import run_main
 
 #: the end of every bad-input line (docs/cli.md § Exit codes and error messages)
@@ -162,3 +162,16 @@ def test_a_staged_folder_it_made_goes_when_nothing_lands(tmp_path: Path) -> None
     with staged_folder(out, ("table.csv", "unwritten.png")) as stage:
         atomic_write_text(stage / "table.csv", "new\n")
     assert [p.name for p in out.iterdir()] == ["table.csv"]  # a name never written is not created
+
+
+def test_a_staged_move_that_cannot_be_done_stops_before_the_first(tmp_path: Path) -> None:
+    (tmp_path / "table.png").mkdir()  # a folder where the figure would land
+    (tmp_path / "table.csv").write_text("old\n")
+    with pytest.raises(IsADirectoryError):
+        with staged_folder(tmp_path, ("table.csv", "table.png")) as stage:
+            atomic_write_text(stage / "table.csv", "new\n")
+            atomic_write_text(stage / "table.png", "new png\n")
+    assert (tmp_path / "table.csv").read_text() == "old\n" and (tmp_path / "table.png").is_dir()
+    with pytest.raises(ValueError, match="plain file names"):
+        with staged_folder(tmp_path, ("sub/table.csv",)):
+            pass

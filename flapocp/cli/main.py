@@ -194,7 +194,7 @@ def _evaluate(problem: Any, args: argparse.Namespace) -> int:
 def _evaluate_uvlm(problem: Any, args: argparse.Namespace) -> int:
     """``evaluate --aero uvlm``: the UVLM document, printed and (``--out``) written as uvlm.json."""
     from flapocp.studies.uvlm_check import uvlm_report
-    from flapocp.results import atomic_write_text
+    from flapocp.files import atomic_write_text
 
     if args.out is not None:
         _check_out(args.out, ("uvlm.json",), args.force)
@@ -317,7 +317,7 @@ def _write_interrupted_starts(problem: Any, finished: list[dict], count: int, ar
     """``--out DIR/solution.json`` of an interrupted multi-start: its best finished start (IPOPT's
     optimum, not verified), status ``interrupted``, and a ``starts`` block with every start's status."""
     from flapocp.executors import shielded
-    from flapocp.results import atomic_write_text
+    from flapocp.files import atomic_write_text
 
     statuses = {row["index"]: row["status"] for row in finished}
     good = [row["solution"] for row in finished if row["solution"] is not None and row["solution"].success]

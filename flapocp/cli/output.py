@@ -11,7 +11,8 @@ from pathlib import Path
 from typing import Any, Iterator, Sequence
 
 from flapocp.cli.interrupt import _CtrlC
-from flapocp.results import staged_folder, with_unit
+from flapocp.results import with_unit
+from flapocp.files import staged_folder
 from flapocp.spec import METRIC_UNITS, REPORTED_METRIC_UNITS, ProblemError, efficiency_regime
 from flapocp.spec.schema import _field
 from flapocp.studies import unwritable_out
@@ -31,7 +32,7 @@ def _check_out(out: Path, files: Sequence[str], force: bool) -> None:
 
 @contextlib.contextmanager
 def _staged(out: Path, files: Sequence[str], ctrl_c: "_CtrlC") -> Iterator[Path]:
-    """``flapocp.results.staged_folder`` for ``files`` in ``out``, the moves and the clean-up shielded
+    """``flapocp.files.staged_folder`` for ``files`` in ``out``, the moves and the clean-up shielded
     from Ctrl-C: interrupted at any time during the command, nothing reaches ``out``."""
     from flapocp.executors import shielded
 

@@ -23,7 +23,9 @@ from collections.abc import Callable, Sequence
 from dataclasses import fields
 from pathlib import Path
 
-from flapocp.results import TRAJECTORY_UNITS, atomic_write_text
+from flapocp.results import TRAJECTORY_UNITS
+
+from flapocp.files import atomic_write_text
 from flapocp.spec import FOURIER_PATHS, FREE_ALLOWED
 from flapocp.spec.free_kinematics import _FOURIER_PATTERNS
 from flapocp.spec.problem import _TOP_KEYS

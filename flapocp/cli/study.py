@@ -216,7 +216,8 @@ def _write_points(folder: Path, rows: Sequence[dict], first: Any, second: Any, s
     """``points/NN/``: each point's ``solution.json`` (with its warm start), ``trajectories.csv``
     and ``problem.yaml`` (the point's problem, guesses at its optimum: ``flapocp evaluate``
     replays it, ``flapocp solve ... --warm-start .../solution.json`` re-solves it)."""
-    from flapocp.results import atomic_write_text, problem_yaml_text, write_solution
+    from flapocp.results import problem_yaml_text, write_solution
+    from flapocp.files import atomic_write_text
 
     for row in rows:
         point = folder / f"{row['index']:0{width}d}"
@@ -279,7 +280,8 @@ def _write_study(
 def _write_files(out: Path, files: Sequence[str], columns: dict[str, list], extra: Callable[[Path], None],
                  ctrl_c: _CtrlC) -> None:
     """``files[0]`` (the CSV of ``columns``) and what ``extra`` writes into the stage, all or nothing."""
-    from flapocp.results import atomic_write_text, csv_text
+    from flapocp.results import csv_text
+    from flapocp.files import atomic_write_text
 
     with _staged(out, files, ctrl_c) as stage:
         extra(stage)

@@ -15,7 +15,7 @@ from collections.abc import Sequence
 from dataclasses import MISSING, Field, fields
 from pathlib import Path
 
-from flapocp.results import atomic_write_text
+from flapocp.files import atomic_write_text
 from flapocp.spec.checks import VARIABLE_KEYS
 from flapocp.spec.examples import COLLOCATED_EXAMPLE, EXAMPLE, FLIGHT_EXAMPLE, FREE_EXAMPLE, LONGITUDINAL_EXAMPLE
 from flapocp.spec.free_kinematics import _FOURIER_PATTERNS, FOURIER_PATHS, AngleLimits, FourierSeries

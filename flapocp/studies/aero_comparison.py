@@ -17,7 +17,8 @@ from pathlib import Path
 
 from flapocp.api import OCP
 from flapocp.plots import plt, save_figure
-from flapocp.results import atomic_write_text, csv_text, staged_folder
+from flapocp.results import csv_text
+from flapocp.files import atomic_write_text, staged_folder
 from flapocp.spec import ProblemError, load_problem
 from flapocp.studies import unwritable_out
 from flapocp.studies.sweep import rows_to_columns, solution_row

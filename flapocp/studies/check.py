@@ -17,7 +17,8 @@ from typing import Any
 
 from flapocp.api import OCP
 from flapocp.ocp import strategy
-from flapocp.results import Comparison, Solution, Tolerances, atomic_write_text, compare_solutions, read_solution
+from flapocp.results import Comparison, Solution, Tolerances, compare_solutions, read_solution
+from flapocp.files import atomic_write_text
 from flapocp.spec import Problem, ProblemError, load_problem, override_problem, problem_names, problems_dir
 
 #: The folder of the references, beside the named problems' ``problems/``.

@@ -45,7 +45,8 @@ from flapocp.api import OCP
 from flapocp.ocp.floquet import floquet_multipliers, monodromy_from_collocation
 from flapocp.ocp.orbit import OrbitEvaluator
 from flapocp.plots import plt, save_figure
-from flapocp.results import atomic_write_text, csv_text, staged_folder
+from flapocp.results import csv_text
+from flapocp.files import atomic_write_text, staged_folder
 from flapocp.spec import Problem, load_problem
 from flapocp.studies import unwritable_out
 

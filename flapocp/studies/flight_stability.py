@@ -45,7 +45,8 @@ import numpy as np
 
 from flapocp.api import OCP
 from flapocp.plots import plot_flight_stability
-from flapocp.results import Solution, atomic_write_text, csv_text, error_summary, staged_folder, with_unit
+from flapocp.results import Solution, csv_text, error_summary, with_unit
+from flapocp.files import atomic_write_text, staged_folder
 from flapocp.spec import METRIC_UNITS, ProblemError, load_problem
 from flapocp.studies import unwritable_out
 

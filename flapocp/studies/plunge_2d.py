@@ -33,7 +33,8 @@ from typing import Any
 import numpy as np
 
 from flapocp.api import evaluate
-from flapocp.results import atomic_write_text, csv_text, with_unit
+from flapocp.results import csv_text, with_unit
+from flapocp.files import atomic_write_text
 from flapocp.spec import load_problem
 from flapocp.studies import unwritable_out
 

@@ -18,7 +18,9 @@ from pathlib import Path
 
 import numpy as np
 
-from flapocp.results import atomic_write_text, csv_text, error_summary
+from flapocp.results import csv_text, error_summary
+
+from flapocp.files import atomic_write_text
 from flapocp.spec import Problem, load_problem
 from flapocp.studies import unwritable_out
 from flapocp.api import solve

@@ -38,7 +38,8 @@ import numpy as np
 from flapocp.api import OCP
 from flapocp.executors import default_workers, run_chunks
 from flapocp.plots import plt, save_figure
-from flapocp.results import atomic_write_text, csv_text, error_summary, staged_folder
+from flapocp.results import csv_text, error_summary
+from flapocp.files import atomic_write_text, staged_folder
 from flapocp.spec import Problem, load_problem
 from flapocp.studies import unwritable_out
 from flapocp.studies.sweep import rows_to_columns

@@ -27,7 +27,8 @@ from pathlib import Path
 from flapocp.api import OCP, solve
 from flapocp.executors import default_workers, run_chunks
 from flapocp.model.section import section_properties
-from flapocp.results import atomic_write_text, csv_text
+from flapocp.results import csv_text
+from flapocp.files import atomic_write_text
 from flapocp.spec import load_problem
 from flapocp.studies import unwritable_out
 from flapocp.studies.stiffness import AERO_MODELS, BASE, TIP_BOUND

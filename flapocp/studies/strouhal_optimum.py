@@ -41,7 +41,8 @@ from pathlib import Path
 from flapocp.api import OCP
 from flapocp.executors import run_chunks
 from flapocp.plots import plt, save_figure
-from flapocp.results import Solution, atomic_write_text, csv_text, error_summary, staged_folder, with_unit
+from flapocp.results import Solution, csv_text, error_summary, with_unit
+from flapocp.files import atomic_write_text, staged_folder
 from flapocp.spec import METRIC_UNITS, load_problem
 from flapocp.studies import unwritable_out
 

@@ -42,7 +42,8 @@ from typing import Any
 
 from flapocp.api import evaluate, solve
 from flapocp.plots import plt, save_figure
-from flapocp.results import atomic_write_text, staged_folder, with_unit
+from flapocp.results import with_unit
+from flapocp.files import atomic_write_text, staged_folder
 from flapocp.spec import METRIC_UNITS, Problem, ProblemError, load_problem, override_problem
 from flapocp.studies import unwritable_out
 from flapocp.studies.uvlm_check import uvlm_replay

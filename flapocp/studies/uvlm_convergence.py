@@ -44,7 +44,9 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
-from flapocp.results import atomic_write_text, csv_text, with_unit
+from flapocp.results import csv_text, with_unit
+
+from flapocp.files import atomic_write_text
 from flapocp.studies.sweep import rows_to_columns
 from flapocp.studies.uvlm_comparison import (
     BASE,

@@ -128,7 +128,7 @@ def test_finite_span_moves_the_pigeon_into_the_band_and_the_rigid_wing_above_it(
 
 
 def test_a_failed_figure_leaves_the_old_table(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    # the CSV and the PNG land together (flapocp.results.staged_folder), not the table alone
+    # the CSV and the PNG land together (flapocp.files.staged_folder), not the table alone
     (tmp_path / "strouhal_optimum.csv").write_text("old\n")
 
     def broken_plot(rows, path) -> None:

@@ -28,23 +28,24 @@ AT_BOUND = 1e-4
 #: dimensionless metrics use it as an absolute floor.
 MISMATCH_FLOOR = 1e-6
 #: A metric constraint is active (listed with its price in the solve table) when its metric is
-#: within this fraction of its bound, or of the metric's scale in the NLP for a bound near zero.
+#: within this fraction of its bound, or of the metric's physical scale for a bound near zero.
 ACTIVE_RTOL = 1e-5
 
 
 def _constraint_prices(nlp: PeriodicNLP, outcome: IpoptOutcome, metrics: dict[str, float]) -> dict[str, dict[str, Any]]:
     """:meth:`PeriodicNLP.constraint_prices`, each marked ``active`` when its metric sits on its
-    bound: within :data:`ACTIVE_RTOL` of the bound, or of the scale the NLP divides the metric's
-    row by (``BoundedRows.reference``) when that is larger. The NLP meets a row to its tolerance in
-    that scale, so a bound of 0 (``net_thrust: {min: 0}``) met to 1e-8 N is on its bound; the
-    metric's mismatch floor would call it off the bound."""
+    bound: within :data:`ACTIVE_RTOL` of the bound, or, for a force or a power, of its physical
+    scale (the dynamic-pressure force 1/2 rho V^2 c b and its power, ``metric_floors`` / the
+    floor) when that is larger. IPOPT meets a row to about its tolerance in that scale, so a
+    bound of 0 (``net_thrust: {min: 0}``) met to 1e-8 N is on its bound; the scale does not
+    depend on the guess, so neither does ``active``."""
     if not outcome.lam_g.size:
         return {}
     prices, floors = nlp.constraint_prices(outcome.lam_g), metric_floors(nlp.problem)
-    references = {rows.metric: abs(float(rows.reference)) for rows in nlp.bounded_rows}
     for entry in prices.values():
         value, bound = metrics.get(entry["metric"]), entry["bound"]
-        scale = max(references.get(entry["metric"], 0.0), floors.get(entry["metric"], MISMATCH_FLOOR))
+        floor = floors.get(entry["metric"], MISMATCH_FLOOR)
+        scale = floor / MISMATCH_FLOOR if entry["metric"] in floors else floor
         entry["active"] = bound is None or (value is not None and abs(value - bound) <= ACTIVE_RTOL * max(abs(bound), scale))
     return prices
 

@@ -38,9 +38,7 @@ def require_freedom(problem: Any, what: str, allowed: str = FREEDOM_TEXT) -> Non
     ProblemError
         ``problem`` has no decision.
     """
-    from flapocp.model.kinematics import is_collocated
-
-    if problem.free_variables() or is_collocated(problem.kinematics):
+    if problem.has_decisions():
         return
     raise ProblemError(getattr(problem, "error_file", problem.source), "(variables)",
                        f"no free variables: {what} has nothing to optimise", allowed)

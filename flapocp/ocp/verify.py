@@ -274,6 +274,10 @@ def _failed_solution(
     )
 
 
+#: A tip deflection within this fraction above its bound meets it (IPOPT's constraint tolerance).
+BOUND_MET_RTOL = 1e-6
+
+
 def model_range_warnings(problem: Problem, metrics: dict[str, float], columns: dict[str, list[float]]) -> list[str]:
     """Where an orbit leaves the range of the model: a tip deflection beyond
     :data:`LINEAR_BEAM_RANGE` of the semi-span (the beam is linear, the strips see a flat
@@ -286,7 +290,7 @@ def model_range_warnings(problem: Problem, metrics: dict[str, float], columns: d
         bound = getattr(dict(problem.constraints).get("peak_tip_deflection"), "max", None)
         if bound is None:
             advice = "bound it with constraints.peak_tip_deflection"
-        elif abs(deflection) <= bound:
+        elif abs(deflection) <= bound * (1 + BOUND_MET_RTOL):  # a solve meets it to IPOPT's tolerance
             advice = f"its bound constraints.peak_tip_deflection ({bound:g} m) allows it; lower the bound"
         else:  # an evaluate at a guess that breaks the bound (a solve meets it)
             advice = f"constraints.peak_tip_deflection ({bound:g} m) bounds it when solved"

@@ -42,11 +42,11 @@ def price_unit(objective: str | None, metric: str) -> str | None:
         return ""
     if not bottom:
         return top
-    if "/" in bottom and " " not in bottom and bottom.count("/") == 1:
+    if bottom.count("/") == 1 and " " not in bottom and not bottom.startswith("1/"):
         # per m/s: a dimensionless objective is in s/m, a dimensional one in W s/m ("1/m/s" misread)
         numerator, denominator = bottom.split("/")
         return f"{denominator}/{numerator}" if not top else f"{top} {denominator}/{numerator}"
-    return f"{top or '1'}/{f'({bottom})' if ' ' in bottom else bottom}"
+    return f"{top or '1'}/{f'({bottom})' if ' ' in bottom or '/' in bottom else bottom}"
 
 
 #: net thrust or mean power counts as negative below this fraction of the forces' or power's own

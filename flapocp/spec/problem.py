@@ -305,6 +305,12 @@ class Problem:
         """
         return self.display_source or self.source or PYTHON_SOURCE
 
+    def has_decisions(self) -> bool:
+        """Something to optimise: a free variable, or a collocated root motion (its trajectory is
+        the decision even with every scalar fixed)."""
+        kin = self.kinematics
+        return bool(self.free_variables()) or (kin.type == "free" and kin.representation == "collocated")
+
     def free_variables(self) -> dict[str, Bounded]:
         """Decision variables, dotted path → :class:`Bounded`.
 

@@ -16,6 +16,7 @@ DEFLECTED = {"peak_tip_deflection": 0.3}
     (None, "bound it with constraints.peak_tip_deflection"),
     (0.5, "its bound constraints.peak_tip_deflection (0.5 m) allows it; lower the bound"),
     (0.05, "constraints.peak_tip_deflection (0.05 m) bounds it when solved"),
+    (0.3 * (1 - 1e-9), "its bound constraints.peak_tip_deflection (0.3 m) allows it; lower the bound"),  # met to IPOPT's tol
 ])
 def test_tip_advice_follows_the_problem_s_bound(bound: float | None, advice: str) -> None:
     overrides = {} if bound is None else {"constraints.peak_tip_deflection": {"max": bound}}

@@ -20,3 +20,12 @@ from flapocp.spec import price_unit
 ])
 def test_price_units(objective: str, metric: str, unit: str | None) -> None:
     assert price_unit(objective, metric) == unit
+
+
+@pytest.mark.parametrize("top, bottom, unit", [("", "1/s", "1/(1/s)"), ("W", "W/(m/s)", "W/(W/(m/s))"),
+                                               ("W", "N m", "W/(N m)"), ("", "m/s", "s/m")])
+def test_compound_units_are_bracketed_not_misread(top: str, bottom: str, unit: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    import flapocp.spec.metrics as metrics
+
+    monkeypatch.setattr(metrics, "METRIC_UNITS", {"objective": top, "bounded": bottom})
+    assert metrics.price_unit("objective", "bounded") == unit

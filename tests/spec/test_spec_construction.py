@@ -176,3 +176,12 @@ def test_with_values_errors_name_the_source() -> None:
         assert (info.value.file, info.value.key_path) == ("problems/bird_scale_flexible_max_efficiency.yaml", key_path)
     with pytest.raises(ProblemError, match="^<python>: kinematics.frequency: must be in"):
         Problem(name="p").with_values({"kinematics.frequency": -3.0})
+
+
+def test_has_decisions_is_a_free_variable_or_a_collocated_motion() -> None:
+    from flapocp.spec import load_problem
+
+    assert not load_problem("bird_scale_rigid").has_decisions()
+    assert load_problem("bird_scale_max_efficiency").has_decisions()
+    collocated = load_problem("bird_scale_free_collocated_max_efficiency")
+    assert collocated.has_decisions() and collocated.kinematics.representation == "collocated"

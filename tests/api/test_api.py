@@ -43,6 +43,21 @@ def test_a_bad_override_raises_the_cli_one_line_error() -> None:
     assert "\n" not in message and "aero.airspeed" in message and "(0, 1000]" in message
 
 
+@pytest.mark.parametrize("argument, value, why", [
+    ("starts", 0, "must be >= 1"), ("starts", 1.5, "must be an integer, not float"),
+    ("starts", "3", "must be an integer, not str"), ("starts", True, "must be an integer, not bool"),
+    ("workers", 0, "must be >= 1"), ("workers", 1.5, "must be an integer, not float"),
+    ("workers", "2", "must be an integer, not str"), ("workers", False, "must be an integer, not bool"),
+])
+def test_bad_starts_and_workers_raise_the_one_line_error(argument: str, value: object, why: str) -> None:
+    # were numpy's AxisError (starts=1.5) and TypeError ("3", "2", 1.5 workers) from inside the solve
+    problem = flapocp.load("bird_scale_max_efficiency")
+    with pytest.raises(flapocp.ProblemError) as error:
+        flapocp.solve(problem, **{argument: value}, checked=lambda: pytest.fail("solved"))
+    assert str(error.value) == f"--{argument}: {value if value == 0 and type(value) is int else repr(value)}: {why} " \
+        "(allowed: an integer >= 1)"
+
+
 def test_a_bad_problem_built_in_python_raises_the_one_line_error() -> None:
     problem = flapocp.load("bird_scale_rigid")
     with pytest.raises(flapocp.ProblemError) as error:

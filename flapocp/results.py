@@ -116,11 +116,16 @@ class Solution:
         if self.sampler is None:
             raise ValueError(f"{self.problem}: this solution has no orbit to sample (status {self.status}, "
                              "not verified)")
+        # a string iterates into characters and float() reads it: "1" would be a sample and "01"
+        # two; a string (or bytes) is not a number however it is spelt, whole or in the sequence
+        text = (str, bytes, bytearray)
         try:
-            points = list(tau)  # type: ignore[arg-type]
+            points = [tau] if isinstance(tau, text) else list(tau)  # type: ignore[arg-type]
         except TypeError:  # one number: one row, so that every call returns the same kind of columns
             points = [tau]
         try:
+            if any(isinstance(t, text) for t in points):
+                raise TypeError
             values = [float(t) for t in points]
         except (TypeError, ValueError):
             raise ValueError(f"tau must be a number in [0, 1] or a sequence of them, got {tau!r}") from None

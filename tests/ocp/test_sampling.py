@@ -135,6 +135,10 @@ def test_one_tau_gives_the_columns_with_one_value_each(flexible: Solution) -> No
         flexible.sample_at("half")  # type: ignore[arg-type]
     with pytest.raises(ValueError, match="tau must be a number"):
         flexible.sample_at(None)  # type: ignore[arg-type]
+    # a string that float() reads is not a number either (was one sample for "1", two for "01")
+    for text in ("1", "01", b"0.5", ["0.5"], (0.1, "0.3")):
+        with pytest.raises(ValueError, match="tau must be a number"):
+            flexible.sample_at(text)  # type: ignore[arg-type]
 
 
 def test_the_basis_is_exact_at_its_nodes_and_interval_ends_snap_to_the_next_start() -> None:

@@ -9,6 +9,7 @@ contributes ``(s_k^2 + c_k^2) / 2`` to an angle's variance over a cycle); 0 for 
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -90,15 +91,33 @@ def free_kinematics_metrics(value: Callable[[str], float], harmonics: int) -> di
 
 
 def kinematics_document(value: Callable[[str], float], harmonics: int) -> dict:
-    """The optimum in the problem file's own form (every value a number): paste it back as
-    ``kinematics`` to replay it with ``flapocp evaluate``."""
+    """The optimum in the problem file's own form (every value a plain Python number): paste it
+    back as ``kinematics`` to replay it with ``flapocp evaluate``."""
     flap_sin, flap_cos = coefficients(value, "flap", harmonics)
     pitch_sin, pitch_cos = coefficients(value, "pitch", harmonics)
-    return {
+    return plain_numbers({
         "type": "free",
         "representation": "fourier",
         "harmonics": harmonics,
         "frequency": value("kinematics.frequency"),
-        "flap": {"sin": flap_sin.tolist(), "cos": flap_cos.tolist()},
-        "pitch": {"mean": value("kinematics.pitch.mean"), "sin": pitch_sin.tolist(), "cos": pitch_cos.tolist()},
-    }
+        "flap": {"sin": flap_sin, "cos": flap_cos},
+        "pitch": {"mean": value("kinematics.pitch.mean"), "sin": pitch_sin, "cos": pitch_cos},
+    })
+
+
+def plain_numbers(value: Any) -> Any:
+    """``value`` with every NumPy number or array inside (dicts, lists, tuples) as Python floats,
+    ints and lists, so that ``yaml.safe_dump`` and ``json.dumps`` write it."""
+    # the parameter vector's entries are numpy.float64: safe_dump refuses them, and a solution's
+    # kinematics block is meant to be pasted into a problem file
+    if isinstance(value, dict):
+        return {k: plain_numbers(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return [plain_numbers(v) for v in value]
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    if isinstance(value, (int, np.integer)):
+        return int(value)
+    if isinstance(value, (float, np.floating)):
+        return float(value)
+    return value

@@ -20,7 +20,7 @@ import casadi as ca
 import numpy as np
 
 from flapocp.model.dynamics import QUADRATURE_NAMES
-from flapocp.model.fourier import free_kinematics_metrics, kinematics_document, limit_excess
+from flapocp.model.fourier import free_kinematics_metrics, kinematics_document, limit_excess, plain_numbers
 from flapocp.model.piecewise import collocated_metrics
 from flapocp.model.piecewise import limit_excess as piecewise_limit_excess
 from flapocp.ocp.floquet import floquet_summary, monodromy_from_collocation, monodromy_from_cvodes
@@ -162,7 +162,8 @@ def verified_solution(
     if nlp.model.kinematics.free:
         # how non-sinusoidal the motion is, and the limits between the collocation points
         kinematics = _free_kinematics(nlp, w, p_full, metrics, verification)
-        kinematics["limits"] = problem.to_dict()["kinematics"]["limits"]  # so that a paste-back replays them
+        # so that a paste-back replays them; plain numbers, as the rest of the block
+        kinematics["limits"] = plain_numbers(problem.to_dict()["kinematics"]["limits"])
     columns = trajectories(nlp, w, p_full)
     warnings = model_range_warnings(problem, metrics, columns)
     verification_s = time.perf_counter() - verify_start

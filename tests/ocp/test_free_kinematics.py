@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 import flapocp
 from flapocp.model.fourier import series
@@ -112,6 +113,26 @@ def test_the_kinematics_block_replays_through_evaluate(rigid_free: flapocp.Solut
     assert replay.success
     for name in ("mean_lift", "net_thrust", "mean_power", "efficiency", "harmonic_content"):
         assert replay.metrics[name] == pytest.approx(rigid_free.metrics[name], rel=REPLAY_TOLERANCE, abs=1e-9), name
+
+
+def _numbers(value: object) -> list[object]:
+    """Every number inside ``value`` (nested dicts and lists)."""
+    if isinstance(value, dict):
+        return [x for v in value.values() for x in _numbers(v)]
+    if isinstance(value, list):
+        return [x for v in value for x in _numbers(v)]
+    return [value] if not isinstance(value, (str, bool)) else []
+
+
+def test_the_kinematics_blocks_are_plain_numbers(rigid_free: flapocp.Solution) -> None:
+    # docs/metrics.md §6.4: every value a plain number, so that yaml.safe_dump writes it as the
+    # problem file's kinematics (frequency and pitch.mean were numpy.float64)
+    for block in (rigid_free.kinematics, rigid_free.harmonic_reference.kinematics):
+        assert yaml.safe_load(yaml.safe_dump(block)) == block
+        assert json.loads(json.dumps(block)) == block
+        assert all(type(x) in (int, float) for x in _numbers(block)), block
+    # docs/metrics.md §6.4: the block carries the problem's limits, so that a paste-back replays them
+    assert rigid_free.kinematics["limits"] == flapocp.load(RIGID).to_dict()["kinematics"]["limits"]
 
 
 @pytest.mark.parametrize("shift", [0.01, 0.05])

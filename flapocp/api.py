@@ -10,13 +10,11 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
-import numpy as np
-
 from flapocp.executors import default_workers
 from flapocp.ocp import strategy
 from flapocp.ocp.optimal_control import OCP, OCPCache
 from flapocp.results import Solution
-from flapocp.spec import PYTHON_SOURCE, Problem, ProblemError, load_problem
+from flapocp.spec import PYTHON_SOURCE, Problem, ProblemError, check_count, load_problem
 
 __all__ = ["load", "evaluate", "solve", "OCP", "Problem", "ProblemError", "Solution"]
 
@@ -72,8 +70,8 @@ def solve(
         ``warm_start_source``, its file), before any solve.
     """
     if starts is not None:
-        _check_count("--starts", starts)
-    count = default_workers() if workers is None else _check_count("--workers", workers)
+        check_count("--starts", starts)
+    count = default_workers() if workers is None else check_count("--workers", workers)
     if compare_harmonic and problem.kinematics.type != "free":
         raise ProblemError("--compare", "harmonic", "needs kinematics.type: free (the problem's motion is "
                            f"{problem.kinematics.type} already)", "a problem with kinematics.type: free")
@@ -91,13 +89,3 @@ def solve(
     return strategy.solve(problem, starts, count, dask_address, warm_start, ocps=ocps, report=report,
                           compare_harmonic=compare_harmonic, on_start=on_start)
 
-
-def _check_count(flag: str, value: object) -> int:
-    """``value`` when it is an integer >= 1, else the CLI's one-line :class:`ProblemError`."""
-    # bool is an int, and numpy integers are not: the type, not the value, decides (1.0, "2" and
-    # True are refused rather than turned into counts)
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-        raise ProblemError(flag, repr(value), f"must be an integer, not {type(value).__name__}", "an integer >= 1")
-    if value < 1:
-        raise ProblemError(flag, str(value), "must be >= 1", "an integer >= 1")
-    return int(value)

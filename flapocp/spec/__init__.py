@@ -33,7 +33,7 @@ Modules, each importing only those before it:
 
 from __future__ import annotations
 
-from flapocp.spec.errors import PYTHON_SOURCE, ProblemError, SpecError
+from flapocp.spec.errors import PYTHON_SOURCE, ProblemError, SpecError, check_count
 from flapocp.spec.checks import VARIABLE_KEYS
 from flapocp.spec.fields import AERO_MODELS, Bounded, FrozenMap, Value
 from flapocp.spec.free_kinematics import FOURIER_PATHS, TRAJECTORY_KEYS, AngleLimits, FourierSeries, NodeTrajectory
@@ -58,5 +58,5 @@ __all__ = [
     "FOURIER_PATHS", "FourierSeries", "AngleLimits", "TRAJECTORY_KEYS", "NodeTrajectory",
     "POWER_MODELS", "SENSES", "BOUND_KEYS", "VARIABLE_KEYS", "PYTHON_SOURCE", "problems_dir",
     "problem_names", "resolve_problem", "display_name", "load_problem", "parse_problem",
-    "apply_override", "apply_value", "override_problem",
+    "apply_override", "apply_value", "override_problem", "check_count",
 ]

@@ -9,9 +9,10 @@ caller that knows the real file name can report it.
 from __future__ import annotations
 
 import contextlib
+import numbers
 from collections.abc import Iterator
 
-__all__ = ["ProblemError", "SpecError", "PYTHON_SOURCE"]
+__all__ = ["ProblemError", "SpecError", "PYTHON_SOURCE", "check_count"]
 
 #: The file name in errors about objects built in Python rather than read from a file.
 PYTHON_SOURCE = "<python>"
@@ -32,6 +33,19 @@ class ProblemError(Exception):
     def __str__(self) -> str:
         tail = f" (allowed: {self.allowed})" if self.allowed else ""
         return f"{self.file}: {self.key_path}: {self.message}{tail}"
+
+
+def check_count(flag: str, value: object, minimum: int = 1) -> int:
+    """``value`` when it is an integer >= ``minimum`` (a count argument such as ``starts``,
+    ``workers`` or ``points``), else the CLI's one-line :class:`ProblemError` naming ``flag``."""
+    # the type decides (numbers.Integral takes numpy's integers; bool is one but not a count), so
+    # that 1.5, "2" and True are refused rather than failing deep inside the solve
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise ProblemError(flag, repr(value), f"must be an integer, not {type(value).__name__}",
+                           f"an integer >= {minimum}")
+    if value < minimum:
+        raise ProblemError(flag, str(value), f"must be >= {minimum}", f"an integer >= {minimum}")
+    return int(value)
 
 
 #: Backwards-compatible name of :class:`ProblemError`.

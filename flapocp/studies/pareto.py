@@ -50,7 +50,7 @@ from flapocp.ocp.starts import TRAJECTORY_GUESS, start_of, with_guesses
 from flapocp.ocp.optimal_control import OCPCache
 from flapocp.ocp.verify import CVODES_FLOQUET
 from flapocp.results import Solution
-from flapocp.spec import OBJECTIVE_METRICS, Objective, Problem, ProblemError, override_problem
+from flapocp.spec import OBJECTIVE_METRICS, Objective, Problem, ProblemError, check_count, override_problem
 from flapocp.studies.sweep import point_row, public
 
 #: The sense an objective has when ``--objectives`` does not say ``max:`` or ``min:``.
@@ -201,8 +201,11 @@ def front(
     machine); ``report`` is told each phase (the anchors, each retry and how it ended). ``keep``:
     rows of an earlier run of the same front by index (``--resume``), not solved again; their
     ``eps`` must be this front's. Raises RuntimeError when an anchor cannot be solved (the front
-    has no range then) or a kept row belongs to another front.
+    has no range then) or a kept row belongs to another front; ProblemError before any solve
+    for objectives that are not two :class:`Objective` of different metrics, ``points`` not an
+    integer >= 2 or ``workers`` not one >= 1.
     """
+    check_front(first, second, points, workers)
     say = report or (lambda message: None)
     bound = "min" if second.sense == "maximize" else "max"
     key = f"constraints.{second.metric}.{bound}"
@@ -242,6 +245,21 @@ def front(
         row.setdefault("retry", "")
     mark_front(rows, first, second)
     return rows
+
+
+def check_front(first: Objective, second: Objective, points: int, workers: int) -> None:
+    """ProblemError unless the front's arguments are what ``flapocp pareto`` would pass it."""
+    # ``front(problem, "efficiency", "net_thrust", 5)`` failed on an attribute after the anchors
+    # were solved, and a front of one metric against itself solved a meaningless range
+    for objective in (first, second):
+        if not isinstance(objective, Objective):
+            raise ProblemError("--objectives", repr(objective), "must be an Objective(metric, sense)",
+                               "Objective('efficiency', 'maximize'), or parse_objectives('M1,M2')")
+    if first.metric == second.metric:
+        raise ProblemError("--objectives", f"{first.metric},{second.metric}", "the two metrics must differ",
+                           "two different metrics among " + ", ".join(OBJECTIVE_METRICS))
+    check_count("--points", points, minimum=2)
+    check_count("--workers", workers)
 
 
 #: a kept row's eps and this front's agree to this, relative to the front's range

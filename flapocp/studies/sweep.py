@@ -25,7 +25,7 @@ import yaml
 from flapocp.executors import report_item, run_chunks, split_chunks
 from flapocp.ocp.optimal_control import OCPCache
 from flapocp.results import Solution, error_summary
-from flapocp.spec import Problem, ProblemError, override_problem
+from flapocp.spec import Problem, ProblemError, check_count, override_problem
 
 #: A swept value: a number, or a word / boolean of a non-numeric key (``aero.model``).
 Value = Any
@@ -178,7 +178,16 @@ def sweep(
 
     ``ocps`` (in-process runs only) lets the caller's built OCPs serve the points;
     ``keep_solutions`` keeps each point's Solution in its row as ``_solution``.
+
+    Raises
+    ------
+    ProblemError
+        Before any point: an unknown ``key``, a value the key does not allow, no values, or
+        ``workers`` not an integer >= 1 (:func:`check_sweep`). A point that fails while it is
+        evaluated or solved is a row with its status instead.
     """
+    values = check_sweep(problem, key, values)
+    check_count("--workers", workers)
     chunks = [
         SweepChunk(problem, key, tuple(part), first, keep_solutions)
         for part, first in _with_offsets(split_chunks(list(values), workers))
@@ -197,6 +206,22 @@ def sweep(
         rows.extend(chunk_rows)
         tell(chunk_rows)  # the rows no item reported (dask), in order
     return sorted(rows, key=lambda row: row["index"])
+
+
+def check_sweep(problem: Problem, key: str, values: Sequence[Value]) -> list[Value]:
+    """``values`` as a list, each one ``key`` takes, else ProblemError (before any point runs).
+
+    Each value is applied as ``flapocp sweep --param`` applies it (``override_problem``), so a
+    misspelt key or an out-of-range value is the one-line message of ``flapocp.load``.
+    """
+    # a string is iterable too: "5" would sweep the character, "5,6" its characters
+    if isinstance(values, (str, bytes)) or not isinstance(values, (Sequence, np.ndarray)) or len(values) == 0:
+        raise ProblemError(problem.error_file, key, f"the sweep's values must be a non-empty list, got {values!r}",
+                           "a list of the key's values, e.g. [5.0, 6.0]")
+    points = values.tolist() if isinstance(values, np.ndarray) else list(values)
+    for value in points:
+        override_problem(problem, {key: value})
+    return points
 
 
 def _with_offsets(parts: list[list[Value]]) -> Iterator[tuple[list[Value], int]]:

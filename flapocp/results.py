@@ -79,7 +79,8 @@ class Solution:
     #: free kinematics: the one-harmonic optimum the solve started from (objective, metrics,
     #: variables, trajectories), for comparison
     harmonic_reference: "Solution | None" = None
-    #: decision variables on a bound: {path: {"bound", "bound_value", "value", "price"}}
+    #: decision variables on a bound: {path: {"bound", "bound_value", "range", "value", "price"}}
+    #: (``range`` the variable's box [min, max]; ``ocp.solution_blocks.bound_report``)
     at_bound: dict[str, dict[str, Any]] = field(default_factory=dict)
     #: False when the metrics are the NLP's unconverged numbers (a failed solve whose orbit did
     #: not converge either); True when they belong to a verified periodic orbit

@@ -14,7 +14,7 @@ from flapocp.executors import default_workers
 from flapocp.ocp import strategy
 from flapocp.ocp.optimal_control import OCP, OCPCache
 from flapocp.results import Solution
-from flapocp.spec import PYTHON_SOURCE, Problem, ProblemError, load_problem
+from flapocp.spec import PYTHON_SOURCE, Problem, ProblemError, check_count, load_problem
 
 __all__ = ["load", "evaluate", "solve", "OCP", "Problem", "ProblemError", "Solution"]
 
@@ -66,14 +66,12 @@ def solve(
     Raises
     ------
     ProblemError
-        ``starts`` or ``workers`` below 1, or a warm start that does not fit (why, naming
+        ``starts`` or ``workers`` not an integer >= 1 (a bool, float or string too), or a warm start that does not fit (why, naming
         ``warm_start_source``, its file), before any solve.
     """
-    if starts is not None and starts < 1:
-        raise ProblemError("--starts", str(starts), "must be >= 1", "an integer >= 1")
-    count = default_workers() if workers is None else workers
-    if count < 1:
-        raise ProblemError("--workers", str(count), "must be >= 1", "an integer >= 1")
+    if starts is not None:
+        check_count("--starts", starts)
+    count = default_workers() if workers is None else check_count("--workers", workers)
     if compare_harmonic and problem.kinematics.type != "free":
         raise ProblemError("--compare", "harmonic", "needs kinematics.type: free (the problem's motion is "
                            f"{problem.kinematics.type} already)", "a problem with kinematics.type: free")
@@ -90,3 +88,4 @@ def solve(
         checked()
     return strategy.solve(problem, starts, count, dask_address, warm_start, ocps=ocps, report=report,
                           compare_harmonic=compare_harmonic, on_start=on_start)
+

@@ -79,7 +79,8 @@ class Solution:
     #: free kinematics: the one-harmonic optimum the solve started from (objective, metrics,
     #: variables, trajectories), for comparison
     harmonic_reference: "Solution | None" = None
-    #: decision variables on a bound: {path: {"bound", "bound_value", "value", "price"}}
+    #: decision variables on a bound: {path: {"bound", "bound_value", "range", "value", "price"}}
+    #: (``range`` the variable's box [min, max]; ``ocp.solution_blocks.bound_report``)
     at_bound: dict[str, dict[str, Any]] = field(default_factory=dict)
     #: False when the metrics are the NLP's unconverged numbers (a failed solve whose orbit did
     #: not converge either); True when they belong to a verified periodic orbit
@@ -116,11 +117,16 @@ class Solution:
         if self.sampler is None:
             raise ValueError(f"{self.problem}: this solution has no orbit to sample (status {self.status}, "
                              "not verified)")
+        # a string iterates into characters and float() reads it: "1" would be a sample and "01"
+        # two; a string (or bytes) is not a number however it is spelt, whole or in the sequence
+        text = (str, bytes, bytearray)
         try:
-            points = list(tau)  # type: ignore[arg-type]
+            points = [tau] if isinstance(tau, text) else list(tau)  # type: ignore[arg-type]
         except TypeError:  # one number: one row, so that every call returns the same kind of columns
             points = [tau]
         try:
+            if any(isinstance(t, text) for t in points):
+                raise TypeError
             values = [float(t) for t in points]
         except (TypeError, ValueError):
             raise ValueError(f"tau must be a number in [0, 1] or a sequence of them, got {tau!r}") from None

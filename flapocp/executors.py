@@ -20,6 +20,8 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any, TypeVar
 
+from flapocp.optional import import_optional
+
 Chunk = TypeVar("Chunk")
 
 
@@ -273,11 +275,7 @@ def require_dask() -> ModuleType:
     DaskInputError
         It cannot be imported.
     """
-    try:
-        import dask.distributed
-    except ImportError:
-        raise DaskInputError("", DASK_HINT, WITHOUT_DASK) from None
-    return dask.distributed
+    return import_optional("dask.distributed", DaskInputError("", DASK_HINT, WITHOUT_DASK))
 
 
 def _run_dask(function: Callable[[Chunk], list[dict]], chunks: Sequence[Chunk], address: str) -> Iterator[tuple[int, list[dict]]]:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from types import ModuleType
 
+from flapocp.optional import import_optional
 from flapocp.spec import ProblemError
 
 __all__ = ["UvlmUnavailable", "require_pterasoftware", "INSTALL_HINT"]
@@ -42,8 +43,4 @@ def require_pterasoftware() -> ModuleType:
     UvlmUnavailable
         It cannot be imported.
     """
-    try:
-        import pterasoftware
-    except ImportError:
-        raise UvlmUnavailable() from None
-    return pterasoftware
+    return import_optional("pterasoftware", UvlmUnavailable())

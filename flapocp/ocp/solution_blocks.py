@@ -97,7 +97,9 @@ def _warm_start(outcome: IpoptOutcome) -> dict[str, list[float]]:
 def _violation_lines(outcome: IpoptOutcome) -> list[str]:
     """The violated rows IPOPT returned, as report lines (and a power floor that decided the
     optimum: ``ocp.ipopt.without_active_floor``)."""
-    lines = [f"{label} (violated by {amount:.3g})" for label, amount in outcome.violations]
+    # the rows' residuals are scaled (a metric row is metric / reference): said, so that
+    # "mean_lift >= 50 N (violated by 35.1, scaled)" is not read as 35.1 N
+    lines = [f"{label} (violated by {amount:.3g}, scaled)" for label, amount in outcome.violations]
     if outcome.power_floor.startswith("binding"):
         lines.append(f"power floor {outcome.power_floor}")
     return lines

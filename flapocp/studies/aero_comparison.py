@@ -1,4 +1,4 @@
-"""Optimum of the bird-scale wing under quasi-steady and unsteady aerodynamics (issue #5).
+"""Optimum of the bird-scale wing under quasi-steady and unsteady aerodynamics.
 
     python -m flapocp.studies.aero_comparison [--out results] [--problems NAME,...] [--uvlm]
 

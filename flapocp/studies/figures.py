@@ -450,8 +450,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     parser = argparse.ArgumentParser(prog="python -m flapocp.studies.figures",
                                      description="Regenerate the seed paper's Figs. 3-6 (PNG + CSV).")
-    parser.add_argument("--out", type=Path, default=Path("results/figures"), help="output folder")
-    parser.add_argument("--only", default=",".join(FIGURES), help="comma-separated subset of " + ",".join(FIGURES))
+    parser.add_argument("--out", type=Path, default=Path("results/figures"),
+                        help="output folder (default: results/figures)")
+    parser.add_argument("--only", default=",".join(FIGURES),
+                        help="comma-separated subset of " + ",".join(FIGURES) + " (default: all)")
     args = parser.parse_args(argv)
     chosen = [name.strip() for name in args.only.split(",") if name.strip()]
     unknown = [name for name in chosen if name not in BUILDERS]

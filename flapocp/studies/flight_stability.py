@@ -1,4 +1,4 @@
-"""Flight stability of the flying pigeon against centre-of-mass position and tail area (issue #28, d5).
+"""Flight stability of the flying pigeon against centre-of-mass position and tail area.
 
     python -m flapocp.studies.flight_stability [--out results] [--quick]
                                                [--wing-root-x X,...] [--tail-area S,...]
@@ -302,9 +302,13 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=Path("results"), metavar="DIR",
                         help="write the study's table and figure in this folder (default: results)")
-    parser.add_argument("--quick", action="store_true", help="a 2 x 2 grid (x -0.01, 0 m; S 0, 0.02 m^2)")
-    parser.add_argument("--wing-root-x", help="comma list of flight.wing_root.x (m), each in [-0.2, 0.2]")
-    parser.add_argument("--tail-area", help="comma list of tail areas (m^2), each in [0, 0.2]; 0 = no tail")
+    parser.add_argument("--quick", action="store_true",
+                        help="a 2 x 2 grid (x -0.01, 0 m; S 0, 0.02 m^2); its tailless points may follow "
+                             "another orbit branch than the full grid (default: off)")
+    parser.add_argument("--wing-root-x", help="comma list of flight.wing_root.x (m), each in [-0.2, 0.2] "
+                        f"(default: {','.join(f'{x:g}' for x in WING_ROOT_X_M)})")
+    parser.add_argument("--tail-area", help="comma list of tail areas (m^2), each in [0, 0.2]; 0 = no tail "
+                        f"(default: {','.join(f'{a:g}' for a in TAIL_AREAS_M2)})")
     args = parser.parse_args(argv)
     xs = QUICK_WING_ROOT_X_M if args.quick else WING_ROOT_X_M
     areas = QUICK_TAIL_AREAS_M2 if args.quick else TAIL_AREAS_M2

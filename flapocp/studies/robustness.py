@@ -1,4 +1,4 @@
-"""Randomly perturbed instances of the named problems (issue #7): how often do they solve?
+"""Randomly perturbed instances of the named problems: how often do they solve?
 
     python -m flapocp.studies.robustness [--count 100] [--seed 7] [--workers 2] [--out results]
 
@@ -113,9 +113,9 @@ def run(count: int = 100, seed: int = 7, workers: int = 1) -> list[dict]:
 def main(argv: list[str] | None = None) -> int:
     """Run, write robustness.csv, print the success rate per problem."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--count", type=int, default=100, help="perturbed instances to solve (>= 1)")
-    parser.add_argument("--seed", type=int, default=7, help="seed of the random scale factors (>= 0)")
-    parser.add_argument("--workers", type=int, default=2, help="processes (>= 1)")
+    parser.add_argument("--count", type=int, default=100, help="perturbed instances to solve, cycling through the named problems (>= 1; default: 100)")
+    parser.add_argument("--seed", type=int, default=7, help="seed of the random scale factors (>= 0; default: 7)")
+    parser.add_argument("--workers", type=int, default=2, help="processes (>= 1; default: 2)")
     parser.add_argument("--out", type=Path, default=Path("results"), metavar="DIR",
                         help="write robustness.csv in this folder (default: results)")
     args = parser.parse_args(argv)
@@ -130,6 +130,8 @@ def main(argv: list[str] | None = None) -> int:
     atomic_write_text(args.out / "robustness.csv", csv_text(rows_to_columns(rows)))
     for name in PROBLEMS:
         mine = [row for row in rows if row["problem"] == name]
+        if not mine:  # --count below len(PROBLEMS) samples only the first problems: no "0/0" lines
+            continue
         print(f"{name:<38} {sum(r['success'] for r in mine)}/{len(mine)} solved")
     print(f"all {sum(r['success'] for r in rows)}/{len(rows)} solved")
     return 0

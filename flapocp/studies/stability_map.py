@@ -1,4 +1,4 @@
-"""Stability map of the bird-scale flexible wing (issue #4), in the seed's Fig. 6 set-up.
+"""Stability map of the bird-scale flexible wing, in the seed's Fig. 6 set-up.
 
     python -m flapocp.studies.stability_map [--out results]
 

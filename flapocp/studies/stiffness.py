@@ -1,4 +1,4 @@
-"""Optimal wing stiffness (issue #13): is there an interior Young's modulus that maximises η?
+"""Optimal wing stiffness: is there an interior Young's modulus that maximises η?
 
     python -m flapocp.studies.stiffness [--out results] [--quick] [--workers 2]
 
@@ -203,7 +203,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--quick", action="store_true", help="quasi-steady only, 5 moduli")
     parser.add_argument("--workers", type=int, default=None, help="processes (>= 1; default: the cores this process may use)")
     parser.add_argument("--split", action="store_true", help="bending-only and torsion-only stiffness families")
-    parser.add_argument("--aero", default=None, help=f"comma list of aero models (of {', '.join(AERO_MODELS)})")
+    parser.add_argument("--aero", default=None,
+                        help=f"comma list of aero models (of {', '.join(AERO_MODELS)}; default: "
+                             f"{','.join(DEFAULT_AERO)}, with --quick quasi_steady)")
     args = parser.parse_args(argv)
     aero = tuple(args.aero.split(",")) if args.aero else None
     if aero and not set(aero) <= set(AERO_MODELS):

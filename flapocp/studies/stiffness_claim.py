@@ -95,7 +95,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=Path("results"), metavar="DIR",
                         help="write stiffness_claim.csv in this folder (default: results)")
-    parser.add_argument("--aero", default="quasi_steady", help=f"comma list of {', '.join(AERO_MODELS)}")
+    parser.add_argument("--aero", default="quasi_steady", help=f"comma list of {', '.join(AERO_MODELS)} (default: quasi_steady)")
     parser.add_argument("--workers", type=int, default=None, help="processes (>= 1; default: the cores this process may use)")
     args = parser.parse_args(argv)
     aero = tuple(args.aero.split(","))

@@ -1,4 +1,4 @@
-"""The optimal Strouhal number along airspeed under three aerodynamic models (issue #27, item 3).
+"""The optimal Strouhal number along airspeed under three aerodynamic models.
 
     python -m flapocp.studies.strouhal_optimum [--out results] [--quick] [--workers 1]
                                                 [--cases flagship,pigeon] [--aero MODEL,...]
@@ -263,9 +263,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=Path("results"), metavar="DIR",
                         help="write the study's table and figure in this folder (default: results)")
     parser.add_argument("--quick", action="store_true", help=f"two airspeeds per case, {QUICK_INTERVALS} intervals")
-    parser.add_argument("--workers", type=int, default=1, help="processes (>= 1)")
-    parser.add_argument("--cases", default=",".join(CASE_KEYS), help=f"comma list of {', '.join(CASE_KEYS)}")
-    parser.add_argument("--aero", default=",".join(AERO_MODELS), help=f"comma list of {', '.join(AERO_MODELS)}")
+    parser.add_argument("--workers", type=int, default=1, help="processes (>= 1; default: 1)")
+    parser.add_argument("--cases", default=",".join(CASE_KEYS), help=f"comma list of {', '.join(CASE_KEYS)} (default: all)")
+    parser.add_argument("--aero", default=",".join(AERO_MODELS), help=f"comma list of {', '.join(AERO_MODELS)} (default: all)")
     args = parser.parse_args(argv)
     cases = _words(args.cases, CASE_KEYS, "--cases", parser)
     aero = _words(args.aero, AERO_MODELS, "--aero", parser)

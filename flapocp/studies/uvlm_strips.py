@@ -286,10 +286,10 @@ def main(argv: list[str] | None = None) -> int:
                         help="the results folder: reads uvlm_reference.json there, writes the study's files (default: results)")
     parser.add_argument("--cases", default="", help="comma-separated case names (default: every rigid case)")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                        help="a finite_span variant: print its gaps only, write nothing (repeatable)")
+                        help="a finite_span variant: print its gaps only, write nothing (repeatable; default: none, the study itself)")
     parser.add_argument("--steady", action="store_true",
                         help="the steady wings of docs/uvlm.md §7.4: finite_span against lifting-line and lattice references")
-    parser.add_argument("--uvlm-meshes", default="", help="--steady: also fly the UVLM on these meshes, e.g. 12x6")
+    parser.add_argument("--uvlm-meshes", default="", help="--steady: also fly the UVLM on these meshes, e.g. 12x6 (default: none)")
     args = parser.parse_args(argv)
     if args.steady:
         if args.cases or args.set:

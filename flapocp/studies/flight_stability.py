@@ -282,9 +282,30 @@ def describe(row: dict) -> str:
     if not row["success"]:
         return f"{head} ({row['attempts']})"
     kind = "real" if row["dominant_real"] else "complex"
-    return (f"{head} rho {row['spectral_radius [-]']:.5f} ({kind} {row['dominant_re [-]']:+.4f}"
+    line = (f"{head} rho {row['spectral_radius [-]']:.5f} ({kind} {row['dominant_re [-]']:+.4f}"
             f"{row['dominant_im [-]']:+.4f}j)  V {row['flight_speed [m/s]']:6.2f} m/s  climb "
             f"{row['climb_rate [m/s]']:+6.2f} m/s  forward {row['forward_flight']}  from {row['start']}")
+    # no forward orbit was reached: several orbits exist there, and which one a start lands on
+    # depends on the neighbour it came from (measured: --quick gave rho 6.98 at S 0, x -0.01 m
+    # where the full grid's path gave 3.44)
+    return line if row["forward_flight"] else f"{line}  [not forward flight: another start may give another orbit]"
+
+
+def branch_note(rows: list[dict], full_grid: bool) -> str | None:
+    """The note printed after the points when some orbit is not forward flight (None otherwise):
+    its numbers belong to whichever orbit the continuation reached, and on another grid than the
+    full study's (``--quick``, ``--wing-root-x``, ``--tail-area``) the points start from other
+    neighbours, so they need not match results/flight_stability.csv."""
+    odd = [r for r in rows if r["success"] and not r["forward_flight"]]
+    if not odd:
+        return None
+    where = ", ".join(f"(S {r['tail_area [m^2]']:g}, x {r['wing_root_x [m]']:+g})" for r in odd)
+    note = (f"note: {len(odd)} orbit(s) not in forward flight at {where}: the bird has several orbits there "
+            "and the one found depends on the continuation path")
+    if not full_grid:
+        note += ("; this grid is not the full study's, so these points were started from other neighbours "
+                 "and may lie on another branch than in the full study (docs/flight_stability.md)")
+    return note
 
 
 def _numbers(text: str, option: str, parser: argparse.ArgumentParser, low: float, high: float) -> tuple[float, ...]:
@@ -328,6 +349,9 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{len(rows)} points, {len(good)} converged, {sum(bool(r['stable']) for r in good)} stable, "
           f"{sum(bool(r['real_above_one']) for r in good)} with a real multiplier > 1; "
           f"run time {time.perf_counter() - start:.0f} s")
+    note = branch_note(rows, (tuple(sorted(xs)), tuple(sorted(areas))) == (WING_ROOT_X_M, TAIL_AREAS_M2))
+    if note is not None:
+        print(note)
     return 0
 
 

@@ -72,3 +72,23 @@ def test_bad_grid_is_refused(capsys: pytest.CaptureFixture) -> None:
         study.main(["--tail-area", "-0.01"])
     assert exit_info.value.code == 2
     assert "--tail-area: -0.01: each in [0, 0.2]" in capsys.readouterr().err
+
+
+def _row(x: float, area: float, forward: bool, speed: float) -> dict:
+    """A converged point's row as the console sees it (the numbers of the quick grid's S 0, x -0.01 m)."""
+    return {"wing_root_x [m]": x, "tail_area [m^2]": area, "status": "optimal", "success": True,
+            "spectral_radius [-]": 6.98227, "dominant_real": True, "dominant_re [-]": 6.98227,
+            "dominant_im [-]": 0.0, "flight_speed [m/s]": speed, "climb_rate [m/s]": -6.73,
+            "forward_flight": forward, "start": "x=-0.010,S=0.0200"}
+
+
+def test_an_orbit_not_in_forward_flight_is_flagged() -> None:
+    """--quick reached rho 6.98 at S 0, x -0.01 m where the full grid has 3.44: both orbits are not
+    forward flight, and which one a run finds depends on its grid; the console says so."""
+    odd, cruise = _row(-0.01, 0.0, False, 15.1), _row(0.0, 0.0, True, 27.0)
+    assert "not forward flight" in study.describe(odd) and "not forward flight" not in study.describe(cruise)
+    assert study.branch_note([cruise], full_grid=False) is None
+    quick = study.branch_note([odd, cruise], full_grid=False)
+    assert quick is not None and "(S 0, x -0.01)" in quick and "another branch than in the full study" in quick
+    full = study.branch_note([odd, cruise], full_grid=True)
+    assert full is not None and "full study" not in full

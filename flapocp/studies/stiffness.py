@@ -9,13 +9,15 @@ tip-deflection bound that keeps the linear beam model valid (|w(b, t)| <= 10 % o
 
 - η is maximised over the kinematics at each fixed E of a log grid (0.01-0.5 GPa), on one built
   OCP per configuration (E is a number outside the graph: fixing it re-uses the build), from the
-  problem's guess and, when the neighbour solved, also warm-started from it; the better optimum
-  is kept (measured: a warm-start chain alone ended in worse local optima, e.g. eta 0.7115
-  instead of 0.7515 at E = 0.5 GPa with positive power and the tip bound);
+  problem's guess, warm-started from the neighbour when it solved and, with the tip bound, from
+  the optimum without it at the same E when that meets the bound (then the bounded optimum can
+  be no worse); the best optimum is kept and ``start`` names its start (measured: a warm-start
+  chain alone ended in worse local optima, e.g. eta 0.7115 instead of 0.7515 at E = 0.5 GPa with
+  positive power and the tip bound, and 0.7036 instead of 0.7343 with absolute power in --quick);
 - η is maximised with E free (the same OCP), and the two are compared.
 
 Writes ``results/stiffness.csv`` (one row per configuration and E, plus the E-free optimum with
-``E_free = True``) and ``results/stiffness.png``.
+``E_free = True``) and ``results/stiffness.png``; prints each point to stderr as it finishes.
 
 ``--aero quasi_steady,finite_span`` picks the aerodynamic models (default quasi-steady and
 Theodorsen). ``--split`` asks the seed's second question — is it the bending or the twisting that sets the
@@ -30,15 +32,16 @@ matrices). Writes ``results/bending_torsion.csv`` and ``results/bending_torsion.
 from __future__ import annotations
 
 import argparse
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from flapocp.api import OCP
-from flapocp.executors import default_workers, run_chunks
+from flapocp.executors import default_workers, report_item, run_chunks
 from flapocp.plots import plt, save_figure
-from flapocp.results import csv_text, error_summary
+from flapocp.results import Solution, csv_text, error_summary
 from flapocp.files import atomic_write_text, staged_folder
 from flapocp.spec import Problem, load_problem
 from flapocp.studies import unwritable_out
@@ -110,30 +113,119 @@ def _row(config: Configuration, youngs: float | None, solution) -> dict:
     }
 
 
+def _error_row(config: Configuration, youngs: float, error: str) -> dict:
+    return {"power_model": config.power_model, "aero_model": config.aero_model, "tip_bound": config.tip_bound,
+            "varied": config.varied, "E_free": False, "youngs_modulus": youngs, "status": f"error: {error}",
+            "success": False, "start": ""}
+
+
+def _within_bound(solution: Solution | None) -> bool:
+    """Whether an optimum without the tip bound is feasible with it (then it starts the bounded
+    point: the bounded optimum can be no worse than it)."""
+    deflection = solution.metrics.get("peak_tip_deflection") if solution is not None and solution.success else None
+    return deflection is not None and deflection <= TIP_BOUND
+
+
+def _best(ocp: OCP, values: dict, starts: dict[str, Solution | None]) -> tuple[str, Solution] | str:
+    """The best successful optimum over ``starts`` (name -> warm start, None: the guess) and the
+    name of the start that found it; when none succeeded, the first solve's Solution (or the
+    first error's text when every start raised): one failed start must not lose the point."""
+    found, errors = [], []
+    for name, warm in starts.items():
+        try:
+            found.append((name, ocp.solve(values=values, warm_start=warm)))
+        except RuntimeError as error:
+            errors.append(error_summary(error))
+    good = [item for item in found if item[1].success]
+    if good:
+        return max(good, key=lambda item: item[1].objective["value"])
+    return found[0] if found else errors[0]
+
+
 def run_configuration(config: Configuration) -> list[dict]:
-    """The E grid (warm-started along it) and the E-free optimum of one configuration; a split
-    family has no E-free optimum (its scales are numbers) and builds once per point."""
-    ocp, rows, warm = OCP(config.problem()), [], None
+    """The rows of one configuration alone (no unbounded optima to start from)."""
+    return solve_configuration(config)[0]
+
+
+def solve_configuration(config: Configuration, unbounded: dict[float | None, Solution] | None = None,
+                        ) -> tuple[list[dict], dict[float | None, Solution]]:
+    """The E grid and the E-free optimum of one configuration (a split family has no E-free
+    optimum: its scales are numbers, and it builds once per point): its rows, and its successful
+    optima keyed by E (None: E free) for the bounded sibling to start from.
+
+    Each point is solved from the problem's guess, from the neighbouring E's optimum and, with
+    the tip bound, from the optimum without it at the same E (``unbounded``, keyed by E, None:
+    E free) when that already meets the bound; the best successful one is kept and ``start``
+    names it. Measured (--quick, absolute power, E = 5e8 Pa): the guess and the chain alone ended
+    at eta 0.7036 though the unbounded optimum, 0.7343, meets the bound."""
+    ocp, rows, warm, unbounded = OCP(config.problem()), [], None, unbounded or {}
+    solved: dict[float | None, Solution] = {}
     for youngs in config.youngs:
         values = {"structure.youngs_modulus": float(youngs)}
-        try:
-            if config.varied != "both":
-                ocp, values = OCP(config.problem(float(youngs))), {}
-            candidates = [ocp.solve(values=values)]
-            if warm is not None:
-                candidates.append(ocp.solve(values=values, warm_start=warm))
-        except RuntimeError as error:  # a failed point is a row, never the end of the study
-            rows.append({"power_model": config.power_model, "aero_model": config.aero_model,
-                         "tip_bound": config.tip_bound, "varied": config.varied, "E_free": False,
-                         "youngs_modulus": youngs, "status": f"error: {error_summary(error)}", "success": False})
+        if config.varied != "both":
+            ocp, values = OCP(config.problem(float(youngs))), {}
+        starts = {"guess": None, "neighbour": warm}
+        if config.tip_bound and _within_bound(unbounded.get(float(youngs))):
+            starts["unbounded"] = unbounded[float(youngs)]
+        best = _best(ocp, values, {k: v for k, v in starts.items() if k == "guess" or v is not None})
+        if isinstance(best, str):  # a failed point is a row, never the end of the study
+            rows.append(_error_row(config, youngs, best))
+            _tell(rows[-1])
             continue
-        good = [c for c in candidates if c.success]
-        solution = max(good, key=lambda c: c.objective["value"]) if good else candidates[0]
+        start, solution = best
         warm = solution if solution.success else None
-        rows.append(_row(config, float(youngs), solution))
+        if solution.success:
+            solved[float(youngs)] = solution
+        rows.append({**_row(config, float(youngs), solution), "start": start})
+        _tell(rows[-1])
     if config.varied == "both":
-        rows.append(_row(config, None, ocp.solve()))
+        starts = {"guess": None}
+        if config.tip_bound and _within_bound(unbounded.get(None)):
+            starts["unbounded"] = unbounded[None]
+        best = _best(ocp, {}, starts)
+        if not isinstance(best, str):
+            solved[None] = best[1]
+            rows.append({**_row(config, None, best[1]), "start": best[0]})
+            _tell(rows[-1])
+    return rows, solved
+
+
+def _tell(row: dict) -> None:
+    """One finished point, to the stderr of the study's process (``executors.report_item``)."""
+    report_item({"message": describe(row)})
+
+
+def describe(row: dict) -> str:
+    """A finished point in one line."""
+    where = "E free" if row["E_free"] else f"E {row['youngs_modulus']:.3g} Pa"
+    bound = f"|w| <= {TIP_BOUND:g} m" if row["tip_bound"] else "no tip bound"
+    varied = "" if row["varied"] == "both" else f", {row['varied']} stiffness only"
+    head = f"{row['power_model']}, {row['aero_model']}, {bound}{varied}: {where}"
+    if not row.get("success"):
+        return f"{head}  {row['status']}"
+    return (f"{head}  {row['status']}  eta {row['efficiency']:.4f}  |w| {row['peak_tip_deflection']:.4f} m"
+            f"  from {row['start']}")
+
+
+def run_group(group: tuple[Configuration, ...]) -> list[dict]:
+    """The configurations of one power and aerodynamic model, the one without the tip bound
+    first: its optima start the bounded points (``solve_configuration``). A group runs in one
+    process, so no Solution crosses processes."""
+    rows, unbounded = [], None
+    for config in sorted(group, key=lambda c: c.tip_bound):
+        part, solved = solve_configuration(config, unbounded if config.tip_bound else None)
+        rows += part
+        if not config.tip_bound:
+            unbounded = solved
     return rows
+
+
+def groups(configs: list[Configuration]) -> list[tuple[Configuration, ...]]:
+    """``configs`` gathered by everything but the tip bound, in their order."""
+    out: dict[tuple, list[Configuration]] = {}
+    for config in configs:
+        out.setdefault((config.power_model, config.aero_model, config.youngs, config.varied), []).append(config)
+    return [tuple(group) for group in out.values()]
 
 
 def configurations(quick: bool = False, split: bool = False, aero: tuple[str, ...] | None = None) -> list[Configuration]:
@@ -215,7 +307,9 @@ def main(argv: list[str] | None = None) -> int:
     if (reason := unwritable_out(args.out)) is not None:
         parser.error(str(reason))
     configs = configurations(args.quick, args.split, aero)
-    rows = [row for _, part in run_chunks(run_configuration, configs, args.workers or default_workers()) for row in part]
+    progress = lambda item: print(item["message"], file=sys.stderr, flush=True)  # noqa: E731
+    rows = [row for _, part in run_chunks(run_group, groups(configs), args.workers or default_workers(),
+                                          on_item=progress) for row in part]
     order = {(c.power_model, c.aero_model, c.tip_bound, c.varied): i for i, c in enumerate(configs)}
     key = lambda r: order[(r["power_model"], r["aero_model"], r["tip_bound"], r["varied"])]  # noqa: E731
     rows.sort(key=lambda r: (key(r), r["E_free"], r["youngs_modulus"]))

@@ -264,7 +264,8 @@ def _label_panel(ax, xlabel: str, title: str, legend_size: int) -> None:
     ax.set_ylabel("optimal propulsive efficiency η (-)")
     ax.set_title(title)
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=legend_size)
+    # handles long enough to show a dash (the default 2 points made dashed and solid look alike)
+    ax.legend(fontsize=legend_size, handlelength=4)
 
 
 def plot(rows: list[dict], path: Path) -> None:
@@ -272,6 +273,7 @@ def plot(rows: list[dict], path: Path) -> None:
     models = sorted({row["aero_model"] for row in rows}, key=AERO_MODELS.index)
     figure, axes = plt.subplots(1, len(models), figsize=(6 * len(models), 4.5), squeeze=False)
     for ax, model in zip(axes[0], models):
+        any_failed = False
         for index, power in enumerate(POWER_MODELS):
             for bound, style in ((False, "--"), (True, "-")):
                 curve = [r for r in rows if r["aero_model"] == model and r["power_model"] == power
@@ -283,6 +285,18 @@ def plot(rows: list[dict], path: Path) -> None:
                             color=f"C{index}", marker="o", markersize=3, label=label)
                 if free:
                     ax.semilogx(free[0]["youngs_modulus"], free[0]["efficiency"], "*", color=f"C{index}", markersize=11)
+                failed = [r["youngs_modulus"] for r in rows if r["aero_model"] == model and r["power_model"] == power
+                          and r["tip_bound"] == bound and not r["E_free"] and not r.get("success")]
+                # no efficiency to draw: a mark in a band below the curves (x: with the bound, +:
+                # without; one height per power model, so that no colour hides another) says the
+                # point was tried and failed
+                ax.plot(failed, [0.02 + 0.03 * index] * len(failed), "x" if bound else "+", color=f"C{index}",
+                        markersize=6, transform=ax.get_xaxis_transform())
+                any_failed = any_failed or bool(failed)
+        if any_failed:  # one legend entry for every colour's failures, last; the band made below the curves
+            ax.plot([], [], "x", color="0.4", label="no optimum at this E (x: with the bound, +: without)")
+            low, high = ax.get_ylim()
+            ax.set_ylim(low - 0.12 * (high - low), high)
         _label_panel(ax, "Young's modulus E (Pa)", f"{model}: η over the kinematics at fixed E (★: E free)", legend_size=7)
     figure.tight_layout()
     save_figure(figure, path)

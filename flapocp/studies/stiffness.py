@@ -258,20 +258,22 @@ def plot_split(rows: list[dict], path: Path) -> None:
     save_figure(figure, path)
 
 
-def _label_panel(ax, xlabel: str, title: str, legend_size: int) -> None:
-    """Axes labels, title, grid and legend of one η-against-stiffness panel."""
+def _label_panel(ax, xlabel: str, title: str, legend_size: int, below: bool = False) -> None:
+    """Axes labels, title, grid and legend of one η-against-stiffness panel (``below``: the
+    legend under the axes, where it hides no curve)."""
     ax.set_xlabel(xlabel)
     ax.set_ylabel("optimal propulsive efficiency η (-)")
     ax.set_title(title)
     ax.grid(True, which="both", alpha=0.3)
     # handles long enough to show a dash (the default 2 points made dashed and solid look alike)
-    ax.legend(fontsize=legend_size, handlelength=4)
+    place = {"loc": "upper center", "bbox_to_anchor": (0.5, -0.14), "ncol": 2} if below else {}
+    ax.legend(fontsize=legend_size, handlelength=4, **place)
 
 
 def plot(rows: list[dict], path: Path) -> None:
     """η against E per configuration, the E-free optimum as a star."""
     models = sorted({row["aero_model"] for row in rows}, key=AERO_MODELS.index)
-    figure, axes = plt.subplots(1, len(models), figsize=(6 * len(models), 4.5), squeeze=False)
+    figure, axes = plt.subplots(1, len(models), figsize=(6 * len(models), 5.8), squeeze=False)
     for ax, model in zip(axes[0], models):
         any_failed = False
         for index, power in enumerate(POWER_MODELS):
@@ -297,7 +299,8 @@ def plot(rows: list[dict], path: Path) -> None:
             ax.plot([], [], "x", color="0.4", label="no optimum at this E (x: with the bound, +: without)")
             low, high = ax.get_ylim()
             ax.set_ylim(low - 0.12 * (high - low), high)
-        _label_panel(ax, "Young's modulus E (Pa)", f"{model}: η over the kinematics at fixed E (★: E free)", legend_size=7)
+        _label_panel(ax, "Young's modulus E (Pa)", f"{model}: η over the kinematics at fixed E (★: E free)",
+                     legend_size=7, below=True)
     figure.tight_layout()
     save_figure(figure, path)
 

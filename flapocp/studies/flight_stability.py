@@ -1,4 +1,4 @@
-"""Flight stability of the flying pigeon against centre-of-mass position and tail area (issue #28, d5).
+"""Flight stability of the flying pigeon against centre-of-mass position and tail area.
 
     python -m flapocp.studies.flight_stability [--out results] [--quick]
                                                [--wing-root-x X,...] [--tail-area S,...]
@@ -282,9 +282,30 @@ def describe(row: dict) -> str:
     if not row["success"]:
         return f"{head} ({row['attempts']})"
     kind = "real" if row["dominant_real"] else "complex"
-    return (f"{head} rho {row['spectral_radius [-]']:.5f} ({kind} {row['dominant_re [-]']:+.4f}"
+    line = (f"{head} rho {row['spectral_radius [-]']:.5f} ({kind} {row['dominant_re [-]']:+.4f}"
             f"{row['dominant_im [-]']:+.4f}j)  V {row['flight_speed [m/s]']:6.2f} m/s  climb "
             f"{row['climb_rate [m/s]']:+6.2f} m/s  forward {row['forward_flight']}  from {row['start']}")
+    # no forward orbit was reached: several orbits exist there, and which one a start lands on
+    # depends on the neighbour it came from (measured: --quick gave rho 6.98 at S 0, x -0.01 m
+    # where the full grid's path gave 3.44)
+    return line if row["forward_flight"] else f"{line}  [not forward flight: another start may give another orbit]"
+
+
+def branch_note(rows: list[dict], full_grid: bool) -> str | None:
+    """The note printed after the points when some orbit is not forward flight (None otherwise):
+    its numbers belong to whichever orbit the continuation reached, and on another grid than the
+    full study's (``--quick``, ``--wing-root-x``, ``--tail-area``) the points start from other
+    neighbours, so they need not match results/flight_stability.csv."""
+    odd = [r for r in rows if r["success"] and not r["forward_flight"]]
+    if not odd:
+        return None
+    where = ", ".join(f"(S {r['tail_area [m^2]']:g}, x {r['wing_root_x [m]']:+g})" for r in odd)
+    note = (f"note: {len(odd)} orbit(s) not in forward flight at {where}: the bird has several orbits there "
+            "and the one found depends on the continuation path")
+    if not full_grid:
+        note += ("; this grid is not the full study's, so these points were started from other neighbours "
+                 "and may lie on another branch than in the full study (docs/flight_stability.md)")
+    return note
 
 
 def _numbers(text: str, option: str, parser: argparse.ArgumentParser, low: float, high: float) -> tuple[float, ...]:
@@ -302,9 +323,13 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=Path("results"), metavar="DIR",
                         help="write the study's table and figure in this folder (default: results)")
-    parser.add_argument("--quick", action="store_true", help="a 2 x 2 grid (x -0.01, 0 m; S 0, 0.02 m^2)")
-    parser.add_argument("--wing-root-x", help="comma list of flight.wing_root.x (m), each in [-0.2, 0.2]")
-    parser.add_argument("--tail-area", help="comma list of tail areas (m^2), each in [0, 0.2]; 0 = no tail")
+    parser.add_argument("--quick", action="store_true",
+                        help="a 2 x 2 grid (x -0.01, 0 m; S 0, 0.02 m^2); its tailless points may follow "
+                             "another orbit branch than the full grid (default: off)")
+    parser.add_argument("--wing-root-x", help="comma list of flight.wing_root.x (m), each in [-0.2, 0.2] "
+                        f"(default: {','.join(f'{x:g}' for x in WING_ROOT_X_M)})")
+    parser.add_argument("--tail-area", help="comma list of tail areas (m^2), each in [0, 0.2]; 0 = no tail "
+                        f"(default: {','.join(f'{a:g}' for a in TAIL_AREAS_M2)})")
     args = parser.parse_args(argv)
     xs = QUICK_WING_ROOT_X_M if args.quick else WING_ROOT_X_M
     areas = QUICK_TAIL_AREAS_M2 if args.quick else TAIL_AREAS_M2
@@ -324,6 +349,9 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{len(rows)} points, {len(good)} converged, {sum(bool(r['stable']) for r in good)} stable, "
           f"{sum(bool(r['real_above_one']) for r in good)} with a real multiplier > 1; "
           f"run time {time.perf_counter() - start:.0f} s")
+    note = branch_note(rows, (tuple(sorted(xs)), tuple(sorted(areas))) == (WING_ROOT_X_M, TAIL_AREAS_M2))
+    if note is not None:
+        print(note)
     return 0
 
 

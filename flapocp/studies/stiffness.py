@@ -1,4 +1,4 @@
-"""Optimal wing stiffness (issue #13): is there an interior Young's modulus that maximises η?
+"""Optimal wing stiffness: is there an interior Young's modulus that maximises η?
 
     python -m flapocp.studies.stiffness [--out results] [--quick] [--workers 2]
 
@@ -9,13 +9,15 @@ tip-deflection bound that keeps the linear beam model valid (|w(b, t)| <= 10 % o
 
 - η is maximised over the kinematics at each fixed E of a log grid (0.01-0.5 GPa), on one built
   OCP per configuration (E is a number outside the graph: fixing it re-uses the build), from the
-  problem's guess and, when the neighbour solved, also warm-started from it; the better optimum
-  is kept (measured: a warm-start chain alone ended in worse local optima, e.g. eta 0.7115
-  instead of 0.7515 at E = 0.5 GPa with positive power and the tip bound);
+  problem's guess, warm-started from the neighbour when it solved and, with the tip bound, from
+  the optimum without it at the same E when that meets the bound (then the bounded optimum can
+  be no worse); the best optimum is kept and ``start`` names its start (measured: a warm-start
+  chain alone ended in worse local optima, e.g. eta 0.7115 instead of 0.7515 at E = 0.5 GPa with
+  positive power and the tip bound, and 0.7036 instead of 0.7343 with absolute power in --quick);
 - η is maximised with E free (the same OCP), and the two are compared.
 
 Writes ``results/stiffness.csv`` (one row per configuration and E, plus the E-free optimum with
-``E_free = True``) and ``results/stiffness.png``.
+``E_free = True``) and ``results/stiffness.png``; prints each point to stderr as it finishes.
 
 ``--aero quasi_steady,finite_span`` picks the aerodynamic models (default quasi-steady and
 Theodorsen). ``--split`` asks the seed's second question — is it the bending or the twisting that sets the
@@ -30,15 +32,16 @@ matrices). Writes ``results/bending_torsion.csv`` and ``results/bending_torsion.
 from __future__ import annotations
 
 import argparse
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from flapocp.api import OCP
-from flapocp.executors import default_workers, run_chunks
+from flapocp.executors import default_workers, report_item, run_chunks
 from flapocp.plots import plt, save_figure
-from flapocp.results import csv_text, error_summary
+from flapocp.results import Solution, csv_text, error_summary
 from flapocp.files import atomic_write_text, staged_folder
 from flapocp.spec import Problem, load_problem
 from flapocp.studies import unwritable_out
@@ -110,30 +113,119 @@ def _row(config: Configuration, youngs: float | None, solution) -> dict:
     }
 
 
+def _error_row(config: Configuration, youngs: float, error: str) -> dict:
+    return {"power_model": config.power_model, "aero_model": config.aero_model, "tip_bound": config.tip_bound,
+            "varied": config.varied, "E_free": False, "youngs_modulus": youngs, "status": f"error: {error}",
+            "success": False, "start": ""}
+
+
+def _within_bound(solution: Solution | None) -> bool:
+    """Whether an optimum without the tip bound is feasible with it (then it starts the bounded
+    point: the bounded optimum can be no worse than it)."""
+    deflection = solution.metrics.get("peak_tip_deflection") if solution is not None and solution.success else None
+    return deflection is not None and deflection <= TIP_BOUND
+
+
+def _best(ocp: OCP, values: dict, starts: dict[str, Solution | None]) -> tuple[str, Solution] | str:
+    """The best successful optimum over ``starts`` (name -> warm start, None: the guess) and the
+    name of the start that found it; when none succeeded, the first solve's Solution (or the
+    first error's text when every start raised): one failed start must not lose the point."""
+    found, errors = [], []
+    for name, warm in starts.items():
+        try:
+            found.append((name, ocp.solve(values=values, warm_start=warm)))
+        except RuntimeError as error:
+            errors.append(error_summary(error))
+    good = [item for item in found if item[1].success]
+    if good:
+        return max(good, key=lambda item: item[1].objective["value"])
+    return found[0] if found else errors[0]
+
+
 def run_configuration(config: Configuration) -> list[dict]:
-    """The E grid (warm-started along it) and the E-free optimum of one configuration; a split
-    family has no E-free optimum (its scales are numbers) and builds once per point."""
-    ocp, rows, warm = OCP(config.problem()), [], None
+    """The rows of one configuration alone (no unbounded optima to start from)."""
+    return solve_configuration(config)[0]
+
+
+def solve_configuration(config: Configuration, unbounded: dict[float | None, Solution] | None = None,
+                        ) -> tuple[list[dict], dict[float | None, Solution]]:
+    """The E grid and the E-free optimum of one configuration (a split family has no E-free
+    optimum: its scales are numbers, and it builds once per point): its rows, and its successful
+    optima keyed by E (None: E free) for the bounded sibling to start from.
+
+    Each point is solved from the problem's guess, from the neighbouring E's optimum and, with
+    the tip bound, from the optimum without it at the same E (``unbounded``, keyed by E, None:
+    E free) when that already meets the bound; the best successful one is kept and ``start``
+    names it. Measured (--quick, absolute power, E = 5e8 Pa): the guess and the chain alone ended
+    at eta 0.7036 though the unbounded optimum, 0.7343, meets the bound."""
+    ocp, rows, warm, unbounded = OCP(config.problem()), [], None, unbounded or {}
+    solved: dict[float | None, Solution] = {}
     for youngs in config.youngs:
         values = {"structure.youngs_modulus": float(youngs)}
-        try:
-            if config.varied != "both":
-                ocp, values = OCP(config.problem(float(youngs))), {}
-            candidates = [ocp.solve(values=values)]
-            if warm is not None:
-                candidates.append(ocp.solve(values=values, warm_start=warm))
-        except RuntimeError as error:  # a failed point is a row, never the end of the study
-            rows.append({"power_model": config.power_model, "aero_model": config.aero_model,
-                         "tip_bound": config.tip_bound, "varied": config.varied, "E_free": False,
-                         "youngs_modulus": youngs, "status": f"error: {error_summary(error)}", "success": False})
+        if config.varied != "both":
+            ocp, values = OCP(config.problem(float(youngs))), {}
+        starts = {"guess": None, "neighbour": warm}
+        if config.tip_bound and _within_bound(unbounded.get(float(youngs))):
+            starts["unbounded"] = unbounded[float(youngs)]
+        best = _best(ocp, values, {k: v for k, v in starts.items() if k == "guess" or v is not None})
+        if isinstance(best, str):  # a failed point is a row, never the end of the study
+            rows.append(_error_row(config, youngs, best))
+            _tell(rows[-1])
             continue
-        good = [c for c in candidates if c.success]
-        solution = max(good, key=lambda c: c.objective["value"]) if good else candidates[0]
+        start, solution = best
         warm = solution if solution.success else None
-        rows.append(_row(config, float(youngs), solution))
+        if solution.success:
+            solved[float(youngs)] = solution
+        rows.append({**_row(config, float(youngs), solution), "start": start})
+        _tell(rows[-1])
     if config.varied == "both":
-        rows.append(_row(config, None, ocp.solve()))
+        starts = {"guess": None}
+        if config.tip_bound and _within_bound(unbounded.get(None)):
+            starts["unbounded"] = unbounded[None]
+        best = _best(ocp, {}, starts)
+        if not isinstance(best, str):
+            solved[None] = best[1]
+            rows.append({**_row(config, None, best[1]), "start": best[0]})
+            _tell(rows[-1])
+    return rows, solved
+
+
+def _tell(row: dict) -> None:
+    """One finished point, to the stderr of the study's process (``executors.report_item``)."""
+    report_item({"message": describe(row)})
+
+
+def describe(row: dict) -> str:
+    """A finished point in one line."""
+    where = "E free" if row["E_free"] else f"E {row['youngs_modulus']:.3g} Pa"
+    bound = f"|w| <= {TIP_BOUND:g} m" if row["tip_bound"] else "no tip bound"
+    varied = "" if row["varied"] == "both" else f", {row['varied']} stiffness only"
+    head = f"{row['power_model']}, {row['aero_model']}, {bound}{varied}: {where}"
+    if not row.get("success"):
+        return f"{head}  {row['status']}"
+    return (f"{head}  {row['status']}  eta {row['efficiency']:.4f}  |w| {row['peak_tip_deflection']:.4f} m"
+            f"  from {row['start']}")
+
+
+def run_group(group: tuple[Configuration, ...]) -> list[dict]:
+    """The configurations of one power and aerodynamic model, the one without the tip bound
+    first: its optima start the bounded points (``solve_configuration``). A group runs in one
+    process, so no Solution crosses processes."""
+    rows, unbounded = [], None
+    for config in sorted(group, key=lambda c: c.tip_bound):
+        part, solved = solve_configuration(config, unbounded if config.tip_bound else None)
+        rows += part
+        if not config.tip_bound:
+            unbounded = solved
     return rows
+
+
+def groups(configs: list[Configuration]) -> list[tuple[Configuration, ...]]:
+    """``configs`` gathered by everything but the tip bound, in their order."""
+    out: dict[tuple, list[Configuration]] = {}
+    for config in configs:
+        out.setdefault((config.power_model, config.aero_model, config.youngs, config.varied), []).append(config)
+    return [tuple(group) for group in out.values()]
 
 
 def configurations(quick: bool = False, split: bool = False, aero: tuple[str, ...] | None = None) -> list[Configuration]:
@@ -166,20 +258,24 @@ def plot_split(rows: list[dict], path: Path) -> None:
     save_figure(figure, path)
 
 
-def _label_panel(ax, xlabel: str, title: str, legend_size: int) -> None:
-    """Axes labels, title, grid and legend of one η-against-stiffness panel."""
+def _label_panel(ax, xlabel: str, title: str, legend_size: int, below: bool = False) -> None:
+    """Axes labels, title, grid and legend of one η-against-stiffness panel (``below``: the
+    legend under the axes, where it hides no curve)."""
     ax.set_xlabel(xlabel)
     ax.set_ylabel("optimal propulsive efficiency η (-)")
     ax.set_title(title)
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=legend_size)
+    # handles long enough to show a dash (the default 2 points made dashed and solid look alike)
+    place = {"loc": "upper center", "bbox_to_anchor": (0.5, -0.14), "ncol": 2} if below else {}
+    ax.legend(fontsize=legend_size, handlelength=4, **place)
 
 
 def plot(rows: list[dict], path: Path) -> None:
     """η against E per configuration, the E-free optimum as a star."""
     models = sorted({row["aero_model"] for row in rows}, key=AERO_MODELS.index)
-    figure, axes = plt.subplots(1, len(models), figsize=(6 * len(models), 4.5), squeeze=False)
+    figure, axes = plt.subplots(1, len(models), figsize=(6 * len(models), 5.8), squeeze=False)
     for ax, model in zip(axes[0], models):
+        any_failed = False
         for index, power in enumerate(POWER_MODELS):
             for bound, style in ((False, "--"), (True, "-")):
                 curve = [r for r in rows if r["aero_model"] == model and r["power_model"] == power
@@ -191,7 +287,20 @@ def plot(rows: list[dict], path: Path) -> None:
                             color=f"C{index}", marker="o", markersize=3, label=label)
                 if free:
                     ax.semilogx(free[0]["youngs_modulus"], free[0]["efficiency"], "*", color=f"C{index}", markersize=11)
-        _label_panel(ax, "Young's modulus E (Pa)", f"{model}: η over the kinematics at fixed E (★: E free)", legend_size=7)
+                failed = [r["youngs_modulus"] for r in rows if r["aero_model"] == model and r["power_model"] == power
+                          and r["tip_bound"] == bound and not r["E_free"] and not r.get("success")]
+                # no efficiency to draw: a mark in a band below the curves (x: with the bound, +:
+                # without; one height per power model, so that no colour hides another) says the
+                # point was tried and failed
+                ax.plot(failed, [0.02 + 0.03 * index] * len(failed), "x" if bound else "+", color=f"C{index}",
+                        markersize=6, transform=ax.get_xaxis_transform())
+                any_failed = any_failed or bool(failed)
+        if any_failed:  # one legend entry for every colour's failures, last; the band made below the curves
+            ax.plot([], [], "x", color="0.4", label="no optimum at this E (x: with the bound, +: without)")
+            low, high = ax.get_ylim()
+            ax.set_ylim(low - 0.12 * (high - low), high)
+        _label_panel(ax, "Young's modulus E (Pa)", f"{model}: η over the kinematics at fixed E (★: E free)",
+                     legend_size=7, below=True)
     figure.tight_layout()
     save_figure(figure, path)
 
@@ -203,7 +312,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--quick", action="store_true", help="quasi-steady only, 5 moduli")
     parser.add_argument("--workers", type=int, default=None, help="processes (>= 1; default: the cores this process may use)")
     parser.add_argument("--split", action="store_true", help="bending-only and torsion-only stiffness families")
-    parser.add_argument("--aero", default=None, help=f"comma list of aero models (of {', '.join(AERO_MODELS)})")
+    parser.add_argument("--aero", default=None,
+                        help=f"comma list of aero models (of {', '.join(AERO_MODELS)}; default: "
+                             f"{','.join(DEFAULT_AERO)}, with --quick quasi_steady)")
     args = parser.parse_args(argv)
     aero = tuple(args.aero.split(",")) if args.aero else None
     if aero and not set(aero) <= set(AERO_MODELS):
@@ -213,7 +324,9 @@ def main(argv: list[str] | None = None) -> int:
     if (reason := unwritable_out(args.out)) is not None:
         parser.error(str(reason))
     configs = configurations(args.quick, args.split, aero)
-    rows = [row for _, part in run_chunks(run_configuration, configs, args.workers or default_workers()) for row in part]
+    progress = lambda item: print(item["message"], file=sys.stderr, flush=True)  # noqa: E731
+    rows = [row for _, part in run_chunks(run_group, groups(configs), args.workers or default_workers(),
+                                          on_item=progress) for row in part]
     order = {(c.power_model, c.aero_model, c.tip_bound, c.varied): i for i, c in enumerate(configs)}
     key = lambda r: order[(r["power_model"], r["aero_model"], r["tip_bound"], r["varied"])]  # noqa: E731
     rows.sort(key=lambda r: (key(r), r["E_free"], r["youngs_modulus"]))

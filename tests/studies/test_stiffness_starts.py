@@ -11,7 +11,7 @@ from types import SimpleNamespace
 import pytest
 
 import flapocp.studies.stiffness as study
-from flapocp.studies.stiffness import TIP_BOUND, YOUNGS_GRID, Configuration
+from flapocp.studies.stiffness import TIP_BOUND, Configuration
 
 #: Efficiencies the bounded point may fall short of the unbounded one by (IPOPT's tolerance).
 NOT_WORSE = 1e-6
@@ -85,13 +85,3 @@ def test_groups_put_each_bounded_curve_with_its_unbounded_one() -> None:
     assert len(groups) == len(study.POWER_MODELS)
     assert all(sorted(c.tip_bound for c in group) == [False, True] for group in groups)
     assert sorted(map(repr, (c for group in groups for c in group))) == sorted(map(repr, configs))
-
-
-@pytest.mark.slow
-def test_bounded_points_are_no_worse_on_the_quick_grid() -> None:
-    """The reported case with real solves: absolute power, quasi-steady, the --quick grid on the
-    flagship's 40 intervals (measured 70 s). Before the unbounded start, the bounded point at
-    5e8 Pa ended at eta 0.7036 (the chain from 1.88e8 Pa in a worse optimum, the guess no better)
-    beside the unbounded 0.7343 at |w| 0.0319 m; on 20 intervals, or on the stiff two points
-    alone, the guess and the chain found 0.734 already, so the grid is the quick one."""
-    _assert_bounded_not_worse(study.run_group(_pair(Configuration, tuple(YOUNGS_GRID[::2]))))

@@ -14,12 +14,19 @@ are not free (whose solve starts from the one-harmonic optimum).
 from __future__ import annotations
 
 import copy
+import os
 import signal
 from collections.abc import Callable
 
-import pytest
+# One BLAS thread per test process: pytest-xdist already runs one worker per core, so OpenBLAS's
+# own threads (numpy, scipy's integrators) would only oversubscribe them (the suite on 2 cores:
+# 546 s with this, about 600 s without). Set before numpy loads; the xdist workers inherit it.
+# tests/test_blas_threads.py runs its subprocesses without it, on purpose.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import flapocp
+import pytest  # noqa: E402
+
+import flapocp  # noqa: E402
 
 NO_REFINE = {"discretization.refinement_check": False}
 

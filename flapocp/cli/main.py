@@ -22,7 +22,7 @@ from pathlib import Path
 from typing import Any, Sequence
 
 from flapocp.executors import DaskInputError, require_dask
-from flapocp.spec import ProblemError, load_problem, problem_names
+from flapocp.spec import ProblemError, check_count, load_problem, problem_names
 from flapocp.cli.interrupt import UNCHECKED, _CtrlC, _stdout_to_devnull
 from flapocp.cli.parser import EXIT_BAD_INPUT, EXIT_INTERNAL_ERROR, EXIT_OK, EXIT_SOLVER_FAILED, _parser, _subcommands
 from flapocp.cli.output import _check_out, _print_solution, _print_uvlm, _staged
@@ -354,10 +354,7 @@ def _start_line(problem: Any, starts: int, workers: int) -> None:
 def _workers(requested: int | None) -> int:
     from flapocp.executors import default_workers
 
-    workers = default_workers() if requested is None else requested
-    if workers < 1:
-        raise ProblemError("--workers", str(workers), "must be >= 1", "an integer >= 1")
-    return workers
+    return default_workers() if requested is None else check_count("--workers", requested)
 
 
 def _check(args: argparse.Namespace) -> int:

@@ -13,7 +13,7 @@ from typing import Any, Callable, Sequence
 from flapocp.cli.interrupt import UNCHECKED, _CtrlC
 from flapocp.cli.output import _check_out, _key_unit, _staged, _study_document, unit_headers
 from flapocp.results import with_unit
-from flapocp.spec import METRIC_UNITS, ProblemError, override_problem, price_unit
+from flapocp.spec import METRIC_UNITS, ProblemError, check_count, override_problem, price_unit
 
 EXIT_OK, EXIT_SOLVER_FAILED = 0, 1
 #: the status of a point that a Ctrl-C stopped before it finished
@@ -46,14 +46,13 @@ def require_freedom(problem: Any, what: str, allowed: str = FREEDOM_TEXT) -> Non
 
 def run_sweep(problem: Any, args: argparse.Namespace) -> int:
     """``flapocp sweep``: every value validated before any work, then the points."""
-    from flapocp.studies.sweep import is_numeric, parse_values, sweep
+    from flapocp.studies.sweep import check_sweep, is_numeric, parse_values, sweep
 
     try:
         values = parse_values(args.values)
     except ValueError as error:
         raise ProblemError("--values", args.values, str(error), "A:B:N or v1,v2,...") from None
-    for value in values:  # a bad key or value stops here, exit 2, naming the key and what it allows
-        override_problem(problem, {args.param: value}, origin="--param")
+    check_sweep(problem, args.param, values, origin="--param")  # a bad key or value: exit 2, before any work
     if problem.objective is not None:  # an evaluate sweep (no objective) of a fixed problem is fine
         require_freedom(problem, "a sweep of solves", f"{FREEDOM_TEXT}, or no objective (a sweep of evaluations)")
     workers = args.workers
@@ -127,8 +126,7 @@ def run_pareto(problem: Any, args: argparse.Namespace) -> int:
     from flapocp.studies.pareto import front, parse_objectives
 
     first, second = parse_objectives(args.objectives)
-    if args.points < 2:
-        raise ProblemError("--points", str(args.points), "must be >= 2", "an integer >= 2")
+    check_count("--points", args.points, minimum=2)
     require_freedom(problem, "a front")
     workers = args.workers
     kept: dict[int, dict] = {}

@@ -26,6 +26,7 @@ from flapocp.executors import report_item, run_chunks, split_chunks
 from flapocp.ocp.optimal_control import OCPCache
 from flapocp.results import Solution, error_summary
 from flapocp.spec import Problem, ProblemError, check_count, override_problem
+from flapocp.spec.overrides import MAPPING_ORIGIN
 
 #: A swept value: a number, or a word / boolean of a non-numeric key (``aero.model``).
 Value = Any
@@ -208,11 +209,12 @@ def sweep(
     return sorted(rows, key=lambda row: row["index"])
 
 
-def check_sweep(problem: Problem, key: str, values: Sequence[Value]) -> list[Value]:
+def check_sweep(problem: Problem, key: str, values: Sequence[Value], origin: str = MAPPING_ORIGIN) -> list[Value]:
     """``values`` as a list, each one ``key`` takes, else ProblemError (before any point runs).
 
-    Each value is applied as ``flapocp sweep --param`` applies it (``override_problem``), so a
-    misspelt key or an out-of-range value is the one-line message of ``flapocp.load``.
+    Each value is applied as ``flapocp sweep --param`` applies it (``override_problem``; ``origin``
+    names the argument in the message: ``--param`` from the command line), so a misspelt key or an
+    out-of-range value is the one-line message of ``flapocp.load``.
     """
     # a string is iterable too: "5" would sweep the character, "5,6" its characters
     if isinstance(values, (str, bytes)) or not isinstance(values, (Sequence, np.ndarray)) or len(values) == 0:
@@ -220,7 +222,7 @@ def check_sweep(problem: Problem, key: str, values: Sequence[Value]) -> list[Val
                            "a list of the key's values, e.g. [5.0, 6.0]")
     points = values.tolist() if isinstance(values, np.ndarray) else list(values)
     for value in points:
-        override_problem(problem, {key: value})
+        override_problem(problem, {key: value}, origin=origin)
     return points
 
 

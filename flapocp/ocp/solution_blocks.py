@@ -35,17 +35,15 @@ ACTIVE_RTOL = 1e-5
 def _constraint_prices(nlp: PeriodicNLP, outcome: IpoptOutcome, metrics: dict[str, float]) -> dict[str, dict[str, Any]]:
     """:meth:`PeriodicNLP.constraint_prices`, each marked ``active`` when its metric sits on its
     bound: within :data:`ACTIVE_RTOL` of the bound, or, for a force or a power, of its physical
-    scale (the dynamic-pressure force 1/2 rho V^2 c b and its power, ``metric_floors`` / the
-    floor) when that is larger. IPOPT meets a row to about its tolerance in that scale, so a
-    bound of 0 (``net_thrust: {min: 0}``) met to 1e-8 N is on its bound; the scale does not
-    depend on the guess, so neither does ``active``."""
+    scale (:func:`metric_scales`) when that is larger. IPOPT meets a row to about its tolerance in
+    that scale, so a bound of 0 (``net_thrust: {min: 0}``) met to 1e-8 N is on its bound; the
+    scale does not depend on the guess, so neither does ``active``."""
     if not outcome.lam_g.size:
         return {}
-    prices, floors = nlp.constraint_prices(outcome.lam_g), metric_floors(nlp.problem)
+    prices, scales = nlp.constraint_prices(outcome.lam_g), metric_scales(nlp.problem)
     for entry in prices.values():
         value, bound = metrics.get(entry["metric"]), entry["bound"]
-        floor = floors.get(entry["metric"], MISMATCH_FLOOR)
-        scale = floor / MISMATCH_FLOOR if entry["metric"] in floors else floor
+        scale = scales.get(entry["metric"], MISMATCH_FLOOR)
         entry["active"] = bound is None or (value is not None and abs(value - bound) <= ACTIVE_RTOL * max(abs(bound), scale))
     return prices
 
@@ -105,15 +103,20 @@ def _violation_lines(outcome: IpoptOutcome) -> list[str]:
     return lines
 
 
-def metric_floors(problem: Problem) -> dict[str, float]:
-    """Absolute floors of the relative checks, in each metric's own scale: 1e-6 of the dynamic
-    pressure force 1/2 rho V^2 c b (forces) and of its power (powers), so that a metric that is
-    zero at the optimum (net_thrust = 0 in trimmed cruise) cannot raise a false alarm."""
+def metric_scales(problem: Problem) -> dict[str, float]:
+    """The physical scale of each force and power metric: the dynamic-pressure force
+    1/2 rho V^2 c b (forces) and that times V (powers)."""
     scales = quadrature_scale(problem)
     force, power = float(scales[0]), float(scales[QUADRATURE_NAMES.index("power")])
-    floors = {name: MISMATCH_FLOOR * force for name in ("mean_lift", "mean_thrust", "mean_drag", "net_thrust")}
-    floors.update({"mean_power": MISMATCH_FLOOR * power, "body_drag_power": MISMATCH_FLOOR * power})
-    return floors
+    return {**{name: force for name in ("mean_lift", "mean_thrust", "mean_drag", "net_thrust")},
+            "mean_power": power, "body_drag_power": power}
+
+
+def metric_floors(problem: Problem) -> dict[str, float]:
+    """Absolute floors of the relative checks, in each metric's own scale: 1e-6 of
+    :func:`metric_scales`, so that a metric that is zero at the optimum (net_thrust = 0 in
+    trimmed cruise) cannot raise a false alarm."""
+    return {name: MISMATCH_FLOOR * scale for name, scale in metric_scales(problem).items()}
 
 
 def bound_report(nlp: PeriodicNLP, outcome: IpoptOutcome) -> dict[str, dict[str, float | str]]:

@@ -142,11 +142,6 @@ def _best(ocp: OCP, values: dict, starts: dict[str, Solution | None]) -> tuple[s
     return found[0] if found else errors[0]
 
 
-def run_configuration(config: Configuration) -> list[dict]:
-    """The rows of one configuration alone (no unbounded optima to start from)."""
-    return solve_configuration(config)[0]
-
-
 def solve_configuration(config: Configuration, unbounded: dict[float | None, Solution] | None = None,
                         ) -> tuple[list[dict], dict[float | None, Solution]]:
     """The E grid and the E-free optimum of one configuration (a split family has no E-free
@@ -164,10 +159,9 @@ def solve_configuration(config: Configuration, unbounded: dict[float | None, Sol
         values = {"structure.youngs_modulus": float(youngs)}
         if config.varied != "both":
             ocp, values = OCP(config.problem(float(youngs))), {}
-        starts = {"guess": None, "neighbour": warm}
-        if config.tip_bound and _within_bound(unbounded.get(float(youngs))):
-            starts["unbounded"] = unbounded[float(youngs)]
-        best = _best(ocp, values, {k: v for k, v in starts.items() if k == "guess" or v is not None})
+        starts = {"guess": None, **({"neighbour": warm} if warm is not None else {}),
+                  **_unbounded_start(config, unbounded, float(youngs))}
+        best = _best(ocp, values, starts)
         if isinstance(best, str):  # a failed point is a row, never the end of the study
             rows.append(_error_row(config, youngs, best))
             _tell(rows[-1])
@@ -179,15 +173,20 @@ def solve_configuration(config: Configuration, unbounded: dict[float | None, Sol
         rows.append({**_row(config, float(youngs), solution), "start": start})
         _tell(rows[-1])
     if config.varied == "both":
-        starts = {"guess": None}
-        if config.tip_bound and _within_bound(unbounded.get(None)):
-            starts["unbounded"] = unbounded[None]
-        best = _best(ocp, {}, starts)
+        best = _best(ocp, {}, {"guess": None, **_unbounded_start(config, unbounded, None)})
         if not isinstance(best, str):
             solved[None] = best[1]
             rows.append({**_row(config, None, best[1]), "start": best[0]})
             _tell(rows[-1])
     return rows, solved
+
+
+def _unbounded_start(config: Configuration, unbounded: dict[float | None, Solution], youngs: float | None,
+                     ) -> dict[str, Solution]:
+    """``{"unbounded": optimum}`` when a tip-bounded point's unbounded optimum at the same E
+    (None: E free) meets the bound, else nothing."""
+    found = unbounded.get(youngs)
+    return {"unbounded": found} if config.tip_bound and _within_bound(found) else {}
 
 
 def _tell(row: dict) -> None:

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from flapocp.spec import Problem, override_problem
-from flapocp.studies.stiffness import YOUNGS_GRID, Configuration, run_configuration
+from flapocp.studies.stiffness import YOUNGS_GRID, Configuration, solve_configuration
 
 #: Ratio of neighbouring grid moduli: the E-free optimum lies within one step of the best grid point.
 GRID_STEP = YOUNGS_GRID[1] / YOUNGS_GRID[0]
@@ -32,7 +32,7 @@ class CoarseConfiguration(Configuration):
 @pytest.mark.slow
 def test_positive_power_best_grid_point_agrees_with_the_free_modulus() -> None:
     # the stiff half of the grid (0.07-0.5 GPa; the soft end is infeasible under the bound)
-    rows = run_configuration(CoarseConfiguration("positive", "quasi_steady", True, YOUNGS_GRID[4:]))
+    rows, _ = solve_configuration(CoarseConfiguration("positive", "quasi_steady", True, YOUNGS_GRID[4:]))
     grid = [row for row in rows if not row["E_free"]]
     (free,) = [row for row in rows if row["E_free"]]
     # below ~0.15 GPa no kinematics carries 0.8 N within the 0.05 m tip bound (measured: IPOPT

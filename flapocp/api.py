@@ -88,4 +88,3 @@ def solve(
         checked()
     return strategy.solve(problem, starts, count, dask_address, warm_start, ocps=ocps, report=report,
                           compare_harmonic=compare_harmonic, on_start=on_start)
-

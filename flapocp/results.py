@@ -1,4 +1,4 @@
-"""Results: the :class:`Solution` record, its JSON/CSV forms and atomic file output.
+"""Results: the :class:`Solution` record and its JSON/CSV forms.
 
 ``Solution.to_json()`` is the document of docs/metrics.md §6 (``solve --json`` / ``solution.json``;
 ``evaluate`` omits ``objective`` and ``variables``). Files are written whole
@@ -19,7 +19,6 @@ from typing import Any, Protocol, Sequence
 import yaml
 
 from flapocp.files import atomic_write_text
-
 
 
 class OrbitSampler(Protocol):

@@ -164,11 +164,11 @@ def _solve(
                                      refinement_tolerance=disc.refinement_tolerance)
         if not fine.success:  # the changes are NaN: say why, or a failed check reads as a missing one
             solution.verification["refinement_status"] = f"the 2N solve ended {fine.status} ({fine.solver.get('return_status')})"
-        converged = change <= disc.refinement_tolerance
-        if disc.auto_refine and not converged and fine.success and 4 * intervals > MAX_AUTO_INTERVALS:
-            solution.verification["refinement_status"] = (f"auto_refine stopped at its cap, N = {intervals} checked "
-                                                          f"against {2 * intervals} (MAX_AUTO_INTERVALS {MAX_AUTO_INTERVALS})")
-        if not disc.auto_refine or converged or 4 * intervals > MAX_AUTO_INTERVALS or not fine.success:
+        converged, capped = change <= disc.refinement_tolerance, 4 * intervals > MAX_AUTO_INTERVALS
+        if not disc.auto_refine or converged or capped or not fine.success:
+            if disc.auto_refine and capped and not converged and fine.success:
+                solution.verification["refinement_status"] = (f"auto_refine stopped at its cap, N = {intervals} checked "
+                                                              f"against {2 * intervals} (MAX_AUTO_INTERVALS {MAX_AUTO_INTERVALS})")
             return solution
         fine.starts = getattr(solution, "starts", None)
         solution, problem, intervals = fine, fine_problem, 2 * intervals

@@ -339,7 +339,6 @@ def main(argv: list[str] | None = None) -> int:
         areas = _numbers(args.tail_area, "--tail-area", parser, 0.0, 0.2)
     if (reason := unwritable_out(args.out)) is not None:
         parser.error(str(reason))
-    args.out.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     rows = run(xs, areas, report=lambda row: print(describe(row), flush=True))
     with staged_folder(args.out, ("flight_stability.csv", "flight_stability.png")) as stage:

@@ -18,9 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from flapocp.results import csv_text, error_summary
-
 from flapocp.files import atomic_write_text
+from flapocp.results import csv_text, error_summary
 from flapocp.spec import Problem, load_problem
 from flapocp.studies import unwritable_out
 from flapocp.api import solve
